@@ -1,0 +1,1 @@
+//! FMI export (owner: fmi). STUB.

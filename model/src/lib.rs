@@ -1,0 +1,31 @@
+//! The 7-DOF redundant hydraulic manipulator of Wang, Su & Li (Appl. Sci. 2026, 16, 6373).
+//!
+//! `Model` (constant description, [`params`]) is kept apart from scratch data; each algorithm
+//! lives in its own module and is a short loop over the joints.
+//!
+//! Units: SI throughout (m, kg, s, rad, N, N m) unless a name says otherwise.
+
+pub mod params;
+pub mod error;
+pub mod kinematics;
+pub mod ik;
+pub mod dynamics;
+pub mod friction;
+pub mod cylinders;
+pub mod integrator;
+pub mod plant;
+pub mod trajectory;
+
+pub use error::ModelError;
+pub use params::Model;
+
+/// Number of joints.
+pub const N: usize = 7;
+/// Joint-space vector (rad, rad/s, N m ... depending on use).
+pub type Vec7 = nalgebra::SVector<f64, 7>;
+/// Joint-space matrix (e.g. inertia matrix in kg m^2).
+pub type Mat7 = nalgebra::SMatrix<f64, 7, 7>;
+pub type Vec3 = nalgebra::Vector3<f64>;
+pub type Mat3 = nalgebra::Matrix3<f64>;
+/// Homogeneous transform.
+pub type Iso3 = nalgebra::Isometry3<f64>;

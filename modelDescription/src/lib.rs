@@ -1,0 +1,1 @@
+//! modelDescription (owner: fmi). STUB.
