@@ -1,5 +1,10 @@
-//! `hydroarm`: the project's command-line tool.
+//! `hydroarm`: the project's command-line tool. Each subcommand lives in its own module.
 use clap::{Parser, Subcommand};
+
+mod demo;
+mod package;
+mod plan;
+mod simulate;
 
 #[derive(Parser)]
 #[command(name = "hydroarm", version, about = "7-DOF hydraulic manipulator and its AFSMC controller as FMI 2.0 FMUs")]
@@ -10,17 +15,21 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// The main job: model facts, inverse-dynamics figures (FMUs and co-simulation to come).
-    Demo,
+    /// The main job: package both FMUs, co-simulate the paper's scenario, print the table, plot.
+    Demo(demo::Args),
+    /// Build the release cdylibs and write dist/hydroarm_plant.fmu, dist/hydroarm_controller.fmu.
+    Package(package::Args),
+    /// Co-simulate the two packaged FMUs through the FMI C ABI.
+    Simulate(simulate::Args),
+    /// Plan the trajectory: IK of the waypoints and the GA over segment times.
+    Plan(plan::Args),
 }
 
 fn main() -> anyhow::Result<()> {
-    let cli = Cli::parse();
-    match cli.cmd {
-        Cmd::Demo => {
-            let m = hydroarm_model::Model::paper();
-            println!("hydroarm: {} links, total mass {:.3} kg", m.links.len(), m.links.iter().map(|l| l.mass).sum::<f64>());
-        }
+    match Cli::parse().cmd {
+        Cmd::Demo(a) => demo::run(a),
+        Cmd::Package(a) => package::run(a),
+        Cmd::Simulate(a) => simulate::run(a),
+        Cmd::Plan(a) => plan::run(a),
     }
-    Ok(())
 }

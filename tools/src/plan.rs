@@ -1,0 +1,8 @@
+//! `hydroarm plan`. STUB (to be written).
+
+#[derive(clap::Args, Debug)]
+pub struct Args {}
+
+pub fn run(_args: Args) -> anyhow::Result<()> {
+    anyhow::bail!("hydroarm plan is not implemented yet")
+}
