@@ -15,6 +15,7 @@ pub mod cylinders;
 pub mod integrator;
 pub mod plant;
 pub mod trajectory;
+pub mod metrics;
 
 pub use error::ModelError;
 pub use params::Model;
