@@ -1,47 +1,61 @@
-//! Rigid-body dynamics `D(q) ddq + H(q, dq) dq + G(q) = tau` (Sec. 3).
-//! STUB: API fixed, bodies to be written (owner: dynamics).
+//! Rigid-body dynamics `D(q) ddq + H(q, dq) dq + G(q) = tau` (Sec. 3, Eq. 9).
 //!
-//! `lagrange` is the reference formulation of the paper (Eqs. 9-15); the recursive algorithms
-//! (`rnea`, `crba`, ...) are the fast path and are tested against it.
+//! The public functions use the recursive fast path (all on the stack, static sizes):
+//! [`placement`] (forward kinematics in world axes), [`rnea`] (inverse dynamics, H dq, G),
+//! [`crba`] (D), [`coriolis`] (the matrix H, Christoffel-consistent), [`energy`].
+//! [`lagrange`] is the paper's formulation (Eqs. 9-15), the reference they are tested against.
 
+pub mod coriolis;
+pub mod crba;
+pub mod energy;
 pub mod lagrange;
+pub mod placement;
+pub mod rnea;
 
 use crate::{Mat7, Model, ModelError, Vec7};
+use placement::Placements;
 
 /// Inertia matrix D(q) (kg m^2).
 pub fn mass_matrix(model: &Model, q: &Vec7) -> Mat7 {
-    lagrange::mass_matrix(model, q)
+    crba::crba(model, &Placements::new(model, q))
 }
 
 /// Coriolis/centrifugal matrix H(q, dq) with dD/dt - 2H skew-symmetric (N m s).
 pub fn coriolis_matrix(model: &Model, q: &Vec7, dq: &Vec7) -> Mat7 {
-    lagrange::coriolis_matrix(model, q, dq)
+    let p = Placements::new(model, q);
+    coriolis::coriolis(model, &p, &coriolis::Velocities::new(&p, dq))
 }
 
 /// Gravity torque G(q) (N m).
 pub fn gravity(model: &Model, q: &Vec7) -> Vec7 {
-    lagrange::gravity(model, q)
+    rnea::rnea(model, &Placements::new(model, q), &Vec7::zeros(), &Vec7::zeros(), 1.0)
 }
 
-/// Inverse dynamics tau = D ddq + H dq + G (N m).
+/// Velocity torques H(q, dq) dq (N m), without forming H.
+pub fn coriolis_torque(model: &Model, q: &Vec7, dq: &Vec7) -> Vec7 {
+    rnea::rnea(model, &Placements::new(model, q), dq, &Vec7::zeros(), 0.0)
+}
+
+/// Inverse dynamics tau = D ddq + H dq + G (N m), by recursive Newton-Euler.
 pub fn inverse_dynamics(model: &Model, q: &Vec7, dq: &Vec7, ddq: &Vec7) -> Vec7 {
-    mass_matrix(model, q) * ddq + coriolis_matrix(model, q, dq) * dq + gravity(model, q)
+    rnea::rnea(model, &Placements::new(model, q), dq, ddq, 1.0)
 }
 
-/// Forward dynamics ddq = D^-1 (tau - H dq - G) (rad/s^2).
+/// Forward dynamics ddq = D^-1 (tau - H dq - G) (rad/s^2): CRBA + Cholesky, bias by RNEA.
 pub fn forward_dynamics(model: &Model, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Result<Vec7, ModelError> {
-    let d = mass_matrix(model, q);
-    let rhs = tau - coriolis_matrix(model, q, dq) * dq - gravity(model, q);
+    let p = Placements::new(model, q);
+    let d = crba::crba(model, &p);
+    let rhs = tau - rnea::rnea(model, &p, dq, &Vec7::zeros(), 1.0);
     d.cholesky().map(|c| c.solve(&rhs)).ok_or(ModelError::NotPositiveDefinite)
 }
 
 /// Kinetic energy 1/2 dq^T D dq (J).
 pub fn kinetic_energy(model: &Model, q: &Vec7, dq: &Vec7) -> f64 {
-    0.5 * dq.dot(&(mass_matrix(model, q) * dq))
+    let p = Placements::new(model, q);
+    energy::kinetic(model, &p, &coriolis::Velocities::new(&p, dq))
 }
 
 /// Potential energy sum m_i g z_ci (J), zero at z = 0 of frame {0}.
 pub fn potential_energy(model: &Model, q: &Vec7) -> f64 {
-    let _ = (model, q);
-    todo!("dynamics::potential_energy")
+    energy::potential(model, &Placements::new(model, q))
 }
