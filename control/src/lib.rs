@@ -1,1 +1,23 @@
-//! Controllers (owner: control). STUB.
+//! Trajectory-tracking controllers of Sec. 5 of the paper and the methods it is compared with.
+//!
+//! - [`sliding`]: e, s = de + C e, reference velocity/acceleration (Eqs. 30-31);
+//! - [`observer`]: sliding mode disturbance observer (Eqs. 32-36);
+//! - [`fuzzy`]: adaptive fuzzy estimator of the observer residual (Eqs. 37-39);
+//! - [`reaching_law`]: fast reaching law (Eq. 40), exponential law with saturation;
+//! - [`tsmc_leso`]: the existing method [9] (terminal SMC + linear ESO);
+//! - [`method`], [`params`], [`controller`]: the sampled controller (Eq. 41) used by the FMU;
+//! - [`closed_loop`]: in-process plant + controller co-simulation and the paper's metrics.
+
+pub mod sliding;
+pub mod observer;
+pub mod fuzzy;
+pub mod reaching_law;
+pub mod tsmc_leso;
+pub mod method;
+pub mod params;
+pub mod controller;
+pub mod closed_loop;
+
+pub use controller::{ControlOutputs, Controller, STATE_LEN};
+pub use method::Method;
+pub use params::ControllerParams;

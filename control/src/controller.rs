@@ -1,0 +1,299 @@
+//! The sampled controller: a plain struct with a pure output function and a state advance,
+//! shaped for FMI co-simulation (outputs depend directly on the inputs at the same instant;
+//! internal states advance over a communication step with the inputs held).
+//!
+//! Control laws (all in torque units, N m, before saturation):
+//! - afsmc (Eq. 41): `T = D ddq_r + H dq_r + G + F_hat + F_fuzzy + F_RL`, F_RL of Eq. 40;
+//! - afsmc_nofuzzy: the same without F_fuzzy;
+//! - smc_exp: `T = D ddq_r + H dq_r + G + F_hat + F_exp`, `F_exp = -k_sw sat(s/phi) - k s`;
+//! - tsmc_leso: see [`crate::tsmc_leso`].
+//! with D = D(q), H = H(q, dq), G = G(q) of the controller's own (nominal) model, then
+//! `tau = clamp(T, -tau_max, tau_max)` (Eq. 41 with the torque limits of Sec. 5.3). The observer
+//! and the LESO see the saturated torque.
+
+use crate::fuzzy::{self, FuzzySets, FuzzyWeights, NSETS};
+use crate::method::Method;
+use crate::observer::{self, ObserverState};
+use crate::params::ControllerParams;
+use crate::reaching_law::{exponential_saturated, fast_reaching, FastReachingGains};
+use crate::sliding::{sliding_state, SlidingState};
+use crate::tsmc_leso::{self, LesoState, TsmcGains};
+use hydroarm_model::trajectory::Trajectory;
+use hydroarm_model::{cylinders, dynamics, Mat7, Model, ModelError, Vec7, N};
+
+/// Length of [`Controller::state_vector`]: z (7), u_eq (7), fuzzy weights (7 x 6), LESO x1, x2,
+/// x3 (3 x 7).
+pub const STATE_LEN: usize = 2 * N + N * NSETS + 3 * N;
+
+/// Everything the controller outputs at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlOutputs {
+    /// Saturated joint torque command (N m).
+    pub tau: Vec7,
+    /// The same torque for joints 2..6 as cylinder forces through the current moment arm (N).
+    pub cylinder_force: [f64; 5],
+    /// Torque before saturation (N m).
+    pub tau_unsat: Vec7,
+    /// Reference position (rad), velocity (rad/s), acceleration (rad/s^2).
+    pub q_d: Vec7,
+    pub dq_d: Vec7,
+    pub ddq_d: Vec7,
+    /// Tracking error e = q - q_d (rad).
+    pub e: Vec7,
+    /// Sliding variable (rad/s): Eq. 31 for afsmc/afsmc_nofuzzy/smc_exp; for tsmc_leso the
+    /// terminal surface s_t (rad).
+    pub s: Vec7,
+    /// Disturbance estimate (N m): F_hat = D u_eq (Eq. 36), or F_leso = -D x3 for tsmc_leso.
+    /// Convention: estimates the lumped F of `D ddq + H dq + G + F = tau`, i.e. friction minus
+    /// external torque plus model error.
+    pub f_obs: Vec7,
+    /// Fuzzy compensation F_fuzzy (N m), zero unless afsmc. Eq. 37
+    pub f_fuzzy: Vec7,
+    /// Reaching-law torque (N m). Eq. 40
+    pub f_rl: Vec7,
+}
+
+/// Intermediate values shared by `outputs` and `advance`.
+struct Evaluation {
+    out: ControlOutputs,
+    sl: SlidingState,
+    /// Nominal acceleration D^-1 (tau - H dq - G) with the saturated tau (rad/s^2).
+    a_nom: Vec7,
+}
+
+/// The controller of Sec. 5 and its comparison methods.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    model: Model,
+    params: ControllerParams,
+    trajectory: Trajectory,
+    sets: [FuzzySets; N],
+    obs: ObserverState,
+    eta: FuzzyWeights,
+    leso: LesoState,
+}
+
+fn check_finite(v: &Vec7, what: &'static str) -> Result<(), ModelError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(ModelError::NonFinite { what })
+    }
+}
+
+impl Controller {
+    /// Controller with its own nominal `model`, validated `params` and the reference
+    /// `trajectory`; internal state as after [`Controller::reset`].
+    pub fn new(model: Model, params: ControllerParams, trajectory: Trajectory) -> Result<Self, ModelError> {
+        params.validate()?;
+        if trajectory.segments.is_empty() {
+            return Err(ModelError::InvalidParameter("trajectory has no segment".into()));
+        }
+        let sets = params.fuzzy_sets();
+        let mut c = Controller {
+            model,
+            params,
+            trajectory,
+            sets,
+            obs: ObserverState::default(),
+            eta: [[0.0; NSETS]; N],
+            leso: LesoState::default(),
+        };
+        c.reset();
+        Ok(c)
+    }
+
+    /// The paper's arm, trajectory and default gains for `method`.
+    pub fn paper(method: Method) -> Result<Self, ModelError> {
+        Self::new(Model::paper(), ControllerParams::paper(method)?, Trajectory::paper())
+    }
+
+    /// Initial state: z = 0 (so sigma(0) = s(0), zero when starting on the reference),
+    /// u_eq = 0, fuzzy weights 0, LESO at the reference start (x1 = q_d(0), x2 = dq_d(0), x3 = 0).
+    pub fn reset(&mut self) {
+        self.obs = ObserverState::default();
+        self.eta = [[0.0; NSETS]; N];
+        let s0 = self.trajectory.sample(0.0);
+        self.leso = LesoState { x1: s0.q, x2: s0.dq, x3: Vec7::zeros() };
+    }
+
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.trajectory
+    }
+    pub fn method(&self) -> Method {
+        self.params.method
+    }
+
+    fn evaluate(&self, t: f64, q: &Vec7, dq: &Vec7) -> Result<Evaluation, ModelError> {
+        if !t.is_finite() {
+            return Err(ModelError::NonFinite { what: "controller time t" });
+        }
+        check_finite(q, "controller input q")?;
+        check_finite(dq, "controller input dq")?;
+        let p = &self.params;
+        let r = self.trajectory.sample(t);
+        let sl = sliding_state(&p.c, q, dq, &r.q, &r.dq, &r.ddq);
+        let d: Mat7 = dynamics::mass_matrix(&self.model, q);
+        let hm: Mat7 = dynamics::coriolis_matrix(&self.model, q, dq);
+        let g = dynamics::gravity(&self.model, q);
+        let h_dq = hm * dq;
+
+        let f_obs;
+        let mut f_fuzzy = Vec7::zeros();
+        let mut f_rl = Vec7::zeros();
+        let mut s_out = sl.s;
+        let tau_unsat = match p.method {
+            Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
+                f_obs = observer::estimate(&d, &self.obs); // Eq. 36
+                if p.method == Method::Afsmc {
+                    f_fuzzy = fuzzy::output(&self.sets, &self.eta, dq); // Eq. 37
+                }
+                for i in 0..N {
+                    f_rl[i] = if p.method == Method::SmcExp {
+                        exponential_saturated(p.exp_k_sw[i], p.exp_k[i], p.exp_phi[i], sl.s[i])
+                    } else {
+                        let gains = FastReachingGains {
+                            k1: p.k1[i],
+                            k2: p.k2[i],
+                            k3: p.k3[i],
+                            lambda1: p.lambda1[i],
+                            mu1: p.mu1[i],
+                            lambda2: p.lambda2[i],
+                            mu2: p.mu2[i],
+                        };
+                        fast_reaching(&gains, sl.s[i]) // Eq. 40
+                    };
+                }
+                d * sl.ddq_r + hm * sl.dq_r + g + f_obs + f_fuzzy + f_rl // Eq. 41
+            }
+            Method::TsmcLeso => {
+                let mut ddq_c = Vec7::zeros();
+                for i in 0..N {
+                    let tg = TsmcGains {
+                        a: p.tsmc_a[i],
+                        p: p.tsmc_p[i],
+                        b: p.tsmc_b[i],
+                        r: p.tsmc_r[i],
+                        ks: p.tsmc_ks[i],
+                        kt: p.tsmc_kt[i],
+                        kappa: p.tsmc_kappa[i],
+                    };
+                    s_out[i] = tsmc_leso::surface(&tg, sl.e[i], sl.de[i]);
+                    ddq_c[i] = tsmc_leso::commanded_acceleration(&tg, r.ddq[i], sl.e[i], sl.de[i]);
+                }
+                f_obs = -(d * self.leso.x3);
+                d * ddq_c + h_dq + g + f_obs
+            }
+        };
+        if tau_unsat.iter().any(|x| !x.is_finite()) {
+            return Err(ModelError::NonFinite { what: "controller torque" });
+        }
+        let tau = Vec7::from_fn(|i, _| tau_unsat[i].clamp(-p.tau_max[i], p.tau_max[i]));
+        let a_nom = d
+            .cholesky()
+            .ok_or(ModelError::NotPositiveDefinite)?
+            .solve(&(tau - h_dq - g));
+        let cylinder_force = cylinders::forces_from_torques(&self.model, q, &tau)?;
+        Ok(Evaluation {
+            out: ControlOutputs {
+                tau,
+                cylinder_force,
+                tau_unsat,
+                q_d: r.q,
+                dq_d: r.dq,
+                ddq_d: r.ddq,
+                e: sl.e,
+                s: s_out,
+                f_obs,
+                f_fuzzy,
+                f_rl,
+            },
+            sl,
+            a_nom,
+        })
+    }
+
+    /// Outputs at time `t` (s) for the measured joint positions `q` (rad) and velocities `dq`
+    /// (rad/s): a pure function of the internal state and these inputs. Error on non-finite
+    /// input, non-positive-definite D, or a cylinder at dead centre.
+    pub fn outputs(&self, t: f64, q: &Vec7, dq: &Vec7) -> Result<ControlOutputs, ModelError> {
+        self.evaluate(t, q, dq).map(|e| e.out)
+    }
+
+    /// Advance the internal states (observer z and u_eq, fuzzy weights, LESO) from `t` to
+    /// `t + h` with the inputs `q`, `dq` held, using the saturated torque that
+    /// [`Controller::outputs`] returns at `t` for these inputs. On error the state is unchanged.
+    pub fn advance(&mut self, t: f64, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ModelError::InvalidParameter(format!("step h must be finite and > 0, got {h}")));
+        }
+        let ev = self.evaluate(t, q, dq)?;
+        let p = &self.params;
+        match p.method {
+            Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
+                observer::step(&mut self.obs, &p.eps, &p.gamma, &ev.sl.s, &ev.a_nom, &ev.sl.ddq_r, h);
+                if p.method == Method::Afsmc {
+                    let rate = fuzzy::weight_rate(&self.sets, &p.fuzzy_rho, &ev.sl.s, dq); // Eq. 37
+                    for i in 0..N {
+                        for l in 0..NSETS {
+                            self.eta[i][l] += h * rate[i][l];
+                        }
+                    }
+                }
+            }
+            Method::TsmcLeso => {
+                tsmc_leso::leso_step(&mut self.leso, &p.leso_omega, q, &ev.a_nom, h, p.leso_substeps);
+            }
+        }
+        Ok(())
+    }
+
+    /// Flat copy of the internal state, layout: z[7], u_eq[7], eta[7][6] (joint-major),
+    /// LESO x1[7], x2[7], x3[7]; length [`STATE_LEN`].
+    pub fn state_vector(&self) -> Vec<f64> {
+        let mut v = Vec::with_capacity(STATE_LEN);
+        v.extend(self.obs.z.iter());
+        v.extend(self.obs.u_eq.iter());
+        for row in &self.eta {
+            v.extend(row.iter());
+        }
+        v.extend(self.leso.x1.iter());
+        v.extend(self.leso.x2.iter());
+        v.extend(self.leso.x3.iter());
+        v
+    }
+
+    /// Restore a state from [`Controller::state_vector`]; error (state unchanged) on a wrong
+    /// length or a non-finite entry.
+    pub fn set_state_vector(&mut self, v: &[f64]) -> Result<(), ModelError> {
+        if v.len() != STATE_LEN {
+            return Err(ModelError::InvalidParameter(format!(
+                "controller state has {STATE_LEN} entries, got {}",
+                v.len()
+            )));
+        }
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(ModelError::NonFinite { what: "controller state vector" });
+        }
+        let take = |k: usize| Vec7::from_fn(|i, _| v[k * N + i]);
+        self.obs.z = take(0);
+        self.obs.u_eq = take(1);
+        for i in 0..N {
+            for l in 0..NSETS {
+                self.eta[i][l] = v[2 * N + i * NSETS + l];
+            }
+        }
+        let base = 2 * N + N * NSETS;
+        let take2 = |k: usize| Vec7::from_fn(|i, _| v[base + k * N + i]);
+        self.leso.x1 = take2(0);
+        self.leso.x2 = take2(1);
+        self.leso.x3 = take2(2);
+        Ok(())
+    }
+}

@@ -1,0 +1,197 @@
+//! Controller gains, one entry per joint, with the documented defaults (SPEC.md "A starting
+//! point known to work", then tuned; see control/README.md).
+
+use crate::fuzzy::{FuzzySets, NSETS};
+use crate::method::Method;
+use hydroarm_model::{dynamics, Model, ModelError, Vec7, N};
+
+/// Every parameter of the controller. Plain data: the FMU maps each field to FMI parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerParams {
+    /// Control law.
+    pub method: Method,
+    /// Diagonal of C in s = de + C e (1/s). Eq. 31
+    pub c: Vec7,
+    /// Fast reaching law Eq. 40, torque units: k1 > k2 (N m / (rad/s)^lambda), k3 (N m s/rad).
+    pub k1: Vec7,
+    pub k2: Vec7,
+    pub k3: Vec7,
+    /// Exponents for |s| >= 1 (lambda1 > mu1 > 1) and |s| < 1 (0 < lambda2 < mu2 < 1).
+    pub lambda1: Vec7,
+    pub mu1: Vec7,
+    pub lambda2: Vec7,
+    pub mu2: Vec7,
+    /// Observer injection gain eps (rad/s^2), u = -eps sign(sigma). Eq. 34
+    pub eps: Vec7,
+    /// Observer low-pass time constant gamma (s). Eq. 35
+    pub gamma: Vec7,
+    /// Fuzzy set centres (rad/s) per joint. Eq. 39
+    pub fuzzy_centres: [[f64; NSETS]; N],
+    /// Fuzzy set width (rad/s) per joint. Eq. 39
+    pub fuzzy_width: Vec7,
+    /// Fuzzy adaptation constant rho_i of `d eta_i/dt = -s_i xi_i / rho_i` (eta in N m, s in
+    /// rad/s, so rho in rad/(N m)). Default 0.05 / D_ii (adaptation rate scaled by inertia).
+    /// Eq. 37
+    pub fuzzy_rho: Vec7,
+    /// Traditional SMC (smc_exp): `F_RL = -k_sw sat(s/phi) - k s`; k_sw (N m), k (N m s/rad),
+    /// boundary layer phi (rad/s).
+    pub exp_k_sw: Vec7,
+    pub exp_k: Vec7,
+    pub exp_phi: Vec7,
+    /// tsmc_leso surface `s_t = e + a sig(e)^p + b sig(de)^r`: a (rad^(1-p)), p > r,
+    /// b (rad^(1-r) s^r), 1 < r < 2.
+    pub tsmc_a: Vec7,
+    pub tsmc_p: Vec7,
+    pub tsmc_b: Vec7,
+    pub tsmc_r: Vec7,
+    /// tsmc_leso reaching `v = -ks s_t - kt sig(s_t)^kappa` (rad/s^2 per rad, per rad^kappa).
+    pub tsmc_ks: Vec7,
+    pub tsmc_kt: Vec7,
+    pub tsmc_kappa: Vec7,
+    /// LESO bandwidth omega_o (rad/s); gains (3 w, 3 w^2, w^3).
+    pub leso_omega: Vec7,
+    /// Explicit-Euler sub-steps of the LESO per controller step (>= 1).
+    pub leso_substeps: usize,
+    /// Torque limits |tau_i| <= tau_max_i (N m).
+    pub tau_max: Vec7,
+}
+
+impl ControllerParams {
+    /// Defaults for `method`: SPEC.md's gains with the inertia scaling computed from D(q) at
+    /// `q_ref` (waypoint 1 for the paper's trajectory): k1 = 5 D_ii, k2 = 2 D_ii, k3 = 20 D_ii,
+    /// and the other gains as documented in control/README.md.
+    pub fn defaults(model: &Model, q_ref: &Vec7, method: Method) -> Result<Self, ModelError> {
+        if q_ref.iter().any(|x| !x.is_finite()) {
+            return Err(ModelError::NonFinite { what: "q_ref" });
+        }
+        let d = dynamics::mass_matrix(model, q_ref).diagonal();
+        if d.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+            return Err(ModelError::NotPositiveDefinite);
+        }
+        let sets = FuzzySets::evenly_spaced(-0.5, 0.5, 0.2);
+        Ok(ControllerParams {
+            method,
+            c: Vec7::repeat(20.0),
+            k1: d * 5.0,
+            k2: d * 2.0,
+            k3: d * 20.0,
+            lambda1: Vec7::repeat(1.5),
+            mu1: Vec7::repeat(1.2),
+            lambda2: Vec7::repeat(0.5),
+            mu2: Vec7::repeat(0.8),
+            eps: Vec7::repeat(3.0),
+            gamma: Vec7::repeat(0.02),
+            fuzzy_centres: [sets.centres; N],
+            fuzzy_width: Vec7::repeat(sets.width),
+            fuzzy_rho: d.map(|x| 0.05 / x),
+            exp_k_sw: d * 5.0,
+            exp_k: d * 20.0,
+            exp_phi: Vec7::repeat(0.5),
+            tsmc_a: Vec7::repeat(1.0),
+            tsmc_p: Vec7::repeat(2.0),
+            tsmc_b: Vec7::repeat(0.133),
+            tsmc_r: Vec7::repeat(1.25),
+            tsmc_ks: Vec7::repeat(400.0),
+            tsmc_kt: Vec7::repeat(20.0),
+            tsmc_kappa: Vec7::repeat(0.5),
+            leso_omega: Vec7::repeat(100.0),
+            leso_substeps: 10,
+            tau_max: model.limits.tau_max,
+        })
+    }
+
+    /// Defaults for the paper's arm and trajectory (D at waypoint 1).
+    pub fn paper(method: Method) -> Result<Self, ModelError> {
+        let model = Model::paper();
+        let q1 = hydroarm_model::params::paper_waypoints()[0];
+        Self::defaults(&model, &q1, method)
+    }
+
+    /// Fuzzy sets of joint i.
+    pub fn fuzzy_sets(&self) -> [FuzzySets; N] {
+        core::array::from_fn(|i| FuzzySets { centres: self.fuzzy_centres[i], width: self.fuzzy_width[i] })
+    }
+
+    /// Check every constraint stated in the field docs (finite, signs, exponent orderings).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let all: [(&str, &Vec7); 24] = [
+            ("c", &self.c),
+            ("k1", &self.k1),
+            ("k2", &self.k2),
+            ("k3", &self.k3),
+            ("lambda1", &self.lambda1),
+            ("mu1", &self.mu1),
+            ("lambda2", &self.lambda2),
+            ("mu2", &self.mu2),
+            ("eps", &self.eps),
+            ("gamma", &self.gamma),
+            ("fuzzy_width", &self.fuzzy_width),
+            ("fuzzy_rho", &self.fuzzy_rho),
+            ("exp_k_sw", &self.exp_k_sw),
+            ("exp_k", &self.exp_k),
+            ("exp_phi", &self.exp_phi),
+            ("tsmc_a", &self.tsmc_a),
+            ("tsmc_p", &self.tsmc_p),
+            ("tsmc_b", &self.tsmc_b),
+            ("tsmc_r", &self.tsmc_r),
+            ("tsmc_ks", &self.tsmc_ks),
+            ("tsmc_kt", &self.tsmc_kt),
+            ("tsmc_kappa", &self.tsmc_kappa),
+            ("leso_omega", &self.leso_omega),
+            ("tau_max", &self.tau_max),
+        ];
+        let bad = |name: &str, i: usize, why: &str| {
+            Err(ModelError::InvalidParameter(format!("{name}[{}] {why}", i + 1)))
+        };
+        for (name, v) in all.iter() {
+            for i in 0..N {
+                if !v[i].is_finite() {
+                    return bad(name, i, "is not finite");
+                }
+                if v[i] < 0.0 {
+                    return bad(name, i, "must be >= 0");
+                }
+            }
+        }
+        for i in 0..N {
+            let pos: [(&str, f64); 12] = [
+                ("gamma", self.gamma[i]),
+                ("fuzzy_width", self.fuzzy_width[i]),
+                ("fuzzy_rho", self.fuzzy_rho[i]),
+                ("exp_phi", self.exp_phi[i]),
+                ("tsmc_b", self.tsmc_b[i]),
+                ("leso_omega", self.leso_omega[i]),
+                ("tau_max", self.tau_max[i]),
+                ("lambda2", self.lambda2[i]),
+                ("mu2", self.mu2[i]),
+                ("tsmc_kappa", self.tsmc_kappa[i]),
+                ("tsmc_r", self.tsmc_r[i]),
+                ("tsmc_p", self.tsmc_p[i]),
+            ];
+            for (name, x) in pos {
+                if x <= 0.0 {
+                    return bad(name, i, "must be > 0");
+                }
+            }
+            if !(self.lambda1[i] > self.mu1[i] && self.mu1[i] > 1.0) {
+                return bad("lambda1/mu1", i, "must satisfy lambda1 > mu1 > 1");
+            }
+            if !(self.lambda2[i] < self.mu2[i] && self.mu2[i] < 1.0) {
+                return bad("lambda2/mu2", i, "must satisfy 0 < lambda2 < mu2 < 1");
+            }
+            if !(self.tsmc_r[i] > 1.0 && self.tsmc_r[i] < 2.0 && self.tsmc_p[i] > self.tsmc_r[i]) {
+                return bad("tsmc_r/tsmc_p", i, "must satisfy 1 < r < 2 and p > r");
+            }
+            if self.fuzzy_centres[i].iter().any(|c| !c.is_finite()) {
+                return bad("fuzzy_centres", i, "is not finite");
+            }
+        }
+        if self.leso_substeps == 0 || self.leso_substeps > 10_000 {
+            return Err(ModelError::InvalidParameter(format!(
+                "leso_substeps must be in 1..=10000, got {}",
+                self.leso_substeps
+            )));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,120 @@
+//! Reaching laws, in torque units (N m): the fast reaching law of Eq. 40 used by the proposed
+//! method (Eq. 41, term `F_RL`), and the exponential reaching law with a saturation function
+//! used by the traditional SMC of Sec. 5.3 (Ref. [22]).
+//!
+//! Sign convention: the returned torque is added to the control torque, so with
+//! `D ds/dt = ... + F_RL` it drives s to zero, i.e. `F_RL = -(k1 |s|^a + k2 |s|^b) sign(s) - k3 s`.
+
+/// Parameters of the fast reaching law of one joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastReachingGains {
+    /// k1 > k2 > 0 (N m per (rad/s)^lambda), k3 > 0 (N m s/rad).
+    pub k1: f64,
+    pub k2: f64,
+    pub k3: f64,
+    /// Exponents for |s| >= 1: lambda1 > mu1 > 1.
+    pub lambda1: f64,
+    pub mu1: f64,
+    /// Exponents for |s| < 1: 0 < lambda2 < mu2 < 1.
+    pub lambda2: f64,
+    pub mu2: f64,
+}
+
+/// Fast reaching law of one joint (N m), Eq. 40 multiplied by the inertia scaling already folded
+/// into k1..k3:
+/// `rl = -k1 |s|^l1 sign(s) - k2 |s|^m1 sign(s) - k3 s` for |s| >= 1 (rad/s),
+/// `rl = -k1 |s|^l2 sign(s) - k2 |s|^m2 sign(s) - k3 s` for |s| < 1. Eq. 40
+/// Continuous (both branches give -(k1 + k2 + k3) sign(s) at |s| = 1) and zero at s = 0.
+#[inline]
+pub fn fast_reaching(g: &FastReachingGains, s: f64) -> f64 {
+    let a = s.abs();
+    let (l, m) = if a >= 1.0 { (g.lambda1, g.mu1) } else { (g.lambda2, g.mu2) };
+    -(g.k1 * a.powf(l) + g.k2 * a.powf(m)) * sign(s) - g.k3 * s // Eq. 40
+}
+
+/// Exponential reaching law with saturation (N m): `rl = -k_sw sat(s / phi) - k s`, where
+/// `sat(x) = clamp(x, -1, 1)` replaces sign (Ref. [22]); phi (rad/s) is the boundary layer.
+#[inline]
+pub fn exponential_saturated(k_sw: f64, k: f64, phi: f64, s: f64) -> f64 {
+    -k_sw * sat(s / phi) - k * s
+}
+
+/// sign(x) with sign(0) = 0.
+#[inline]
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Saturation function clamp(x, -1, 1).
+#[inline]
+pub fn sat(x: f64) -> f64 {
+    x.clamp(-1.0, 1.0)
+}
+
+/// `|x|^p sign(x)` ("sig" function), zero at x = 0.
+#[inline]
+pub fn sig(x: f64, p: f64) -> f64 {
+    x.abs().powf(p) * sign(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gains() -> FastReachingGains {
+        FastReachingGains { k1: 5.0, k2: 2.0, k3: 20.0, lambda1: 1.5, mu1: 1.2, lambda2: 0.5, mu2: 0.8 }
+    }
+
+    #[test]
+    fn fast_law_is_odd_continuous_and_opposes_s() {
+        let g = gains();
+        assert_eq!(fast_reaching(&g, 0.0), 0.0);
+        for k in 1..400 {
+            let s = k as f64 * 0.01;
+            let r = fast_reaching(&g, s);
+            assert!(r < 0.0);
+            assert_eq!(r, -fast_reaching(&g, -s));
+        }
+        // Continuity at |s| = 1: value -(k1 + k2 + k3) from both sides.
+        let below = fast_reaching(&g, 1.0 - 1e-12);
+        let at = fast_reaching(&g, 1.0);
+        assert!((below - at).abs() < 1e-9 && (at + 27.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fast_law_exponents_switch_at_one() {
+        let g = gains();
+        // Near the surface the power terms dominate the linear one: |rl|/|s| grows like
+        // k1 |s|^(l2 - 1) as s -> 0 (finite-time reaching), 5/sqrt(1e-4) = 500 here.
+        let s = 1e-4;
+        let r = -fast_reaching(&g, s);
+        let expect = 5.0 * s.powf(0.5) + 2.0 * s.powf(0.8) + 20.0 * s;
+        assert!((r - expect).abs() < 1e-15);
+        assert!(r / s > 500.0);
+        // Far from the surface: exponents 1.5 and 1.2.
+        let s = 3.0;
+        let r = -fast_reaching(&g, s);
+        let expect = 5.0 * s.powf(1.5) + 2.0 * s.powf(1.2) + 60.0;
+        assert!((r - expect).abs() < 1e-12);
+        // Faster than the double power law with the same k1, k2 on both sides of |s| = 1.
+        // (double power law: k1 |s|^1.5 + k2 |s|^0.5, Ref. [20]).
+        for &s in &[0.01, 0.3, 0.99, 1.5, 10.0] {
+            let double_power = 5.0 * s.powf(1.5) + 2.0 * s.powf(0.5);
+            assert!(-fast_reaching(&g, s) > double_power, "s = {s}");
+        }
+    }
+
+    #[test]
+    fn exponential_law_saturates() {
+        assert_eq!(exponential_saturated(10.0, 2.0, 0.1, 0.0), 0.0);
+        assert!((exponential_saturated(10.0, 2.0, 0.1, 0.05) - (-5.0 - 0.1)).abs() < 1e-12);
+        assert!((exponential_saturated(10.0, 2.0, 0.1, 1.0) - (-10.0 - 2.0)).abs() < 1e-12);
+        assert!((exponential_saturated(10.0, 2.0, 0.1, -1.0) - (10.0 + 2.0)).abs() < 1e-12);
+    }
+}
