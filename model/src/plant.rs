@@ -1,9 +1,32 @@
 //! The plant as an ODE: dynamics + friction + cylinder forces + external torque + end stops,
 //! and its integration over a communication step with RK4 sub-steps no larger than `h_max`.
 //! The plant FMU and every in-process simulation call exactly this.
-//! STUB: API sketch, to be completed (owner: dynamics). Fields may be added, not removed.
+//!
+//! `D(q) ddq + H(q, dq) dq + G(q) = tau + tau_cyl + tau_ext - Ff(dq) + tau_stop(q, dq)` with
+//! `tau_cyl = F dL/dq` (joints 2..6), Ff of Eq. 47 (if `friction_on`) and the end-stop torque
+//! (if `end_stops_on`).
+//!
+//! # End stops
+//!
+//! Beyond a Table 2 limit a joint meets a stiff spring-damper: for `q > q_max`,
+//! `tau_stop = min(0, -k (q - q_max) - c dq)` (and mirrored below `q_min`); inside the range it
+//! is exactly zero. The `min` makes the contact unilateral (a stop pushes, never pulls the
+//! joint back out). Defaults: `k_i = D_ii w^2`, `c_i = 2 zeta D_ii w` with `D_ii` the inertia
+//! diagonal at waypoint 1, `w = 100 rad/s` and `zeta = 1` (critically damped for the joint's
+//! own inertia). With `h_max = 5e-4 s`, `w h = 0.05`, far inside RK4's stability region
+//! (|lambda h| < 2.8) even when the effective inertia of a joint is ten times smaller than D_ii;
+//! the 8000 N m torque limit of joint 2 pushes it only 3e-5 rad into its stop.
 
-use crate::{Model, ModelError, Vec7};
+use crate::dynamics;
+use crate::integrator::{rk4_step, substeps};
+use crate::{cylinders, friction, Model, ModelError, Vec7, N};
+
+/// Natural frequency (rad/s) and damping ratio of the default end stops.
+pub const STOP_OMEGA: f64 = 100.0;
+pub const STOP_ZETA: f64 = 1.0;
+/// D_ii at waypoint 1 (kg m^2), the inertia the default end stops are tuned for (SPEC.md;
+/// the test `default_stops_match_inertia` checks it against the model).
+pub const STOP_REFERENCE_INERTIA: [f64; N] = [1816.4, 1638.6, 1180.9, 209.45, 42.839, 26.052, 0.783];
 
 /// Switches and parameters of the plant that are not part of the rigid-body model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,6 +40,40 @@ pub struct PlantConfig {
     pub stop_damping: Vec7,
     /// Largest internal RK4 step (s).
     pub h_max: f64,
+}
+
+impl PlantConfig {
+    /// End stops with natural frequency `omega` (rad/s) and damping ratio `zeta` for the
+    /// inertias `d_ii` (kg m^2): `k = d w^2`, `c = 2 zeta d w`.
+    pub fn stops_for(d_ii: &Vec7, omega: f64, zeta: f64) -> (Vec7, Vec7) {
+        (d_ii * (omega * omega), d_ii * (2.0 * zeta * omega))
+    }
+
+    /// Default switches with the end stops tuned to `model`'s D_ii at waypoint 1 (use it
+    /// with payload or mass scale).
+    pub fn for_model(model: &Model) -> Self {
+        let d = dynamics::mass_matrix(model, &crate::params::paper_waypoints()[0]);
+        let (k, c) = Self::stops_for(&d.diagonal(), STOP_OMEGA, STOP_ZETA);
+        PlantConfig { stop_stiffness: k, stop_damping: c, ..Self::default() }
+    }
+
+    fn validate(&self) -> Result<(), ModelError> {
+        if !(self.h_max.is_finite() && self.h_max > 0.0) {
+            return Err(ModelError::InvalidParameter(format!("h_max must be finite and > 0, got {}", self.h_max)));
+        }
+        if self.stop_stiffness.iter().chain(self.stop_damping.iter()).any(|x| !x.is_finite() || *x < 0.0) {
+            return Err(ModelError::InvalidParameter("end-stop stiffness and damping must be finite and >= 0".into()));
+        }
+        Ok(())
+    }
+}
+
+impl Default for PlantConfig {
+    /// Friction on, end stops on (tuned as in the module docs), h_max = 5e-4 s.
+    fn default() -> Self {
+        let (k, c) = Self::stops_for(&Vec7::from(STOP_REFERENCE_INERTIA), STOP_OMEGA, STOP_ZETA);
+        PlantConfig { friction_on: true, end_stops_on: true, stop_stiffness: k, stop_damping: c, h_max: 5e-4 }
+    }
 }
 
 /// Inputs held constant over one communication step.
@@ -37,9 +94,127 @@ pub struct PlantState {
     pub dq: Vec7,
 }
 
-/// Advance `state` by `h` seconds (RK4 sub-steps no larger than cfg.h_max) with inputs held.
-/// On error (non-finite state) `state` is left unchanged.
+impl PlantState {
+    /// At rest at `q` (rad).
+    pub fn at_rest(q: Vec7) -> Self {
+        PlantState { q, dq: Vec7::zeros() }
+    }
+    fn is_finite(&self) -> bool {
+        self.q.iter().chain(self.dq.iter()).all(|x| x.is_finite())
+    }
+}
+
+/// The torques acting at one state (N m), each with its sign in the equation of motion:
+/// `D ddq + H dq + G = applied + cylinder - friction + stop`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlantTorques {
+    /// tau + tau_ext.
+    pub applied: Vec7,
+    /// Cylinder forces times moment arms.
+    pub cylinder: Vec7,
+    /// Friction Ff(dq) of Eq. 47 (zero if friction is off); it is subtracted.
+    pub friction: Vec7,
+    /// End-stop torque (zero inside the range or if stops are off).
+    pub stop: Vec7,
+}
+
+impl PlantTorques {
+    /// Net generalised force on the right-hand side (N m).
+    pub fn total(&self) -> Vec7 {
+        self.applied + self.cylinder - self.friction + self.stop
+    }
+}
+
+/// End-stop torque (N m), see the module docs.
+pub fn stop_torque(model: &Model, cfg: &PlantConfig, q: &Vec7, dq: &Vec7) -> Vec7 {
+    let mut t = Vec7::zeros();
+    if !cfg.end_stops_on {
+        return t;
+    }
+    for i in 0..N {
+        let (lo, hi) = (model.limits.q_min[i], model.limits.q_max[i]);
+        let (k, c) = (cfg.stop_stiffness[i], cfg.stop_damping[i]);
+        if q[i] > hi {
+            t[i] = (-k * (q[i] - hi) - c * dq[i]).min(0.0);
+        } else if q[i] < lo {
+            t[i] = (-k * (q[i] - lo) - c * dq[i]).max(0.0);
+        }
+    }
+    t
+}
+
+/// Friction torque Ff(dq) (N m) as the plant applies it (zero if friction is off).
+pub fn friction_torque(model: &Model, cfg: &PlantConfig, dq: &Vec7) -> Vec7 {
+    if cfg.friction_on {
+        friction::friction_torque(&model.friction, dq)
+    } else {
+        Vec7::zeros()
+    }
+}
+
+/// Every torque acting at `state` with `inputs`.
+pub fn torques(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &PlantInputs) -> PlantTorques {
+    PlantTorques {
+        applied: inputs.tau + inputs.tau_ext,
+        cylinder: cylinders::torques_from_forces(model, &state.q, &inputs.cylinder_force),
+        friction: friction_torque(model, cfg, &state.dq),
+        stop: stop_torque(model, cfg, &state.q, &state.dq),
+    }
+}
+
+/// Joint acceleration ddq (rad/s^2) at `state` with `inputs` (forward dynamics of the net torque).
+pub fn acceleration(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &PlantInputs) -> Result<Vec7, ModelError> {
+    let tau = torques(model, cfg, state, inputs).total();
+    let a = dynamics::forward_dynamics(model, &state.q, &state.dq, &tau)?;
+    if a.iter().all(|x| x.is_finite()) {
+        Ok(a)
+    } else {
+        Err(ModelError::NonFinite { what: "plant acceleration" })
+    }
+}
+
+/// Which joints are beyond an end stop (outside the Table 2 range), for the FMU's warning.
+pub fn joints_beyond_stops(model: &Model, q: &Vec7) -> [bool; N] {
+    core::array::from_fn(|i| q[i] > model.limits.q_max[i] || q[i] < model.limits.q_min[i])
+}
+
+/// Total mechanical energy (J): kinetic + gravitational + end-stop springs (if on).
+pub fn energy(model: &Model, cfg: &PlantConfig, state: &PlantState) -> f64 {
+    let mut e = dynamics::kinetic_energy(model, &state.q, &state.dq) + dynamics::potential_energy(model, &state.q);
+    if cfg.end_stops_on {
+        for i in 0..N {
+            let over = (state.q[i] - model.limits.q_max[i]).max(0.0) + (model.limits.q_min[i] - state.q[i]).max(0.0);
+            e += 0.5 * cfg.stop_stiffness[i] * over * over;
+        }
+    }
+    e
+}
+
+/// Advance `state` by `h` seconds (RK4 sub-steps no larger than cfg.h_max) with inputs held:
+/// `n = ceil(h / h_max - 1e-9)` equal sub-steps of `h / n`.
+/// On error (h <= 0, bad config, non-finite input or state) `state` is left unchanged.
 pub fn advance(model: &Model, cfg: &PlantConfig, state: &mut PlantState, inputs: &PlantInputs, h: f64) -> Result<(), ModelError> {
-    let _ = (model, cfg, state, inputs, h);
-    todo!("plant::advance")
+    if !(h.is_finite() && h > 0.0) {
+        return Err(ModelError::InvalidParameter(format!("communication step must be finite and > 0, got {h}")));
+    }
+    cfg.validate()?;
+    if !state.is_finite() {
+        return Err(ModelError::NonFinite { what: "plant state" });
+    }
+    let inputs_finite = inputs.tau.iter().chain(inputs.tau_ext.iter()).chain(inputs.cylinder_force.iter()).all(|x| x.is_finite());
+    if !inputs_finite {
+        return Err(ModelError::NonFinite { what: "plant inputs" });
+    }
+    let n = substeps(h, cfg.h_max);
+    let dt = h / n as f64;
+    let mut s = *state;
+    for _ in 0..n {
+        let (q, dq) = rk4_step(&s.q, &s.dq, dt, |q, dq| acceleration(model, cfg, &PlantState { q: *q, dq: *dq }, inputs))?;
+        s = PlantState { q, dq };
+        if !s.is_finite() {
+            return Err(ModelError::NonFinite { what: "plant state" });
+        }
+    }
+    *state = s;
+    Ok(())
 }
