@@ -141,7 +141,7 @@ pub fn solve_all_into(
         w.y.atan2(w.x)
     };
     let (s2, c2) = q2.sin_cos();
-    let mut worst_reach: Option<String> = None;
+    let mut worst_reach: Option<(f64, f64, bool)> = None; // (rho (m), q1 (rad), too far)
 
     for q1 in [q1_base, q1_base + PI] {
         let (s1, c1) = q1.sin_cos();
@@ -180,18 +180,10 @@ pub fn solve_all_into(
             let far = a3 + a4 - rho; // >= 0 if reachable
             let near = rho - (a3 - a4).abs(); // >= 0 if reachable
             if far < -REACH_TOL_M || near < -REACH_TOL_M {
-                let msg = if far < 0.0 {
-                    format!(
-                        "wrist centre {:.4} m from joint 3 (q1 = {:.4} rad, q2 = {:.4} rad), more than a3 + a4 = {:.4} m",
-                        rho, q1, q2, a3 + a4
-                    )
-                } else {
-                    format!(
-                        "wrist centre {:.4} m from joint 3 (q1 = {:.4} rad, q2 = {:.4} rad), less than |a3 - a4| = {:.4} m",
-                        rho, q1, q2, (a3 - a4).abs()
-                    )
-                };
-                worst_reach.get_or_insert(msg);
+                // Keep the numbers only; the message is formatted once, if no branch exists.
+                if worst_reach.is_none() {
+                    worst_reach = Some((rho, q1, far < 0.0));
+                }
                 continue;
             }
             // Law of cosines, factored for accuracy near the stretched and folded elbow.
@@ -224,9 +216,21 @@ pub fn solve_all_into(
         }
     }
     if out.is_empty() {
-        return Err(ModelError::Unreachable {
-            reason: worst_reach.unwrap_or_else(|| "no branch closes the arm triangle".into()),
-        });
+        let (a3, a4) = (g.a3, g.a4);
+        let reason = match worst_reach {
+            Some((rho, q1, true)) => format!(
+                "wrist centre {rho:.4} m from joint 3 (q1 = {q1:.4} rad, q2 = {q2:.4} rad), \
+                 more than a3 + a4 = {:.4} m",
+                a3 + a4
+            ),
+            Some((rho, q1, false)) => format!(
+                "wrist centre {rho:.4} m from joint 3 (q1 = {q1:.4} rad, q2 = {q2:.4} rad), \
+                 less than |a3 - a4| = {:.4} m",
+                (a3 - a4).abs()
+            ),
+            None => "no branch closes the arm triangle".into(),
+        };
+        return Err(ModelError::Unreachable { reason });
     }
     Ok(())
 }

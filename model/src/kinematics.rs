@@ -84,6 +84,13 @@ pub fn jacobian_checked(model: &Model, q: &Vec7, tol: f64) -> Result<Jacobian, M
         });
     }
     let j = jacobian(model, q);
+    // Fast path: J J^T - tol^2 I positive definite <=> sigma_min > tol (rounding of J J^T is
+    // ~1e-16 sigma_max^2, far below tol^2 for any tol above ~1e-7). SVD only otherwise.
+    let jjt: SMatrix<f64, 6, 6> = j * j.transpose();
+    let shifted = jjt - SMatrix::<f64, 6, 6>::identity() * (tol * tol);
+    if tol.is_finite() && shifted.cholesky().is_some() {
+        return Ok(j);
+    }
     let s = sigma_min(&j);
     if !(s >= tol) {
         return Err(ModelError::SingularJacobian { sigma_min: s });

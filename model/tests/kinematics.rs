@@ -373,3 +373,26 @@ fn solve_redundant_keeps_a_feasible_q2() {
         assert!(max_wrapped_diff(&sol, &q) < 1e-9, "{sol:?} vs {q:?}");
     }
 }
+
+#[test]
+fn jacobian_checked_agrees_with_svd_threshold() {
+    let m = Model::paper();
+    let mut rng = StdRng::seed_from_u64(3);
+    for _ in 0..300 {
+        let q = Vec7::from_fn(|_, _| rng.gen_range(-3.0..3.0));
+        let s = kinematics::sigma_min(&jacobian(&m, &q));
+        if s < 1e-5 {
+            continue;
+        }
+        assert!(
+            kinematics::jacobian_checked(&m, &q, s * 0.999).is_ok(),
+            "sigma_min {s}"
+        );
+        match kinematics::jacobian_checked(&m, &q, s * 1.001) {
+            Err(ModelError::SingularJacobian { sigma_min }) => {
+                assert!((sigma_min - s).abs() < 1e-12 * s.max(1.0))
+            }
+            other => panic!("sigma_min {s}: expected SingularJacobian, got {other:?}"),
+        }
+    }
+}
