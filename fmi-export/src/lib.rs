@@ -1,1 +1,23 @@
-//! FMI export (owner: fmi). STUB.
+//! The FMI 2.0 Co-Simulation export machinery, written once for every FMU of the workspace.
+//!
+//! Three layers: the `extern "C"` shims emitted by [`export_fmi2!`] (one line each), the
+//! pointer-checking layer [`abi`] (NULL checks, slices, state table, `catch_unwind`, status),
+//! and the safe [`FmuModel`] trait a model implements (variable table + get/set by value
+//! reference + step + state serialization). [`description`] generates modelDescription.xml and
+//! documentation/index.html from the same variable table; [`package`] zips the `.fmu`.
+//! No global state: everything lives in the instance.
+pub mod abi;
+pub mod bytes;
+pub mod description;
+pub mod instance;
+pub mod logging;
+pub mod model;
+pub mod package;
+pub mod state;
+pub mod types;
+pub mod variable;
+
+pub use bytes::{ByteReader, ByteWriter};
+pub use logging::Category;
+pub use model::{Context, EnumType, FmuError, FmuModel, ModelInfo, StepOutcome};
+pub use variable::{real_array, Causality, Initial, Variability, Variable};

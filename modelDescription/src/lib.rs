@@ -297,12 +297,7 @@ impl Unknown {
     pub fn new(index: usize, dependencies: Option<&[usize]>) -> Self {
         Unknown {
             index,
-            dependencies: dependencies.map(|d| {
-                d.iter()
-                    .map(|i| i.to_string())
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            }),
+            dependencies: dependencies.map(|d| d.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")),
         }
     }
 }
@@ -341,11 +336,8 @@ impl ModelDescription {
         let mut body = String::new();
         let mut ser = quick_xml::se::Serializer::new(&mut body);
         ser.indent(' ', 2);
-        self.serialize(ser)
-            .map_err(|e| WriteError::Serialize(e.to_string()))?;
-        Ok(format!(
-            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"
-        ))
+        self.serialize(ser).map_err(|e| WriteError::Serialize(e.to_string()))?;
+        Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
     }
 }
 
@@ -381,7 +373,12 @@ mod tests {
             unit_definitions: Some(UnitDefinitions {
                 units: vec![Unit {
                     name: "N.m".into(),
-                    base_unit: BaseUnit { kg: 1, m: 2, s: -2, ..Default::default() },
+                    base_unit: BaseUnit {
+                        kg: 1,
+                        m: 2,
+                        s: -2,
+                        ..Default::default()
+                    },
                 }],
             }),
             type_definitions: None,
@@ -396,7 +393,10 @@ mod tests {
                         causality: "independent".into(),
                         variability: "continuous".into(),
                         initial: None,
-                        kind: VariableKind::Real(RealAttrs { unit: Some("s".into()), ..Default::default() }),
+                        kind: VariableKind::Real(RealAttrs {
+                            unit: Some("s".into()),
+                            ..Default::default()
+                        }),
                     },
                     ScalarVariable {
                         name: "on".into(),
@@ -405,7 +405,10 @@ mod tests {
                         causality: "parameter".into(),
                         variability: "fixed".into(),
                         initial: Some("exact".into()),
-                        kind: VariableKind::Boolean(BooleanAttrs { start: Some(true), ..Default::default() }),
+                        kind: VariableKind::Boolean(BooleanAttrs {
+                            start: Some(true),
+                            ..Default::default()
+                        }),
                     },
                 ],
             },

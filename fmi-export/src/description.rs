@@ -1,0 +1,384 @@
+//! modelDescription.xml and documentation/index.html generated from the model's variable table
+//! (the same table the C ABI serves), with a GUID derived from the content.
+use crate::logging::CATEGORIES;
+use crate::model::{FmuModel, ModelInfo};
+use crate::variable::{Causality, Initial, Kind, Variable};
+use hydroarm_model_description as md;
+use sha2::{Digest, Sha256};
+
+/// SI decomposition (kg, m, s, rad exponents) of the unit names the models use.
+pub fn si_unit(name: &str) -> Option<md::BaseUnit> {
+    let u = |kg, m, s, rad| md::BaseUnit {
+        kg,
+        m,
+        s,
+        rad,
+        ..Default::default()
+    };
+    Some(match name {
+        "1" => u(0, 0, 0, 0),
+        "m" => u(0, 1, 0, 0),
+        "s" => u(0, 0, 1, 0),
+        "kg" => u(1, 0, 0, 0),
+        "rad" => u(0, 0, 0, 1),
+        "1/s" => u(0, 0, -1, 0),
+        "m/s" => u(0, 1, -1, 0),
+        "m/s2" => u(0, 1, -2, 0),
+        "rad/s" => u(0, 0, -1, 1),
+        "rad/s2" => u(0, 0, -2, 1),
+        "rad/s3" => u(0, 0, -3, 1),
+        "N" => u(1, 1, -2, 0),
+        "N.m" => u(1, 2, -2, 0),
+        "N/m" => u(1, 0, -2, 0),
+        "N.s/m" => u(1, 0, -1, 0),
+        "N.m/rad" => u(1, 2, -2, -1),
+        "N.m.s/rad" => u(1, 2, -1, -1),
+        "kg.m2" => u(1, 2, 0, 0),
+        "Pa" => u(1, -1, -2, 0),
+        "m2" => u(0, 2, 0, 0),
+        "m3" => u(0, 3, 0, 0),
+        "m3/s" => u(0, 3, -1, 0),
+        "J" => u(1, 2, -2, 0),
+        "W" => u(1, 2, -3, 0),
+        _ => return None,
+    })
+}
+
+/// Problems of a variable table: an invalid combination, duplicate vr or name, unknown unit
+/// or enumeration type, dependency on a non-input. Empty = valid.
+pub fn check_table(info: &ModelInfo, vars: &[Variable]) -> Vec<String> {
+    let mut errs = Vec::new();
+    let mut vrs = std::collections::HashSet::new();
+    let mut names = std::collections::HashSet::new();
+    for v in vars {
+        if let Err(e) = v.validate() {
+            errs.push(e);
+        }
+        if !vrs.insert(v.vr) {
+            errs.push(format!("{}: duplicate value reference {}", v.name, v.vr));
+        }
+        if !names.insert(v.name.as_str()) {
+            errs.push(format!("{}: duplicate name", v.name));
+        }
+        match &v.kind {
+            Kind::Real { unit: Some(u), .. } if si_unit(u).is_none() => errs.push(format!("{}: unknown unit {u}", v.name)),
+            Kind::Enumeration { declared_type, start } => match info.enum_types.iter().find(|t| t.name == *declared_type) {
+                None => errs.push(format!("{}: unknown enumeration type {declared_type}", v.name)),
+                Some(t) => {
+                    if let Some(s) = start {
+                        if !t.items.iter().any(|it| it.1 == *s) {
+                            errs.push(format!("{}: start {s} is not an item of {declared_type}", v.name));
+                        }
+                    }
+                }
+            },
+            _ => {}
+        }
+        for dep in v.dependencies.iter().flatten() {
+            if !vars.iter().any(|w| w.vr == *dep && w.causality == Causality::Input) {
+                errs.push(format!("{}: output dependency vr {dep} is not an input", v.name));
+            }
+        }
+        for dep in v.initial_dependencies.iter().flatten() {
+            if !vars
+                .iter()
+                .any(|w| w.vr == *dep && (w.causality == Causality::Input || w.initial == Some(Initial::Exact)))
+            {
+                errs.push(format!(
+                    "{}: initial dependency vr {dep} is not a known (input or initial=exact)",
+                    v.name
+                ));
+            }
+        }
+    }
+    if vars.iter().filter(|v| v.causality == Causality::Independent).count() > 1 {
+        errs.push("more than one independent variable".into());
+    }
+    errs
+}
+
+/// Whether the variable is an InitialUnknown of a Co-Simulation FMU (outputs with initial
+/// approx/calculated, calculated parameters).
+fn is_initial_unknown(v: &Variable) -> bool {
+    (v.causality == Causality::Output && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+        || v.causality == Causality::CalculatedParameter
+}
+
+fn opt_real(x: Option<f64>) -> Result<Option<String>, md::WriteError> {
+    x.map(md::fmt_real).transpose()
+}
+
+fn scalar(v: &Variable, info: &ModelInfo) -> Result<md::ScalarVariable, md::WriteError> {
+    let _ = info;
+    let kind = match &v.kind {
+        Kind::Real { start, unit, min, max } => md::VariableKind::Real(md::RealAttrs {
+            unit: unit.map(str::to_string),
+            min: opt_real(*min)?,
+            max: opt_real(*max)?,
+            start: opt_real(*start)?,
+            ..Default::default()
+        }),
+        Kind::Integer { start, min, max } => md::VariableKind::Integer(md::IntegerAttrs {
+            start: *start,
+            min: *min,
+            max: *max,
+            ..Default::default()
+        }),
+        Kind::Boolean { start } => md::VariableKind::Boolean(md::BooleanAttrs {
+            start: *start,
+            ..Default::default()
+        }),
+        Kind::String { start } => md::VariableKind::String(md::StringAttrs {
+            start: start.clone(),
+            ..Default::default()
+        }),
+        Kind::Enumeration { declared_type, start } => md::VariableKind::Enumeration(md::EnumerationAttrs {
+            declared_type: declared_type.to_string(),
+            start: *start,
+            ..Default::default()
+        }),
+    };
+    Ok(md::ScalarVariable {
+        name: v.name.clone(),
+        value_reference: v.vr,
+        description: (!v.description.is_empty()).then(|| v.description.clone()),
+        causality: v.causality.as_str().into(),
+        variability: v.variability.as_str().into(),
+        initial: v.initial.map(|i| i.as_str().to_string()),
+        kind,
+    })
+}
+
+/// The model description structure with the given GUID.
+pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::ModelDescription, String> {
+    let errs = check_table(info, vars);
+    if !errs.is_empty() {
+        return Err(errs.join("; "));
+    }
+    let e = |x: md::WriteError| x.to_string();
+    // 1-based index of a value reference (dependencies are on inputs/exact: unique per vr among those).
+    let index_of = |vr: u32, pred: &dyn Fn(&Variable) -> bool| vars.iter().position(|w| w.vr == vr && pred(w)).map(|i| i + 1);
+    let deps = |list: &Option<Vec<u32>>, pred: &dyn Fn(&Variable) -> bool| -> Option<Vec<usize>> {
+        list.as_ref().map(|l| {
+            let mut d: Vec<usize> = l.iter().filter_map(|&vr| index_of(vr, pred)).collect();
+            d.sort_unstable();
+            d.dedup();
+            d
+        })
+    };
+    let is_input = |w: &Variable| w.causality == Causality::Input;
+    let is_known = |w: &Variable| w.causality == Causality::Input || w.initial == Some(Initial::Exact);
+    let outputs: Vec<md::Unknown> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| md::Unknown::new(i + 1, deps(&v.dependencies, &is_input).as_deref()))
+        .collect();
+    let initial: Vec<md::Unknown> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| is_initial_unknown(v))
+        .map(|(i, v)| md::Unknown::new(i + 1, deps(&v.initial_dependencies, &is_known).as_deref()))
+        .collect();
+
+    let mut unit_names: Vec<&str> = vars
+        .iter()
+        .filter_map(|v| match v.kind {
+            Kind::Real { unit: Some(u), .. } => Some(u),
+            _ => None,
+        })
+        .collect();
+    unit_names.sort_unstable();
+    unit_names.dedup();
+    let units = unit_names
+        .iter()
+        .map(|n| md::Unit {
+            name: n.to_string(),
+            base_unit: si_unit(n).expect("checked"),
+        })
+        .collect::<Vec<_>>();
+
+    let types = info
+        .enum_types
+        .iter()
+        .map(|t| md::SimpleType {
+            name: t.name.into(),
+            description: (!t.description.is_empty()).then(|| t.description.into()),
+            enumeration: md::EnumerationType {
+                items: t
+                    .items
+                    .iter()
+                    .map(|(n, val, d)| md::EnumItem {
+                        name: n.to_string(),
+                        value: *val,
+                        description: (!d.is_empty()).then(|| d.to_string()),
+                    })
+                    .collect(),
+            },
+        })
+        .collect::<Vec<_>>();
+
+    Ok(md::ModelDescription {
+        fmi_version: "2.0".into(),
+        model_name: info.model_name.into(),
+        guid: guid.into(),
+        description: Some(info.description.into()),
+        author: (!info.author.is_empty()).then(|| info.author.into()),
+        version: Some(info.version.into()),
+        license: None,
+        generation_tool: Some(concat!("hydroarm-fmi-export ", env!("CARGO_PKG_VERSION")).into()),
+        variable_naming_convention: "structured".into(),
+        number_of_event_indicators: 0,
+        co_simulation: md::CoSimulation {
+            model_identifier: info.model_identifier.into(),
+            needs_execution_tool: false,
+            can_handle_variable_communication_step_size: info.can_handle_variable_step,
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            can_run_asynchronuously: false,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+        },
+        unit_definitions: (!units.is_empty()).then_some(md::UnitDefinitions { units }),
+        type_definitions: (!types.is_empty()).then_some(md::TypeDefinitions { simple_types: types }),
+        log_categories: Some(md::LogCategories {
+            categories: CATEGORIES
+                .iter()
+                .map(|(n, d)| md::Category {
+                    name: n.to_string(),
+                    description: Some(d.to_string()),
+                })
+                .collect(),
+        }),
+        default_experiment: Some(md::DefaultExperiment {
+            start_time: Some(md::fmt_real(info.start_time).map_err(e)?),
+            stop_time: Some(md::fmt_real(info.stop_time).map_err(e)?),
+            tolerance: Some(md::fmt_real(info.tolerance).map_err(e)?),
+            step_size: Some(md::fmt_real(info.step_size).map_err(e)?),
+        }),
+        model_variables: md::ModelVariables {
+            variables: vars.iter().map(|v| scalar(v, info)).collect::<Result<_, _>>().map_err(e)?,
+        },
+        model_structure: md::ModelStructure {
+            outputs: (!outputs.is_empty()).then_some(md::Unknowns { unknowns: outputs }),
+            initial_unknowns: (!initial.is_empty()).then_some(md::Unknowns { unknowns: initial }),
+        },
+    })
+}
+
+const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
+
+/// The GUID: SHA-256 of the XML written with a zero GUID, as {8-4-4-4-12} hex.
+pub fn guid_of(info: &ModelInfo, vars: &[Variable]) -> Result<String, String> {
+    let xml = build(info, vars, GUID_PLACEHOLDER)?.to_xml().map_err(|e| e.to_string())?;
+    let h = Sha256::digest(xml.as_bytes());
+    let x: String = h[..16].iter().map(|b| format!("{b:02x}")).collect();
+    Ok(format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &x[0..8],
+        &x[8..12],
+        &x[12..16],
+        &x[16..20],
+        &x[20..32]
+    ))
+}
+
+/// The complete modelDescription.xml of model `M`.
+pub fn model_description_xml<M: FmuModel>() -> Result<String, String> {
+    let (info, vars) = (M::info(), M::variables());
+    let guid = guid_of(&info, &vars)?;
+    build(&info, &vars, &guid)?.to_xml().map_err(|e| e.to_string())
+}
+
+/// The GUID of model `M`.
+pub fn guid<M: FmuModel>() -> Result<String, String> {
+    guid_of(&M::info(), &M::variables())
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// documentation/index.html: the model and a table of every variable.
+pub fn documentation_html<M: FmuModel>() -> Result<String, String> {
+    let (info, vars) = (M::info(), M::variables());
+    let guid = guid_of(&info, &vars)?;
+    let mut h = String::new();
+    h.push_str("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>");
+    h.push_str(&esc(info.model_name));
+    h.push_str("</title><style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 6px;font-family:sans-serif;font-size:90%}</style></head><body>\n");
+    h.push_str(&format!(
+        "<h1>{}</h1>\n<p>{}</p>\n<p>FMI 2.0 Co-Simulation, model identifier <code>{}</code>, GUID <code>{}</code>, version {}.</p>\n",
+        esc(info.model_name),
+        esc(info.description),
+        esc(info.model_identifier),
+        esc(&guid),
+        esc(info.version)
+    ));
+    h.push_str(&format!(
+        "<p>Default experiment: start {} s, stop {} s, step {} s. Variable communication step size: {}.</p>\n",
+        info.start_time, info.stop_time, info.step_size, info.can_handle_variable_step
+    ));
+    for t in &info.enum_types {
+        h.push_str(&format!(
+            "<h2>Enumeration {}</h2>\n<p>{}</p>\n<ul>\n",
+            esc(t.name),
+            esc(t.description)
+        ));
+        for (n, v, d) in &t.items {
+            h.push_str(&format!("<li><code>{}</code> = {v}: {}</li>\n", esc(n), esc(d)));
+        }
+        h.push_str("</ul>\n");
+    }
+    h.push_str("<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>initial</th><th>start</th><th>unit</th><th>min</th><th>max</th><th>description</th></tr>\n");
+    for v in &vars {
+        let (ty, start, unit, min, max) = match &v.kind {
+            Kind::Real { start, unit, min, max } => (
+                "Real".to_string(),
+                start.map(|x| x.to_string()),
+                unit.map(str::to_string),
+                min.map(|x| x.to_string()),
+                max.map(|x| x.to_string()),
+            ),
+            Kind::Integer { start, min, max } => (
+                "Integer".into(),
+                start.map(|x| x.to_string()),
+                None,
+                min.map(|x| x.to_string()),
+                max.map(|x| x.to_string()),
+            ),
+            Kind::Boolean { start } => ("Boolean".into(), start.map(|x| x.to_string()), None, None, None),
+            Kind::String { start } => ("String".into(), start.clone(), None, None, None),
+            Kind::Enumeration { declared_type, start } => (
+                format!("Enumeration {declared_type}"),
+                start.map(|x| x.to_string()),
+                None,
+                None,
+                None,
+            ),
+        };
+        let o = |x: Option<String>| esc(&x.unwrap_or_default());
+        h.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(&v.name),
+            v.vr,
+            esc(&ty),
+            v.causality.as_str(),
+            v.variability.as_str(),
+            v.initial.map(|i| i.as_str()).unwrap_or(""),
+            o(start),
+            o(unit),
+            o(min),
+            o(max),
+            esc(&v.description)
+        ));
+    }
+    h.push_str("</table>\n</body></html>\n");
+    Ok(h)
+}

@@ -1,0 +1,529 @@
+//! One FMU instance: the model, its machine state, time, logger, and the checked operations
+//! behind every FMI call. Everything here is safe Rust on slices; `abi` turns C pointers into
+//! slices and calls these.
+use crate::bytes::{ByteReader, ByteWriter};
+use crate::logging::{Category, Logger};
+use crate::model::{Context, FmuError, FmuModel, StepOutcome};
+use crate::state::{Call, MachineState};
+use crate::types::*;
+use crate::variable::{BaseType, Causality, Kind, Variable};
+use std::collections::HashMap;
+use std::ffi::CString;
+
+pub(crate) const INSTANCE_MAGIC: u64 = 0x4859_4452_4f49_4e53; // "HYDROINS"
+pub(crate) const SNAPSHOT_MAGIC: u64 = 0x4859_4452_4f53_4e50; // "HYDROSNP"
+const SERIAL_MAGIC: &[u8; 8] = b"HYDROFMU";
+const SERIAL_VERSION: u32 = 1;
+
+/// The relative/absolute tolerance on `currentCommunicationPoint` and the stop time:
+/// |a - b| <= TIME_TOL * max(1, |b|).
+pub const TIME_TOL: f64 = 1e-9;
+
+/// Everything that fmi2GetFMUstate saves.
+#[derive(Clone)]
+pub struct Snapshot<M> {
+    pub(crate) magic: u64,
+    model: M,
+    state: MachineState,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    terminated_by_model: bool,
+    dirty: bool,
+}
+
+pub struct Instance<M: FmuModel> {
+    pub(crate) magic: u64,
+    model: M,
+    backup: M,
+    vars: Vec<Variable>,
+    index: HashMap<u32, usize>,
+    pub(crate) state: MachineState,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    terminated_by_model: bool,
+    /// Inputs/parameters changed since the outputs were last computed.
+    dirty: bool,
+    pub(crate) logger: Logger,
+    guid: String,
+    step_size: f64,
+    variable_step: bool,
+    /// Strings returned by fmi2GetString, valid until the next call on the instance.
+    pub(crate) strings: Vec<CString>,
+}
+
+/// A result whose error has already been logged: the call returns fmi2Error.
+pub type Res<T = ()> = Result<T, Logged>;
+#[derive(Debug)]
+pub struct Logged;
+
+fn tol(t: f64) -> f64 {
+    TIME_TOL * t.abs().max(1.0)
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// A new instance after all instantiation checks passed.
+    pub fn new(logger: Logger, guid: String) -> Self {
+        let vars = M::variables();
+        let index = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
+        let info = M::info();
+        let model = M::new();
+        Instance {
+            magic: INSTANCE_MAGIC,
+            backup: model.clone(),
+            model,
+            vars,
+            index,
+            state: MachineState::Instantiated,
+            time: info.start_time,
+            start_time: info.start_time,
+            stop_time: None,
+            terminated_by_model: false,
+            dirty: true,
+            logger,
+            guid,
+            step_size: info.step_size,
+            variable_step: info.can_handle_variable_step,
+            strings: Vec::new(),
+        }
+    }
+
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Log an error naming the call and return `Logged`.
+    pub(crate) fn err<T>(&self, call: Call, msg: impl AsRef<str>) -> Res<T> {
+        self.logger.error(&format!("{}: {}", call.name(), msg.as_ref()));
+        Err(Logged)
+    }
+
+    fn model_err<T>(&self, call: Call, e: FmuError) -> Res<T> {
+        self.err(call, e.0)
+    }
+
+    fn lookup(&self, call: Call, vr: u32, ty: BaseType) -> Res<&Variable> {
+        let Some(&i) = self.index.get(&vr) else {
+            return self.err(call, format!("unknown value reference {vr}"));
+        };
+        let v = &self.vars[i];
+        if v.kind.base_type() != ty {
+            return self.err(
+                call,
+                format!("value reference {vr} ({}) is a {:?}, not a {ty:?}", v.name, v.kind.base_type()),
+            );
+        }
+        Ok(v)
+    }
+
+    fn refresh(&mut self, call: Call) -> Res {
+        if self.dirty && matches!(self.state, MachineState::InitializationMode | MachineState::StepComplete) {
+            let ctx = Context { logger: &self.logger };
+            if let Err(e) = self.model.update_outputs(&ctx, self.time) {
+                return self.model_err(call, e);
+            }
+            self.dirty = false;
+        }
+        Ok(())
+    }
+
+    /// Shared by all fmi2Get*: checks every vr first, then reads.
+    fn get<T>(
+        &mut self,
+        call: Call,
+        ty: BaseType,
+        vrs: &[u32],
+        out: &mut [T],
+        read: impl Fn(&M, u32) -> Result<T, FmuError>,
+        time: impl Fn(f64) -> T,
+    ) -> Res {
+        for &vr in vrs {
+            self.lookup(call, vr, ty)?;
+        }
+        self.refresh(call)?;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let independent = self.vars[self.index[&vr]].causality == Causality::Independent;
+            out[k] = if independent {
+                time(self.time)
+            } else {
+                match read(&self.model, vr) {
+                    Ok(x) => x,
+                    Err(e) => return self.model_err(call, e),
+                }
+            };
+        }
+        Ok(())
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
+        self.get(Call::GetReal, BaseType::Real, vrs, out, |m, vr| m.get_real(vr), |t| t)?;
+        if let Some(k) = out.iter().position(|x| !x.is_finite()) {
+            return self.err(Call::GetReal, format!("value reference {} is not finite ({})", vrs[k], out[k]));
+        }
+        Ok(())
+    }
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Res {
+        self.get(Call::GetInteger, BaseType::Integer, vrs, out, |m, vr| m.get_integer(vr), |_| 0)
+    }
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Res {
+        self.get(Call::GetBoolean, BaseType::Boolean, vrs, out, |m, vr| m.get_boolean(vr), |_| false)
+    }
+    pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Res {
+        self.get(
+            Call::GetString,
+            BaseType::String,
+            vrs,
+            out,
+            |m, vr| m.get_string(vr),
+            |_| String::new(),
+        )
+    }
+
+    /// Shared by all fmi2Set*: checks every (vr, value) first, then writes all or nothing.
+    fn set<T: Copy>(
+        &mut self,
+        call: Call,
+        ty: BaseType,
+        vrs: &[u32],
+        vals: &[T],
+        check: impl Fn(&Variable, T) -> Result<(), String>,
+        write: impl Fn(&mut M, u32, T) -> Result<(), FmuError>,
+    ) -> Res {
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            let v = self.lookup(call, vr, ty)?;
+            if !v.settable_in(self.state) {
+                return self.err(
+                    call,
+                    format!(
+                        "{} (vr {vr}, causality {}, variability {}) cannot be set in state {}",
+                        v.name,
+                        v.causality.as_str(),
+                        v.variability.as_str(),
+                        self.state.name()
+                    ),
+                );
+            }
+            if let Err(m) = check(v, x) {
+                return self.err(call, format!("{} (vr {vr}): {m}", v.name));
+            }
+        }
+        self.backup.clone_from(&self.model);
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            if let Err(e) = write(&mut self.model, vr, x) {
+                self.model.clone_from(&self.backup);
+                return self.model_err(call, e);
+            }
+        }
+        if !vrs.is_empty() {
+            self.dirty = true;
+        }
+        Ok(())
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Res {
+        let check = |v: &Variable, x: f64| {
+            if !x.is_finite() {
+                return Err(format!("value {x} is not finite"));
+            }
+            if let Kind::Real { min, max, .. } = v.kind {
+                if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+                    return Err(format!(
+                        "value {x} outside [{}, {}]",
+                        min.unwrap_or(f64::NEG_INFINITY),
+                        max.unwrap_or(f64::INFINITY)
+                    ));
+                }
+            }
+            Ok(())
+        };
+        self.set(Call::SetReal, BaseType::Real, vrs, vals, check, |m, vr, x| m.set_real(vr, x))
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Res {
+        let types = M::info().enum_types;
+        let check = |v: &Variable, x: i32| match &v.kind {
+            Kind::Integer { min, max, .. } => {
+                if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+                    Err(format!(
+                        "value {x} outside [{}, {}]",
+                        min.unwrap_or(i32::MIN),
+                        max.unwrap_or(i32::MAX)
+                    ))
+                } else {
+                    Ok(())
+                }
+            }
+            Kind::Enumeration { declared_type, .. } => {
+                let t = types.iter().find(|t| t.name == *declared_type);
+                if t.is_some_and(|t| t.items.iter().any(|it| it.1 == x)) {
+                    Ok(())
+                } else {
+                    Err(format!("{x} is not an item of enumeration {declared_type}"))
+                }
+            }
+            _ => Ok(()),
+        };
+        self.set(Call::SetInteger, BaseType::Integer, vrs, vals, check, |m, vr, x| {
+            m.set_integer(vr, x)
+        })
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> Res {
+        self.set(
+            Call::SetBoolean,
+            BaseType::Boolean,
+            vrs,
+            vals,
+            |_, _| Ok(()),
+            |m, vr, x| m.set_boolean(vr, x),
+        )
+    }
+
+    pub fn set_string(&mut self, vrs: &[u32], vals: &[&str]) -> Res {
+        self.set(
+            Call::SetString,
+            BaseType::String,
+            vrs,
+            vals,
+            |_, _| Ok(()),
+            |m, vr, x| m.set_string(vr, x),
+        )
+    }
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Res {
+        let call = Call::SetupExperiment;
+        if !start.is_finite() {
+            return self.err(call, format!("startTime {start} is not finite"));
+        }
+        if let Some(t) = tolerance {
+            if !(t.is_finite() && t > 0.0) {
+                return self.err(call, format!("tolerance {t} must be finite and > 0"));
+            }
+        }
+        if let Some(s) = stop {
+            if !s.is_finite() || s < start {
+                return self.err(call, format!("stopTime {s} must be finite and >= startTime {start}"));
+            }
+        }
+        self.start_time = start;
+        self.time = start;
+        self.stop_time = stop;
+        Ok(())
+    }
+
+    pub fn enter_initialization(&mut self) -> Res {
+        let ctx = Context { logger: &self.logger };
+        if let Err(e) = self.model.enter_initialization(&ctx, self.start_time) {
+            return self.model_err(Call::EnterInitializationMode, e);
+        }
+        self.state = MachineState::InitializationMode;
+        self.dirty = true;
+        self.logger.log(Category::Events, "entered initialization mode");
+        Ok(())
+    }
+
+    pub fn exit_initialization(&mut self) -> Res {
+        let call = Call::ExitInitializationMode;
+        let ctx = Context { logger: &self.logger };
+        let r = self
+            .model
+            .exit_initialization(&ctx, self.time)
+            .and_then(|_| self.model.update_outputs(&ctx, self.time));
+        if let Err(e) = r {
+            return self.model_err(call, e);
+        }
+        self.dirty = false;
+        self.state = MachineState::StepComplete;
+        self.logger
+            .log(Category::Events, &format!("initialization done at t = {} s", self.time));
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Res {
+        let ctx = Context { logger: &self.logger };
+        if let Err(e) = self.model.terminate(&ctx) {
+            return self.model_err(Call::Terminate, e);
+        }
+        self.state = MachineState::Terminated;
+        self.logger.log(Category::Events, &format!("terminated at t = {} s", self.time));
+        Ok(())
+    }
+
+    pub fn reset(&mut self) {
+        let logger = std::mem::replace(&mut self.logger, Logger::new(None, std::ptr::null_mut(), "", false));
+        let guid = std::mem::take(&mut self.guid);
+        *self = Instance::new(logger, guid);
+        self.logger.log(Category::Events, "reset");
+    }
+
+    /// fmi2DoStep; Ok(status) is fmi2OK, fmi2Warning or fmi2Discard.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Res<fmi2Status> {
+        let call = Call::DoStep;
+        if !(h.is_finite() && h > 0.0) {
+            return self.err(call, format!("communicationStepSize {h} must be finite and > 0"));
+        }
+        if !t.is_finite() || (t - self.time).abs() > tol(self.time) {
+            return self.err(
+                call,
+                format!("currentCommunicationPoint {t} does not match the instance time {}", self.time),
+            );
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + tol(stop) {
+                return self.err(call, format!("step to {} goes past the stop time {stop}", t + h));
+            }
+        }
+        if !self.variable_step && (h - self.step_size).abs() > tol(self.step_size) {
+            return self.err(
+                call,
+                format!("communicationStepSize {h} differs from the fixed step {}", self.step_size),
+            );
+        }
+        self.refresh(call)?;
+        self.backup.clone_from(&self.model);
+        let ctx = Context { logger: &self.logger };
+        let r = self
+            .model
+            .do_step(&ctx, self.time, h)
+            .and_then(|o| self.model.update_outputs(&ctx, t + h).map(|_| o));
+        match r {
+            Err(e) => {
+                self.model.clone_from(&self.backup);
+                self.model_err(call, FmuError(format!("{} (state at t = {} s kept)", e.0, self.time)))
+            }
+            Ok(outcome) => {
+                self.time = t + h;
+                self.dirty = false;
+                Ok(match outcome {
+                    StepOutcome::Ok => fmi2OK,
+                    StepOutcome::Warning => fmi2Warning,
+                    StepOutcome::Terminate => {
+                        self.terminated_by_model = true;
+                        self.state = MachineState::StepFailed;
+                        self.logger.log(
+                            Category::StatusDiscard,
+                            &format!("fmi2DoStep: the model ended the simulation at t = {} s", self.time),
+                        );
+                        fmi2Discard
+                    }
+                })
+            }
+        }
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.time
+    }
+    pub fn terminated_by_model(&self) -> bool {
+        self.terminated_by_model
+    }
+
+    pub fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            model: self.model.clone(),
+            state: self.state,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            terminated_by_model: self.terminated_by_model,
+            dirty: self.dirty,
+        }
+    }
+
+    pub fn snapshot_into(&self, s: &mut Snapshot<M>) {
+        s.model.clone_from(&self.model);
+        s.state = self.state;
+        s.time = self.time;
+        s.start_time = self.start_time;
+        s.stop_time = self.stop_time;
+        s.terminated_by_model = self.terminated_by_model;
+        s.dirty = self.dirty;
+    }
+
+    pub fn restore(&mut self, s: &Snapshot<M>) {
+        self.model.clone_from(&s.model);
+        self.state = s.state;
+        self.time = s.time;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.terminated_by_model = s.terminated_by_model;
+        self.dirty = s.dirty;
+    }
+
+    /// The serialized form: magic, format version, GUID, machine state and time, model bytes.
+    pub fn serialize(&self, s: &Snapshot<M>) -> Vec<u8> {
+        let mut w = ByteWriter::default();
+        w.buf.extend_from_slice(SERIAL_MAGIC);
+        w.u32(SERIAL_VERSION);
+        w.str(&self.guid);
+        w.u8(s.state.to_u8());
+        w.f64(s.time);
+        w.f64(s.start_time);
+        w.bool(s.stop_time.is_some());
+        w.f64(s.stop_time.unwrap_or(0.0));
+        w.bool(s.terminated_by_model);
+        w.bool(s.dirty);
+        let mut m = ByteWriter::default();
+        s.model.serialize(&mut m);
+        w.bytes(&m.buf);
+        w.buf
+    }
+
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, FmuError> {
+        let mut r = ByteReader::new(bytes);
+        let magic = bytes.get(..8).ok_or_else(|| FmuError::new("serialized FMU state is truncated"))?;
+        if magic != SERIAL_MAGIC {
+            return Err(FmuError::new("not a serialized FMU state of this FMU (bad magic)"));
+        }
+        r.u64()?;
+        let version = r.u32()?;
+        if version != SERIAL_VERSION {
+            return Err(FmuError::new(format!(
+                "serialized FMU state format {version}, expected {SERIAL_VERSION}"
+            )));
+        }
+        let guid = r.string()?;
+        if guid != self.guid {
+            return Err(FmuError::new(format!(
+                "serialized FMU state is of GUID {guid}, this FMU is {}",
+                self.guid
+            )));
+        }
+        let st = r.u8()?;
+        let state = MachineState::from_u8(st).ok_or_else(|| FmuError::new(format!("invalid machine state {st}")))?;
+        let time = r.f64()?;
+        let start_time = r.f64()?;
+        let has_stop = r.bool()?;
+        let stop = r.f64()?;
+        let terminated_by_model = r.bool()?;
+        let dirty = r.bool()?;
+        if !time.is_finite() || !start_time.is_finite() || !stop.is_finite() {
+            return Err(FmuError::new("serialized FMU state holds a non-finite time"));
+        }
+        let model_bytes = r.bytes()?;
+        if !r.is_empty() {
+            return Err(FmuError::new("serialized FMU state has trailing bytes"));
+        }
+        let mut model = M::new();
+        let mut mr = ByteReader::new(model_bytes);
+        model.deserialize(&mut mr)?;
+        if !mr.is_empty() {
+            return Err(FmuError::new("serialized model state has trailing bytes"));
+        }
+        Ok(Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            model,
+            state,
+            time,
+            start_time,
+            stop_time: has_stop.then_some(stop),
+            terminated_by_model,
+            dirty,
+        })
+    }
+}

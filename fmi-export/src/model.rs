@@ -1,0 +1,140 @@
+//! The safe trait a model implements to become an FMU, and what it gets from the machinery.
+use crate::logging::{Category, Logger};
+use crate::variable::Variable;
+
+/// An error of the model; the machinery logs `.0` and returns fmi2Error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FmuError(pub String);
+
+impl FmuError {
+    pub fn new(msg: impl Into<String>) -> Self {
+        FmuError(msg.into())
+    }
+}
+
+impl std::fmt::Display for FmuError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for FmuError {}
+
+/// Result of a successful step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// Step done (fmi2OK).
+    Ok,
+    /// Step done with a warning the model has logged (fmi2Warning).
+    Warning,
+    /// The model ended the simulation (fmi2Discard, fmi2GetBooleanStatus(fmi2Terminated) true).
+    Terminate,
+}
+
+/// What the model may do during a call: log through the host.
+pub struct Context<'a> {
+    pub(crate) logger: &'a Logger,
+}
+
+impl Context<'_> {
+    pub fn log(&self, category: Category, msg: &str) {
+        self.logger.log(category, msg)
+    }
+    pub fn event(&self, msg: &str) {
+        self.logger.log(Category::Events, msg)
+    }
+    pub fn warning(&self, msg: &str) {
+        self.logger.log(Category::StatusWarning, msg)
+    }
+}
+
+/// An enumeration type declared in TypeDefinitions: (item name, value, description).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnumType {
+    pub name: &'static str,
+    pub description: &'static str,
+    pub items: Vec<(&'static str, i32, &'static str)>,
+}
+
+/// Static facts about the model for the modelDescription and the C ABI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelInfo {
+    /// Also the shared library name (binaries/linux64/<id>.so) = the cdylib's `[lib] name`.
+    pub model_identifier: &'static str,
+    pub model_name: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    /// Default experiment: start, stop (s), tolerance, step size (s).
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub tolerance: f64,
+    pub step_size: f64,
+    /// True if do_step accepts any positive step size (declared in the XML).
+    pub can_handle_variable_step: bool,
+    pub enum_types: Vec<EnumType>,
+}
+
+/// A model exported as an FMI 2.0 Co-Simulation FMU. The machinery has already checked every
+/// value reference, type, causality/variability rule, finiteness and state before calling
+/// `set_*`/`get_*`: implementations only map a value reference to a field.
+///
+/// `Clone` is the FMU state (fmi2GetFMUstate) and the rollback of a failed call.
+pub trait FmuModel: Clone + Send + 'static {
+    fn info() -> ModelInfo;
+    /// The variable table (value references unique; vr of `time` included).
+    fn variables() -> Vec<Variable>;
+    /// A model with every variable at its start value.
+    fn new() -> Self;
+
+    fn get_real(&self, _vr: u32) -> Result<f64, FmuError> {
+        Err(FmuError::new("model has no Real variables"))
+    }
+    fn set_real(&mut self, _vr: u32, _value: f64) -> Result<(), FmuError> {
+        Err(FmuError::new("model has no settable Real variables"))
+    }
+    /// Integers and enumerations.
+    fn get_integer(&self, _vr: u32) -> Result<i32, FmuError> {
+        Err(FmuError::new("model has no Integer variables"))
+    }
+    fn set_integer(&mut self, _vr: u32, _value: i32) -> Result<(), FmuError> {
+        Err(FmuError::new("model has no settable Integer variables"))
+    }
+    fn get_boolean(&self, _vr: u32) -> Result<bool, FmuError> {
+        Err(FmuError::new("model has no Boolean variables"))
+    }
+    fn set_boolean(&mut self, _vr: u32, _value: bool) -> Result<(), FmuError> {
+        Err(FmuError::new("model has no settable Boolean variables"))
+    }
+    fn get_string(&self, _vr: u32) -> Result<String, FmuError> {
+        Err(FmuError::new("model has no String variables"))
+    }
+    fn set_string(&mut self, _vr: u32, _value: &str) -> Result<(), FmuError> {
+        Err(FmuError::new("model has no settable String variables"))
+    }
+
+    /// Recompute outputs after inputs/parameters changed (called before any fmi2Get* that
+    /// follows a fmi2Set*, and after initialisation and each step). Direct feedthrough lives here.
+    fn update_outputs(&mut self, _ctx: &Context, _time: f64) -> Result<(), FmuError> {
+        Ok(())
+    }
+    /// fmi2EnterInitializationMode (start time known).
+    fn enter_initialization(&mut self, _ctx: &Context, _start_time: f64) -> Result<(), FmuError> {
+        Ok(())
+    }
+    /// fmi2ExitInitializationMode: parameters are final; compute the initial state.
+    fn exit_initialization(&mut self, _ctx: &Context, _time: f64) -> Result<(), FmuError> {
+        Ok(())
+    }
+    /// Advance from `time` to `time + step` (s) with the inputs held. On `Err` the machinery
+    /// restores the model as it was before the step and the instance goes to the Error state.
+    fn do_step(&mut self, ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError>;
+    /// fmi2Terminate.
+    fn terminate(&mut self, _ctx: &Context) -> Result<(), FmuError> {
+        Ok(())
+    }
+
+    /// Append the complete model state to `out` (see [`crate::bytes::ByteWriter`]).
+    fn serialize(&self, out: &mut crate::bytes::ByteWriter);
+    /// Read back what `serialize` wrote.
+    fn deserialize(&mut self, input: &mut crate::bytes::ByteReader) -> Result<(), FmuError>;
+}
