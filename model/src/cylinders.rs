@@ -9,7 +9,7 @@
 //! # Pin choice (the paper gives none)
 //!
 //! Both pins lie in the plane through the joint origin o_i perpendicular to z_i (no lateral
-//! offset, so the cylinder force has no moment about the other axes' of that joint's bearing).
+//! offset: the cylinder force has no moment about axes other than z_i).
 //! Rod pin B sits on the link's own X axis (along the link, towards the next joint) at
 //! distance `b` from the axis: `B = (b, 0, 0)` in {i}. Base pin A sits at distance `a` from the
 //! axis at angle `gamma` in the x-y plane of {i} at q_i = 0, mapped into {i-1}:
@@ -18,19 +18,19 @@
 //! `dL/dq = ab sin phi / L`. `gamma = q_mid - 90 deg` centres phi on 90 deg over the Table 2
 //! range, so the largest range (joint 5, 97 deg) keeps phi within 41..139 deg, far from the dead
 //! centres at 0 and 180 deg. `a > b` (base pin further from the axis) keeps
-//! `L_max / L_min <= 1.7`, which a real cylinder (retracted length > stroke) can do.
+//! `L_max / L_min <= 1.72`, which a real cylinder (retracted length > stroke) can do.
 //!
 //! | joint | a (m) | b (m) | gamma (deg) | A in {i-1} (m) | B in {i} (m) | L range (m) | dL/dq range (m) |
 //! |---|---|---|---|---|---|---|---|
-//! | 2 | 0.80 | 0.45 | -159.33 | (-0.4785, 0, 0.2824) | (0.45, 0, 0) | 0.776 .. 1.041 | 0.327 .. 0.392 |
-//! | 3 | 0.70 | 0.50 | -30.42 | (1.4736, -0.3544, 0) | (0.50, 0, 0) | 0.672 .. 1.011 | 0.319 .. 0.410 |
-//! | 4 | 0.60 | 0.35 | -59.92 | (2.0877, -0.5192, 0) | (0.35, 0, 0) | 0.472 .. 0.882 | 0.175 .. 0.299 |
-//! | 5 | 0.50 | 0.18 | -55.05 | (1.3064, -0.4099, 0) | (0.18, 0, 0) | 0.384 .. 0.646 | 0.092 .. 0.169 |
-//! | 6 | 0.35 | 0.13 | 8.26 | (0.5564, -0.13, 0.0503) | (0.13, 0, 0) | 0.285 .. 0.445 | 0.079 .. 0.122 |
+//! | 2 | 0.80 | 0.45 | -159.33 | (-0.4785, 0, 0.2824) | (0.45, 0, 0) | 0.776 .. 1.040 | 0.326 .. 0.437 |
+//! | 3 | 0.70 | 0.50 | -30.42 | (1.4737, -0.3544, 0) | (0.50, 0, 0) | 0.707 .. 0.990 | 0.332 .. 0.465 |
+//! | 4 | 0.60 | 0.35 | -59.92 | (2.0877, -0.5192, 0) | (0.35, 0, 0) | 0.494 .. 0.849 | 0.203 .. 0.350 |
+//! | 5 | 0.50 | 0.18 | -55.05 | (1.3064, -0.4098, 0) | (0.18, 0, 0) | 0.384 .. 0.646 | 0.092 .. 0.180 |
+//! | 6 | 0.35 | 0.13 | 8.26 | (0.5564, -0.1300, 0.0503) | (0.13, 0, 0) | 0.285 .. 0.445 | 0.079 .. 0.130 |
 //!
 //! (Table rows are what `default_pins` computes; the `cylinder_table` test prints them from the
 //! code. Arms are a few hundred mm on the big joints, so the 8000 / 7000 N m limits of joints
-//! 2 / 3 need about 20..25 kN, and the smallest arm anywhere in range, 79 mm on joint 6, keeps
+//! 2 / 3 need about 18..24 kN, and the smallest arm anywhere in range, 79 mm on joint 6, keeps
 //! a 58 % margin over the 0.05 m floor.)
 
 use crate::kinematics::dh_transform;
@@ -70,7 +70,11 @@ pub const DEFAULT_RADII: [(f64, f64); 5] = [(0.80, 0.45), (0.70, 0.50), (0.60, 0
 /// the x-y plane of {joint} at q = 0, rod pin at radius `b` on the X axis of {joint}.
 pub fn pins_from_design(row: &DhRow, joint: usize, a: f64, b: f64, gamma: f64) -> CylinderPins {
     let base_local = Vec3::new(a * gamma.cos(), a * gamma.sin(), 0.0);
-    CylinderPins { joint, base: (dh_transform(row, 0.0) * nalgebra::Point3::from(base_local)).coords, rod: Vec3::new(b, 0.0, 0.0) }
+    CylinderPins {
+        joint,
+        base: (dh_transform(row, 0.0) * nalgebra::Point3::from(base_local)).coords,
+        rod: Vec3::new(b, 0.0, 0.0),
+    }
 }
 
 /// Default pin coordinates (see module docs for the rationale): `gamma = q_mid - 90 deg`.
@@ -102,7 +106,11 @@ pub fn state(model: &Model, k: usize, q: &Vec7, dq: &Vec7) -> CylinderState {
     let length = ab.norm();
     // dL/dq = u . (z x (P_B - o)), u = (P_B - A) / L.
     let arm = if length > 0.0 { ab.dot(&z.cross(&(pb - o))) / length } else { 0.0 };
-    CylinderState { length, velocity: arm * dq[j], arm }
+    CylinderState {
+        length,
+        velocity: arm * dq[j],
+        arm,
+    }
 }
 
 /// States of all five cylinders.
@@ -155,4 +163,114 @@ pub fn torque_by_cross_product(model: &Model, k: usize, q: &Vec7, force: f64) ->
     let z = fr[j].rotation * Vec3::z();
     let u = (b - a).normalize();
     (b - o).cross(&(u * force)).dot(&z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Model;
+
+    /// Dense grid over each cylinder's joint range, other joints at random-ish values.
+    fn grid(model: &Model, k: usize) -> impl Iterator<Item = Vec7> + '_ {
+        let j = model.cylinders[k].joint - 1;
+        let (lo, hi) = (model.limits.q_min[j], model.limits.q_max[j]);
+        (0..=2000).map(move |s| {
+            let mut q = crate::params::paper_waypoints()[(s % 8) as usize];
+            q[j] = lo + (hi - lo) * s as f64 / 2000.0;
+            q
+        })
+    }
+
+    #[test]
+    fn cylinder_table() {
+        let m = Model::paper();
+        println!("| joint | A in {{i-1}} (m) | B in {{i}} (m) | L range (m) | dL/dq range (m) |");
+        for k in 0..5 {
+            let p = m.cylinders[k];
+            let (mut lmin, mut lmax, mut amin, mut amax) = (f64::MAX, 0.0f64, f64::MAX, 0.0f64);
+            for q in grid(&m, k) {
+                let s = state(&m, k, &q, &Vec7::zeros());
+                lmin = lmin.min(s.length);
+                lmax = lmax.max(s.length);
+                amin = amin.min(s.arm);
+                amax = amax.max(s.arm);
+            }
+            println!(
+                "| {} | ({:.4}, {:.4}, {:.4}) | ({:.2}, {:.2}, {:.2}) | {lmin:.3} .. {lmax:.3} | {amin:.3} .. {amax:.3} |",
+                p.joint, p.base.x, p.base.y, p.base.z, p.rod.x, p.rod.y, p.rod.z
+            );
+        }
+    }
+
+    /// L > 0 and |dL/dq| > 0.05 m everywhere in range; a stroke a real cylinder can make.
+    #[test]
+    fn length_positive_and_arm_bounded_away_from_zero() {
+        let m = Model::paper();
+        for k in 0..5 {
+            let (mut lmin, mut lmax) = (f64::MAX, 0.0f64);
+            for q in grid(&m, k) {
+                let s = state(&m, k, &q, &Vec7::zeros());
+                assert!(s.length > 0.0);
+                assert!(s.arm.abs() > 0.05, "cylinder of joint {}: arm {} at q {}", k + 2, s.arm, q[k + 1]);
+                lmin = lmin.min(s.length);
+                lmax = lmax.max(s.length);
+            }
+            assert!(lmax / lmin < 1.8, "joint {}: L {lmin}..{lmax}", k + 2);
+        }
+    }
+
+    /// Analytic dL/dq against a central difference of L, and dL/dt = dL/dq dq.
+    #[test]
+    fn arm_is_derivative_of_length() {
+        let m = Model::paper();
+        for k in 0..5 {
+            for q in grid(&m, k).step_by(50) {
+                let j = k + 1;
+                let eps = 1e-6;
+                let mut qp = q;
+                qp[j] += eps;
+                let mut qm = q;
+                qm[j] -= eps;
+                let fd = (state(&m, k, &qp, &Vec7::zeros()).length - state(&m, k, &qm, &Vec7::zeros()).length) / (2.0 * eps);
+                let dq = Vec7::from_fn(|i, _| 0.3 + 0.1 * i as f64);
+                let s = state(&m, k, &q, &dq);
+                assert!((s.arm - fd).abs() < 1e-8, "joint {}: {} vs {fd}", k + 2, s.arm);
+                assert!((s.velocity - s.arm * dq[j]).abs() < 1e-15);
+            }
+        }
+    }
+
+    /// tau = F dL/dq equals (r_OB x F) . z_i computed in frame {0}; forces_from_torques inverts.
+    #[test]
+    fn torque_by_cross_product_equals_virtual_work() {
+        let m = Model::paper();
+        let f = [21000.0, -15000.0, 8000.0, 3000.0, -900.0];
+        for k in 0..5 {
+            for q in grid(&m, k).step_by(97) {
+                let tau = torques_from_forces(&m, &q, &f);
+                let cross = torque_by_cross_product(&m, k, &q, f[k]);
+                assert!(
+                    (tau[k + 1] - cross).abs() < 1e-9 * f[k].abs(),
+                    "joint {}: {} vs {cross}",
+                    k + 2,
+                    tau[k + 1]
+                );
+                assert!(tau[0] == 0.0 && tau[6] == 0.0);
+                let back = forces_from_torques(&m, &q, &tau).unwrap();
+                assert!((back[k] - f[k]).abs() < 1e-9 * f[k].abs());
+            }
+        }
+    }
+
+    #[test]
+    fn dead_centre_is_an_error() {
+        let mut m = Model::paper();
+        // Put the base pin of joint 3's cylinder on the line through the axis and the rod pin.
+        m.cylinders[1].base = Vec3::new(m.dh[2].a_prev + 0.7, 0.0, 0.0);
+        let q = Vec7::zeros();
+        match forces_from_torques(&m, &q, &Vec7::repeat(100.0)) {
+            Err(ModelError::DeadCentre { joint: 3, .. }) => {}
+            other => panic!("expected DeadCentre on joint 3, got {other:?}"),
+        }
+    }
 }

@@ -54,15 +54,29 @@ impl PlantConfig {
     pub fn for_model(model: &Model) -> Self {
         let d = dynamics::mass_matrix(model, &crate::params::paper_waypoints()[0]);
         let (k, c) = Self::stops_for(&d.diagonal(), STOP_OMEGA, STOP_ZETA);
-        PlantConfig { stop_stiffness: k, stop_damping: c, ..Self::default() }
+        PlantConfig {
+            stop_stiffness: k,
+            stop_damping: c,
+            ..Self::default()
+        }
     }
 
     fn validate(&self) -> Result<(), ModelError> {
         if !(self.h_max.is_finite() && self.h_max > 0.0) {
-            return Err(ModelError::InvalidParameter(format!("h_max must be finite and > 0, got {}", self.h_max)));
+            return Err(ModelError::InvalidParameter(format!(
+                "h_max must be finite and > 0, got {}",
+                self.h_max
+            )));
         }
-        if self.stop_stiffness.iter().chain(self.stop_damping.iter()).any(|x| !x.is_finite() || *x < 0.0) {
-            return Err(ModelError::InvalidParameter("end-stop stiffness and damping must be finite and >= 0".into()));
+        if self
+            .stop_stiffness
+            .iter()
+            .chain(self.stop_damping.iter())
+            .any(|x| !x.is_finite() || *x < 0.0)
+        {
+            return Err(ModelError::InvalidParameter(
+                "end-stop stiffness and damping must be finite and >= 0".into(),
+            ));
         }
         Ok(())
     }
@@ -72,7 +86,13 @@ impl Default for PlantConfig {
     /// Friction on, end stops on (tuned as in the module docs), h_max = 5e-4 s.
     fn default() -> Self {
         let (k, c) = Self::stops_for(&Vec7::from(STOP_REFERENCE_INERTIA), STOP_OMEGA, STOP_ZETA);
-        PlantConfig { friction_on: true, end_stops_on: true, stop_stiffness: k, stop_damping: c, h_max: 5e-4 }
+        PlantConfig {
+            friction_on: true,
+            end_stops_on: true,
+            stop_stiffness: k,
+            stop_damping: c,
+            h_max: 5e-4,
+        }
     }
 }
 
@@ -169,7 +189,9 @@ pub fn acceleration(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs
     if a.iter().all(|x| x.is_finite()) {
         Ok(a)
     } else {
-        Err(ModelError::NonFinite { what: "plant acceleration" })
+        Err(ModelError::NonFinite {
+            what: "plant acceleration",
+        })
     }
 }
 
@@ -195,13 +217,20 @@ pub fn energy(model: &Model, cfg: &PlantConfig, state: &PlantState) -> f64 {
 /// On error (h <= 0, bad config, non-finite input or state) `state` is left unchanged.
 pub fn advance(model: &Model, cfg: &PlantConfig, state: &mut PlantState, inputs: &PlantInputs, h: f64) -> Result<(), ModelError> {
     if !(h.is_finite() && h > 0.0) {
-        return Err(ModelError::InvalidParameter(format!("communication step must be finite and > 0, got {h}")));
+        return Err(ModelError::InvalidParameter(format!(
+            "communication step must be finite and > 0, got {h}"
+        )));
     }
     cfg.validate()?;
     if !state.is_finite() {
         return Err(ModelError::NonFinite { what: "plant state" });
     }
-    let inputs_finite = inputs.tau.iter().chain(inputs.tau_ext.iter()).chain(inputs.cylinder_force.iter()).all(|x| x.is_finite());
+    let inputs_finite = inputs
+        .tau
+        .iter()
+        .chain(inputs.tau_ext.iter())
+        .chain(inputs.cylinder_force.iter())
+        .all(|x| x.is_finite());
     if !inputs_finite {
         return Err(ModelError::NonFinite { what: "plant inputs" });
     }
@@ -209,7 +238,9 @@ pub fn advance(model: &Model, cfg: &PlantConfig, state: &mut PlantState, inputs:
     let dt = h / n as f64;
     let mut s = *state;
     for _ in 0..n {
-        let (q, dq) = rk4_step(&s.q, &s.dq, dt, |q, dq| acceleration(model, cfg, &PlantState { q: *q, dq: *dq }, inputs))?;
+        let (q, dq) = rk4_step(&s.q, &s.dq, dt, |q, dq| {
+            acceleration(model, cfg, &PlantState { q: *q, dq: *dq }, inputs)
+        })?;
         s = PlantState { q, dq };
         if !s.is_finite() {
             return Err(ModelError::NonFinite { what: "plant state" });

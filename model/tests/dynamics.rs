@@ -51,7 +51,11 @@ fn recursive_matches_lagrange_on_random_states() {
             let hdq_ref = h_ref * dq;
             let hdq = dynamics::coriolis_torque(&model, &q, &dq);
             assert!(rel_vec(&hdq, &hdq_ref) < 1e-9, "H dq (RNEA): {:e}", rel_vec(&hdq, &hdq_ref));
-            assert!(rel_vec(&(h * dq), &hdq_ref) < 1e-9, "H dq (matrix): {:e}", rel_vec(&(h * dq), &hdq_ref));
+            assert!(
+                rel_vec(&(h * dq), &hdq_ref) < 1e-9,
+                "H dq (matrix): {:e}",
+                rel_vec(&(h * dq), &hdq_ref)
+            );
             let g_ref = lagrange::gravity(&model, &q);
             let g = dynamics::gravity(&model, &q);
             assert!(rel_vec(&g, &g_ref) < 1e-9, "G: {:e}", rel_vec(&g, &g_ref));
@@ -101,8 +105,15 @@ fn ddot_minus_2h_is_skew_symmetric() {
         }
         let eps = 1e-6;
         let ddot_fd = (dynamics::mass_matrix(&model, &(q + dq * eps)) - dynamics::mass_matrix(&model, &(q - dq * eps))) / (2.0 * eps);
-        assert!(rel_mat(&ddot_fd, &ddot) < 1e-6, "dD/dt analytic vs finite difference: {:e}", rel_mat(&ddot_fd, &ddot));
-        for h in [dynamics::coriolis_matrix(&model, &q, &dq), lagrange::coriolis_matrix(&model, &q, &dq)] {
+        assert!(
+            rel_mat(&ddot_fd, &ddot) < 1e-6,
+            "dD/dt analytic vs finite difference: {:e}",
+            rel_mat(&ddot_fd, &ddot)
+        );
+        for h in [
+            dynamics::coriolis_matrix(&model, &q, &dq),
+            lagrange::coriolis_matrix(&model, &q, &dq),
+        ] {
             let n = ddot - 2.0 * h;
             let scale = ddot.abs().max() + 2.0 * h.abs().max();
             let asym = (n + n.transpose()).abs().max() / scale;

@@ -67,6 +67,12 @@ impl Placements {
             com[i] = o + r * l.com;
             inertia[i] = r * l.inertia_com * r.transpose();
         }
-        Placements { rot, origin, axis, com, inertia }
+        Placements {
+            rot,
+            origin,
+            axis,
+            com,
+            inertia,
+        }
     }
 }
