@@ -22,7 +22,8 @@
 //! So with q2 fixed there are up to 2 x 2 x 2 = 8 branches (q1, wrist flip q6, elbow q4);
 //! the paper counts the four with `w` in front of the base. At the wrist singularity
 //! (`s6 = 0`, joint 7 parallel to joints 2..5) only `th - q7` or `th + q7` is defined: q7 is
-//! then set to 0. If `w` lies on the Z0 axis, q1 is free: 0 and pi are returned.
+//! then the first of 0, 5, 10, ... deg for which the arm triangle closes (one member of the
+//! family). If `w` lies on the Z0 axis, q1 is free: 0 and pi are returned.
 //!
 //! All angles are wrapped to (-pi, pi]. No allocation except the returned `Vec`.
 
@@ -38,6 +39,8 @@ const WRIST_SINGULAR: f64 = 1e-12;
 const SHOULDER_SINGULAR_M: f64 = 1e-12;
 /// Tolerance (rad) on the joint limits in [`select`] (accepts rounding at a boundary).
 const LIMIT_TOL: f64 = 1e-12;
+/// Number of q7 candidates tried at the wrist singularity.
+const WRIST_SINGULAR_SAMPLES: usize = 72;
 /// Number of q2 samples of the scan in [`solve_redundant`].
 pub const Q2_SCAN_POINTS: usize = 141;
 
@@ -97,6 +100,73 @@ impl Geometry {
     }
 }
 
+/// One wrist solution (q1, q6 fixed) on the way to the elbow branches.
+struct Arm<'a> {
+    g: &'a Geometry,
+    /// Wrist point, origin of {6} (m).
+    w: Vec3,
+    n: Vec3,
+    o: Vec3,
+    /// Radial unit vector of the arm plane.
+    r: Vec3,
+    q1: f64,
+    q2: f64,
+    q6: f64,
+}
+
+impl Arm<'_> {
+    /// Steps 4 and 5 for a given q7: push the elbow branches into `out`, or report why the arm
+    /// triangle does not close, as (distance joint 3 - joint 5 (m), q1 (rad), too far).
+    fn elbow_branches(
+        &self,
+        q7: f64,
+        out: &mut Vec<Vec7>,
+    ) -> Result<Result<(), (f64, f64, bool)>, ModelError> {
+        let (g, r, k) = (self.g, self.r, Vec3::z());
+        let (q1, q2, q6) = (self.q1, self.q2, self.q6);
+        let (s2, c2) = q2.sin_cos();
+        let (s7, c7) = q7.sin_cos();
+        // Step 4: th = q2345 from -y5 = s7 n + c7 o.
+        let my5 = self.n * s7 + self.o * c7;
+        let th = my5.dot(&r).atan2(my5.dot(&k));
+        let (sth, cth) = th.sin_cos();
+        let x5 = r * cth - k * sth;
+        let y5 = -(r * sth) - k * cth;
+        // Step 5: planar two-link problem between o3 and o5.
+        let o5 = self.w - x5 * g.a5 + y5 * g.d6;
+        let o3 = r * (g.a1 + g.a2 * c2) + k * (g.d1 - g.a2 * s2);
+        let dv = o5 - o3;
+        let (dr, dy) = (dv.dot(&r), -dv.dot(&k));
+        let rho = dr.hypot(dy);
+        let (a3, a4) = (g.a3, g.a4);
+        let far = a3 + a4 - rho; // >= 0 if reachable
+        let near = rho - (a3 - a4).abs(); // >= 0 if reachable
+        if far < -REACH_TOL_M || near < -REACH_TOL_M {
+            return Ok(Err((rho, q1, far < 0.0)));
+        }
+        // Law of cosines, factored for accuracy near the stretched and folded elbow.
+        let c4 = ((rho * rho - a3 * a3 - a4 * a4) / (2.0 * a3 * a4)).clamp(-1.0, 1.0);
+        let prod = far.max(0.0) * (a3 + a4 + rho) * near.max(0.0) * (rho + (a3 - a4).abs());
+        let s4_abs = prod.sqrt() / (2.0 * a3 * a4);
+        let signs4: &[f64] = if s4_abs > 0.0 { &[1.0, -1.0] } else { &[1.0] };
+        for &sg4 in signs4 {
+            let s4 = sg4 * s4_abs;
+            let q4 = s4.atan2(c4);
+            let q23 = dy.atan2(dr) - (a4 * s4).atan2(a3 + a4 * c4);
+            let q3 = q23 - q2;
+            let q5 = th - q23 - q4;
+            let q = Vec7::from([q1, q2, q3, q4, q5, q6, q7].map(wrap_angle));
+            if !q.iter().all(|x| x.is_finite()) {
+                return Err(ModelError::NonFinite {
+                    what: "ik: solution branch",
+                });
+            }
+            out.push(q);
+        }
+        Ok(Ok(()))
+    }
+}
+
 /// Every solution branch for a tool pose with q2 given (rad). Branches may lie outside the
 /// joint limits; see [`select`]. Errors: `NonFinite` (target or q2), `Unreachable` (no branch
 /// closes the arm triangle), `InvalidParameter` (D-H table without the structure of Table 1).
@@ -140,14 +210,12 @@ pub fn solve_all_into(
     } else {
         w.y.atan2(w.x)
     };
-    let (s2, c2) = q2.sin_cos();
     let mut worst_reach: Option<(f64, f64, bool)> = None; // (rho (m), q1 (rad), too far)
 
     for q1 in [q1_base, q1_base + PI] {
         let (s1, c1) = q1.sin_cos();
         let r = Vec3::new(c1, s1, 0.0);
         let z5 = Vec3::new(-s1, c1, 0.0);
-        let k = Vec3::z();
 
         // Step 2: q6 from the approach vector.
         let c6 = -a.dot(&z5);
@@ -157,61 +225,34 @@ pub fn solve_all_into(
         for &sg6 in signs6 {
             let s6 = sg6 * s6_abs;
             let q6 = s6.atan2(c6);
-            // Step 3: q7 (the factor 1/s6 only contributes its sign).
-            let q7 = if wrist_singular {
-                0.0
-            } else {
-                (-sg6 * o.dot(&z5)).atan2(sg6 * n.dot(&z5))
+            let arm = Arm {
+                g: &g,
+                w,
+                n,
+                o,
+                r,
+                q1,
+                q2,
+                q6,
             };
-            let (s7, c7) = q7.sin_cos();
-            // Step 4: th = q2345 from -y5 = s7 n + c7 o.
-            let my5 = n * s7 + o * c7;
-            let th = my5.dot(&r).atan2(my5.dot(&k));
-            let (sth, cth) = th.sin_cos();
-            let x5 = r * cth - k * sth;
-            let y5 = -(r * sth) - k * cth;
-            // Step 5: planar two-link problem between o3 and o5.
-            let o5 = w - x5 * g.a5 + y5 * g.d6;
-            let o3 = r * (g.a1 + g.a2 * c2) + k * (g.d1 - g.a2 * s2);
-            let dv = o5 - o3;
-            let (dr, dy) = (dv.dot(&r), -dv.dot(&k));
-            let rho = dr.hypot(dy);
-            let (a3, a4) = (g.a3, g.a4);
-            let far = a3 + a4 - rho; // >= 0 if reachable
-            let near = rho - (a3 - a4).abs(); // >= 0 if reachable
-            if far < -REACH_TOL_M || near < -REACH_TOL_M {
-                // Keep the numbers only; the message is formatted once, if no branch exists.
-                if worst_reach.is_none() {
-                    worst_reach = Some((rho, q1, far < 0.0));
+            if !wrist_singular {
+                // Step 3: q7 (the factor 1/s6 only contributes its sign).
+                let q7 = (-sg6 * o.dot(&z5)).atan2(sg6 * n.dot(&z5));
+                if let Err(fail) = arm.elbow_branches(q7, out)? {
+                    worst_reach.get_or_insert(fail);
                 }
-                continue;
-            }
-            // Law of cosines, factored for accuracy near the stretched and folded elbow.
-            let c4 = ((rho * rho - a3 * a3 - a4 * a4) / (2.0 * a3 * a4)).clamp(-1.0, 1.0);
-            let prod = far.max(0.0) * (a3 + a4 + rho) * near.max(0.0) * (rho + (a3 - a4).abs());
-            let s4_abs = prod.sqrt() / (2.0 * a3 * a4);
-            let signs4: &[f64] = if s4_abs > 0.0 { &[1.0, -1.0] } else { &[1.0] };
-            for &sg4 in signs4 {
-                let s4 = sg4 * s4_abs;
-                let q4 = s4.atan2(c4);
-                let q23 = dy.atan2(dr) - (a4 * s4).atan2(a3 + a4 * c4);
-                let q3 = q23 - q2;
-                let q5 = th - q23 - q4;
-                let q = Vec7::from([
-                    wrap_angle(q1),
-                    wrap_angle(q2),
-                    wrap_angle(q3),
-                    wrap_angle(q4),
-                    wrap_angle(q5),
-                    wrap_angle(q6),
-                    wrap_angle(q7),
-                ]);
-                if !q.iter().all(|x| x.is_finite()) {
-                    return Err(ModelError::NonFinite {
-                        what: "ik: solution branch",
-                    });
+            } else {
+                // Only th -+ q7 is defined: the first q7 of 0, 5 deg, 10 deg... that closes
+                // the arm triangle (q7 = 0 if it does).
+                for j in 0..WRIST_SINGULAR_SAMPLES {
+                    let q7 = 2.0 * PI * j as f64 / WRIST_SINGULAR_SAMPLES as f64;
+                    match arm.elbow_branches(q7, out)? {
+                        Ok(()) => break,
+                        Err(fail) => {
+                            worst_reach.get_or_insert(fail);
+                        }
+                    }
                 }
-                out.push(q);
             }
         }
     }
@@ -219,12 +260,12 @@ pub fn solve_all_into(
         let (a3, a4) = (g.a3, g.a4);
         let reason = match worst_reach {
             Some((rho, q1, true)) => format!(
-                "wrist centre {rho:.4} m from joint 3 (q1 = {q1:.4} rad, q2 = {q2:.4} rad), \
+                "joint 5 origin {rho:.4} m from joint 3 (q1 = {q1:.4} rad, q2 = {q2:.4} rad), \
                  more than a3 + a4 = {:.4} m",
                 a3 + a4
             ),
             Some((rho, q1, false)) => format!(
-                "wrist centre {rho:.4} m from joint 3 (q1 = {q1:.4} rad, q2 = {q2:.4} rad), \
+                "joint 5 origin {rho:.4} m from joint 3 (q1 = {q1:.4} rad, q2 = {q2:.4} rad), \
                  less than |a3 - a4| = {:.4} m",
                 (a3 - a4).abs()
             ),

@@ -396,3 +396,66 @@ fn jacobian_checked_agrees_with_svd_threshold() {
         }
     }
 }
+
+fn assert_branches_reproduce(m: &Model, q: &Vec7, what: &str) -> usize {
+    let target = tool_pose(m, q);
+    let branches = ik::solve_all(m, &target, q[1]).unwrap_or_else(|e| panic!("{what}: {e}"));
+    for b in &branches {
+        let (dp, dr) = pose_error(m, b, &target);
+        assert!(
+            dp < 1e-9 && dr < 1e-9,
+            "{what}: branch {b:?} misses by {dp:e} m {dr:e} rad"
+        );
+    }
+    branches.len()
+}
+
+#[test]
+fn ik_degenerate_configurations_still_reproduce_the_pose() {
+    let m = Model::paper();
+    let base = paper_waypoints()[2];
+    // wrist singularity s6 = 0 (q7 is set to 0, only th - q7 is defined)
+    for q6 in [0.0, core::f64::consts::PI] {
+        let mut q = base;
+        q[5] = q6;
+        q[6] = 0.7;
+        assert_branches_reproduce(&m, &q, "wrist singular");
+    }
+    // stretched and folded elbow s4 = 0: a single elbow branch
+    for q4 in [0.0, core::f64::consts::PI] {
+        let mut q = base;
+        q[3] = q4;
+        let n = assert_branches_reproduce(&m, &q, "elbow singular");
+        assert!(n >= 1);
+    }
+    // shoulder singularity: wrist centre (origin of {6}) on the Z0 axis, q1 free
+    let mut q = Vec7::from([0.0, -1.2217, 2.6, 1.6, 0.0, 1.7, 0.3]);
+    let x6 = |q5: f64, q: &Vec7| {
+        let mut qq = *q;
+        qq[4] = q5;
+        kinematics::frames(&m, &qq)[5].translation.vector.x
+    };
+    let (mut lo, mut hi) = (-3.1, 3.1);
+    let mut found = false;
+    for k in 0..62 {
+        let (a, b) = (-3.1 + 0.1 * k as f64, -3.0 + 0.1 * k as f64);
+        if x6(a, &q).signum() != x6(b, &q).signum() {
+            (lo, hi) = (a, b);
+            found = true;
+            break;
+        }
+    }
+    assert!(found, "no q5 puts the wrist centre on Z0");
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if x6(mid, &q).signum() == x6(lo, &q).signum() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    q[4] = 0.5 * (lo + hi);
+    let w = kinematics::frames(&m, &q)[5].translation.vector;
+    assert!(w.x.hypot(w.y) < 1e-12, "wrist centre {w:?}");
+    assert_branches_reproduce(&m, &q, "shoulder singular");
+}
