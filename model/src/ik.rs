@@ -20,7 +20,7 @@
 //!    two-link problem `o_5 - o_3 = a3 x(q23) + a4 x(q234)` gives `q4 = +-acos(...)` and q23.
 //!
 //! So with q2 fixed there are up to 2 x 2 x 2 = 8 branches (q1, wrist flip q6, elbow q4);
-//! the paper counts the four with `w` in front of the base. At the wrist singularity
+//! the paper reports four. At the wrist singularity
 //! (`s6 = 0`, joint 7 parallel to joints 2..5) only `th - q7` or `th + q7` is defined: q7 is
 //! then the first of 0, 5, 10, ... deg for which the arm triangle closes (one member of the
 //! family). If `w` lies on the Z0 axis, q1 is free: 0 and pi are returned.

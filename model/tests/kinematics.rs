@@ -459,3 +459,19 @@ fn ik_degenerate_configurations_still_reproduce_the_pose() {
     assert!(w.x.hypot(w.y) < 1e-12, "wrist centre {w:?}");
     assert_branches_reproduce(&m, &q, "shoulder singular");
 }
+
+#[test]
+fn ik_of_table3_pose1_gives_table5_column1() {
+    // Table 3, waypoint 1: position (mm) and (alpha, beta, delta) (deg), q2 from Table 5.
+    let m = Model::paper();
+    let d = |x: f64| x.to_radians();
+    let target = Iso3::from_parts(
+        Translation3::new(3.94213, 0.13197, 0.211427),
+        kinematics::rotation_from_paper_angles(d(-96.933), d(-145.6), d(-167.85)),
+    );
+    let want = paper_waypoints()[0];
+    let q = ik::solve(&m, &target, want[1], &want).unwrap();
+    let err = max_wrapped_diff(&q, &want);
+    eprintln!("IK of Table 3 pose 1: {q:?}, max deviation from Table 5 {err:e} rad");
+    assert!(err < 1e-3, "{q:?} vs {want:?}: {err:e} rad");
+}
