@@ -3,9 +3,10 @@
 //! internal states advance over a communication step with the inputs held).
 //!
 //! Control laws (all in torque units, N m, before saturation):
-//! - afsmc (Eq. 41): `T = D ddq_r + H dq_r + G + F_hat + F_fuzzy + F_RL`, F_RL of Eq. 40;
+//! - afsmc (Eq. 41): `T = D ddq_r + H dq_r + G + F_hat + F_fuzzy + F_RL`, `F_RL = D rl(s)` with
+//!   rl the fast reaching law of Eq. 40 in acceleration units (rad/s^2);
 //! - afsmc_nofuzzy: the same without F_fuzzy;
-//! - smc_exp: `T = D ddq_r + H dq_r + G + F_hat + F_exp`, `F_exp = -k_sw sat(s/phi) - k s`;
+//! - smc_exp: `T = D ddq_r + H dq_r + G + F_hat + D rl_exp(s)`, `rl_exp = -k_sw sat(s/phi) - k s`;
 //! - tsmc_leso: see [`crate::tsmc_leso`].
 //! with D = D(q), H = H(q, dq), G = G(q) of the controller's own (nominal) model, then
 //! `tau = clamp(T, -tau_max, tau_max)` (Eq. 41 with the torque limits of Sec. 5.3). The observer
@@ -49,7 +50,7 @@ pub struct ControlOutputs {
     pub f_obs: Vec7,
     /// Fuzzy compensation F_fuzzy (N m), zero unless afsmc. Eq. 37
     pub f_fuzzy: Vec7,
-    /// Reaching-law torque (N m). Eq. 40
+    /// Reaching-law torque F_RL = D rl(s) (N m). Eq. 40
     pub f_rl: Vec7,
 }
 
@@ -170,6 +171,9 @@ impl Controller {
                         fast_reaching(&gains, sl.s[i]) // Eq. 40
                     };
                 }
+                // The reaching law prescribes ds/dt (Eq. 40, rad/s^2): its torque is D times it,
+                // so that ds/dt = rl(s) holds joint by joint despite the coupling of D.
+                f_rl = d * f_rl;
                 d * sl.ddq_r + hm * sl.dq_r + g + f_obs + f_fuzzy + f_rl // Eq. 41
             }
             Method::TsmcLeso => {
@@ -237,10 +241,15 @@ impl Controller {
         let p = &self.params;
         match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
-                observer::step(&mut self.obs, &p.eps, &p.gamma, &ev.sl.s, &ev.a_nom, &ev.sl.ddq_r, h);
+                observer::step(&mut self.obs, &p.eps, &p.eps_layer, &p.gamma, &ev.sl.s, &ev.a_nom, &ev.sl.ddq_r, h);
                 if p.method == Method::Afsmc {
                     let rate = fuzzy::weight_rate(&self.sets, &p.fuzzy_rho, &ev.sl.s, dq); // Eq. 37
                     for i in 0..N {
+                        // Anti-windup: no adaptation while the joint's torque is saturated
+                        // (the fuzzy term cannot act there, it would only wind up).
+                        if ev.out.tau_unsat[i].abs() > p.tau_max[i] {
+                            continue;
+                        }
                         for l in 0..NSETS {
                             self.eta[i][l] += h * rate[i][l];
                         }
@@ -248,7 +257,7 @@ impl Controller {
                 }
             }
             Method::TsmcLeso => {
-                tsmc_leso::leso_step(&mut self.leso, &p.leso_omega, q, &ev.a_nom, h, p.leso_substeps);
+                tsmc_leso::leso_step(&mut self.leso, &p.leso_omega, q, dq, &ev.a_nom, h, p.leso_substeps);
             }
         }
         Ok(())

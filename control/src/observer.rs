@@ -14,8 +14,18 @@
 //! Sampled implementation (controller step h, inputs held): sigma, u, a_nom and ddq_r are taken
 //! at the start of the step; z advances by explicit Euler, u_eq by the exact solution of Eq. 35
 //! for a held u: `u_eq <- u_eq + (1 - exp(-h/gamma)) (u - u_eq)`.
+//!
+//! Chattering of the injection under sampling: with the pure sign, sigma cannot stay at zero
+//! between samples; u flips every step (period-2 limit cycle) and the filtered u_eq keeps a
+//! ripple of about eps h / (2 gamma), which D(q) turns into an alternating torque (about
+//! +-100 N m on joint 1 for eps = 3 rad/s^2, h = 1 ms, gamma = 20 ms) and which biases any
+//! figure sampled every 10 ms. The boundary layer `layer` (rad/s) replaces sign(sigma) by
+//! sat(sigma/layer): inside the layer the injection is linear, `u = -(eps/layer) sigma`, a
+//! discrete loop `sigma_(k+1) = (1 - h eps/layer) sigma_k - h f` that converges without a limit
+//! cycle for `h eps / layer < 2` and still has u_eq = f at equilibrium (no bias); outside it is
+//! the finite-time sign injection of Eq. 34. Default layer = 2 eps h for h = 1 ms.
 
-use crate::reaching_law::sign;
+use crate::reaching_law::{sat, sign};
 use hydroarm_model::{Vec7, N};
 
 /// Observer state: z (rad/s) and u_eq (rad/s^2), one entry per joint.
@@ -31,10 +41,18 @@ pub fn sigma(s: &Vec7, st: &ObserverState) -> Vec7 {
     s + st.z
 }
 
-/// Injection u = -eps sign(sigma) (rad/s^2). Eq. 34
+/// Injection u = -eps sign(sigma) (rad/s^2), Eq. 34; with a boundary layer `layer_i > 0`
+/// (rad/s) sign is replaced by sat(sigma / layer) (discrete-time quasi-sliding mode, see the
+/// module docs); `layer_i = 0` is the pure sign of Eq. 34.
 #[inline]
-pub fn injection(eps: &Vec7, sigma: &Vec7) -> Vec7 {
-    Vec7::from_fn(|i, _| -eps[i] * sign(sigma[i]))
+pub fn injection(eps: &Vec7, layer: &Vec7, sigma: &Vec7) -> Vec7 {
+    Vec7::from_fn(|i, _| {
+        if layer[i] > 0.0 {
+            -eps[i] * sat(sigma[i] / layer[i])
+        } else {
+            -eps[i] * sign(sigma[i])
+        }
+    })
 }
 
 /// Disturbance estimate F_hat = D u_eq (N m). Eq. 36
@@ -46,8 +64,8 @@ pub fn estimate(d: &hydroarm_model::Mat7, st: &ObserverState) -> Vec7 {
 /// Advance the observer over one held step of `h` seconds, given the sliding variable s, the
 /// nominal acceleration a_nom and the reference acceleration ddq_r at the start of the step.
 #[inline]
-pub fn step(st: &mut ObserverState, eps: &Vec7, gamma: &Vec7, s: &Vec7, a_nom: &Vec7, ddq_r: &Vec7, h: f64) {
-    let u = injection(eps, &sigma(s, st));
+pub fn step(st: &mut ObserverState, eps: &Vec7, layer: &Vec7, gamma: &Vec7, s: &Vec7, a_nom: &Vec7, ddq_r: &Vec7, h: f64) {
+    let u = injection(eps, layer, &sigma(s, st));
     st.z += (u - (a_nom - ddq_r)) * h; // Eq. 33
     for i in 0..N {
         let alpha = 1.0 - (-h / gamma[i]).exp();
@@ -64,6 +82,7 @@ mod tests {
     fn equivalent_control_recovers_constant_disturbance() {
         let f = Vec7::from([0.5, -1.0, 2.0, -2.5, 0.1, -0.1, 0.0]);
         let eps = Vec7::repeat(3.0);
+        let layer = Vec7::zeros();
         let gamma = Vec7::repeat(0.02);
         let mut st = ObserverState::default();
         let mut s = Vec7::zeros();
@@ -73,10 +92,32 @@ mod tests {
         for _ in 0..1000 {
             let s0 = s;
             s += (a_nom - ddq_r - f) * h; // exact for held inputs
-            step(&mut st, &eps, &gamma, &s0, &a_nom, &ddq_r, h);
+            step(&mut st, &eps, &layer, &gamma, &s0, &a_nom, &ddq_r, h);
         }
         // Ripple of the filtered injection is about eps h / gamma.
         assert!((st.u_eq - f).abs().max() < 0.1, "u_eq {:?}", st.u_eq);
         assert!(sigma(&s, &st).abs().max() < 2.0 * 3.0 * h);
+    }
+}
+
+#[cfg(test)]
+mod layer_tests {
+    use super::*;
+
+    /// With the boundary layer the estimate converges without the period-2 ripple.
+    #[test]
+    fn boundary_layer_removes_ripple() {
+        let f = Vec7::from([0.5, -1.0, 2.0, -2.5, 0.1, -0.1, 0.0]);
+        let (eps, gamma, h) = (Vec7::repeat(3.0), Vec7::repeat(0.02), 1e-3);
+        let layer = eps * (2.0 * h);
+        let mut st = ObserverState::default();
+        let mut s = Vec7::zeros();
+        let z = Vec7::zeros();
+        for _ in 0..1000 {
+            let s0 = s;
+            s -= f * h;
+            step(&mut st, &eps, &layer, &gamma, &s0, &z, &z, h);
+        }
+        assert!((st.u_eq - f).abs().max() < 1e-6, "u_eq {:?}", st.u_eq);
     }
 }

@@ -5,6 +5,9 @@ use crate::fuzzy::{FuzzySets, NSETS};
 use crate::method::Method;
 use hydroarm_model::{dynamics, Model, ModelError, Vec7, N};
 
+/// Default observer injection gain (rad/s^2).
+pub const EPS_DEFAULT: f64 = 3.0;
+
 /// Every parameter of the controller. Plain data: the FMU maps each field to FMI parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerParams {
@@ -12,7 +15,9 @@ pub struct ControllerParams {
     pub method: Method,
     /// Diagonal of C in s = de + C e (1/s). Eq. 31
     pub c: Vec7,
-    /// Fast reaching law Eq. 40, torque units: k1 > k2 (N m / (rad/s)^lambda), k3 (N m s/rad).
+    /// Fast reaching law Eq. 40 in acceleration units (its torque is D(q) times it):
+    /// k1 > k2 (rad/s^2 per (rad/s)^lambda), k3 (1/s). Defaults 5, 2, 20, i.e. 5 D_ii, 2 D_ii,
+    /// 20 D_ii on the diagonal in torque units (SPEC.md).
     pub k1: Vec7,
     pub k2: Vec7,
     pub k3: Vec7,
@@ -23,6 +28,9 @@ pub struct ControllerParams {
     pub mu2: Vec7,
     /// Observer injection gain eps (rad/s^2), u = -eps sign(sigma). Eq. 34
     pub eps: Vec7,
+    /// Observer boundary layer (rad/s): sign(sigma) -> sat(sigma/layer); 0 = pure sign.
+    /// Default 2 eps h with h = 1 ms (see [`crate::observer`]).
+    pub eps_layer: Vec7,
     /// Observer low-pass time constant gamma (s). Eq. 35
     pub gamma: Vec7,
     /// Fuzzy set centres (rad/s) per joint. Eq. 39
@@ -33,8 +41,8 @@ pub struct ControllerParams {
     /// rad/s, so rho in rad/(N m)). Default 0.05 / D_ii (adaptation rate scaled by inertia).
     /// Eq. 37
     pub fuzzy_rho: Vec7,
-    /// Traditional SMC (smc_exp): `F_RL = -k_sw sat(s/phi) - k s`; k_sw (N m), k (N m s/rad),
-    /// boundary layer phi (rad/s).
+    /// Traditional SMC (smc_exp): `ds/dt = -k_sw sat(s/phi) - k s`, torque D(q) times it;
+    /// k_sw (rad/s^2), k (1/s), boundary layer phi (rad/s).
     pub exp_k_sw: Vec7,
     pub exp_k: Vec7,
     pub exp_phi: Vec7,
@@ -57,9 +65,8 @@ pub struct ControllerParams {
 }
 
 impl ControllerParams {
-    /// Defaults for `method`: SPEC.md's gains with the inertia scaling computed from D(q) at
-    /// `q_ref` (waypoint 1 for the paper's trajectory): k1 = 5 D_ii, k2 = 2 D_ii, k3 = 20 D_ii,
-    /// and the other gains as documented in control/README.md.
+    /// Defaults for `method` (control/README.md): SPEC.md's gains; D(q_ref) (waypoint 1 for
+    /// the paper's trajectory) scales the fuzzy adaptation rate per joint.
     pub fn defaults(model: &Model, q_ref: &Vec7, method: Method) -> Result<Self, ModelError> {
         if q_ref.iter().any(|x| !x.is_finite()) {
             return Err(ModelError::NonFinite { what: "q_ref" });
@@ -72,20 +79,21 @@ impl ControllerParams {
         Ok(ControllerParams {
             method,
             c: Vec7::repeat(20.0),
-            k1: d * 5.0,
-            k2: d * 2.0,
-            k3: d * 20.0,
+            k1: Vec7::repeat(5.0),
+            k2: Vec7::repeat(2.0),
+            k3: Vec7::repeat(20.0),
             lambda1: Vec7::repeat(1.5),
             mu1: Vec7::repeat(1.2),
             lambda2: Vec7::repeat(0.5),
             mu2: Vec7::repeat(0.8),
-            eps: Vec7::repeat(3.0),
+            eps: Vec7::repeat(EPS_DEFAULT),
+            eps_layer: Vec7::repeat(2.0 * EPS_DEFAULT * 1e-3),
             gamma: Vec7::repeat(0.02),
             fuzzy_centres: [sets.centres; N],
             fuzzy_width: Vec7::repeat(sets.width),
             fuzzy_rho: d.map(|x| 0.05 / x),
-            exp_k_sw: d * 5.0,
-            exp_k: d * 20.0,
+            exp_k_sw: Vec7::repeat(5.0),
+            exp_k: Vec7::repeat(20.0),
             exp_phi: Vec7::repeat(0.5),
             tsmc_a: Vec7::repeat(1.0),
             tsmc_p: Vec7::repeat(2.0),
@@ -114,7 +122,8 @@ impl ControllerParams {
 
     /// Check every constraint stated in the field docs (finite, signs, exponent orderings).
     pub fn validate(&self) -> Result<(), ModelError> {
-        let all: [(&str, &Vec7); 24] = [
+        let all: [(&str, &Vec7); 25] = [
+            ("eps_layer", &self.eps_layer),
             ("c", &self.c),
             ("k1", &self.k1),
             ("k2", &self.k2),

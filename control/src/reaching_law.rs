@@ -1,14 +1,13 @@
-//! Reaching laws, in torque units (N m): the fast reaching law of Eq. 40 used by the proposed
-//! method (Eq. 41, term `F_RL`), and the exponential reaching law with a saturation function
-//! used by the traditional SMC of Sec. 5.3 (Ref. [22]).
+//! Reaching laws: the prescribed ds/dt (rad/s^2) as a function of s (rad/s). The fast reaching
+//! law of Eq. 40 (proposed method, Eq. 41 term `F_RL = D rl(s)`), and the exponential reaching
+//! law with a saturation function of the traditional SMC of Sec. 5.3 (Ref. [22]).
 //!
-//! Sign convention: the returned torque is added to the control torque, so with
-//! `D ds/dt = ... + F_RL` it drives s to zero, i.e. `F_RL = -(k1 |s|^a + k2 |s|^b) sign(s) - k3 s`.
+//! Sign convention: `rl = -(k1 |s|^a + k2 |s|^b) sign(s) - k3 s` drives s to zero.
 
 /// Parameters of the fast reaching law of one joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FastReachingGains {
-    /// k1 > k2 > 0 (N m per (rad/s)^lambda), k3 > 0 (N m s/rad).
+    /// k1 > k2 > 0 (rad/s^2 per (rad/s)^lambda), k3 > 0 (1/s).
     pub k1: f64,
     pub k2: f64,
     pub k3: f64,
@@ -20,8 +19,7 @@ pub struct FastReachingGains {
     pub mu2: f64,
 }
 
-/// Fast reaching law of one joint (N m), Eq. 40 multiplied by the inertia scaling already folded
-/// into k1..k3:
+/// Fast reaching law of one joint (rad/s^2), Eq. 40:
 /// `rl = -k1 |s|^l1 sign(s) - k2 |s|^m1 sign(s) - k3 s` for |s| >= 1 (rad/s),
 /// `rl = -k1 |s|^l2 sign(s) - k2 |s|^m2 sign(s) - k3 s` for |s| < 1. Eq. 40
 /// Continuous (both branches give -(k1 + k2 + k3) sign(s) at |s| = 1) and zero at s = 0.
@@ -32,7 +30,7 @@ pub fn fast_reaching(g: &FastReachingGains, s: f64) -> f64 {
     -(g.k1 * a.powf(l) + g.k2 * a.powf(m)) * sign(s) - g.k3 * s // Eq. 40
 }
 
-/// Exponential reaching law with saturation (N m): `rl = -k_sw sat(s / phi) - k s`, where
+/// Exponential reaching law with saturation (rad/s^2): `rl = -k_sw sat(s / phi) - k s`, where
 /// `sat(x) = clamp(x, -1, 1)` replaces sign (Ref. [22]); phi (rad/s) is the boundary layer.
 #[inline]
 pub fn exponential_saturated(k_sw: f64, k: f64, phi: f64, s: f64) -> f64 {
@@ -104,7 +102,7 @@ mod tests {
         assert!((r - expect).abs() < 1e-12);
         // Faster than the double power law with the same k1, k2 on both sides of |s| = 1.
         // (double power law: k1 |s|^1.5 + k2 |s|^0.5, Ref. [20]).
-        for &s in &[0.01, 0.3, 0.99, 1.5, 10.0] {
+        for &s in &[0.01f64, 0.3, 0.99, 1.5, 10.0] {
             let double_power = 5.0 * s.powf(1.5) + 2.0 * s.powf(0.5);
             assert!(-fast_reaching(&g, s) > double_power, "s = {s}");
         }

@@ -52,14 +52,17 @@ pub struct LesoState {
     pub x3: Vec7,
 }
 
-/// Advance the LESO over `h` seconds with q and a_nom held, `substeps` explicit Euler steps.
+/// Advance the LESO over `h` seconds, `substeps` explicit Euler steps, with a_nom held and the
+/// position measurement extrapolated inside the step from the sampled (q, dq):
+/// `q(t + tau) ~ q + dq tau` (removes most of the bias a held q gives the estimate).
 #[inline]
-pub fn leso_step(st: &mut LesoState, omega: &Vec7, q: &Vec7, a_nom: &Vec7, h: f64, substeps: usize) {
+pub fn leso_step(st: &mut LesoState, omega: &Vec7, q: &Vec7, dq: &Vec7, a_nom: &Vec7, h: f64, substeps: usize) {
     let dt = h / substeps as f64;
-    for _ in 0..substeps {
+    for k in 0..substeps {
+        let tau = k as f64 * dt;
         for i in 0..N {
             let w = omega[i];
-            let eo = q[i] - st.x1[i];
+            let eo = q[i] + dq[i] * tau - st.x1[i];
             let d1 = st.x2[i] + 3.0 * w * eo;
             let d2 = st.x3[i] + a_nom[i] + 3.0 * w * w * eo;
             let d3 = w * w * w * eo;
@@ -95,10 +98,10 @@ mod tests {
         let h = 1e-3;
         for _ in 0..500 {
             let acc = a_nom + d;
-            let q0 = q;
+            let (q0, dq0) = (q, dq);
             q += dq * h + acc * (0.5 * h * h);
             dq += acc * h;
-            leso_step(&mut st, &omega, &q0, &a_nom, h, 10);
+            leso_step(&mut st, &omega, &q0, &dq0, &a_nom, h, 10);
         }
         assert!((st.x3 - d).abs().max() < 1e-2, "x3 {:?}", st.x3);
     }
