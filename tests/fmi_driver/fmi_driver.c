@@ -1,0 +1,1135 @@
+/* fmi_driver: drives a packaged FMI 2.0 Co-Simulation binary through its real C ABI.
+ *
+ * Modes
+ *   fmi_driver matrix      key=value...   misuse matrix, one line per case:
+ *                                          "CASE <name> PASS|FAIL|SKIP <detail>"
+ *   fmi_driver concurrency key=value...   N instances in N threads vs one alone:
+ *                                          "CONCURRENCY PASS|FAIL <detail>"
+ * Small and dependency-free so that it runs under valgrind (memcheck) with zero errors.
+ * The FMI 2.0 C types below are declared here from the standard (FMI 2.0.x, sec. 2.1),
+ * the expected statuses follow the standard's state table (sec. 4.2.4) and issue 3.
+ * The keys are written by tests/python/fmu_info.py from the FMU's modelDescription.xml. */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+/* ---- FMI 2.0 types (platform "default") ---- */
+typedef void *fmi2Component;
+typedef void *fmi2ComponentEnvironment;
+typedef void *fmi2FMUstate;
+typedef unsigned int fmi2ValueReference;
+typedef double fmi2Real;
+typedef int fmi2Integer;
+typedef int fmi2Boolean;
+typedef char fmi2Char;
+typedef const fmi2Char *fmi2String;
+typedef char fmi2Byte;
+typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
+typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;
+typedef enum { fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime, fmi2Terminated } fmi2StatusKind;
+typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+typedef struct {
+    fmi2CallbackLogger logger;
+    void *(*allocateMemory)(size_t, size_t);
+    void (*freeMemory)(void *);
+    void (*stepFinished)(fmi2ComponentEnvironment, fmi2Status);
+    fmi2ComponentEnvironment componentEnvironment;
+} fmi2CallbackFunctions;
+
+/* ---- the binary's entry points ---- */
+static struct {
+    const char *(*GetTypesPlatform)(void);
+    const char *(*GetVersion)(void);
+    fmi2Status (*SetDebugLogging)(fmi2Component, fmi2Boolean, size_t, const fmi2String[]);
+    fmi2Component (*Instantiate)(fmi2String, fmi2Type, fmi2String, fmi2String, const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);
+    void (*FreeInstance)(fmi2Component);
+    fmi2Status (*SetupExperiment)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real);
+    fmi2Status (*EnterInitializationMode)(fmi2Component);
+    fmi2Status (*ExitInitializationMode)(fmi2Component);
+    fmi2Status (*Terminate)(fmi2Component);
+    fmi2Status (*Reset)(fmi2Component);
+    fmi2Status (*GetReal)(fmi2Component, const fmi2ValueReference[], size_t, fmi2Real[]);
+    fmi2Status (*GetInteger)(fmi2Component, const fmi2ValueReference[], size_t, fmi2Integer[]);
+    fmi2Status (*GetBoolean)(fmi2Component, const fmi2ValueReference[], size_t, fmi2Boolean[]);
+    fmi2Status (*GetString)(fmi2Component, const fmi2ValueReference[], size_t, fmi2String[]);
+    fmi2Status (*SetReal)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Real[]);
+    fmi2Status (*SetInteger)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Integer[]);
+    fmi2Status (*SetBoolean)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Boolean[]);
+    fmi2Status (*SetString)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2String[]);
+    fmi2Status (*GetFMUstate)(fmi2Component, fmi2FMUstate *);
+    fmi2Status (*SetFMUstate)(fmi2Component, fmi2FMUstate);
+    fmi2Status (*FreeFMUstate)(fmi2Component, fmi2FMUstate *);
+    fmi2Status (*SerializedFMUstateSize)(fmi2Component, fmi2FMUstate, size_t *);
+    fmi2Status (*SerializeFMUstate)(fmi2Component, fmi2FMUstate, fmi2Byte[], size_t);
+    fmi2Status (*DeSerializeFMUstate)(fmi2Component, const fmi2Byte[], size_t, fmi2FMUstate *);
+    fmi2Status (*DoStep)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
+    fmi2Status (*CancelStep)(fmi2Component);
+    fmi2Status (*GetRealStatus)(fmi2Component, const fmi2StatusKind, fmi2Real *);
+} F;
+
+static int load(const char *so) {
+    void *h = dlopen(so, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        fprintf(stderr, "dlopen %s: %s\n", so, dlerror());
+        return 0;
+    }
+#define SYM(n)                                                       \
+    do {                                                             \
+        *(void **)(&F.n) = dlsym(h, "fmi2" #n);                      \
+        if (!F.n) {                                                  \
+            fprintf(stderr, "missing symbol fmi2%s in %s\n", #n, so); \
+            return 0;                                                \
+        }                                                            \
+    } while (0)
+    SYM(GetTypesPlatform); SYM(GetVersion); SYM(SetDebugLogging); SYM(Instantiate);
+    SYM(FreeInstance); SYM(SetupExperiment); SYM(EnterInitializationMode);
+    SYM(ExitInitializationMode); SYM(Terminate); SYM(Reset); SYM(GetReal); SYM(GetInteger);
+    SYM(GetBoolean); SYM(GetString); SYM(SetReal); SYM(SetInteger); SYM(SetBoolean);
+    SYM(SetString); SYM(GetFMUstate); SYM(SetFMUstate); SYM(FreeFMUstate);
+    SYM(SerializedFMUstateSize); SYM(SerializeFMUstate); SYM(DeSerializeFMUstate);
+    SYM(DoStep); SYM(CancelStep); SYM(GetRealStatus);
+#undef SYM
+    /* the handle is kept open for the process' lifetime (no dlclose) */
+    return 1;
+}
+
+/* ---- configuration (key=value arguments) ---- */
+#define MAXV 512
+typedef struct { fmi2ValueReference v[MAXV]; size_t n; } VrList;
+static const char *cfg_so, *cfg_guid = "", *cfg_res = "";
+static int cfg_case_timeout = 30; /* s, per case */
+static int cfg_me = 0, cfg_can_state = 0, cfg_can_serialize = 0, cfg_steps = 50, cfg_threads = 8;
+static double cfg_h = 1e-3, cfg_start = 0.0, cfg_amp = 0.1;
+static VrList real_out, real_in, real_fixed, real_tunable, real_only, int_only, bool_only, str_only;
+static VrList int_in, bool_in, str_in;
+static fmi2ValueReference cfg_unknown = 4000000000u;
+static const char *cfg_categories[64];
+static size_t cfg_ncat = 0;
+static char cfg_cat_buf[4096];
+
+static void parse_list(VrList *l, const char *s) {
+    l->n = 0;
+    while (*s && l->n < MAXV) {
+        char *end;
+        unsigned long v = strtoul(s, &end, 10);
+        if (end == s) break;
+        l->v[l->n++] = (fmi2ValueReference)v;
+        s = (*end == ',') ? end + 1 : end;
+    }
+}
+
+static int parse_arg(const char *a) {
+    const char *eq = strchr(a, '=');
+    if (!eq) return 0;
+    size_t k = (size_t)(eq - a);
+    const char *v = eq + 1;
+#define KEY(name) (k == strlen(name) && strncmp(a, name, k) == 0)
+    if (KEY("so")) cfg_so = v;
+    else if (KEY("guid")) cfg_guid = v;
+    else if (KEY("res")) cfg_res = v;
+    else if (KEY("me")) cfg_me = atoi(v);
+    else if (KEY("can_state")) cfg_can_state = atoi(v);
+    else if (KEY("can_serialize")) cfg_can_serialize = atoi(v);
+    else if (KEY("steps")) cfg_steps = atoi(v);
+    else if (KEY("threads")) cfg_threads = atoi(v);
+    else if (KEY("case_timeout")) cfg_case_timeout = atoi(v);
+    else if (KEY("h")) cfg_h = atof(v);
+    else if (KEY("start")) cfg_start = atof(v);
+    else if (KEY("amp")) cfg_amp = atof(v);
+    else if (KEY("unknown")) cfg_unknown = (fmi2ValueReference)strtoul(v, NULL, 10);
+    else if (KEY("real_out")) parse_list(&real_out, v);
+    else if (KEY("real_in")) parse_list(&real_in, v);
+    else if (KEY("real_fixed")) parse_list(&real_fixed, v);
+    else if (KEY("real_tunable")) parse_list(&real_tunable, v);
+    else if (KEY("real_only")) parse_list(&real_only, v);
+    else if (KEY("int_only")) parse_list(&int_only, v);
+    else if (KEY("bool_only")) parse_list(&bool_only, v);
+    else if (KEY("str_only")) parse_list(&str_only, v);
+    else if (KEY("int_in")) parse_list(&int_in, v);
+    else if (KEY("bool_in")) parse_list(&bool_in, v);
+    else if (KEY("str_in")) parse_list(&str_in, v);
+    else if (KEY("categories")) {
+        snprintf(cfg_cat_buf, sizeof cfg_cat_buf, "%s", v);
+        char *save = NULL;
+        for (char *t = strtok_r(cfg_cat_buf, ",", &save); t && cfg_ncat < 64; t = strtok_r(NULL, ",", &save))
+            cfg_categories[cfg_ncat++] = t;
+    } else return 0;
+#undef KEY
+    return 1;
+}
+
+/* ---- logger: counts messages per instance environment ---- */
+typedef struct {
+    int n_msgs;
+    int n_errors; /* messages with status >= fmi2Error */
+    char last[1024];
+} Env;
+static int g_unsafe_format = 0; /* messages whose format string is not "%s" and has a conversion */
+static char g_unsafe_example[256];
+
+static void logger(fmi2ComponentEnvironment e, fmi2String name, fmi2Status st, fmi2String cat, fmi2String msg, ...) {
+    (void)name; (void)cat;
+    Env *env = (Env *)e;
+    if (!msg) msg = "(null message)";
+    if (strcmp(msg, "%s") != 0) {
+        for (const char *p = msg; *p; p++) {
+            if (*p == '%') {
+                if (p[1] == '%') { p++; continue; }
+                __atomic_add_fetch(&g_unsafe_format, 1, __ATOMIC_SEQ_CST);
+                snprintf(g_unsafe_example, sizeof g_unsafe_example, "%s", msg);
+                break;
+            }
+        }
+    }
+    if (!env) return;
+    va_list ap;
+    va_start(ap, msg);
+    /* the format is the FMU's; a "%s" one is what issue 3 requires (checked above) */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+    vsnprintf(env->last, sizeof env->last, msg, ap);
+#pragma GCC diagnostic pop
+    va_end(ap);
+    env->n_msgs++;
+    if (st >= fmi2Error) env->n_errors++;
+}
+
+static void *alloc_mem(size_t n, size_t s) { return calloc(n ? n : 1, s ? s : 1); }
+static void free_mem(void *p) { free(p); }
+
+/* ---- case bookkeeping ---- */
+static char g_detail[1024];
+static int g_status; /* 0 pass, 1 fail, 2 skip */
+static int g_failures = 0;
+
+static void fail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static void fail(const char *fmt, ...) {
+    if (g_status == 1) return;
+    g_status = 1;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(g_detail, sizeof g_detail, fmt, ap);
+    va_end(ap);
+}
+#define CHECK(cond, ...)                \
+    do {                                \
+        if (!(cond)) {                  \
+            fail(__VA_ARGS__);          \
+            goto done;                  \
+        }                               \
+    } while (0)
+#define SKIP_IF(cond, why)              \
+    do {                                \
+        if (cond) {                     \
+            g_status = 2;               \
+            snprintf(g_detail, sizeof g_detail, "%s", why); \
+            goto done;                  \
+        }                               \
+    } while (0)
+
+static const char *st_name(int s) {
+    static const char *n[] = {"fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending"};
+    return (s >= 0 && s <= 5) ? n[s] : "fmi2Status(?)";
+}
+
+/* A call that must return `want`; a non-OK `want` must also log a message. */
+#define EXPECT(env, call, want)                                                              \
+    do {                                                                                     \
+        int _before = (env)->n_msgs;                                                         \
+        int _s = (int)(call);                                                                \
+        CHECK(_s == (want), "%s returned %s, the standard requires %s (last log: '%s')", #call, \
+              st_name(_s), st_name(want), (env)->last);                                      \
+        CHECK((want) == fmi2OK || (env)->n_msgs > _before, "%s returned %s but logged no message", \
+              #call, st_name(_s));                                                           \
+    } while (0)
+
+/* ---- helpers ---- */
+static fmi2CallbackFunctions callbacks_for(Env *env) {
+    fmi2CallbackFunctions cb = {logger, alloc_mem, free_mem, NULL, env};
+    return cb;
+}
+
+static fmi2Component inst_named(Env *env, fmi2CallbackFunctions *cb, const char *name, int logging) {
+    *cb = callbacks_for(env);
+    return F.Instantiate(name, fmi2CoSimulation, cfg_guid, cfg_res, cb, 0, logging);
+}
+
+/* every instance in the matrix keeps its callbacks alive beside it */
+typedef struct { fmi2Component c; fmi2CallbackFunctions cb; Env env; } Inst;
+
+static int make(Inst *I, int logging) {
+    memset(I, 0, sizeof *I);
+    I->c = inst_named(&I->env, &I->cb, "matrix", logging);
+    return I->c != NULL;
+}
+static int init(Inst *I) {
+    return F.SetupExperiment(I->c, 0, 0.0, cfg_start, 0, 0.0) == fmi2OK &&
+           F.EnterInitializationMode(I->c) == fmi2OK && F.ExitInitializationMode(I->c) == fmi2OK;
+}
+static void drop(Inst *I) {
+    if (I->c) F.FreeInstance(I->c);
+    I->c = NULL;
+}
+static int read_out(Inst *I, double *out) {
+    if (real_out.n == 0) return 1;
+    return F.GetReal(I->c, real_out.v, real_out.n, out) == fmi2OK;
+}
+static int same(const double *a, const double *b, size_t n) { return memcmp(a, b, n * sizeof(double)) == 0; }
+/* deterministic input pattern so that the inputs are exercised */
+static void set_inputs(fmi2Component c, int k) {
+    double u[MAXV];
+    for (size_t j = 0; j < real_in.n; j++) u[j] = cfg_amp * sin(0.37 * k + 1.3 * (double)j);
+    if (real_in.n) F.SetReal(c, real_in.v, real_in.n, u);
+}
+static int run_steps(fmi2Component c, double *t, int k0, int n) {
+    for (int k = k0; k < k0 + n; k++) {
+        set_inputs(c, k);
+        if (F.DoStep(c, *t, cfg_h, 1) != fmi2OK) return 0;
+        *t = cfg_start + (k + 1) * cfg_h;
+    }
+    return 1;
+}
+
+#define NEED_READY(I)                                                   \
+    do {                                                                \
+        CHECK(make(&(I), 1), "fmi2Instantiate with valid arguments returned NULL (%s)", (I).env.last); \
+        CHECK(init(&(I)), "setup/enter/exit initialization failed (%s)", (I).env.last); \
+    } while (0)
+
+/* ===================== the cases ===================== */
+
+/* -- fmi2Instantiate must return NULL on bad arguments (and log where it can) -- */
+static void c_inst_wrong_guid(void) {
+    Env env = {0}; fmi2CallbackFunctions cb = callbacks_for(&env);
+    fmi2Component c = F.Instantiate("x", fmi2CoSimulation, "{00000000-0000-0000-0000-000000000000}", cfg_res, &cb, 0, 1);
+    CHECK(c == NULL, "fmi2Instantiate accepted a wrong GUID");
+    CHECK(env.n_msgs > 0, "wrong GUID rejected without a log message");
+done:
+    if (c) F.FreeInstance(c);
+}
+static void c_inst_null_guid(void) {
+    Env env = {0}; fmi2CallbackFunctions cb = callbacks_for(&env);
+    fmi2Component c = F.Instantiate("x", fmi2CoSimulation, NULL, cfg_res, &cb, 0, 1);
+    CHECK(c == NULL, "fmi2Instantiate accepted a NULL GUID");
+    CHECK(env.n_msgs > 0, "NULL GUID rejected without a log message");
+done:
+    if (c) F.FreeInstance(c);
+}
+static void c_inst_model_exchange(void) {
+    Env env = {0}; fmi2CallbackFunctions cb = callbacks_for(&env);
+    fmi2Component c = NULL;
+    SKIP_IF(cfg_me, "the FMU declares ModelExchange");
+    c = F.Instantiate("x", fmi2ModelExchange, cfg_guid, cfg_res, &cb, 0, 1);
+    CHECK(c == NULL, "a Co-Simulation-only FMU accepted fmuType=fmi2ModelExchange");
+    CHECK(env.n_msgs > 0, "wrong fmuType rejected without a log message");
+done:
+    if (c) F.FreeInstance(c);
+}
+static void c_inst_invalid_fmutype(void) {
+    Env env = {0}; fmi2CallbackFunctions cb = callbacks_for(&env);
+    fmi2Component c = F.Instantiate("x", (fmi2Type)7, cfg_guid, cfg_res, &cb, 0, 1);
+    CHECK(c == NULL, "fmi2Instantiate accepted fmuType=7");
+    CHECK(env.n_msgs > 0, "invalid fmuType rejected without a log message");
+done:
+    if (c) F.FreeInstance(c);
+}
+static void c_inst_empty_name(void) {
+    Env env = {0}; fmi2CallbackFunctions cb = callbacks_for(&env);
+    fmi2Component c = F.Instantiate("", fmi2CoSimulation, cfg_guid, cfg_res, &cb, 0, 1);
+    CHECK(c == NULL, "fmi2Instantiate accepted an empty instanceName");
+    CHECK(env.n_msgs > 0, "empty instanceName rejected without a log message");
+done:
+    if (c) F.FreeInstance(c);
+}
+static void c_inst_null_name(void) {
+    Env env = {0}; fmi2CallbackFunctions cb = callbacks_for(&env);
+    fmi2Component c = F.Instantiate(NULL, fmi2CoSimulation, cfg_guid, cfg_res, &cb, 0, 1);
+    CHECK(c == NULL, "fmi2Instantiate accepted a NULL instanceName");
+    CHECK(env.n_msgs > 0, "NULL instanceName rejected without a log message");
+done:
+    if (c) F.FreeInstance(c);
+}
+static void c_inst_null_callbacks(void) {
+    fmi2Component c = F.Instantiate("x", fmi2CoSimulation, cfg_guid, cfg_res, NULL, 0, 1);
+    CHECK(c == NULL, "fmi2Instantiate accepted functions=NULL");
+done:
+    if (c) F.FreeInstance(c);
+}
+static void c_inst_null_logger(void) {
+    fmi2CallbackFunctions cb = {NULL, alloc_mem, free_mem, NULL, NULL};
+    fmi2Component c = F.Instantiate("x", fmi2CoSimulation, cfg_guid, cfg_res, &cb, 0, 1);
+    CHECK(c == NULL, "fmi2Instantiate accepted functions->logger=NULL");
+done:
+    if (c) F.FreeInstance(c);
+}
+static void c_inst_two_same_name(void) {
+    Inst a = {0}, b = {0};
+    memset(&b, 0, sizeof b);
+    double oa[MAXV], ob[MAXV], t = cfg_start;
+    NEED_READY(a);
+    NEED_READY(b);
+    CHECK(a.c != b.c, "two instances share one component pointer");
+    CHECK(run_steps(a.c, &t, 0, 5), "doStep failed (%s)", a.env.last);
+    CHECK(read_out(&a, oa) && read_out(&b, ob), "getReal failed");
+    t = cfg_start;
+    CHECK(run_steps(b.c, &t, 0, 5), "doStep failed (%s)", b.env.last);
+    CHECK(read_out(&b, ob), "getReal failed");
+    CHECK(same(oa, ob, real_out.n), "two instances of one name do not evolve identically");
+done:
+    drop(&a); drop(&b);
+}
+static void c_free_null(void) { F.FreeInstance(NULL); /* must be harmless */ }
+static void c_null_component(void) {
+    double r = 0; fmi2FMUstate s = NULL; fmi2ValueReference vr = real_out.n ? real_out.v[0] : 0;
+    CHECK(F.DoStep(NULL, 0.0, cfg_h, 1) == fmi2Error, "fmi2DoStep(NULL, ...) did not return fmi2Error");
+    CHECK(F.GetReal(NULL, &vr, 1, &r) == fmi2Error, "fmi2GetReal(NULL, ...) did not return fmi2Error");
+    CHECK(F.SetReal(NULL, &vr, 1, &r) == fmi2Error, "fmi2SetReal(NULL, ...) did not return fmi2Error");
+    CHECK(F.EnterInitializationMode(NULL) == fmi2Error, "fmi2EnterInitializationMode(NULL) did not return fmi2Error");
+    CHECK(F.Terminate(NULL) == fmi2Error, "fmi2Terminate(NULL) did not return fmi2Error");
+    CHECK(F.Reset(NULL) == fmi2Error, "fmi2Reset(NULL) did not return fmi2Error");
+    CHECK(F.SetDebugLogging(NULL, 1, 0, NULL) == fmi2Error, "fmi2SetDebugLogging(NULL, ...) did not return fmi2Error");
+    CHECK(F.GetFMUstate(NULL, &s) == fmi2Error, "fmi2GetFMUstate(NULL, ...) did not return fmi2Error");
+done:;
+}
+static void c_version_platform(void) {
+    const char *v = F.GetVersion(), *p = F.GetTypesPlatform();
+    CHECK(v && strcmp(v, "2.0") == 0, "fmi2GetVersion returned '%s', must be \"2.0\"", v ? v : "(null)");
+    CHECK(p && strcmp(p, "default") == 0, "fmi2GetTypesPlatform returned '%s', must be \"default\"", p ? p : "(null)");
+done:;
+}
+
+/* -- the state machine (FMI 2.0 sec. 4.2.4) -- */
+static void c_dostep_before_init(void) {
+    Inst I = {0};
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, cfg_h, 1), fmi2Error);
+done: drop(&I);
+}
+static void c_dostep_in_init_mode(void) {
+    Inst I = {0};
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.SetupExperiment(I.c, 0, 0.0, cfg_start, 0, 0.0), fmi2OK);
+    EXPECT(&I.env, F.EnterInitializationMode(I.c), fmi2OK);
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, cfg_h, 1), fmi2Error);
+done: drop(&I);
+}
+static void c_enter_init_twice(void) {
+    Inst I = {0};
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.EnterInitializationMode(I.c), fmi2OK);
+    EXPECT(&I.env, F.EnterInitializationMode(I.c), fmi2Error);
+done: drop(&I);
+}
+static void c_exit_init_without_enter(void) {
+    Inst I = {0};
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.ExitInitializationMode(I.c), fmi2Error);
+done: drop(&I);
+}
+static void c_exit_init_twice(void) {
+    Inst I = {0};
+    NEED_READY(I);
+    EXPECT(&I.env, F.ExitInitializationMode(I.c), fmi2Error);
+done: drop(&I);
+}
+static void c_setup_after_init(void) {
+    Inst I = {0};
+    NEED_READY(I);
+    EXPECT(&I.env, F.SetupExperiment(I.c, 0, 0.0, cfg_start, 0, 0.0), fmi2Error);
+done: drop(&I);
+}
+static void c_getreal_in_instantiated(void) {
+    Inst I = {0}; double r;
+    SKIP_IF(real_out.n == 0, "no Real output");
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.GetReal(I.c, real_out.v, 1, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_set_fixed_param_after_init(void) {
+    Inst I = {0}; double before = 0, after = 0, v;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_fixed.n == 0, "no fixed Real parameter");
+    NEED_READY(I);
+    CHECK(F.GetReal(I.c, real_fixed.v, 1, &before) == fmi2OK, "getReal of a fixed parameter failed");
+    v = before + 1.0;
+    EXPECT(&I.env, F.SetReal(I.c, real_fixed.v, 1, &v), fmi2Error);
+    CHECK(F.GetReal(I.c, real_fixed.v, 1, &after) == fmi2OK, "getReal after a rejected setReal failed (%s)", I.env.last);
+    CHECK(after == before, "rejected setReal changed the fixed parameter (%g -> %g)", before, after);
+done: drop(&I);
+}
+static void c_set_fixed_param_in_init(void) {
+    Inst I = {0}; double v = 0.5, back = 0;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_fixed.n == 0, "no fixed Real parameter");
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.SetupExperiment(I.c, 0, 0.0, cfg_start, 0, 0.0), fmi2OK);
+    EXPECT(&I.env, F.EnterInitializationMode(I.c), fmi2OK);
+    CHECK(F.GetReal(I.c, real_fixed.v, 1, &v) == fmi2OK, "getReal in initialization mode failed");
+    EXPECT(&I.env, F.SetReal(I.c, real_fixed.v, 1, &v), fmi2OK);
+    CHECK(F.GetReal(I.c, real_fixed.v, 1, &back) == fmi2OK && back == v, "fixed parameter set in init mode reads back %g, not %g", back, v);
+done: drop(&I);
+}
+static void c_set_tunable_after_init(void) {
+    Inst I = {0}; double v, back = 0;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_tunable.n == 0, "no tunable Real parameter");
+    NEED_READY(I);
+    CHECK(F.GetReal(I.c, real_tunable.v, 1, &v) == fmi2OK, "getReal of a tunable parameter failed");
+    EXPECT(&I.env, F.SetReal(I.c, real_tunable.v, 1, &v), fmi2OK);
+    CHECK(F.GetReal(I.c, real_tunable.v, 1, &back) == fmi2OK && back == v, "tunable parameter reads back %g, not %g", back, v);
+done: drop(&I);
+}
+static void c_set_output_after_init(void) {
+    Inst I = {0}; double before = 0, after = 0, v;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_out.n == 0, "no Real output");
+    NEED_READY(I);
+    CHECK(F.GetReal(I.c, real_out.v, 1, &before) == fmi2OK, "getReal of an output failed");
+    v = before + 1.0;
+    EXPECT(&I.env, F.SetReal(I.c, real_out.v, 1, &v), fmi2Error);
+    CHECK(F.GetReal(I.c, real_out.v, 1, &after) == fmi2OK, "getReal after a rejected setReal failed (%s)", I.env.last);
+    CHECK(after == before, "rejected setReal changed the output (%g -> %g)", before, after);
+done: drop(&I);
+}
+static void c_getreal_after_terminate(void) {
+    Inst I = {0}; double a[MAXV], b[MAXV], t = cfg_start;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_out.n == 0, "no Real output");
+    NEED_READY(I);
+    CHECK(run_steps(I.c, &t, 0, 3), "doStep failed (%s)", I.env.last);
+    CHECK(read_out(&I, a), "getReal failed");
+    EXPECT(&I.env, F.Terminate(I.c), fmi2OK);
+    EXPECT(&I.env, F.GetReal(I.c, real_out.v, real_out.n, b), fmi2OK); /* allowed in terminated */
+    CHECK(same(a, b, real_out.n), "outputs changed by fmi2Terminate");
+done: drop(&I);
+}
+static void c_setreal_after_terminate(void) {
+    Inst I = {0}; double v = 0;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_in.n == 0, "no Real input");
+    NEED_READY(I);
+    EXPECT(&I.env, F.Terminate(I.c), fmi2OK);
+    EXPECT(&I.env, F.SetReal(I.c, real_in.v, 1, &v), fmi2Error);
+done: drop(&I);
+}
+static void c_dostep_after_terminate(void) {
+    Inst I = {0};
+    NEED_READY(I);
+    EXPECT(&I.env, F.Terminate(I.c), fmi2OK);
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, cfg_h, 1), fmi2Error);
+done: drop(&I);
+}
+static void c_double_terminate(void) {
+    Inst I = {0};
+    NEED_READY(I);
+    EXPECT(&I.env, F.Terminate(I.c), fmi2OK);
+    EXPECT(&I.env, F.Terminate(I.c), fmi2Error);
+done: drop(&I);
+}
+static void c_terminate_in_instantiated(void) {
+    Inst I = {0};
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.Terminate(I.c), fmi2Error);
+done: drop(&I);
+}
+static void c_reset_then_reinit(void) {
+    Inst I = {0}; double a0[MAXV], a1[MAXV], b0[MAXV], b1[MAXV], t = cfg_start;
+    NEED_READY(I);
+    CHECK(read_out(&I, a0), "getReal failed");
+    CHECK(run_steps(I.c, &t, 0, 10), "doStep failed (%s)", I.env.last);
+    CHECK(read_out(&I, a1), "getReal failed");
+    EXPECT(&I.env, F.Terminate(I.c), fmi2OK);
+    EXPECT(&I.env, F.Reset(I.c), fmi2OK);
+    CHECK(init(&I), "re-initialisation after fmi2Reset failed (%s)", I.env.last);
+    CHECK(read_out(&I, b0), "getReal failed");
+    CHECK(same(a0, b0, real_out.n), "outputs after reset + init differ from the first initialisation");
+    t = cfg_start;
+    CHECK(run_steps(I.c, &t, 0, 10), "doStep after reset failed (%s)", I.env.last);
+    CHECK(read_out(&I, b1), "getReal failed");
+    CHECK(same(a1, b1, real_out.n), "the run after reset differs from the first run");
+done: drop(&I);
+}
+static void c_reset_while_stepping(void) {
+    Inst I = {0}; double a0[MAXV], b0[MAXV], t = cfg_start;
+    NEED_READY(I);
+    CHECK(read_out(&I, a0), "getReal failed");
+    CHECK(run_steps(I.c, &t, 0, 4), "doStep failed (%s)", I.env.last);
+    EXPECT(&I.env, F.Reset(I.c), fmi2OK);
+    CHECK(init(&I), "re-initialisation after fmi2Reset failed (%s)", I.env.last);
+    CHECK(read_out(&I, b0), "getReal failed");
+    CHECK(same(a0, b0, real_out.n), "outputs after reset differ from the first initialisation");
+done: drop(&I);
+}
+static void c_reset_in_instantiated(void) {
+    Inst I = {0};
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.Reset(I.c), fmi2OK);
+    CHECK(init(&I), "initialisation after fmi2Reset failed (%s)", I.env.last);
+done: drop(&I);
+}
+static void c_cancel_step_not_pending(void) {
+    Inst I = {0};
+    NEED_READY(I);
+    EXPECT(&I.env, F.CancelStep(I.c), fmi2Error); /* only allowed in stepInProgress */
+done: drop(&I);
+}
+static void c_error_state_then_reset(void) {
+    Inst I = {0}; double a0[MAXV], b0[MAXV];
+    NEED_READY(I);
+    CHECK(read_out(&I, a0), "getReal failed");
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, -cfg_h, 1), fmi2Error);
+    /* in the error state only get*, reset and free are allowed: doStep must be refused */
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, cfg_h, 1), fmi2Error);
+    EXPECT(&I.env, F.Reset(I.c), fmi2OK);
+    CHECK(init(&I), "initialisation after reset from the error state failed (%s)", I.env.last);
+    CHECK(read_out(&I, b0), "getReal failed");
+    CHECK(same(a0, b0, real_out.n), "outputs after reset from error differ from the first initialisation");
+done: drop(&I);
+}
+static void c_last_successful_time(void) {
+    Inst I = {0}; double t = cfg_start, r = -1;
+    NEED_READY(I);
+    CHECK(run_steps(I.c, &t, 0, 7), "doStep failed (%s)", I.env.last);
+    EXPECT(&I.env, F.GetRealStatus(I.c, fmi2LastSuccessfulTime, &r), fmi2OK);
+    CHECK(fabs(r - t) <= 1e-12 * (1 + fabs(t)), "fmi2LastSuccessfulTime is %.17g, expected %.17g", r, t);
+done: drop(&I);
+}
+
+/* -- argument checks -- */
+static void c_getreal_unknown_vr(void) {
+    Inst I = {0}; double r; fmi2ValueReference vr = cfg_unknown;
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetReal(I.c, &vr, 1, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_setreal_unknown_vr(void) {
+    Inst I = {0}; double r = 1.0, a[MAXV], b[MAXV]; fmi2ValueReference vr = cfg_unknown;
+    NEED_READY(I);
+    CHECK(read_out(&I, a), "getReal failed");
+    EXPECT(&I.env, F.SetReal(I.c, &vr, 1, &r), fmi2Error);
+    CHECK(read_out(&I, b), "getReal after a rejected setReal failed (%s)", I.env.last);
+    CHECK(same(a, b, real_out.n), "a rejected setReal changed the outputs");
+done: drop(&I);
+}
+static void c_getinteger_unknown_vr(void) {
+    Inst I = {0}; int r; fmi2ValueReference vr = cfg_unknown;
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetInteger(I.c, &vr, 1, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_getreal_on_integer_vr(void) {
+    Inst I = {0}; double r;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(int_only.n == 0, "no Integer value reference that is not also a Real one");
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetReal(I.c, int_only.v, 1, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_getinteger_on_real_vr(void) {
+    Inst I = {0}; int r;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_only.n == 0, "no Real value reference that is not also an Integer one");
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetInteger(I.c, real_only.v, 1, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_getboolean_on_real_vr(void) {
+    Inst I = {0}; int r;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_only.n == 0, "no Real-only value reference");
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetBoolean(I.c, real_only.v, 1, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_getstring_on_real_vr(void) {
+    Inst I = {0}; fmi2String r = NULL;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_only.n == 0, "no Real-only value reference");
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetString(I.c, real_only.v, 1, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_setinteger_on_real_vr(void) {
+    Inst I = {0}; int r = 1;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_only.n == 0, "no Real-only value reference");
+    NEED_READY(I);
+    EXPECT(&I.env, F.SetInteger(I.c, real_only.v, 1, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_setreal_on_bool_vr(void) {
+    Inst I = {0}; double r = 1;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(bool_only.n == 0, "no Boolean-only value reference");
+    NEED_READY(I);
+    EXPECT(&I.env, F.SetReal(I.c, bool_only.v, 1, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_nvr0_null_arrays(void) {
+    Inst I = {0};
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetReal(I.c, NULL, 0, NULL), fmi2OK);
+    EXPECT(&I.env, F.GetInteger(I.c, NULL, 0, NULL), fmi2OK);
+    EXPECT(&I.env, F.GetBoolean(I.c, NULL, 0, NULL), fmi2OK);
+    EXPECT(&I.env, F.GetString(I.c, NULL, 0, NULL), fmi2OK);
+    EXPECT(&I.env, F.SetReal(I.c, NULL, 0, NULL), fmi2OK);
+    EXPECT(&I.env, F.SetInteger(I.c, NULL, 0, NULL), fmi2OK);
+    EXPECT(&I.env, F.SetBoolean(I.c, NULL, 0, NULL), fmi2OK);
+    EXPECT(&I.env, F.SetString(I.c, NULL, 0, NULL), fmi2OK);
+done: drop(&I);
+}
+static void c_null_vr_array(void) {
+    Inst I = {0}; double r[4];
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetReal(I.c, NULL, 1, r), fmi2Error);
+done: drop(&I);
+}
+static void c_null_value_array_get(void) {
+    Inst I = {0};
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_out.n == 0, "no Real output");
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetReal(I.c, real_out.v, 1, NULL), fmi2Error);
+done: drop(&I);
+}
+static void c_null_value_array_set(void) {
+    Inst I = {0};
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_in.n == 0, "no Real input");
+    NEED_READY(I);
+    EXPECT(&I.env, F.SetReal(I.c, real_in.v, 1, NULL), fmi2Error);
+done: drop(&I);
+}
+static void setreal_nonfinite(double bad) {
+    Inst I = {0}; double good = 0.25, back = 0;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_in.n == 0, "no Real input");
+    NEED_READY(I);
+    EXPECT(&I.env, F.SetReal(I.c, real_in.v, 1, &good), fmi2OK);
+    EXPECT(&I.env, F.SetReal(I.c, real_in.v, 1, &bad), fmi2Error);
+    CHECK(F.GetReal(I.c, real_in.v, 1, &back) == fmi2OK, "getReal after a rejected setReal failed (%s)", I.env.last);
+    CHECK(back == good, "a rejected non-finite setReal left the input at %g instead of the previous %g", back, good);
+done: drop(&I);
+}
+static void c_setreal_nan(void) { setreal_nonfinite(NAN); }
+static void c_setreal_inf(void) { setreal_nonfinite(INFINITY); }
+static void c_setreal_neg_inf(void) { setreal_nonfinite(-INFINITY); }
+static void c_setstring_null(void) {
+    Inst I = {0}; fmi2String s = NULL;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(str_in.n == 0, "no settable String");
+    NEED_READY(I);
+    EXPECT(&I.env, F.SetString(I.c, str_in.v, 1, &s), fmi2Error);
+done: drop(&I);
+}
+static void c_set_get_roundtrip(void) {
+    Inst I = {0}; double r = 0.125, rb = 0; int i = 2, ib = 0, b = 1, bb = 0; fmi2String s = "hydroarm", sb = NULL;
+    NEED_READY(I);
+    if (real_in.n) {
+        EXPECT(&I.env, F.SetReal(I.c, real_in.v, 1, &r), fmi2OK);
+        EXPECT(&I.env, F.GetReal(I.c, real_in.v, 1, &rb), fmi2OK);
+        CHECK(rb == r, "Real input reads back %g, not %g", rb, r);
+    }
+    if (int_in.n) {
+        EXPECT(&I.env, F.GetInteger(I.c, int_in.v, 1, &i), fmi2OK); /* a valid (enumeration) value */
+        EXPECT(&I.env, F.SetInteger(I.c, int_in.v, 1, &i), fmi2OK);
+        EXPECT(&I.env, F.GetInteger(I.c, int_in.v, 1, &ib), fmi2OK);
+        CHECK(ib == i, "Integer reads back %d, not %d", ib, i);
+    }
+    if (bool_in.n) {
+        EXPECT(&I.env, F.SetBoolean(I.c, bool_in.v, 1, &b), fmi2OK);
+        EXPECT(&I.env, F.GetBoolean(I.c, bool_in.v, 1, &bb), fmi2OK);
+        CHECK(bb == b, "Boolean reads back %d, not %d", bb, b);
+    }
+    if (str_in.n) {
+        EXPECT(&I.env, F.SetString(I.c, str_in.v, 1, &s), fmi2OK);
+        EXPECT(&I.env, F.GetString(I.c, str_in.v, 1, &sb), fmi2OK);
+        CHECK(sb && strcmp(sb, s) == 0, "String reads back '%s', not '%s'", sb ? sb : "(null)", s);
+    }
+done: drop(&I);
+}
+static void c_dostep_negative_h(void) {
+    Inst I = {0};
+    NEED_READY(I);
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, -cfg_h, 1), fmi2Error);
+done: drop(&I);
+}
+static void c_dostep_zero_h(void) {
+    Inst I = {0};
+    NEED_READY(I);
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, 0.0, 1), fmi2Error);
+done: drop(&I);
+}
+static void c_dostep_nan_h(void) {
+    Inst I = {0};
+    NEED_READY(I);
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, NAN, 1), fmi2Error);
+done: drop(&I);
+}
+static void c_dostep_wrong_point(void) {
+    Inst I = {0}; double a[MAXV], b[MAXV];
+    NEED_READY(I);
+    CHECK(read_out(&I, a), "getReal failed");
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start + 0.5, cfg_h, 1), fmi2Error);
+    CHECK(read_out(&I, b), "getReal after a rejected doStep failed (%s)", I.env.last);
+    CHECK(same(a, b, real_out.n), "a rejected doStep changed the outputs");
+done: drop(&I);
+}
+static void c_dostep_inexact_point(void) {
+    Inst I = {0}; double t = cfg_start;
+    NEED_READY(I);
+    CHECK(run_steps(I.c, &t, 0, 10), "doStep failed (%s)", I.env.last);
+    /* an importer accumulating t += h is off by a few ulps: must be accepted */
+    EXPECT(&I.env, F.DoStep(I.c, t * (1 + 4e-16) + 1e-17, cfg_h, 1), fmi2OK);
+done: drop(&I);
+}
+static void c_dostep_past_stop(void) {
+    Inst I = {0}; double stop = cfg_start + 2 * cfg_h;
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.SetupExperiment(I.c, 0, 0.0, cfg_start, 1, stop), fmi2OK);
+    EXPECT(&I.env, F.EnterInitializationMode(I.c), fmi2OK);
+    EXPECT(&I.env, F.ExitInitializationMode(I.c), fmi2OK);
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, cfg_h, 1), fmi2OK);
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start + cfg_h, cfg_h, 1), fmi2OK); /* ends at stopTime: OK */
+    EXPECT(&I.env, F.DoStep(I.c, stop, cfg_h, 1), fmi2Error);          /* past stopTime (sec. 2.1.6) */
+done: drop(&I);
+}
+static void c_debug_logging_known(void) {
+    Inst I = {0};
+    memset(&I, 0, sizeof I);
+    SKIP_IF(cfg_ncat == 0, "no LogCategories declared");
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.SetDebugLogging(I.c, 1, cfg_ncat, cfg_categories), fmi2OK);
+    EXPECT(&I.env, F.SetDebugLogging(I.c, 0, 0, NULL), fmi2OK);
+    EXPECT(&I.env, F.SetDebugLogging(I.c, 1, 0, NULL), fmi2OK);
+done: drop(&I);
+}
+static void c_debug_logging_unknown(void) {
+    Inst I = {0}; fmi2String cat[1] = {"noSuchCategory"};
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.SetDebugLogging(I.c, 1, 1, cat), fmi2Error);
+done: drop(&I);
+}
+static void c_debug_logging_null_categories(void) {
+    Inst I = {0};
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.SetDebugLogging(I.c, 1, 2, NULL), fmi2Error);
+done: drop(&I);
+}
+static void c_error_logged_logging_off(void) {
+    Inst I = {0};
+    CHECK(make(&I, 0), "instantiate with loggingOn=false failed");
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, cfg_h, 1), fmi2Error); /* logged although logging is off */
+done: drop(&I);
+}
+static void c_log_format_safe(void) {
+    /* an instance name with conversions: must reach the logger as data, never as format */
+    Env env = {0}; fmi2CallbackFunctions cb;
+    fmi2Component c = inst_named(&env, &cb, "%s%n%s%d", 1);
+    CHECK(c != NULL, "instantiate failed with a '%%'-containing name");
+    CHECK(F.DoStep(c, cfg_start, cfg_h, 1) == fmi2Error, "doStep before init accepted");
+    CHECK(env.n_msgs > 0, "no message logged");
+    {
+        double r = 0; fmi2ValueReference vr = cfg_unknown; fmi2String cat[1] = {"%s%n"};
+        F.SetDebugLogging(c, 1, 1, cat);
+        F.GetReal(c, &vr, 1, &r);
+        F.EnterInitializationMode(c);
+        F.EnterInitializationMode(c);
+    }
+    CHECK(g_unsafe_format == 0, "%d message(s) passed as a format string, e.g. '%s' (issue 3: pass \"%%s\", msg)",
+          g_unsafe_format, g_unsafe_example);
+done:
+    if (c) F.FreeInstance(c);
+}
+
+/* -- FMU state (sec. 2.1.8) -- */
+static void c_fmustate_roundtrip(void) {
+    Inst I = {0}; double t = cfg_start, t0, a[MAXV], b[MAXV]; fmi2FMUstate s = NULL;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(!cfg_can_state, "canGetAndSetFMUstate is false");
+    NEED_READY(I);
+    CHECK(run_steps(I.c, &t, 0, 5), "doStep failed (%s)", I.env.last);
+    EXPECT(&I.env, F.GetFMUstate(I.c, &s), fmi2OK);
+    CHECK(s != NULL, "fmi2GetFMUstate returned OK but a NULL state");
+    t0 = t;
+    CHECK(run_steps(I.c, &t, 5, 10), "doStep failed (%s)", I.env.last);
+    CHECK(read_out(&I, a), "getReal failed");
+    EXPECT(&I.env, F.SetFMUstate(I.c, s), fmi2OK);
+    t = t0;
+    CHECK(run_steps(I.c, &t, 5, 10), "doStep after fmi2SetFMUstate failed (%s)", I.env.last);
+    CHECK(read_out(&I, b), "getReal failed");
+    CHECK(same(a, b, real_out.n), "replay after fmi2SetFMUstate is not bit-identical");
+    /* overwrite an existing state in place (sec. 2.1.8: *FMUstate != NULL) */
+    EXPECT(&I.env, F.GetFMUstate(I.c, &s), fmi2OK);
+    EXPECT(&I.env, F.FreeFMUstate(I.c, &s), fmi2OK);
+    CHECK(s == NULL, "fmi2FreeFMUstate did not set *FMUstate to NULL");
+done:
+    if (s && I.c) F.FreeFMUstate(I.c, &s);
+    drop(&I);
+}
+static void c_fmustate_serialize_roundtrip(void) {
+    Inst I = {0}, J = {0}; double t = cfg_start, t0, a[MAXV], b[MAXV]; fmi2FMUstate s = NULL, d = NULL;
+    size_t n = 0; fmi2Byte *buf = NULL;
+    memset(&I, 0, sizeof I); memset(&J, 0, sizeof J);
+    SKIP_IF(!cfg_can_serialize, "canSerializeFMUstate is false");
+    NEED_READY(I);
+    CHECK(run_steps(I.c, &t, 0, 5), "doStep failed (%s)", I.env.last);
+    EXPECT(&I.env, F.GetFMUstate(I.c, &s), fmi2OK);
+    EXPECT(&I.env, F.SerializedFMUstateSize(I.c, s, &n), fmi2OK);
+    CHECK(n > 0 && n < (1u << 30), "implausible serialized size %zu", n);
+    buf = malloc(n);
+    EXPECT(&I.env, F.SerializeFMUstate(I.c, s, buf, n), fmi2OK);
+    t0 = t;
+    CHECK(run_steps(I.c, &t, 5, 10), "doStep failed (%s)", I.env.last);
+    CHECK(read_out(&I, a), "getReal failed");
+    /* restore into a second, fresh instance */
+    NEED_READY(J);
+    EXPECT(&J.env, F.DeSerializeFMUstate(J.c, buf, n, &d), fmi2OK);
+    EXPECT(&J.env, F.SetFMUstate(J.c, d), fmi2OK);
+    t = t0;
+    CHECK(run_steps(J.c, &t, 5, 10), "doStep after deserialize failed (%s)", J.env.last);
+    CHECK(read_out(&J, b), "getReal failed");
+    CHECK(same(a, b, real_out.n), "a deserialized state does not replay bit-identically");
+done:
+    free(buf);
+    if (s && I.c) F.FreeFMUstate(I.c, &s);
+    if (d && J.c) F.FreeFMUstate(J.c, &d);
+    drop(&I); drop(&J);
+}
+static void c_fmustate_corrupted(void) {
+    Inst I = {0}; double t = cfg_start, a[MAXV], b[MAXV]; fmi2FMUstate s = NULL, d = NULL;
+    size_t n = 0; fmi2Byte *buf = NULL;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(!cfg_can_serialize, "canSerializeFMUstate is false");
+    NEED_READY(I);
+    CHECK(run_steps(I.c, &t, 0, 5), "doStep failed (%s)", I.env.last);
+    EXPECT(&I.env, F.GetFMUstate(I.c, &s), fmi2OK);
+    EXPECT(&I.env, F.SerializedFMUstateSize(I.c, s, &n), fmi2OK);
+    CHECK(n >= 2, "serialized size %zu", n);
+    buf = malloc(n);
+    EXPECT(&I.env, F.SerializeFMUstate(I.c, s, buf, n), fmi2OK);
+    CHECK(read_out(&I, a), "getReal failed");
+    /* truncated */
+    EXPECT(&I.env, F.DeSerializeFMUstate(I.c, buf, n - 1, &d), fmi2Error);
+    if (d) F.FreeFMUstate(I.c, &d);
+    CHECK(read_out(&I, b), "getReal after a rejected deserialize failed (%s)", I.env.last);
+    CHECK(same(a, b, real_out.n), "a rejected deserialize changed the instance");
+done:
+    free(buf);
+    if (s && I.c) F.FreeFMUstate(I.c, &s);
+    drop(&I);
+}
+static void c_fmustate_garbage(void) {
+    Inst I = {0}; double a[MAXV], b[MAXV]; fmi2FMUstate d = NULL;
+    fmi2Byte junk[64];
+    memset(&I, 0, sizeof I);
+    SKIP_IF(!cfg_can_serialize, "canSerializeFMUstate is false");
+    for (size_t k = 0; k < sizeof junk; k++) junk[k] = (fmi2Byte)(0xA5 ^ (k * 37));
+    NEED_READY(I);
+    CHECK(read_out(&I, a), "getReal failed");
+    EXPECT(&I.env, F.DeSerializeFMUstate(I.c, junk, sizeof junk, &d), fmi2Error);
+    if (d) F.FreeFMUstate(I.c, &d);
+    CHECK(read_out(&I, b), "getReal after a rejected deserialize failed (%s)", I.env.last);
+    CHECK(same(a, b, real_out.n), "a rejected deserialize changed the instance");
+done: drop(&I);
+}
+static void c_serialize_small_buffer(void) {
+    Inst I = {0}; fmi2FMUstate s = NULL; size_t n = 0; fmi2Byte *buf = NULL;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(!cfg_can_serialize, "canSerializeFMUstate is false");
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetFMUstate(I.c, &s), fmi2OK);
+    EXPECT(&I.env, F.SerializedFMUstateSize(I.c, s, &n), fmi2OK);
+    CHECK(n >= 2, "serialized size %zu", n);
+    buf = malloc(n);
+    EXPECT(&I.env, F.SerializeFMUstate(I.c, s, buf, n - 1), fmi2Error);
+done:
+    free(buf);
+    if (s && I.c) F.FreeFMUstate(I.c, &s);
+    drop(&I);
+}
+static void c_free_null_fmustate(void) {
+    Inst I = {0}; fmi2FMUstate s = NULL;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(!cfg_can_state, "canGetAndSetFMUstate is false");
+    NEED_READY(I);
+    EXPECT(&I.env, F.FreeFMUstate(I.c, &s), fmi2OK); /* a NULL state: the call is ignored */
+done: drop(&I);
+}
+static void c_set_null_fmustate(void) {
+    Inst I = {0};
+    memset(&I, 0, sizeof I);
+    SKIP_IF(!cfg_can_state, "canGetAndSetFMUstate is false");
+    NEED_READY(I);
+    EXPECT(&I.env, F.SetFMUstate(I.c, NULL), fmi2Error);
+done: drop(&I);
+}
+
+typedef struct { const char *name; void (*fn)(void); } Case;
+static const Case CASES[] = {
+#define C(n) {#n, c_##n}
+    C(inst_wrong_guid), C(inst_null_guid), C(inst_model_exchange), C(inst_invalid_fmutype),
+    C(inst_empty_name), C(inst_null_name), C(inst_null_callbacks), C(inst_null_logger),
+    C(inst_two_same_name), C(free_null), C(null_component), C(version_platform),
+    C(dostep_before_init), C(dostep_in_init_mode), C(enter_init_twice), C(exit_init_without_enter),
+    C(exit_init_twice), C(setup_after_init), C(getreal_in_instantiated), C(set_fixed_param_after_init),
+    C(set_fixed_param_in_init), C(set_tunable_after_init), C(set_output_after_init),
+    C(getreal_after_terminate), C(setreal_after_terminate), C(dostep_after_terminate),
+    C(double_terminate), C(terminate_in_instantiated), C(reset_then_reinit), C(reset_while_stepping),
+    C(reset_in_instantiated), C(cancel_step_not_pending), C(error_state_then_reset),
+    C(last_successful_time), C(getreal_unknown_vr), C(setreal_unknown_vr), C(getinteger_unknown_vr),
+    C(getreal_on_integer_vr), C(getinteger_on_real_vr), C(getboolean_on_real_vr),
+    C(getstring_on_real_vr), C(setinteger_on_real_vr), C(setreal_on_bool_vr), C(nvr0_null_arrays),
+    C(null_vr_array), C(null_value_array_get), C(null_value_array_set), C(setreal_nan),
+    C(setreal_inf), C(setreal_neg_inf), C(setstring_null), C(set_get_roundtrip),
+    C(dostep_negative_h), C(dostep_zero_h), C(dostep_nan_h), C(dostep_wrong_point),
+    C(dostep_inexact_point), C(dostep_past_stop), C(debug_logging_known), C(debug_logging_unknown),
+    C(debug_logging_null_categories), C(error_logged_logging_off), C(fmustate_roundtrip),
+    C(fmustate_serialize_roundtrip), C(fmustate_corrupted), C(fmustate_garbage),
+    C(serialize_small_buffer), C(free_null_fmustate), C(set_null_fmustate),
+    C(log_format_safe),
+#undef C
+};
+
+/* Each case runs in a forked child with a watchdog: a crash or a hang of the FMU is reported as
+ * that case's failure and the other cases still run. */
+
+static int run_matrix(const char *only) {
+    size_t n = sizeof CASES / sizeof CASES[0];
+    for (size_t i = 0; i < n; i++) {
+        if (only && strcmp(only, CASES[i].name) != 0) continue;
+        fflush(stdout);
+        pid_t pid = fork();
+        if (pid == 0) {
+            alarm((unsigned)cfg_case_timeout);
+            g_status = 0;
+            g_detail[0] = 0;
+            CASES[i].fn();
+            printf("CASE %s %s %s\n", CASES[i].name, g_status == 0 ? "PASS" : g_status == 1 ? "FAIL" : "SKIP", g_detail);
+            fflush(stdout);
+            exit(g_status == 1 ? 1 : 0);
+        }
+        int ws = 0;
+        if (pid < 0 || waitpid(pid, &ws, 0) < 0) {
+            printf("CASE %s FAIL could not fork\n", CASES[i].name);
+            g_failures++;
+        } else if (WIFSIGNALED(ws)) {
+            int sig = WTERMSIG(ws);
+            printf("CASE %s FAIL %s (signal %d)\n", CASES[i].name,
+                   sig == SIGALRM ? "hung: no return within the watchdog time" : "crashed", sig);
+            g_failures++;
+        } else if (WEXITSTATUS(ws) != 0) {
+            g_failures++;
+        }
+        fflush(stdout);
+    }
+    return g_failures ? 1 : 0;
+}
+
+/* ===================== concurrency ===================== */
+typedef struct {
+    int id;
+    double *traj; /* steps x real_out.n */
+    int ok;
+    char err[1200];
+    pthread_barrier_t *bar;
+} Job;
+
+static void *worker(void *p) {
+    Job *j = (Job *)p;
+    Env env = {0};
+    fmi2CallbackFunctions cb;
+    char name[32];
+    snprintf(name, sizeof name, "thread%d", j->id);
+    if (j->bar) pthread_barrier_wait(j->bar);
+    fmi2Component c = inst_named(&env, &cb, name, 0);
+    j->ok = 0;
+    if (!c) { snprintf(j->err, sizeof j->err, "instantiate failed: %s", env.last); return NULL; }
+    if (F.SetupExperiment(c, 0, 0.0, cfg_start, 0, 0.0) != fmi2OK || F.EnterInitializationMode(c) != fmi2OK ||
+        F.ExitInitializationMode(c) != fmi2OK) {
+        snprintf(j->err, sizeof j->err, "init failed: %s", env.last);
+        F.FreeInstance(c);
+        return NULL;
+    }
+    double t = cfg_start;
+    for (int k = 0; k < cfg_steps; k++) {
+        set_inputs(c, k);
+        if (F.DoStep(c, t, cfg_h, 1) != fmi2OK) {
+            snprintf(j->err, sizeof j->err, "doStep %d failed: %s", k, env.last);
+            F.FreeInstance(c);
+            return NULL;
+        }
+        t = cfg_start + (k + 1) * cfg_h;
+        if (real_out.n && F.GetReal(c, real_out.v, real_out.n, j->traj + (size_t)k * real_out.n) != fmi2OK) {
+            snprintf(j->err, sizeof j->err, "getReal failed: %s", env.last);
+            F.FreeInstance(c);
+            return NULL;
+        }
+    }
+    F.Terminate(c);
+    F.FreeInstance(c);
+    j->ok = 1;
+    return NULL;
+}
+
+static int run_concurrency(void) {
+    int n = cfg_threads;
+    size_t len = (size_t)cfg_steps * (real_out.n ? real_out.n : 1);
+    Job ref = {0};
+    ref.traj = calloc(len, sizeof(double));
+    worker(&ref);
+    if (!ref.ok) { printf("CONCURRENCY FAIL single instance: %s\n", ref.err); free(ref.traj); return 1; }
+    Job *jobs = calloc((size_t)n, sizeof(Job));
+    pthread_t *th = calloc((size_t)n, sizeof(pthread_t));
+    pthread_barrier_t bar;
+    pthread_barrier_init(&bar, NULL, (unsigned)n);
+    for (int i = 0; i < n; i++) {
+        jobs[i].id = i + 1;
+        jobs[i].traj = calloc(len, sizeof(double));
+        jobs[i].bar = &bar;
+        pthread_create(&th[i], NULL, worker, &jobs[i]);
+    }
+    int bad = 0;
+    for (int i = 0; i < n; i++) pthread_join(th[i], NULL);
+    for (int i = 0; i < n; i++) {
+        if (!jobs[i].ok) { printf("CONCURRENCY FAIL thread %d: %s\n", i, jobs[i].err); bad = 1; }
+        else if (memcmp(jobs[i].traj, ref.traj, len * sizeof(double)) != 0) {
+            printf("CONCURRENCY FAIL thread %d differs from the single instance\n", i);
+            bad = 1;
+        }
+        free(jobs[i].traj);
+    }
+    pthread_barrier_destroy(&bar);
+    if (!bad) printf("CONCURRENCY PASS %d threads x %d steps x %zu outputs identical to one instance alone\n", n, cfg_steps, real_out.n);
+    free(jobs); free(th); free(ref.traj);
+    return bad;
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        fprintf(stderr, "usage: %s matrix|concurrency|list key=value...\n", argv[0]);
+        return 2;
+    }
+    if (strcmp(argv[1], "list") == 0) {
+        for (size_t i = 0; i < sizeof CASES / sizeof CASES[0]; i++) printf("%s\n", CASES[i].name);
+        return 0;
+    }
+    const char *only = NULL;
+    for (int i = 2; i < argc; i++) {
+        if (strncmp(argv[i], "only=", 5) == 0) only = argv[i] + 5;
+        else if (!parse_arg(argv[i])) { fprintf(stderr, "bad argument %s\n", argv[i]); return 2; }
+    }
+    if (!cfg_so || !load(cfg_so)) return 2;
+    if (strcmp(argv[1], "matrix") == 0) return run_matrix(only);
+    if (strcmp(argv[1], "concurrency") == 0) return run_concurrency();
+    fprintf(stderr, "unknown mode %s\n", argv[1]);
+    return 2;
+}
