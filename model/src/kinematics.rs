@@ -3,7 +3,7 @@
 
 use crate::params::DhRow;
 use crate::{Iso3, Model, ModelError, Vec3, Vec7, N};
-use nalgebra::{SMatrix, Translation3, UnitQuaternion};
+use nalgebra::{Quaternion, SMatrix, Translation3, UnitQuaternion};
 
 /// 6x7 geometric Jacobian: rows 0..3 linear velocity of the tool origin (m/s per rad/s),
 /// rows 3..6 angular velocity (rad/s per rad/s), both in frame {0}.
@@ -12,11 +12,14 @@ pub type Jacobian = SMatrix<f64, 6, N>;
 /// `T(i-1,i) = RotX(alpha_{i-1}) TransX(a_{i-1}) RotZ(q_i) TransZ(d_i)` (modified D-H).
 #[inline]
 pub fn dh_transform(row: &DhRow, q: f64) -> Iso3 {
-    let rx = UnitQuaternion::from_axis_angle(&Vec3::x_axis(), row.alpha_prev);
-    let rz = UnitQuaternion::from_axis_angle(&Vec3::z_axis(), q);
-    let rot = rx * rz;
-    // Translation: RotX(alpha) * (a, 0, 0) + RotX(alpha) RotZ(q) (0, 0, d) = (a, 0, 0) + rot * (0,0,d).
-    let t = Vec3::new(row.a_prev, 0.0, 0.0) + rot * Vec3::new(0.0, 0.0, row.d);
+    // Half-angle quaternions: RotX(alpha) = (ca, sa, 0, 0), RotZ(q) = (cq, 0, 0, sq), product
+    // (ca cq, sa cq, -sa sq, ca sq) (w, i, j, k); already unit, no normalisation needed.
+    let (sa, ca) = (0.5 * row.alpha_prev).sin_cos();
+    let (sq, cq) = (0.5 * q).sin_cos();
+    let rot = UnitQuaternion::new_unchecked(Quaternion::new(ca * cq, sa * cq, -sa * sq, ca * sq));
+    // Translation: (a, 0, 0) + RotX(alpha) RotZ(q) (0, 0, d) = (a, -sin(alpha) d, cos(alpha) d).
+    let (s_alpha, c_alpha) = (2.0 * sa * ca, ca * ca - sa * sa);
+    let t = Vec3::new(row.a_prev, -s_alpha * row.d, c_alpha * row.d);
     Iso3::from_parts(Translation3::from(t), rot)
 }
 

@@ -475,3 +475,35 @@ fn ik_of_table3_pose1_gives_table5_column1() {
     eprintln!("IK of Table 3 pose 1: {q:?}, max deviation from Table 5 {err:e} rad");
     assert!(err < 1e-3, "{q:?} vs {want:?}: {err:e} rad");
 }
+
+#[test]
+fn dh_transform_is_the_product_of_its_four_factors() {
+    // T(i-1,i) = RotX(alpha) TransX(a) RotZ(q) TransZ(d), built factor by factor.
+    let mut rng = StdRng::seed_from_u64(1);
+    for _ in 0..1000 {
+        let row = hydroarm_model::params::DhRow {
+            alpha_prev: rng.gen_range(-3.2..3.2),
+            a_prev: rng.gen_range(-2.0..2.0),
+            d: rng.gen_range(-2.0..2.0),
+        };
+        let q = rng.gen_range(-7.0..7.0);
+        let f = |t: Translation3<f64>, r: UnitQuaternion<f64>| Iso3::from_parts(t, r);
+        let want = f(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vec3::x_axis(), row.alpha_prev),
+        ) * f(
+            Translation3::new(row.a_prev, 0.0, 0.0),
+            UnitQuaternion::identity(),
+        ) * f(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vec3::z_axis(), q),
+        ) * f(
+            Translation3::new(0.0, 0.0, row.d),
+            UnitQuaternion::identity(),
+        );
+        let got = kinematics::dh_transform(&row, q);
+        assert!((got.translation.vector - want.translation.vector).norm() < 1e-14);
+        assert!((got.rotation * want.rotation.inverse()).angle() < 1e-14);
+        assert!((got.rotation.norm() - 1.0).abs() < 1e-15);
+    }
+}
