@@ -2,12 +2,13 @@
 //!
 //! The public functions use the recursive fast path (all on the stack, static sizes):
 //! [`placement`] (forward kinematics in world axes), [`rnea`] (inverse dynamics, H dq, G),
-//! [`crba`] (D), [`coriolis`] (the matrix H, Christoffel-consistent), [`energy`].
+//! [`crba`] (D), [`forward`] (CRBA + Cholesky), [`coriolis`] (the matrix H, Christoffel-consistent), [`energy`].
 //! [`lagrange`] is the paper's formulation (Eqs. 9-15), the reference they are tested against.
 
 pub mod coriolis;
 pub mod crba;
 pub mod energy;
+pub mod forward;
 pub mod lagrange;
 pub mod placement;
 pub mod rnea;
@@ -43,10 +44,7 @@ pub fn inverse_dynamics(model: &Model, q: &Vec7, dq: &Vec7, ddq: &Vec7) -> Vec7 
 
 /// Forward dynamics ddq = D^-1 (tau - H dq - G) (rad/s^2): CRBA + Cholesky, bias by RNEA.
 pub fn forward_dynamics(model: &Model, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Result<Vec7, ModelError> {
-    let p = Placements::new(model, q);
-    let d = crba::crba(model, &p);
-    let rhs = tau - rnea::rnea(model, &p, dq, &Vec7::zeros(), 1.0);
-    d.cholesky().map(|c| c.solve(&rhs)).ok_or(ModelError::NotPositiveDefinite)
+    forward::forward_dynamics(model, &Placements::new(model, q), dq, tau)
 }
 
 /// Kinetic energy 1/2 dq^T D dq (J).

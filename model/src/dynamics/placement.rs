@@ -35,6 +35,15 @@ fn twist_sin_cos(alpha: f64) -> (f64, f64) {
     }
 }
 
+/// `R S R^T` for a symmetric S, exploiting the symmetry (45 multiplications).
+#[inline(always)]
+pub fn rotate_symmetric(r: &Mat3, s: &Mat3) -> Mat3 {
+    let a = r * s;
+    let e = |i: usize, j: usize| a[(i, 0)] * r[(j, 0)] + a[(i, 1)] * r[(j, 1)] + a[(i, 2)] * r[(j, 2)];
+    let (xx, xy, xz, yy, yz, zz) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+    Mat3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+}
+
 impl Placements {
     /// Forward kinematics `T(i-1,i) = RotX(alpha) TransX(a) RotZ(q) TransZ(d)` (Sec. 2.1).
     pub fn new(model: &Model, q: &Vec7) -> Self {
@@ -43,36 +52,28 @@ impl Placements {
         let mut axis = [Vec3::zeros(); N];
         let mut com = [Vec3::zeros(); N];
         let mut inertia = [Mat3::zeros(); N];
-        let mut r = Mat3::identity();
+        let (mut x, mut y, mut z) = (Vec3::x(), Vec3::y(), Vec3::z());
         let mut o = Vec3::zeros();
         for i in 0..N {
             let row = &model.dh[i];
             let (sa, ca) = twist_sin_cos(row.alpha_prev);
             let (sq, cq) = q[i].sin_cos();
-            let x = r.column(0).into_owned();
-            let y = r.column(1).into_owned();
-            let z = r.column(2).into_owned();
             // R RotX(alpha): columns x, ca y + sa z, -sa y + ca z.
             let y1 = y * ca + z * sa;
             let z1 = z * ca - y * sa;
+            o += x * row.a_prev + z1 * row.d;
             // ... RotZ(q): columns cq x + sq y1, -sq x + cq y1, z1.
             let xn = x * cq + y1 * sq;
             let yn = y1 * cq - x * sq;
-            o += x * row.a_prev + z1 * row.d;
-            r = Mat3::from_columns(&[xn, yn, z1]);
+            (x, y, z) = (xn, yn, z1);
+            let r = Mat3::from_columns(&[x, y, z]);
             let l = &model.links[i];
             rot[i] = r;
             origin[i] = o;
-            axis[i] = z1;
-            com[i] = o + r * l.com;
-            inertia[i] = r * l.inertia_com * r.transpose();
+            axis[i] = z;
+            com[i] = o + x * l.com.x + y * l.com.y + z * l.com.z;
+            inertia[i] = rotate_symmetric(&r, &l.inertia_com);
         }
-        Placements {
-            rot,
-            origin,
-            axis,
-            com,
-            inertia,
-        }
+        Placements { rot, origin, axis, com, inertia }
     }
 }
