@@ -4,13 +4,16 @@
 //!
 //! Modules: [`poly`] (exact polynomial calculus), [`objectives`] (S1..S4, f),
 //! [`constraints`] (Table 2 limits), [`ga`] (the GA), [`timing`] (the segment-time problem),
-//! [`ik_waypoints`] (Cartesian waypoints), [`plan_file`] (the JSON parameter file).
+//! [`ik_waypoints`] (Cartesian waypoints), [`plan_file`] (the JSON parameter file), `plot`
+//! (convergence PNG, feature `plot`).
 
 pub mod constraints;
 pub mod ga;
 pub mod ik_waypoints;
 pub mod objectives;
 pub mod plan_file;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod poly;
 pub mod timing;
 
