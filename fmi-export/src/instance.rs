@@ -396,12 +396,22 @@ impl<M: FmuModel> Instance<M> {
                 self.model_err(call, FmuError(format!("{} (state at t = {} s kept)", e.0, self.time)))
             }
             Ok(outcome) => {
-                self.time = t + h;
                 self.dirty = false;
                 Ok(match outcome {
-                    StepOutcome::Ok => fmi2OK,
-                    StepOutcome::Warning => fmi2Warning,
-                    StepOutcome::Terminate => {
+                    StepOutcome::Ok => {
+                        self.time = t + h;
+                        fmi2OK
+                    }
+                    StepOutcome::Warning => {
+                        self.time = t + h;
+                        fmi2Warning
+                    }
+                    StepOutcome::EndedAt(t_end) => {
+                        self.time = if t_end.is_finite() {
+                            t_end.clamp(self.time, t + h)
+                        } else {
+                            self.time
+                        };
                         self.terminated_by_model = true;
                         self.state = MachineState::StepFailed;
                         self.logger.log(

@@ -20,14 +20,16 @@ impl std::fmt::Display for FmuError {
 impl std::error::Error for FmuError {}
 
 /// Result of a successful step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepOutcome {
     /// Step done (fmi2OK).
     Ok,
     /// Step done with a warning the model has logged (fmi2Warning).
     Warning,
-    /// The model ended the simulation (fmi2Discard, fmi2GetBooleanStatus(fmi2Terminated) true).
-    Terminate,
+    /// The model ended the simulation after integrating up to this time (s, between the step's
+    /// start and end): fmi2Discard, StepFailed state, fmi2GetBooleanStatus(fmi2Terminated) true,
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime) = this time.
+    EndedAt(f64),
 }
 
 /// What the model may do during a call: log through the host.
@@ -35,7 +37,12 @@ pub struct Context<'a> {
     pub(crate) logger: &'a Logger,
 }
 
-impl Context<'_> {
+impl<'a> Context<'a> {
+    /// A context logging through `logger` (the machinery makes one per call; in-process users
+    /// of a model can make their own, e.g. with a `Logger` whose callback is `None`).
+    pub fn new(logger: &'a Logger) -> Self {
+        Context { logger }
+    }
     pub fn log(&self, category: Category, msg: &str) {
         self.logger.log(category, msg)
     }

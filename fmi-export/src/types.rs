@@ -18,7 +18,7 @@ pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
 
 /// `fmi2Status` (a C enum: passed as int).
-pub type fmi2Status = c_int;
+pub type fmi2Status = c_uint;
 pub const fmi2OK: fmi2Status = 0;
 pub const fmi2Warning: fmi2Status = 1;
 pub const fmi2Discard: fmi2Status = 2;
@@ -27,12 +27,12 @@ pub const fmi2Fatal: fmi2Status = 4;
 pub const fmi2Pending: fmi2Status = 5;
 
 /// `fmi2Type`.
-pub type fmi2Type = c_int;
+pub type fmi2Type = c_uint;
 pub const fmi2ModelExchange: fmi2Type = 0;
 pub const fmi2CoSimulation: fmi2Type = 1;
 
 /// `fmi2StatusKind`.
-pub type fmi2StatusKind = c_int;
+pub type fmi2StatusKind = c_uint;
 pub const fmi2DoStepStatus: fmi2StatusKind = 0;
 pub const fmi2PendingStatus: fmi2StatusKind = 1;
 pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;

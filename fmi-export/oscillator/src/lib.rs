@@ -4,9 +4,7 @@
 //! |x| <= x_max fails with fmi2Error and keeps the previous state), input `stop` (the model
 //! ends the simulation: fmi2Discard), `label = "panic"` (do_step panics: the machinery must
 //! catch it).
-use hydroarm_fmi_export::{
-    export_fmi2, ByteReader, ByteWriter, Context, EnumType, FmuError, FmuModel, ModelInfo, StepOutcome, Variability, Variable,
-};
+use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Context, EnumType, FmuError, FmuModel, ModelInfo, StepOutcome, Variable};
 
 /// Value references.
 pub mod vr {
@@ -141,9 +139,6 @@ impl FmuModel for Oscillator {
             Variable::string(LABEL, "label", "free text (\"panic\" makes doStep panic, for the tests)").parameter("oscillator"),
             Variable::enumeration(METHOD, "method", "integration method", "Integrator").tunable(RK4),
         ]
-        .into_iter()
-        .map(|v| if v.name == "F" { v.variability(Variability::Continuous) } else { v })
-        .collect()
     }
 
     fn new() -> Self {
@@ -282,7 +277,7 @@ impl FmuModel for Oscillator {
         }
         if self.stop {
             ctx.event(&format!("input stop is true at t = {time} s"));
-            return Ok(StepOutcome::Terminate);
+            return Ok(StepOutcome::EndedAt(time));
         }
         let n = self.substeps.max(1);
         let h = step / n as f64;

@@ -1,0 +1,157 @@
+//! The generated modelDescription.xml: well-formed, consistent with the variable table the C ABI
+//! serves, deterministic, its GUID the one fmi2Instantiate accepts.
+use hydroarm_fmi_export::description::{check_table, documentation_html, guid, model_description_xml};
+use hydroarm_fmi_export::{Causality, FmuModel};
+use hydroarm_oscillator::Oscillator;
+use quick_xml::events::Event;
+use std::collections::HashMap;
+
+/// (element name, attributes) of every start/empty element, in document order.
+fn elements(xml: &str) -> Vec<(String, HashMap<String, String>)> {
+    let mut r = quick_xml::Reader::from_str(xml);
+    let mut out = Vec::new();
+    let mut depth = 0i32;
+    loop {
+        match r.read_event().expect("well-formed XML") {
+            Event::Start(e) | Event::Empty(e) => {
+                let name = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
+                let attrs = e
+                    .attributes()
+                    .map(|a| {
+                        let a = a.unwrap();
+                        (
+                            String::from_utf8(a.key.as_ref().to_vec()).unwrap(),
+                            a.unescape_value().unwrap().into_owned(),
+                        )
+                    })
+                    .collect();
+                out.push((name, attrs));
+                depth += 1;
+            }
+            Event::End(_) => depth -= 1,
+            Event::Eof => break,
+            _ => {}
+        }
+        if matches!(out.last(), Some(_)) && depth < 0 {
+            panic!("unbalanced");
+        }
+    }
+    out
+}
+
+#[test]
+fn table_is_valid() {
+    assert_eq!(check_table(&Oscillator::info(), &Oscillator::variables()), Vec::<String>::new());
+}
+
+#[test]
+fn xml_is_consistent_with_the_table() {
+    let xml = model_description_xml::<Oscillator>().unwrap();
+    assert_eq!(xml, model_description_xml::<Oscillator>().unwrap(), "deterministic");
+    let els = elements(&xml);
+    let root = &els[0];
+    assert_eq!(root.0, "fmiModelDescription");
+    assert_eq!(root.1["fmiVersion"], "2.0");
+    assert_eq!(root.1["guid"], guid::<Oscillator>().unwrap());
+    let g = &root.1["guid"];
+    assert!(g.len() == 38 && g.starts_with('{') && g.ends_with('}') && g.matches('-').count() == 4);
+
+    let vars = Oscillator::variables();
+    let svs: Vec<_> = els.iter().enumerate().filter(|(_, e)| e.0 == "ScalarVariable").collect();
+    assert_eq!(svs.len(), vars.len());
+    for ((k, sv), v) in svs.iter().zip(&vars) {
+        assert_eq!(sv.1["name"], v.name);
+        assert_eq!(sv.1["valueReference"], v.vr.to_string());
+        assert_eq!(sv.1["causality"], v.causality.as_str());
+        assert_eq!(
+            sv.1["variability"],
+            v.variability.as_str(),
+            "explicit variability on every variable"
+        );
+        assert_eq!(sv.1.get("initial").map(String::as_str), v.initial.map(|i| i.as_str()));
+        let ty = &els[k + 1];
+        assert!(["Real", "Integer", "Boolean", "String", "Enumeration"].contains(&ty.0.as_str()));
+        if v.causality == Causality::Independent {
+            assert!(!ty.1.contains_key("start"));
+        }
+    }
+    // ModelStructure: every output listed, a depends on F (index 7), x on nothing.
+    let idx = |name: &str| vars.iter().position(|v| v.name == name).unwrap() + 1;
+    let pos_out = els.iter().position(|e| e.0 == "Outputs").unwrap();
+    let pos_init = els.iter().position(|e| e.0 == "InitialUnknowns").unwrap();
+    let outs: Vec<_> = els[pos_out + 1..pos_init].iter().filter(|e| e.0 == "Unknown").collect();
+    let n_outputs = vars.iter().filter(|v| v.causality == Causality::Output).count();
+    assert_eq!(outs.len(), n_outputs);
+    let dep = |list: &[&(String, HashMap<String, String>)], name: &str| {
+        list.iter()
+            .find(|e| e.1["index"] == idx(name).to_string())
+            .map(|e| e.1.get("dependencies").cloned())
+            .unwrap()
+    };
+    assert_eq!(dep(&outs, "a"), Some(idx("F").to_string()));
+    assert_eq!(dep(&outs, "x"), Some(String::new()));
+    let inits: Vec<_> = els[pos_init + 1..].iter().filter(|e| e.0 == "Unknown").collect();
+    assert_eq!(dep(&inits, "x"), Some(idx("x0").to_string()));
+    let indices: Vec<usize> = inits.iter().map(|e| e.1["index"].parse().unwrap()).collect();
+    assert!(indices.windows(2).all(|w| w[0] < w[1]), "InitialUnknowns sorted");
+
+    // Units declared for every unit used; enumeration type declared.
+    let units: Vec<&str> = els.iter().filter(|e| e.0 == "Unit").map(|e| e.1["name"].as_str()).collect();
+    for e in els.iter().filter(|e| e.0 == "Real") {
+        if let Some(u) = e.1.get("unit") {
+            assert!(units.contains(&u.as_str()), "{u}");
+        }
+    }
+    assert!(els.iter().any(|e| e.0 == "SimpleType" && e.1["name"] == "Integrator"));
+    let cats: Vec<&str> = els.iter().filter(|e| e.0 == "Category").map(|e| e.1["name"].as_str()).collect();
+    for c in ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logAll"] {
+        assert!(cats.contains(&c));
+    }
+    let cs = els.iter().find(|e| e.0 == "CoSimulation").unwrap();
+    assert_eq!(cs.1["modelIdentifier"], "hydroarm_oscillator");
+    assert_eq!(cs.1["canGetAndSetFMUstate"], "true");
+    assert_eq!(cs.1["canSerializeFMUstate"], "true");
+    assert_eq!(cs.1["canHandleVariableCommunicationStepSize"], "true");
+}
+
+#[test]
+fn guid_changes_with_the_content() {
+    use hydroarm_fmi_export::description::guid_of;
+    let info = Oscillator::info();
+    let mut vars = Oscillator::variables();
+    let g0 = guid_of(&info, &vars).unwrap();
+    vars[1].description.push('!');
+    assert_ne!(guid_of(&info, &vars).unwrap(), g0);
+}
+
+#[test]
+fn invalid_tables_are_reported() {
+    use hydroarm_fmi_export::Variable;
+    let info = Oscillator::info();
+    let bad = vec![
+        Variable::time(0),
+        Variable::real(1, "p", "").parameter(1.0).unit("furlong"),
+        Variable::real(1, "dup", "").output(),
+        Variable::real(3, "y", "").output().depends_on(&[1]),
+        Variable::real(4, "u", "").input(f64::NAN),
+        Variable::enumeration(5, "e", "", "NoSuchType").parameter(1),
+    ];
+    let errs = check_table(&info, &bad).join("\n");
+    for m in [
+        "unknown unit furlong",
+        "duplicate value reference 1",
+        "is not an input",
+        "non-finite start",
+        "unknown enumeration type",
+    ] {
+        assert!(errs.contains(m), "{m} in {errs}");
+    }
+}
+
+#[test]
+fn documentation_lists_every_variable() {
+    let html = documentation_html::<Oscillator>().unwrap();
+    for v in Oscillator::variables() {
+        assert!(html.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);
+    }
+}
