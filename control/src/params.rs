@@ -6,7 +6,7 @@ use crate::method::Method;
 use hydroarm_model::{dynamics, Model, ModelError, Vec7, N};
 
 /// Default observer injection gain (rad/s^2).
-pub const EPS_DEFAULT: f64 = 3.0;
+pub const EPS_DEFAULT: f64 = 60.0;
 
 /// Every parameter of the controller. Plain data: the FMU maps each field to FMI parameters.
 #[derive(Debug, Clone, PartialEq)]
