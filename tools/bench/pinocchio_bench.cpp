@@ -16,8 +16,8 @@
 // Usage:
 //   pinocchio_bench                 timings, one JSON object per line on stdout
 //   pinocchio_bench --reference     the reference values (pretty JSON) on stdout
-// Env: BENCH_VARIANT (a label copied into the timing lines), BENCH_REPEATS (default 31),
-//      BENCH_TARGET_MS (time per repeat, default 20).
+// Env: BENCH_VARIANT (a label copied into the timing lines), BENCH_REPEATS (default 51),
+//      BENCH_TARGET_MS (time per repeat, default 10), BENCH_ONLY / BENCH_CALLS (see run_timings).
 //
 // Build (see run.sh): g++ -std=c++17 -O3 -DNDEBUG (no -march=native: our Rust code is compiled
 // for the default x86-64 target, so both sides use the same baseline ISA).
@@ -136,8 +136,8 @@ struct Timing {
 // Median over `repeats` of the mean time per call over `calls` calls cycling through `states`.
 template <typename F>
 Timing time_per_call(const std::vector<State>& states, F&& f) {
-  const int repeats = std::getenv("BENCH_REPEATS") ? std::atoi(std::getenv("BENCH_REPEATS")) : 31;
-  const double target_ms = std::getenv("BENCH_TARGET_MS") ? std::atof(std::getenv("BENCH_TARGET_MS")) : 20.0;
+  const int repeats = std::getenv("BENCH_REPEATS") ? std::atoi(std::getenv("BENCH_REPEATS")) : 51;
+  const double target_ms = std::getenv("BENCH_TARGET_MS") ? std::atof(std::getenv("BENCH_TARGET_MS")) : 10.0;
   using clock = std::chrono::steady_clock;
   const size_t n = states.size();
   auto run = [&](long calls) {
@@ -172,36 +172,65 @@ void print_timing(const char* algo, const char* compare_with, const Timing& t) {
   std::fflush(stdout);
 }
 
+// One non-inlined function per algorithm, so that the timed loop and callgrind see the same call
+// boundary as our Rust functions (each a separate, non-inlined call across the crate boundary).
+#define BENCH_FN __attribute__((noinline))
+BENCH_FN void call_rnea(const Model& m, Data& d, const State& s) {
+  do_not_optimize(pinocchio::rnea(m, d, s.q, s.v, s.a));
+}
+// Forward dynamics (ABA, Pinocchio's default LOCAL convention); s.a used as tau.
+BENCH_FN void call_aba(const Model& m, Data& d, const State& s) {
+  do_not_optimize(pinocchio::aba(m, d, s.q, s.v, s.a));
+}
+// Mass matrix (CRBA, default LOCAL convention; fills the upper triangle only).
+BENCH_FN void call_crba(const Model& m, Data& d, const State& s) {
+  do_not_optimize(pinocchio::crba(m, d, s.q));
+}
+// CRBA plus copying the strict upper triangle down: the full symmetric D(q) our API returns.
+BENCH_FN void call_crba_symmetric(const Model& m, Data& d, const State& s) {
+  pinocchio::crba(m, d, s.q);
+  d.M.triangularView<Eigen::StrictlyLower>() = d.M.transpose().triangularView<Eigen::StrictlyLower>();
+  do_not_optimize(d.M);
+}
+BENCH_FN void call_coriolis_matrix(const Model& m, Data& d, const State& s) {
+  do_not_optimize(pinocchio::computeCoriolisMatrix(m, d, s.q, s.v));
+}
+BENCH_FN void call_gravity(const Model& m, Data& d, const State& s) {
+  do_not_optimize(pinocchio::computeGeneralizedGravity(m, d, s.q));
+}
+
+struct Algo {
+  const char* name;         // Pinocchio's algorithm
+  const char* compare_with; // our function
+  void (*fn)(const Model&, Data&, const State&);
+};
+const Algo kAlgos[] = {
+    {"rnea", "inverse_dynamics", call_rnea},
+    {"aba", "forward_dynamics", call_aba},
+    {"crba", "mass_matrix", call_crba},
+    {"crba_symmetric", "mass_matrix", call_crba_symmetric},
+    {"coriolis_matrix", "coriolis_matrix", call_coriolis_matrix},
+    {"gravity", "gravity", call_gravity},
+};
+
+// BENCH_ONLY=<algo> restricts the run to one algorithm; BENCH_CALLS=<n> makes exactly n calls
+// and prints nothing (for callgrind: instructions per call, independent of the machine's load).
 int run_timings() {
   const Model model = build_arm();
   Data data(model);
   const std::vector<State> states = random_states(256, 20261213u);
-
-  // Inverse dynamics (includes gravity).
-  print_timing("rnea", "inverse_dynamics", time_per_call(states, [&](const State& s) {
-                 do_not_optimize(pinocchio::rnea(model, data, s.q, s.v, s.a));
-               }));
-  // Forward dynamics (ABA, Pinocchio's default LOCAL convention); s.a used as tau.
-  print_timing("aba", "forward_dynamics", time_per_call(states, [&](const State& s) {
-                 do_not_optimize(pinocchio::aba(model, data, s.q, s.v, s.a));
-               }));
-  // Mass matrix (CRBA, default LOCAL convention; fills the upper triangle only).
-  print_timing("crba", "mass_matrix", time_per_call(states, [&](const State& s) {
-                 do_not_optimize(pinocchio::crba(model, data, s.q));
-               }));
-  // CRBA plus copying the strict upper triangle down: the full symmetric D(q) our API returns.
-  print_timing("crba_symmetric", "mass_matrix", time_per_call(states, [&](const State& s) {
-                 pinocchio::crba(model, data, s.q);
-                 data.M.triangularView<Eigen::StrictlyLower>() =
-                     data.M.transpose().triangularView<Eigen::StrictlyLower>();
-                 do_not_optimize(data.M);
-               }));
-  print_timing("coriolis_matrix", "coriolis_matrix", time_per_call(states, [&](const State& s) {
-                 do_not_optimize(pinocchio::computeCoriolisMatrix(model, data, s.q, s.v));
-               }));
-  print_timing("gravity", "gravity", time_per_call(states, [&](const State& s) {
-                 do_not_optimize(pinocchio::computeGeneralizedGravity(model, data, s.q));
-               }));
+  const char* only = std::getenv("BENCH_ONLY");
+  const char* calls_env = std::getenv("BENCH_CALLS");
+  for (const Algo& a : kAlgos) {
+    if (only && std::string(only) != a.name) continue;
+    if (calls_env) {
+      const long calls = std::atol(calls_env);
+      for (long k = 0; k < calls; ++k) a.fn(model, data, states[static_cast<size_t>(k) % states.size()]);
+      continue;
+    }
+    print_timing(a.name, a.compare_with,
+                 time_per_call(states, [&](const State& s) { a.fn(model, data, s); }));
+  }
   return 0;
 }
 

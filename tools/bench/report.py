@@ -1,0 +1,159 @@
+#!/usr/bin/env python3
+"""The "ours / Pinocchio" table of tools/bench/run.sh (issue 8).
+
+Reads Pinocchio's timing lines (JSON, one per line, from pinocchio_bench), criterion's
+target/criterion/<bench>/new/estimates.json (median, ns), optional callgrind lines
+(callgrind_calls.py) and the co-simulation hook's lines, prints a Markdown table and writes
+results.json / results.md.
+"""
+import argparse
+import datetime
+import json
+import os
+import sys
+
+# (row label, our criterion bench, Pinocchio algorithm(s) for the ratio)
+ROWS = [
+    ("forward dynamics", "forward_dynamics", "aba"),
+    ("inverse dynamics", "inverse_dynamics", "rnea"),
+    ("mass matrix D(q)", "mass_matrix", "crba"),
+    ("D(q), full symmetric", "mass_matrix", "crba_symmetric"),
+    ("Coriolis matrix H(q, dq)", "coriolis_matrix", "coriolis_matrix"),
+    ("gravity G(q)", "gravity", "gravity"),
+]
+PIN_NAMES = {
+    "aba": "ABA",
+    "rnea": "RNEA",
+    "crba": "CRBA (upper triangle)",
+    "crba_symmetric": "CRBA + copy to lower",
+    "coriolis_matrix": "computeCoriolisMatrix",
+    "gravity": "computeGeneralizedGravity",
+}
+VARIANTS = ["header-only", "wheel-lib"]
+
+
+def read_jsonl(path):
+    out = []
+    if path and os.path.exists(path):
+        with open(path) as f:
+            for line in f:
+                line = line.strip()
+                if line.startswith("{"):
+                    out.append(json.loads(line))
+    return out
+
+
+def criterion_median_ns(root, bench, since):
+    path = os.path.join(root, bench, "new", "estimates.json")
+    if not os.path.exists(path):
+        return None, "missing"
+    if since and os.path.getmtime(path) < since:
+        return None, "stale"
+    with open(path) as f:
+        est = json.load(f)
+    return est["median"]["point_estimate"], "ok"
+
+
+def fmt_ns(x):
+    return "n/a" if x is None else f"{x:,.0f}"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--pinocchio", required=True)
+    ap.add_argument("--criterion", required=True)
+    ap.add_argument("--callgrind")
+    ap.add_argument("--cosim")
+    ap.add_argument("--machine", default="")
+    ap.add_argument("--load", default="")
+    ap.add_argument("--ours", type=int, default=1)
+    ap.add_argument("--since", type=float, default=0.0, help="ignore criterion results older than this epoch")
+    ap.add_argument("--json")
+    ap.add_argument("--md")
+    a = ap.parse_args()
+
+    pin = {}
+    version = "?"
+    for r in read_jsonl(a.pinocchio):
+        pin[(r["variant"], r["algo"])] = r
+        version = r.get("version", version)
+
+    rows = []
+    for label, ours_bench, algo in ROWS:
+        ours, status = (None, "not run") if not a.ours else criterion_median_ns(a.criterion, ours_bench, a.since)
+        per_variant = {v: pin.get((v, algo), {}).get("ns_per_call_median") for v in VARIANTS}
+        known = [x for x in per_variant.values() if x is not None]
+        best = min(known) if known else None
+        ratio = ours / best if (ours is not None and best) else None
+        rows.append({
+            "quantity": label,
+            "ours_bench": ours_bench,
+            "ours_ns_median": ours,
+            "ours_status": status,
+            "pinocchio_algo": algo,
+            "pinocchio_ns_median": per_variant,
+            "pinocchio_ns_best": best,
+            "ratio_ours_over_pinocchio_best": ratio,
+        })
+
+    cg = read_jsonl(a.callgrind)
+    cg_by = {r["label"]: r.get("ir_per_call") for r in cg}
+    cg_rows = []
+    if cg:
+        for label, ours_bench, algo in ROWS:
+            ours = cg_by.get(f"ours:{ours_bench}")
+            pv = {v: cg_by.get(f"pinocchio:{'header' if v == 'header-only' else 'lib'}:{algo}") for v in VARIANTS}
+            known = [x for x in pv.values() if x is not None]
+            best = min(known) if known else None
+            cg_rows.append({
+                "quantity": label, "ours_ir": ours, "pinocchio_ir": pv, "pinocchio_ir_best": best,
+                "ratio": (ours / best) if (ours is not None and best) else None,
+            })
+
+    cosim = read_jsonl(a.cosim)
+    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+
+    md = []
+    md.append(f"Machine: {a.machine}. Date: {now}. Load average (1/5/15 min) start -> end: {a.load}.")
+    md.append(f"Pinocchio {version}, g++ -O3 -DNDEBUG (no -march=native); ours: rustc release profile "
+              f"(opt-level 3), default x86-64 target. Command: `tools/bench/run.sh`.")
+    md.append("")
+    md.append("| quantity | ours (ns) | Pinocchio | Pinocchio header-only (ns) | Pinocchio wheel-lib (ns) | ours / Pinocchio (best) |")
+    md.append("|---|---:|---|---:|---:|---:|")
+    for r in rows:
+        ours = fmt_ns(r["ours_ns_median"]) if r["ours_status"] == "ok" else f"n/a ({r['ours_status']})"
+        ratio = "n/a" if r["ratio_ours_over_pinocchio_best"] is None else f"{r['ratio_ours_over_pinocchio_best']:.2f}"
+        md.append(f"| {r['quantity']} | {ours} | {PIN_NAMES[r['pinocchio_algo']]} | "
+                  f"{fmt_ns(r['pinocchio_ns_median']['header-only'])} | {fmt_ns(r['pinocchio_ns_median']['wheel-lib'])} | {ratio} |")
+    md.append("")
+    md.append("Times: median ns per call (ours: criterion median, one fixed state; Pinocchio: median of "
+              "repeats of the mean over 256 random states). On a shared machine wall-clock times move "
+              "with the load; the instruction counts below do not.")
+    if cg_rows:
+        md.append("")
+        md.append("| quantity (callgrind) | ours (instr/call) | Pinocchio header-only | Pinocchio wheel-lib | ours / Pinocchio (best) |")
+        md.append("|---|---:|---:|---:|---:|")
+        for r in cg_rows:
+            ratio = "n/a" if r["ratio"] is None else f"{r['ratio']:.2f}"
+            md.append(f"| {r['quantity']} | {fmt_ns(r['ours_ir'])} | {fmt_ns(r['pinocchio_ir']['header-only'])} | "
+                      f"{fmt_ns(r['pinocchio_ir']['wheel-lib'])} | {ratio} |")
+    md.append("")
+    # ---- co-simulation (issue 8, phase 2): HOOK, filled once the FMUs exist --------------------
+    md.append("Co-simulation (Rust master vs fmpy master, real-time factor, fmi2DoStep cost): "
+              + ("; ".join(json.dumps(c) for c in cosim) if cosim else "not measured yet (hook in run.sh)."))
+    # ---- end of co-simulation hook ----------------------------------------------------------------
+
+    text = "\n".join(md)
+    print(text)
+    if a.md:
+        with open(a.md, "w") as f:
+            f.write(text + "\n")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"machine": a.machine, "date": now, "load": a.load, "pinocchio_version": version,
+                       "rows": rows, "callgrind": cg_rows, "cosim": cosim}, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,152 @@
+#!/usr/bin/env bash
+# Side-by-side performance run of issue 8: our dynamics (criterion) against Pinocchio 4 (C++),
+# on the same machine, in the same run. Not part of the test suite.
+#
+#   tools/bench/run.sh                # everything: venv, build, Pinocchio timings, our benches, table
+#   tools/bench/run.sh --callgrind    # also instructions per call (valgrind), independent of load
+#   tools/bench/run.sh --reference    # only (re)write tools/bench/pinocchio_reference.json
+#   tools/bench/run.sh --no-ours      # Pinocchio only (skip cargo bench)
+#
+# Steps:
+#  (a) tools/bench/.venv (gitignored) with the PyPI wheels `pin` (Pinocchio 4 headers + shared
+#      library, pulls cmeel-boost, ...) and `cmeel-eigen` (Eigen headers), versions pinned in
+#      tools/bench/requirements.txt; created if missing.
+#  (b) tools/bench/pinocchio_bench.cpp built twice with g++ -std=c++17 -O3 -DNDEBUG (no
+#      -march=native: our Rust code is built for the default x86-64 target, so both sides use the
+#      same baseline ISA): "header-only" (every Pinocchio template instantiated and inlined in our
+#      translation unit) and "wheel-lib" (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION, the algorithms
+#      come precompiled from the wheel's libpinocchio_default.so, what a CMake user gets). About
+#      3 minutes each, once (rebuilt only when the .cpp changes). Then run: median over repeats of
+#      the mean ns/call over 256 random states within the Table 2 limits.
+#  (c) our criterion benches: cargo bench -p hydroarm-model --bench model -- --warm-up-time 1
+#      --measurement-time 3; read target/criterion/<bench>/new/estimates.json (median, ns).
+#  (d) the table "ours / Pinocchio" (FD vs ABA, ID vs RNEA, D(q) vs CRBA, Coriolis matrix, G),
+#      with the machine, the date and the load average, to stdout and to
+#      tools/bench/build/results.{json,md}.
+# C++ builds run under `nice -n 10` (the machine is shared).
+set -euo pipefail
+
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+ROOT="$(cd "$HERE/../.." && pwd)"
+VENV="$HERE/.venv"
+BUILD="$HERE/build"
+mkdir -p "$BUILD"
+
+CALLGRIND=0
+REFERENCE_ONLY=0
+OURS=1
+for arg in "$@"; do
+  case "$arg" in
+    --callgrind) CALLGRIND=1 ;;
+    --reference) REFERENCE_ONLY=1 ;;
+    --no-ours) OURS=0 ;;
+    -h|--help) sed -n '2,30p' "$0"; exit 0 ;;
+    *) echo "unknown argument: $arg" >&2; exit 2 ;;
+  esac
+done
+
+# ---- (a) venv ----------------------------------------------------------------------------------
+if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c "import cmeel" 2>/dev/null; then
+  echo "== setting up $VENV (pip: pin, cmeel-eigen)" >&2
+  python3 -m venv "$VENV"
+  "$VENV/bin/pip" install --quiet --upgrade pip
+  "$VENV/bin/pip" install --quiet -r "$HERE/requirements.txt"
+fi
+PY="$VENV/bin/python"
+PREFIX="$("$PY" -c 'import cmeel, os; print(os.path.join(os.path.dirname(os.path.dirname(cmeel.__file__)), "cmeel.prefix"))' 2>/dev/null || true)"
+if [ ! -d "$PREFIX/include/pinocchio" ]; then
+  PREFIX="$(ls -d "$VENV"/lib/python3*/site-packages/cmeel.prefix | head -1)"
+fi
+[ -d "$PREFIX/include/pinocchio" ] || { echo "no Pinocchio headers under $PREFIX" >&2; exit 1; }
+
+# ---- (b) build and run Pinocchio ----------------------------------------------------------------
+# Definitions Pinocchio's CMake target exports (pinocchioTargets.cmake, pinocchio_headers).
+DEFS=(-DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30
+      -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS -DBOOST_FUSION_INVOKE_MAX_ARITY=12)
+CXXFLAGS=(-std=c++17 -O3 -DNDEBUG)
+INCS=(-I"$PREFIX/include" -I"$PREFIX/include/eigen3")
+SRC="$HERE/pinocchio_bench.cpp"
+
+build() {  # build <output> <extra flags...>
+  local out="$1"; shift
+  if [ ! -x "$out" ] || [ "$SRC" -nt "$out" ]; then
+    echo "== g++ ${CXXFLAGS[*]} $* -> $(basename "$out") (a few minutes)" >&2
+    nice -n 10 g++ "${CXXFLAGS[@]}" "${DEFS[@]}" "${INCS[@]}" "$SRC" -o "$out" "$@"
+  fi
+}
+build "$BUILD/pinocchio_bench_header"
+build "$BUILD/pinocchio_bench_lib" -DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION \
+  -L"$PREFIX/lib" -Wl,-rpath,"$PREFIX/lib" -lpinocchio_default
+
+if [ "$REFERENCE_ONLY" = 1 ]; then
+  "$BUILD/pinocchio_bench_header" --reference > "$HERE/pinocchio_reference.json"
+  echo "wrote $HERE/pinocchio_reference.json; check it: cargo test --release -p hydroarm-model --test pinocchio_reference" >&2
+  exit 0
+fi
+
+LOAD_START="$(cut -d' ' -f1-3 /proc/loadavg)"
+START_EPOCH="$(date +%s)"
+echo "== Pinocchio timings (load average $LOAD_START)" >&2
+: > "$BUILD/pinocchio_timings.jsonl"
+BENCH_VARIANT=header-only "$BUILD/pinocchio_bench_header" | tee -a "$BUILD/pinocchio_timings.jsonl" >&2
+BENCH_VARIANT=wheel-lib "$BUILD/pinocchio_bench_lib" | tee -a "$BUILD/pinocchio_timings.jsonl" >&2
+
+# ---- (c) our criterion benches ----------------------------------------------------------------
+if [ "$OURS" = 1 ]; then
+  echo "== cargo bench -p hydroarm-model --bench model" >&2
+  (cd "$ROOT" && cargo bench -p hydroarm-model --bench model -- --warm-up-time 1 --measurement-time 3) >&2
+fi
+LOAD_END="$(cut -d' ' -f1-3 /proc/loadavg)"
+
+# ---- optional: instructions per call under callgrind ------------------------------------------
+: > "$BUILD/callgrind.jsonl"
+if [ "$CALLGRIND" = 1 ]; then
+  command -v valgrind >/dev/null || { echo "valgrind not found (apt-get install valgrind)" >&2; exit 1; }
+  echo "== callgrind (instructions per call)" >&2
+  for algo in rnea aba crba crba_symmetric coriolis_matrix gravity; do
+    for variant in header lib; do
+      out="$BUILD/callgrind.pinocchio_${variant}_${algo}.out"
+      BENCH_ONLY=$algo BENCH_CALLS=2000 valgrind --tool=callgrind --callgrind-out-file="$out" \
+        "$BUILD/pinocchio_bench_$variant" 2>/dev/null
+      "$PY" "$HERE/callgrind_calls.py" "$out" "call_${algo}(" \
+        --label "pinocchio:$variant:$algo" >> "$BUILD/callgrind.jsonl"
+    done
+  done
+  if [ "$OURS" = 1 ]; then
+    BENCH_BIN="$(cd "$ROOT" && cargo bench -p hydroarm-model --bench model --no-run --message-format=json 2>/dev/null \
+      | "$PY" -c 'import json,sys
+for l in sys.stdin:
+    m=json.loads(l)
+    if m.get("reason")=="compiler-artifact" and m["target"]["name"]=="model" and m.get("executable"): print(m["executable"])' | tail -1)"
+    for fn in inverse_dynamics forward_dynamics mass_matrix coriolis_matrix gravity; do
+      out="$BUILD/callgrind.ours_${fn}.out"
+      (cd "$ROOT/model" && valgrind --tool=callgrind --callgrind-out-file="$out" \
+        "$BENCH_BIN" --bench --profile-time 1 "^${fn}\$" >/dev/null 2>&1)
+      "$PY" "$HERE/callgrind_calls.py" "$out" "hydroarm_model::dynamics::${fn}" \
+        --label "ours:$fn" >> "$BUILD/callgrind.jsonl"
+    done
+  fi
+fi
+
+# ---- co-simulation timings (issue 8, phase 2) -- HOOK, not implemented yet --------------------
+# When the FMUs exist, measure here and append JSON lines to "$BUILD/cosim.jsonl":
+#   {"what": "rust_master", "scenario": "paper 13.87 s, 1 ms step", "wall_s": ..., "rtf": ...}
+#       `hydroarm simulate` (Rust master through the FMI C ABI), real-time factor = 13.87 / wall_s
+#   {"what": "fmpy_master", ..., "wall_s": ..., "rtf": ..., "fmu_share": ...}
+#       fmpy as master (tests/.venv), with the split fmpy overhead / time inside our FMUs
+#   {"what": "dostep", "fmu": "plant"|"controller", "ns_per_call": ...}
+#       one fmi2DoStep of each FMU, and of a zero-work doStep (FMI call overhead alone)
+: > "$BUILD/cosim.jsonl"
+# ---- end of co-simulation hook -----------------------------------------------------------------
+
+# ---- (d) the table ----------------------------------------------------------------------------
+MACHINE="$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores"
+"$PY" "$HERE/report.py" \
+  --pinocchio "$BUILD/pinocchio_timings.jsonl" \
+  --criterion "$ROOT/target/criterion" \
+  --callgrind "$BUILD/callgrind.jsonl" \
+  --cosim "$BUILD/cosim.jsonl" \
+  --machine "$MACHINE" \
+  --load "$LOAD_START -> $LOAD_END" \
+  --ours "$OURS" --since "$START_EPOCH" \
+  --json "$BUILD/results.json" --md "$BUILD/results.md"
