@@ -18,12 +18,20 @@ fn dynamics_benches(c: &mut Criterion) {
     let m = Model::paper();
     let (q, dq, ddq) = state();
     let tau = dynamics::inverse_dynamics(&m, &q, &dq, &ddq);
-    c.bench_function("forward_dynamics", |b| b.iter(|| dynamics::forward_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&tau))));
-    c.bench_function("inverse_dynamics", |b| b.iter(|| dynamics::inverse_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&ddq))));
+    c.bench_function("forward_dynamics", |b| {
+        b.iter(|| dynamics::forward_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&tau)))
+    });
+    c.bench_function("inverse_dynamics", |b| {
+        b.iter(|| dynamics::inverse_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&ddq)))
+    });
     c.bench_function("mass_matrix", |b| b.iter(|| dynamics::mass_matrix(black_box(&m), black_box(&q))));
-    c.bench_function("coriolis_matrix", |b| b.iter(|| dynamics::coriolis_matrix(black_box(&m), black_box(&q), black_box(&dq))));
+    c.bench_function("coriolis_matrix", |b| {
+        b.iter(|| dynamics::coriolis_matrix(black_box(&m), black_box(&q), black_box(&dq)))
+    });
     c.bench_function("gravity", |b| b.iter(|| dynamics::gravity(black_box(&m), black_box(&q))));
-    c.bench_function("lagrange_mass_matrix (reference)", |b| b.iter(|| lagrange::mass_matrix(black_box(&m), black_box(&q))));
+    c.bench_function("lagrange_mass_matrix (reference)", |b| {
+        b.iter(|| lagrange::mass_matrix(black_box(&m), black_box(&q)))
+    });
 }
 
 fn plant_benches(c: &mut Criterion) {
@@ -31,7 +39,11 @@ fn plant_benches(c: &mut Criterion) {
     let cfg = PlantConfig::default();
     let (q, dq, _) = state();
     let s0 = PlantState { q, dq };
-    let inputs = PlantInputs { tau: Vec7::repeat(100.0), cylinder_force: [1e4, 5e3, 2e3, 500.0, 100.0], tau_ext: Vec7::zeros() };
+    let inputs = PlantInputs {
+        tau: Vec7::repeat(100.0),
+        cylinder_force: [1e4, 5e3, 2e3, 500.0, 100.0],
+        tau_ext: Vec7::zeros(),
+    };
     c.bench_function("plant_rk4_step (h = h_max = 0.5 ms)", |b| {
         b.iter(|| {
             let mut s = s0;
@@ -43,17 +55,34 @@ fn plant_benches(c: &mut Criterion) {
 
 criterion_group!(benches, dynamics_benches, plant_benches);
 
-
 fn part_benches(c: &mut Criterion) {
     let m = Model::paper();
     let (q, dq, ddq) = state();
     let p = dynamics::placement::Placements::new(&m, &q);
-    c.bench_function("part/placements", |b| b.iter(|| dynamics::placement::Placements::new(black_box(&m), black_box(&q))));
-    c.bench_function("part/rnea_given_placements", |b| b.iter(|| dynamics::rnea::rnea(black_box(&m), black_box(&p), black_box(&dq), black_box(&ddq), 1.0)));
-    c.bench_function("part/crba_given_placements", |b| b.iter(|| dynamics::crba::crba(black_box(&m), black_box(&p))));
+    c.bench_function("part/placements", |b| {
+        b.iter(|| dynamics::placement::Placements::new(black_box(&m), black_box(&q)))
+    });
+    c.bench_function("part/rnea_given_placements", |b| {
+        b.iter(|| dynamics::rnea::rnea(black_box(&m), black_box(&p), black_box(&dq), black_box(&ddq), 1.0))
+    });
+    c.bench_function("part/crba_given_placements", |b| {
+        b.iter(|| dynamics::crba::crba(black_box(&m), black_box(&p)))
+    });
     let d = dynamics::crba::crba(&m, &p);
-    c.bench_function("part/cholesky_solve", |b| b.iter(|| black_box(&d).cholesky().map(|c| c.solve(black_box(&dq)))));
-    c.bench_function("part/sin_cos_x7", |b| b.iter(|| { let q = black_box(&q); let mut s = 0.0; for i in 0..7 { let (a, b) = q[i].sin_cos(); s += a * b; } s }));
+    c.bench_function("part/cholesky_solve", |b| {
+        b.iter(|| black_box(&d).cholesky().map(|c| c.solve(black_box(&dq))))
+    });
+    c.bench_function("part/sin_cos_x7", |b| {
+        b.iter(|| {
+            let q = black_box(&q);
+            let mut s = 0.0;
+            for i in 0..7 {
+                let (a, b) = q[i].sin_cos();
+                s += a * b;
+            }
+            s
+        })
+    });
 }
 criterion_group!(parts, part_benches);
 criterion_main!(benches, parts);

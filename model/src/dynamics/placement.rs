@@ -74,6 +74,12 @@ impl Placements {
             com[i] = o + x * l.com.x + y * l.com.y + z * l.com.z;
             inertia[i] = rotate_symmetric(&r, &l.inertia_com);
         }
-        Placements { rot, origin, axis, com, inertia }
+        Placements {
+            rot,
+            origin,
+            axis,
+            com,
+            inertia,
+        }
     }
 }
