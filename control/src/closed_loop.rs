@@ -22,7 +22,7 @@ use crate::params::ControllerParams;
 use hydroarm_model::metrics::{is_sample_instant, ErrorStats, PaperMetrics};
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
 use hydroarm_model::trajectory::Trajectory;
-use hydroarm_model::{friction, Model, ModelError, Vec7, N};
+use hydroarm_model::{Model, ModelError, Vec7, N};
 
 /// External disturbance torque applied to the plant (N m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,16 +88,12 @@ pub struct ClosedLoopConfig {
     pub t_observer_from: f64,
 }
 
-/// Plant switches used by every scenario: friction on, end stops off (the reference stays
-/// inside the ranges), internal RK4 step 0.5 ms.
-pub fn default_plant_config() -> PlantConfig {
-    PlantConfig {
-        friction_on: true,
-        end_stops_on: false,
-        stop_stiffness: Vec7::zeros(),
-        stop_damping: Vec7::zeros(),
-        h_max: 0.5e-3,
-    }
+/// Plant switches used by every scenario: the plant's defaults for its model
+/// (`PlantConfig::for_model`: friction on, end stops on and tuned to the model's inertia,
+/// internal RK4 step 0.5 ms). The reference stays inside the joint ranges, so the stops
+/// exert exactly zero torque.
+pub fn default_plant_config(plant_model: &Model) -> PlantConfig {
+    PlantConfig::for_model(plant_model)
 }
 
 impl ClosedLoopConfig {
@@ -118,11 +114,12 @@ impl ClosedLoopConfig {
         };
         let s0 = trajectory.sample(0.0);
         let t_end = trajectory.duration();
+        let plant_cfg = default_plant_config(&plant_model);
         Ok(ClosedLoopConfig {
             h: 1e-3,
             t_end,
             plant_model,
-            plant_cfg: default_plant_config(),
+            plant_cfg,
             initial: PlantState { q: s0.q, dq: Vec7::zeros() },
             disturbance,
             t_metrics_end: t_end,
@@ -222,11 +219,7 @@ pub fn simulate(controller: &mut Controller, cfg: &ClosedLoopConfig) -> Result<R
         let (q, dq) = (state.q, state.dq);
         let out = controller.outputs(t, &q, &dq)?;
         let tau_ext = cfg.disturbance.at(t);
-        let ff = if cfg.plant_cfg.friction_on {
-            friction::friction_torque(&cfg.plant_model.friction, &dq)
-        } else {
-            Vec7::zeros()
-        };
+        let ff = plant::friction_torque(&cfg.plant_model, &cfg.plant_cfg, &dq);
         let f_true = ff - tau_ext;
         if is_sample_instant(k, cfg.h) && t <= cfg.t_metrics_end + 1e-9 {
             m.paper.add(&out.e, &out.tau);
