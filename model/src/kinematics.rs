@@ -14,7 +14,12 @@ pub type Jacobian = SMatrix<f64, 6, N>;
 pub fn dh_transform(row: &DhRow, q: f64) -> Iso3 {
     // Half-angle quaternions: RotX(alpha) = (ca, sa, 0, 0), RotZ(q) = (cq, 0, 0, sq), product
     // (ca cq, sa cq, -sa sq, ca sq) (w, i, j, k); already unit, no normalisation needed.
-    let (sa, ca) = (0.5 * row.alpha_prev).sin_cos();
+    // alpha = 0 (four of the seven rows) needs no trigonometry.
+    let (sa, ca) = if row.alpha_prev == 0.0 {
+        (0.0, 1.0)
+    } else {
+        (0.5 * row.alpha_prev).sin_cos()
+    };
     let (sq, cq) = (0.5 * q).sin_cos();
     let rot = UnitQuaternion::new_unchecked(Quaternion::new(ca * cq, sa * cq, -sa * sq, ca * sq));
     // Translation: (a, 0, 0) + RotX(alpha) RotZ(q) (0, 0, d) = (a, -sin(alpha) d, cos(alpha) d).

@@ -480,11 +480,16 @@ fn ik_of_table3_pose1_gives_table5_column1() {
 fn dh_transform_is_the_product_of_its_four_factors() {
     // T(i-1,i) = RotX(alpha) TransX(a) RotZ(q) TransZ(d), built factor by factor.
     let mut rng = StdRng::seed_from_u64(1);
-    for _ in 0..1000 {
-        let row = hydroarm_model::params::DhRow {
-            alpha_prev: rng.gen_range(-3.2..3.2),
-            a_prev: rng.gen_range(-2.0..2.0),
-            d: rng.gen_range(-2.0..2.0),
+    let table = hydroarm_model::params::paper_dh();
+    for t in 0..1000 {
+        let row = if t < 700 {
+            table[t % N] // exact alpha = 0 and +-pi/2 rows (fast path)
+        } else {
+            hydroarm_model::params::DhRow {
+                alpha_prev: rng.gen_range(-3.2..3.2),
+                a_prev: rng.gen_range(-2.0..2.0),
+                d: rng.gen_range(-2.0..2.0),
+            }
         };
         let q = rng.gen_range(-7.0..7.0);
         let f = |t: Translation3<f64>, r: UnitQuaternion<f64>| Iso3::from_parts(t, r);
