@@ -33,6 +33,7 @@ pub fn si_unit(name: &str) -> Option<md::BaseUnit> {
         "N.s/m" => u(1, 0, -1, 0),
         "N.m/rad" => u(1, 2, -2, -1),
         "N.m.s/rad" => u(1, 2, -1, -1),
+        "s/rad" => u(0, 0, 1, -1),
         "kg.m2" => u(1, 2, 0, 0),
         "Pa" => u(1, -1, -2, 0),
         "m2" => u(0, 2, 0, 0),
