@@ -89,6 +89,20 @@ pub fn default_pins() -> [CylinderPins; 5] {
     })
 }
 
+/// Origin o_i and axis z_i of frame {i}, and the point `b` of frame {i}, all in frame {i-1}:
+/// `T(i-1,i)(q) = RotX(alpha) TransX(a) RotZ(q) TransZ(d)` written out.
+#[inline]
+fn joint_frame_point(row: &DhRow, q: f64, b: &Vec3) -> (Vec3, Vec3, Vec3) {
+    let (sa, ca) = crate::dynamics::placement::twist_sin_cos(row.alpha_prev);
+    let (sq, cq) = q.sin_cos();
+    let o = Vec3::new(row.a_prev, -sa * row.d, ca * row.d);
+    let z = Vec3::new(0.0, -sa, ca);
+    // RotX(alpha) RotZ(q) b.
+    let (x, y) = (cq * b.x - sq * b.y, sq * b.x + cq * b.y);
+    let pb = o + Vec3::new(x, ca * y - sa * b.z, sa * y + ca * b.z);
+    (o, z, pb)
+}
+
 /// State of cylinder `k` (0 = joint 2) at (q, dq); `k` must be < 5 (otherwise all zero).
 pub fn state(model: &Model, k: usize, q: &Vec7, dq: &Vec7) -> CylinderState {
     let Some(pins) = model.cylinders.get(k) else {
@@ -98,10 +112,7 @@ pub fn state(model: &Model, k: usize, q: &Vec7, dq: &Vec7) -> CylinderState {
     if j >= crate::N {
         return CylinderState::default();
     }
-    let t = dh_transform(&model.dh[j], q[j]);
-    let pb = (t * nalgebra::Point3::from(pins.rod)).coords;
-    let o = t.translation.vector;
-    let z = t.rotation * Vec3::z();
+    let (o, z, pb) = joint_frame_point(&model.dh[j], q[j], &pins.rod);
     let ab = pb - pins.base;
     let length = ab.norm();
     // dL/dq = u . (z x (P_B - o)), u = (P_B - A) / L.

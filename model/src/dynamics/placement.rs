@@ -1,4 +1,4 @@
-//! World-frame placement of every link at one configuration: rotation R_0i, origin o_i, joint
+//! World-frame placement of every link at one configuration: origin o_i, joint
 //! axis z_i, centre of mass c_i and the CoM inertia tensor in world axes. It is the "Data"
 //! shared by the recursive algorithms (RNEA, CRBA, Coriolis matrix, energies), computed with
 //! rotation matrices directly from the modified D-H rows (no quaternions), on the stack.
@@ -8,9 +8,7 @@ use crate::{Mat3, Model, Vec3, Vec7, N};
 /// Link placements in frame {0}.
 #[derive(Debug, Clone, Copy)]
 pub struct Placements {
-    /// R_0i (index i-1 for frame {i}).
-    pub rot: [Mat3; N],
-    /// Origin o_i of frame {i} (m).
+    /// Origin o_i of frame {i} (index i-1) (m).
     pub origin: [Vec3; N],
     /// Joint axis z_i (unit), the third column of R_0i.
     pub axis: [Vec3; N],
@@ -22,7 +20,7 @@ pub struct Placements {
 
 /// sin and cos of a D-H twist, exact for the common multiples of 90 deg.
 #[inline]
-fn twist_sin_cos(alpha: f64) -> (f64, f64) {
+pub fn twist_sin_cos(alpha: f64) -> (f64, f64) {
     const H: f64 = core::f64::consts::FRAC_PI_2;
     if alpha == 0.0 {
         (0.0, 1.0)
@@ -47,7 +45,6 @@ pub fn rotate_symmetric(r: &Mat3, s: &Mat3) -> Mat3 {
 impl Placements {
     /// Forward kinematics `T(i-1,i) = RotX(alpha) TransX(a) RotZ(q) TransZ(d)` (Sec. 2.1).
     pub fn new(model: &Model, q: &Vec7) -> Self {
-        let mut rot = [Mat3::identity(); N];
         let mut origin = [Vec3::zeros(); N];
         let mut axis = [Vec3::zeros(); N];
         let mut com = [Vec3::zeros(); N];
@@ -68,14 +65,12 @@ impl Placements {
             (x, y, z) = (xn, yn, z1);
             let r = Mat3::from_columns(&[x, y, z]);
             let l = &model.links[i];
-            rot[i] = r;
             origin[i] = o;
             axis[i] = z;
             com[i] = o + x * l.com.x + y * l.com.y + z * l.com.z;
             inertia[i] = rotate_symmetric(&r, &l.inertia_com);
         }
         Placements {
-            rot,
             origin,
             axis,
             com,
