@@ -26,8 +26,10 @@ on_exit() {
     if [ "$rc" -ne 0 ]; then
         echo "  $(printf '%-28s FAILED (exit %d)' "${STAGE:-setup}" "$rc")"
         echo "tests/run.sh: FAILED"
+        echo "stages: ${#SUMMARY[@]} passed, 1 failed"
     else
         echo "tests/run.sh: all stages passed"
+        echo "stages: ${#SUMMARY[@]} passed, 0 failed"
     fi
 }
 trap on_exit EXIT

@@ -245,7 +245,7 @@ static const char *st_name(int s) {
     do {                                                                                     \
         int _before = (env)->n_msgs;                                                         \
         int _s = (int)(call);                                                                \
-        CHECK(_s == (want), "%s returned %s, the standard requires %s (last log: '%s')", #call, \
+        CHECK(_s == (want), "%s returned %s, required: %s (last log: '%s')", #call, \
               st_name(_s), st_name(want), (env)->last);                                      \
         CHECK((want) == fmi2OK || (env)->n_msgs > _before, "%s returned %s but logged no message", \
               #call, st_name(_s));                                                           \
