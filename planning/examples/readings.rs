@@ -8,6 +8,7 @@ use hydroarm_model::Model;
 use hydroarm_planning::objectives::{evaluate, Definitions, Measure, SingularityMeasure, Weights};
 
 fn main() {
+    fixed_q2_baseline();
     let m = Model::paper();
     let w = paper_waypoints();
     let cases: [(&str, [f64; 7], [f64; 3]); 3] = [
@@ -51,5 +52,49 @@ fn main() {
                 o.s1
             );
         }
+    }
+}
+
+/// The paper's unoptimised case holds q2 = -1.2217 rad at every waypoint (Sec. 4.3): the same
+/// tool poses (FK of Tables 5/6) solved by the IK with that q2 give different joint waypoints.
+fn fixed_q2_baseline() {
+    use hydroarm_model::ik;
+    use hydroarm_model::kinematics::tool_pose;
+    let m = Model::paper();
+    let w = paper_waypoints();
+    let mut q_prev = w[0];
+    let mut fixed = Vec::new();
+    for (k, q) in w.iter().enumerate() {
+        match ik::solve_all(&m, &tool_pose(&m, q), -1.2217).and_then(|b| ik::select(&m, &b, &q_prev)) {
+            Ok(x) => {
+                fixed.push(x);
+                q_prev = x;
+            }
+            Err(e) => {
+                println!(
+                    "fixed-q2 baseline: waypoint {} has no admissible branch with q2 = -1.2217 ({e})",
+                    k + 1
+                );
+                return;
+            }
+        }
+    }
+    println!("fixed-q2 waypoints (q2 = -1.2217 rad at every waypoint):");
+    for q in &fixed {
+        println!("  {:?}", q.iter().map(|x| (x * 1e4).round() / 1e4).collect::<Vec<_>>());
+    }
+    for t in [2.5, 3.0] {
+        let tr = Trajectory::through_waypoints(&fixed, &[t; 7]).unwrap();
+        let o = evaluate(&m, &tr, &Definitions::default(), &Weights::default());
+        let lim = hydroarm_planning::constraints::usage(tr.segments.iter(), &m.limits);
+        println!(
+            "  {t} s each: S1 {:.2} S2 {:.4} S3 {:.4} S4 {:.4} f {:.4} (feasible: {})",
+            o.s1,
+            o.s2,
+            o.s3,
+            o.s4,
+            o.f,
+            lim.feasible(1e-9)
+        );
     }
 }
