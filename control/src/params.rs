@@ -38,7 +38,7 @@ pub struct ControllerParams {
     /// Fuzzy set width (rad/s) per joint. Eq. 39
     pub fuzzy_width: Vec7,
     /// Fuzzy adaptation constant rho_i of `d eta_i/dt = -s_i xi_i / rho_i` (eta in N m, s in
-    /// rad/s, so rho in rad/(N m)). Default 0.05 / D_ii (adaptation rate scaled by inertia).
+    /// rad/s, so rho in rad/(N m)). Default 5e-4 / D_ii (rate 1/rho = 2000 D_ii, tuned: see control/README.md).
     /// Eq. 37
     pub fuzzy_rho: Vec7,
     /// Traditional SMC (smc_exp): `ds/dt = -k_sw sat(s/phi) - k s`, torque D(q) times it;
@@ -91,7 +91,7 @@ impl ControllerParams {
             gamma: Vec7::repeat(0.02),
             fuzzy_centres: [sets.centres; N],
             fuzzy_width: Vec7::repeat(sets.width),
-            fuzzy_rho: d.map(|x| 0.05 / x),
+            fuzzy_rho: d.map(|x| 5e-4 / x),
             exp_k_sw: Vec7::repeat(5.0),
             exp_k: Vec7::repeat(20.0),
             exp_phi: Vec7::repeat(0.5),

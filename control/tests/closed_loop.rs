@@ -114,3 +114,15 @@ fn print_all_methods_nominal_and_robustness() {
         }
     }
 }
+
+/// Fig. 13 of the paper: the fuzzy estimator lowers CE (with the exact nominal model the gain is
+/// small, about 4 %; with the 1.1 mass scale and the sinusoidal disturbance about 10 %).
+#[test]
+fn fuzzy_term_lowers_ce() {
+    for scenario in [Scenario::Nominal, Scenario::Robustness] {
+        let a = run(Method::Afsmc, scenario).metrics.paper.ce;
+        let b = run(Method::AfsmcNoFuzzy, scenario).metrics.paper.ce;
+        println!("{}: CE afsmc {a:.4}, afsmc_nofuzzy {b:.4}", scenario.name());
+        assert!(a < b, "{scenario:?}: afsmc {a} vs afsmc_nofuzzy {b}");
+    }
+}
