@@ -242,38 +242,42 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     }
 }
 
-macro_rules! get_fn {
-    ($fname:ident, $call:expr, $cty:ty, $rty:ty, $conv:expr, $method:ident) => {
+/// fmi2GetReal / fmi2GetInteger: the C array is written directly (no allocation).
+macro_rules! get_direct {
+    ($fname:ident, $call:expr, $cty:ty, $method:ident) => {
         pub unsafe fn $fname<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $cty) -> fmi2Status {
             unsafe {
                 with::<M>(c, $call, |i| {
                     let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
                         return st(i.err($call, "vr or value is NULL with nvr > 0"));
                     };
-                    let mut tmp: Vec<$rty> = vec![Default::default(); nvr];
-                    if i.$method(vrs, &mut tmp).is_err() {
-                        return fmi2Error;
-                    }
-                    for (o, t) in out.iter_mut().zip(tmp) {
-                        *o = $conv(t);
-                    }
-                    fmi2OK
+                    st(i.$method(vrs, out))
                 })
             }
         }
     };
 }
 
-get_fn!(get_real, Call::GetReal, fmi2Real, f64, |x| x, get_real);
-get_fn!(get_integer, Call::GetInteger, fmi2Integer, i32, |x| x, get_integer);
-get_fn!(
-    get_boolean,
-    Call::GetBoolean,
-    fmi2Boolean,
-    bool,
-    |x: bool| x as fmi2Boolean,
-    get_boolean
-);
+get_direct!(get_real, Call::GetReal, fmi2Real, get_real);
+get_direct!(get_integer, Call::GetInteger, fmi2Integer, get_integer);
+
+pub unsafe fn get_boolean<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
+    unsafe {
+        with::<M>(c, Call::GetBoolean, |i| {
+            let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
+                return st(i.err(Call::GetBoolean, "vr or value is NULL with nvr > 0"));
+            };
+            let mut tmp = vec![false; nvr];
+            if i.get_boolean(vrs, &mut tmp).is_err() {
+                return fmi2Error;
+            }
+            for (o, t) in out.iter_mut().zip(tmp) {
+                *o = t as fmi2Boolean;
+            }
+            fmi2OK
+        })
+    }
+}
 
 pub unsafe fn get_string<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
     unsafe {
@@ -295,25 +299,41 @@ pub unsafe fn get_string<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueRefe
     }
 }
 
-macro_rules! set_fn {
-    ($fname:ident, $call:expr, $cty:ty, $conv:expr, $method:ident) => {
+/// fmi2SetReal / fmi2SetInteger: the C array is read directly (no allocation).
+macro_rules! set_direct {
+    ($fname:ident, $call:expr, $cty:ty, $method:ident) => {
         pub unsafe fn $fname<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const $cty) -> fmi2Status {
             unsafe {
                 with::<M>(c, $call, |i| {
                     let (Some(vrs), Some(vals)) = (slice(vr, nvr), slice(value, nvr)) else {
                         return st(i.err($call, "vr or value is NULL with nvr > 0"));
                     };
-                    let vals: Vec<_> = vals.iter().map(|&x| $conv(x)).collect();
-                    st(i.$method(vrs, &vals))
+                    st(i.$method(vrs, vals))
                 })
             }
         }
     };
 }
 
-set_fn!(set_real, Call::SetReal, fmi2Real, |x| x, set_real);
-set_fn!(set_integer, Call::SetInteger, fmi2Integer, |x| x, set_integer);
-set_fn!(set_boolean, Call::SetBoolean, fmi2Boolean, |x: fmi2Boolean| x != 0, set_boolean);
+set_direct!(set_real, Call::SetReal, fmi2Real, set_real);
+set_direct!(set_integer, Call::SetInteger, fmi2Integer, set_integer);
+
+pub unsafe fn set_boolean<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        with::<M>(c, Call::SetBoolean, |i| {
+            let (Some(vrs), Some(vals)) = (slice(vr, nvr), slice(value, nvr)) else {
+                return st(i.err(Call::SetBoolean, "vr or value is NULL with nvr > 0"));
+            };
+            let vals: Vec<bool> = vals.iter().map(|&x| x != 0).collect();
+            st(i.set_boolean(vrs, &vals))
+        })
+    }
+}
 
 pub unsafe fn set_string<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
     unsafe {

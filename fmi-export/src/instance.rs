@@ -49,6 +49,7 @@ pub struct Instance<M: FmuModel> {
     guid: String,
     step_size: f64,
     variable_step: bool,
+    enum_types: Vec<crate::model::EnumType>,
     /// Strings returned by fmi2GetString, valid until the next call on the instance.
     pub(crate) strings: Vec<CString>,
 }
@@ -85,6 +86,7 @@ impl<M: FmuModel> Instance<M> {
             guid,
             step_size: info.step_size,
             variable_step: info.can_handle_variable_step,
+            enum_types: info.enum_types.clone(),
             strings: Vec::new(),
         }
     }
@@ -244,7 +246,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Res {
-        let types = M::info().enum_types;
+        let types = std::mem::take(&mut self.enum_types);
         let check = |v: &Variable, x: i32| match &v.kind {
             Kind::Integer { min, max, .. } => {
                 if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
@@ -267,9 +269,11 @@ impl<M: FmuModel> Instance<M> {
             }
             _ => Ok(()),
         };
-        self.set(Call::SetInteger, BaseType::Integer, vrs, vals, check, |m, vr, x| {
+        let r = self.set(Call::SetInteger, BaseType::Integer, vrs, vals, check, |m, vr, x| {
             m.set_integer(vr, x)
-        })
+        });
+        self.enum_types = types;
+        r
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> Res {

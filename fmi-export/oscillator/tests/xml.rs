@@ -155,3 +155,13 @@ fn documentation_lists_every_variable() {
         assert!(html.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);
     }
 }
+
+#[test]
+fn fmi_schema_reads_it() {
+    let xml = model_description_xml::<Oscillator>().unwrap();
+    let md: fmi_schema::fmi2::Fmi2ModelDescription = fmi_schema::deserialize(&xml).expect("fmi-schema parses our XML");
+    assert_eq!(md.guid, guid::<Oscillator>().unwrap());
+    assert_eq!(md.model_variables.variables.len(), Oscillator::variables().len());
+    let n_out = Oscillator::variables().iter().filter(|v| v.causality == Causality::Output).count();
+    assert_eq!(md.model_structure.outputs.unknowns.len(), n_out);
+}
