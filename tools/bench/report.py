@@ -43,15 +43,22 @@ def read_jsonl(path):
     return out
 
 
-def criterion_median_ns(root, bench, since):
+def criterion_ns(root, bench, since):
+    """(median ns, min over samples of the per-sample mean ns, status) of one criterion bench."""
     path = os.path.join(root, bench, "new", "estimates.json")
     if not os.path.exists(path):
-        return None, "missing"
+        return None, None, "missing"
     if since and os.path.getmtime(path) < since:
-        return None, "stale"
+        return None, None, "stale"
     with open(path) as f:
         est = json.load(f)
-    return est["median"]["point_estimate"], "ok"
+    minimum = None
+    sample_path = os.path.join(root, bench, "new", "sample.json")
+    if os.path.exists(sample_path):
+        with open(sample_path) as f:
+            sample = json.load(f)
+        minimum = min(t / n for t, n in zip(sample["times"], sample["iters"]))
+    return est["median"]["point_estimate"], minimum, "ok"
 
 
 def fmt_ns(x):
@@ -74,26 +81,36 @@ def main():
 
     pin = {}
     version = "?"
-    for r in read_jsonl(a.pinocchio):
-        pin[(r["variant"], r["algo"])] = r
+    for r in read_jsonl(a.pinocchio):  # several runs: keep the lowest median and min of each
+        key = (r["variant"], r["algo"])
+        if key in pin:
+            for field in ("ns_per_call_median", "ns_per_call_min"):
+                r[field] = min(r[field], pin[key][field])
+        pin[key] = r
         version = r.get("version", version)
 
     rows = []
     for label, ours_bench, algo in ROWS:
-        ours, status = (None, "not run") if not a.ours else criterion_median_ns(a.criterion, ours_bench, a.since)
+        ours, ours_min, status = (None, None, "not run") if not a.ours else criterion_ns(a.criterion, ours_bench, a.since)
         per_variant = {v: pin.get((v, algo), {}).get("ns_per_call_median") for v in VARIANTS}
+        per_variant_min = {v: pin.get((v, algo), {}).get("ns_per_call_min") for v in VARIANTS}
         known = [x for x in per_variant.values() if x is not None]
+        known_min = [x for x in per_variant_min.values() if x is not None]
         best = min(known) if known else None
-        ratio = ours / best if (ours is not None and best) else None
+        best_min = min(known_min) if known_min else None
         rows.append({
             "quantity": label,
             "ours_bench": ours_bench,
             "ours_ns_median": ours,
+            "ours_ns_min": ours_min,
             "ours_status": status,
             "pinocchio_algo": algo,
             "pinocchio_ns_median": per_variant,
-            "pinocchio_ns_best": best,
-            "ratio_ours_over_pinocchio_best": ratio,
+            "pinocchio_ns_min": per_variant_min,
+            "pinocchio_ns_best_median": best,
+            "pinocchio_ns_best_min": best_min,
+            "ratio_median": ours / best if (ours is not None and best) else None,
+            "ratio_min": ours_min / best_min if (ours_min is not None and best_min) else None,
         })
 
     cg = read_jsonl(a.callgrind)
@@ -118,17 +135,22 @@ def main():
     md.append(f"Pinocchio {version}, g++ -O3 -DNDEBUG (no -march=native); ours: rustc release profile "
               f"(opt-level 3), default x86-64 target. Command: `tools/bench/run.sh`.")
     md.append("")
-    md.append("| quantity | ours (ns) | Pinocchio | Pinocchio header-only (ns) | Pinocchio wheel-lib (ns) | ours / Pinocchio (best) |")
-    md.append("|---|---:|---|---:|---:|---:|")
+    md.append("| quantity | Pinocchio | ours median (ns) | Pinocchio median (ns) | ours / Pinocchio (median) | ours min (ns) | Pinocchio min (ns) | ours / Pinocchio (min) |")
+    md.append("|---|---|---:|---:|---:|---:|---:|---:|")
+    ratio_txt = lambda x: "n/a" if x is None else f"{x:.2f}"
     for r in rows:
-        ours = fmt_ns(r["ours_ns_median"]) if r["ours_status"] == "ok" else f"n/a ({r['ours_status']})"
-        ratio = "n/a" if r["ratio_ours_over_pinocchio_best"] is None else f"{r['ratio_ours_over_pinocchio_best']:.2f}"
-        md.append(f"| {r['quantity']} | {ours} | {PIN_NAMES[r['pinocchio_algo']]} | "
-                  f"{fmt_ns(r['pinocchio_ns_median']['header-only'])} | {fmt_ns(r['pinocchio_ns_median']['wheel-lib'])} | {ratio} |")
+        if r["ours_status"] == "ok":
+            ours, ours_min = fmt_ns(r["ours_ns_median"]), fmt_ns(r["ours_ns_min"])
+        else:
+            ours = ours_min = f"n/a ({r['ours_status']})"
+        md.append(f"| {r['quantity']} | {PIN_NAMES[r['pinocchio_algo']]} | {ours} | {fmt_ns(r['pinocchio_ns_best_median'])} | "
+                  f"{ratio_txt(r['ratio_median'])} | {ours_min} | {fmt_ns(r['pinocchio_ns_best_min'])} | {ratio_txt(r['ratio_min'])} |")
     md.append("")
-    md.append("Times: median ns per call (ours: criterion median, one fixed state; Pinocchio: median of "
-              "repeats of the mean over 256 random states). On a shared machine wall-clock times move "
-              "with the load; the instruction counts below do not.")
+    md.append("ns per call. Ours: criterion on one fixed state (median estimate; min = fastest of its 100 "
+              "sample means). Pinocchio: mean over 256 random states per repeat, median and min over 51 "
+              "repeats, best of its two builds (header-only / wheel library) and of two runs. On a "
+              "machine shared with other builds the medians move with the load; the min columns and "
+              "the instruction counts below are the robust comparison.")
     if cg_rows:
         md.append("")
         md.append("| quantity (callgrind) | ours (instr/call) | Pinocchio header-only | Pinocchio wheel-lib | ours / Pinocchio (best) |")

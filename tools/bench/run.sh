@@ -16,13 +16,16 @@
 #      same baseline ISA): "header-only" (every Pinocchio template instantiated and inlined in our
 #      translation unit) and "wheel-lib" (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION, the algorithms
 #      come precompiled from the wheel's libpinocchio_default.so, what a CMake user gets). About
-#      3 minutes each, once (rebuilt only when the .cpp changes). Then run: median over repeats of
-#      the mean ns/call over 256 random states within the Table 2 limits.
+#      3 minutes each, once (rebuilt only when the .cpp changes). Then run, before and after (c):
+#      median and min over 51 repeats of the mean ns/call over 256 random states within the
+#      Table 2 limits; the table keeps the faster of the two runs (conservative for us).
 #  (c) our criterion benches: cargo bench -p hydroarm-model --bench model -- --warm-up-time 1
 #      --measurement-time 3; read target/criterion/<bench>/new/estimates.json (median, ns).
 #  (d) the table "ours / Pinocchio" (FD vs ABA, ID vs RNEA, D(q) vs CRBA, Coriolis matrix, G),
-#      with the machine, the date and the load average, to stdout and to
-#      tools/bench/build/results.{json,md}.
+#      median and min (criterion: min over its 100 sample means, from sample.json), with the
+#      machine, the date and the load average, to stdout and to tools/bench/build/results.{json,md}.
+#      On a machine shared with other builds the min ratio is the robust one; --callgrind adds
+#      instructions per call, which do not depend on the load at all.
 # C++ builds run under `nice -n 10` (the machine is shared).
 set -euo pipefail
 
@@ -88,14 +91,21 @@ LOAD_START="$(cut -d' ' -f1-3 /proc/loadavg)"
 START_EPOCH="$(date +%s)"
 echo "== Pinocchio timings (load average $LOAD_START)" >&2
 : > "$BUILD/pinocchio_timings.jsonl"
-BENCH_VARIANT=header-only "$BUILD/pinocchio_bench_header" | tee -a "$BUILD/pinocchio_timings.jsonl" >&2
-BENCH_VARIANT=wheel-lib "$BUILD/pinocchio_bench_lib" | tee -a "$BUILD/pinocchio_timings.jsonl" >&2
+run_pinocchio() {  # both variants; run before and after our benches, the table keeps the faster
+  BENCH_VARIANT=header-only "$BUILD/pinocchio_bench_header" | tee -a "$BUILD/pinocchio_timings.jsonl" >&2
+  BENCH_VARIANT=wheel-lib "$BUILD/pinocchio_bench_lib" | tee -a "$BUILD/pinocchio_timings.jsonl" >&2
+}
+run_pinocchio
 
 # ---- (c) our criterion benches ----------------------------------------------------------------
 if [ "$OURS" = 1 ]; then
   echo "== cargo bench -p hydroarm-model --bench model" >&2
-  (cd "$ROOT" && cargo bench -p hydroarm-model --bench model -- --warm-up-time 1 --measurement-time 3) >&2
+  if ! (cd "$ROOT" && cargo bench -p hydroarm-model --bench model -- --warm-up-time 1 --measurement-time 3) >&2; then
+    echo "warning: cargo bench failed; our column will read n/a (stale)" >&2
+  fi
 fi
+echo "== Pinocchio timings again (load average $(cut -d' ' -f1-3 /proc/loadavg))" >&2
+run_pinocchio
 LOAD_END="$(cut -d' ' -f1-3 /proc/loadavg)"
 
 # ---- optional: instructions per call under callgrind ------------------------------------------
@@ -113,18 +123,27 @@ if [ "$CALLGRIND" = 1 ]; then
     done
   done
   if [ "$OURS" = 1 ]; then
+    # The criterion binary that step (c) built; --profile-time runs the routine without analysis.
     BENCH_BIN="$(cd "$ROOT" && cargo bench -p hydroarm-model --bench model --no-run --message-format=json 2>/dev/null \
-      | "$PY" -c 'import json,sys
-for l in sys.stdin:
-    m=json.loads(l)
-    if m.get("reason")=="compiler-artifact" and m["target"]["name"]=="model" and m.get("executable"): print(m["executable"])' | tail -1)"
-    for fn in inverse_dynamics forward_dynamics mass_matrix coriolis_matrix gravity; do
-      out="$BUILD/callgrind.ours_${fn}.out"
-      (cd "$ROOT/model" && valgrind --tool=callgrind --callgrind-out-file="$out" \
-        "$BENCH_BIN" --bench --profile-time 1 "^${fn}\$" >/dev/null 2>&1)
-      "$PY" "$HERE/callgrind_calls.py" "$out" "hydroarm_model::dynamics::${fn}" \
-        --label "ours:$fn" >> "$BUILD/callgrind.jsonl"
-    done
+      | "$PY" -c 'import json, sys
+for line in sys.stdin:
+    m = json.loads(line)
+    if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "model" and m.get("executable"):
+        print(m["executable"])' | tail -1)" || BENCH_BIN=""
+    if [ -z "$BENCH_BIN" ]; then
+      echo "warning: could not locate the criterion binary of model/benches/model.rs; no callgrind of ours" >&2
+    else
+      for fn in inverse_dynamics forward_dynamics mass_matrix coriolis_matrix gravity; do
+        out="$BUILD/callgrind.ours_${fn}.out"
+        if (cd "$ROOT/model" && valgrind --tool=callgrind --callgrind-out-file="$out" \
+              "$BENCH_BIN" --bench --profile-time 1 "^${fn}\$" >/dev/null 2>&1); then
+          "$PY" "$HERE/callgrind_calls.py" "$out" "hydroarm_model::dynamics::${fn}" \
+            --label "ours:$fn" >> "$BUILD/callgrind.jsonl"
+        else
+          echo "warning: callgrind of our $fn failed" >&2
+        fi
+      done
+    fi
   fi
 fi
 
