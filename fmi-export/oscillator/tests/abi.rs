@@ -195,7 +195,8 @@ fn lifecycle_matches_the_model_in_process() {
 
 #[test]
 fn calls_out_of_order_are_errors_naming_call_and_state() {
-    let cases: Vec<(&str, Box<dyn Fn(&Fmu) -> fmi2Status>, &str)> = vec![
+    type Case = (&'static str, Box<dyn Fn(&Fmu) -> fmi2Status>, &'static str);
+    let cases: Vec<Case> = vec![
         (
             "instantiated",
             Box::new(|f: &Fmu| f.step(0.0, 0.1)),

@@ -32,9 +32,7 @@ fn elements(xml: &str) -> Vec<(String, HashMap<String, String>)> {
             Event::Eof => break,
             _ => {}
         }
-        if matches!(out.last(), Some(_)) && depth < 0 {
-            panic!("unbalanced");
-        }
+        assert!(depth >= 0, "unbalanced elements");
     }
     out
 }
