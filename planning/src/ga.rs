@@ -16,6 +16,7 @@
 //! with `seed`; only the (pure) fitness evaluations run in parallel (rayon), and their results
 //! are collected in population order. The same seed gives the same run on any thread count.
 
+use hydroarm_model::ModelError;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -186,9 +187,27 @@ fn non_uniform(rng: &mut ChaCha8Rng, x: f64, lo: f64, hi: f64, g: usize, gmax: u
 }
 
 /// Run the GA. `on_generation` is called after each generation (progress reporting).
-pub fn run<P: Problem>(problem: &P, cfg: &GaConfig, mut on_generation: impl FnMut(&GenerationStats)) -> GaResult {
+/// Errors: bounds of the wrong length, non-finite, or with lower > upper; probabilities
+/// outside [0, 1].
+pub fn run<P: Problem>(problem: &P, cfg: &GaConfig, mut on_generation: impl FnMut(&GenerationStats)) -> Result<GaResult, ModelError> {
     let n = problem.dimension();
     let (lo, hi) = problem.bounds();
+    if lo.len() != n || hi.len() != n || n == 0 {
+        return Err(ModelError::InvalidParameter(format!(
+            "GA: {n} genes need {n} bounds, got {} / {}",
+            lo.len(),
+            hi.len()
+        )));
+    }
+    if (0..n).any(|i| !(lo[i].is_finite() && hi[i].is_finite() && lo[i] <= hi[i])) {
+        return Err(ModelError::InvalidParameter("GA: bounds must be finite with lower <= upper".into()));
+    }
+    if !((0.0..=1.0).contains(&cfg.pc) && (0.0..=1.0).contains(&cfg.pm)) {
+        return Err(ModelError::InvalidParameter(format!(
+            "GA: pc {} and pm {} must lie in [0, 1]",
+            cfg.pc, cfg.pm
+        )));
+    }
     let np = cfg.population.max(4) & !1; // even, >= 4
     let elite = cfg.elite.min(np / 2);
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
@@ -273,10 +292,10 @@ pub fn run<P: Problem>(problem: &P, cfg: &GaConfig, mut on_generation: impl FnMu
         on_generation(&s);
         history.push(s);
     }
-    GaResult {
+    Ok(GaResult {
         best: best.0,
         best_eval: best.1,
         history,
         evaluations,
-    }
+    })
 }

@@ -93,7 +93,7 @@ pub fn solve_waypoints(model: &Model, poses: &[Iso3], q_start: &Vec7, cfg: &GaCo
         let mut c = cfg.clone();
         c.seed = cfg.seed.wrapping_add(k as u64);
         c.initial = vec![vec![q_ref[1]]];
-        let r = ga::run(&prob, &c, |_| {});
+        let r = ga::run(&prob, &c, |_| {})?;
         if !r.best_eval.feasible() {
             return Err(ModelError::Unreachable {
                 reason: format!("waypoint {}: no q2 in the joint range gives an admissible IK branch", k + 1),

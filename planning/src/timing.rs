@@ -212,7 +212,7 @@ impl TimingProblem {
 
     /// Optimise the segment times with the GA; `on_generation` receives every generation.
     pub fn optimise(&self, cfg: &GaConfig, on_generation: impl FnMut(&GenerationStats)) -> Result<PlanResult, ModelError> {
-        let ga = ga::run(self, cfg, on_generation);
+        let ga = ga::run(self, cfg, on_generation)?;
         let best = self.evaluate_times_direct(&ga.best)?;
         Ok(PlanResult { best, ga })
     }

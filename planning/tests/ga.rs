@@ -60,7 +60,7 @@ fn finds_the_minimum_of_a_shifted_sphere() {
         generations: 300,
         ..GaConfig::default()
     };
-    let r = ga::run(&p, &cfg, |_| {});
+    let r = ga::run(&p, &cfg, |_| {}).unwrap();
     for (x, c) in r.best.iter().zip(&p.centre) {
         assert!((x - c).abs() < 1e-3, "{:?} vs {:?}", r.best, p.centre);
     }
@@ -71,7 +71,7 @@ fn finds_the_minimum_of_a_shifted_sphere() {
 
 #[test]
 fn finds_a_constrained_optimum_on_the_boundary() {
-    let r = ga::run(&ConstrainedSphere::Axis, &GaConfig::default(), |_| {});
+    let r = ga::run(&ConstrainedSphere::Axis, &GaConfig::default(), |_| {}).unwrap();
     assert!(r.best_eval.feasible());
     let want = [1.5, -0.7, 2.1];
     for (x, c) in r.best.iter().zip(&want) {
@@ -84,7 +84,7 @@ fn finds_a_constrained_optimum_on_the_boundary() {
 fn approaches_an_oblique_constrained_optimum() {
     // Coordinate-wise operators cannot slide along an oblique active constraint: the GA gets
     // close (a few 1e-2), not exact. Documented limitation (planning/README.md).
-    let r = ga::run(&ConstrainedSphere::Diagonal, &GaConfig::default(), |_| {});
+    let r = ga::run(&ConstrainedSphere::Diagonal, &GaConfig::default(), |_| {}).unwrap();
     assert!(r.best_eval.feasible());
     let want = [1.6, -0.7, 2.4];
     for (x, c) in r.best.iter().zip(&want) {
@@ -135,4 +135,47 @@ fn paper_waypoints_plan_is_feasible_and_beats_the_published_times() {
     for (t, tmin) in r.best.times.iter().zip(p.min_feasible_times()) {
         assert!(*t >= tmin * (1.0 - 1e-6), "{t} < {tmin}");
     }
+}
+
+struct BadBounds;
+impl Problem for BadBounds {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0, 1.0], vec![1.0, 0.0])
+    }
+    fn evaluate(&self, _: &[f64]) -> Evaluation {
+        Evaluation {
+            objective: 0.0,
+            violation: 0.0,
+        }
+    }
+}
+
+#[test]
+fn bad_settings_are_errors() {
+    assert!(ga::run(&BadBounds, &GaConfig::default(), |_| {}).is_err());
+    let p = Sphere { centre: vec![0.0] };
+    assert!(ga::run(
+        &p,
+        &GaConfig {
+            pc: 1.5,
+            ..GaConfig::default()
+        },
+        |_| {}
+    )
+    .is_err());
+    // Tiny settings still run (population raised to 4, 0 generations).
+    let r = ga::run(
+        &p,
+        &GaConfig {
+            population: 1,
+            generations: 0,
+            ..GaConfig::default()
+        },
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(r.history.len(), 1);
 }

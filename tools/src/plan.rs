@@ -237,3 +237,48 @@ pub fn run(args: Args) -> Result<()> {
     println!("wrote {}, {}, {}", plan_path.display(), csv_path.display(), png_path.display());
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hydroarm_model::kinematics::tool_pose;
+
+    #[test]
+    fn cartesian_csv_and_json_load_through_the_ik() {
+        let m = Model::paper();
+        let w = paper_waypoints();
+        let poses: Vec<CartesianPose> = w.iter().map(|q| CartesianPose::from_iso(&tool_pose(&m, q))).collect();
+        let dir = std::env::temp_dir().join(format!("hydroarm-plan-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let csv_path = dir.join("poses.csv");
+        let mut text = String::from("# poses\nx,y,z,roll,pitch,yaw\n");
+        for p in &poses {
+            text += &format!(
+                "{:.12},{:.12},{:.12},{:.12},{:.12},{:.12}\n",
+                p.xyz_m[0], p.xyz_m[1], p.xyz_m[2], p.rpy_rad[0], p.rpy_rad[1], p.rpy_rad[2]
+            );
+        }
+        std::fs::write(&csv_path, text).unwrap();
+        let json_path = dir.join("poses.json");
+        std::fs::write(&json_path, serde_json::json!({ "poses": poses }).to_string()).unwrap();
+        for path in [&csv_path, &json_path] {
+            let q = load_waypoints(&m, path, 7).unwrap();
+            assert_eq!(q.len(), 8);
+            for (qk, p) in q.iter().zip(&poses) {
+                let d = (tool_pose(&m, qk).translation.vector - p.to_iso().translation.vector).norm();
+                assert!(d < 1e-6, "{}: {d} m", path.display());
+            }
+        }
+        // Joint-space CSV and a plan file give back the same waypoints.
+        let plan_path = dir.join("plan.json");
+        std::fs::write(&plan_path, PlanFile::paper().to_json()).unwrap();
+        assert_eq!(load_waypoints(&m, &plan_path, 7).unwrap(), w.to_vec());
+        let jcsv = dir.join("joints.csv");
+        std::fs::write(&jcsv, w.iter().map(|q| fmt_vec(q.as_slice(), 6)).collect::<Vec<_>>().join("\n")).unwrap();
+        let back = load_waypoints(&m, &jcsv, 7).unwrap();
+        assert!(back.iter().zip(&w).all(|(a, b)| (a - b).norm() < 1e-6));
+        std::fs::write(&jcsv, "1,2,3\n").unwrap();
+        assert!(load_waypoints(&m, &jcsv, 7).is_err());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
