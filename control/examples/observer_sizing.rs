@@ -1,3 +1,6 @@
+//! Size of the disturbance the observer must follow, f = D^-1 F (rad/s^2), at waypoint 1 for
+//! the observer check and the robustness amplitude, and the eigenvalues of D (coupling):
+//! `cargo run --release -p hydroarm-control --example observer_sizing`.
 use hydroarm_model::*;
 fn main() {
     let m = Model::paper();

@@ -167,6 +167,7 @@ impl Controller {
                             mu1: p.mu1[i],
                             lambda2: p.lambda2[i],
                             mu2: p.mu2[i],
+                            layer: p.rl_layer[i],
                         };
                         fast_reaching(&gains, sl.s[i]) // Eq. 40
                     };

@@ -26,6 +26,9 @@ pub struct ControllerParams {
     pub mu1: Vec7,
     pub lambda2: Vec7,
     pub mu2: Vec7,
+    /// Linear layer of the fast reaching law for the sampled implementation (rad/s); 0 = Eq. 40
+    /// exactly. Default 1e-4 (see [`crate::reaching_law::fast_reaching`]).
+    pub rl_layer: Vec7,
     /// Observer injection gain eps (rad/s^2), u = -eps sign(sigma). Eq. 34
     pub eps: Vec7,
     /// Observer boundary layer (rad/s): sign(sigma) -> sat(sigma/layer); 0 = pure sign.
@@ -86,6 +89,7 @@ impl ControllerParams {
             mu1: Vec7::repeat(1.2),
             lambda2: Vec7::repeat(0.5),
             mu2: Vec7::repeat(0.8),
+            rl_layer: Vec7::repeat(1e-4),
             eps: Vec7::repeat(EPS_DEFAULT),
             eps_layer: Vec7::repeat(2.0 * EPS_DEFAULT * 1e-3),
             gamma: Vec7::repeat(0.02),
@@ -122,7 +126,8 @@ impl ControllerParams {
 
     /// Check every constraint stated in the field docs (finite, signs, exponent orderings).
     pub fn validate(&self) -> Result<(), ModelError> {
-        let all: [(&str, &Vec7); 25] = [
+        let all: [(&str, &Vec7); 26] = [
+            ("rl_layer", &self.rl_layer),
             ("eps_layer", &self.eps_layer),
             ("c", &self.c),
             ("k1", &self.k1),

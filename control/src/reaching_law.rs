@@ -17,14 +17,33 @@ pub struct FastReachingGains {
     /// Exponents for |s| < 1: 0 < lambda2 < mu2 < 1.
     pub lambda2: f64,
     pub mu2: f64,
+    /// Linear layer (rad/s) for the sampled implementation, 0 = none: for |s| < layer the law
+    /// is the chord `rl(layer) s / layer` (see [`fast_reaching`]).
+    pub layer: f64,
 }
 
 /// Fast reaching law of one joint (rad/s^2), Eq. 40:
 /// `rl = -k1 |s|^l1 sign(s) - k2 |s|^m1 sign(s) - k3 s` for |s| >= 1 (rad/s),
 /// `rl = -k1 |s|^l2 sign(s) - k2 |s|^m2 sign(s) - k3 s` for |s| < 1. Eq. 40
 /// Continuous (both branches give -(k1 + k2 + k3) sign(s) at |s| = 1) and zero at s = 0.
+///
+/// Sampled implementation: with exponent lambda2 < 1 the slope of the law is unbounded at
+/// s = 0, so with a controller step h the discrete map `s <- s + h rl(s)` overshoots for
+/// |s| < (h k1)^(1/(1-lambda2)) and settles into a period-2 limit cycle (for k1 = 5 1/s,
+/// h = 1 ms: |s| = 6e-6 rad/s, i.e. +-40 N m alternating on joint 2). Inside `g.layer` the law
+/// is therefore replaced by its chord through the origin, `rl(layer) s / layer`, whose slope
+/// (about 530 1/s for layer = 1e-4 rad/s) keeps `h slope < 1`: no overshoot, no chattering.
 #[inline]
 pub fn fast_reaching(g: &FastReachingGains, s: f64) -> f64 {
+    if g.layer > 0.0 && s.abs() < g.layer {
+        return fast_reaching_exact(g, g.layer) * (s / g.layer);
+    }
+    fast_reaching_exact(g, s)
+}
+
+/// Eq. 40 exactly, without the linear layer.
+#[inline]
+pub fn fast_reaching_exact(g: &FastReachingGains, s: f64) -> f64 {
     let a = s.abs();
     let (l, m) = if a >= 1.0 { (g.lambda1, g.mu1) } else { (g.lambda2, g.mu2) };
     -(g.k1 * a.powf(l) + g.k2 * a.powf(m)) * sign(s) - g.k3 * s // Eq. 40
@@ -66,7 +85,7 @@ mod tests {
     use super::*;
 
     fn gains() -> FastReachingGains {
-        FastReachingGains { k1: 5.0, k2: 2.0, k3: 20.0, lambda1: 1.5, mu1: 1.2, lambda2: 0.5, mu2: 0.8 }
+        FastReachingGains { k1: 5.0, k2: 2.0, k3: 20.0, lambda1: 1.5, mu1: 1.2, lambda2: 0.5, mu2: 0.8, layer: 0.0 }
     }
 
     #[test]
@@ -106,6 +125,34 @@ mod tests {
             let double_power = 5.0 * s.powf(1.5) + 2.0 * s.powf(0.5);
             assert!(-fast_reaching(&g, s) > double_power, "s = {s}");
         }
+    }
+
+    #[test]
+    fn linear_layer_removes_discrete_chattering() {
+        let h = 1e-3;
+        let exact = gains();
+        let layered = FastReachingGains { layer: 1e-4, ..exact };
+        // Continuous at the layer edge, linear inside.
+        assert!((fast_reaching(&layered, 1e-4) - fast_reaching_exact(&exact, 1e-4)).abs() < 1e-15);
+        assert!((fast_reaching(&layered, 5e-5) - 0.5 * fast_reaching(&layered, 1e-4)).abs() < 1e-15);
+        let run = |g: &FastReachingGains| {
+            let mut s: f64 = 0.05;
+            let mut tail = Vec::new();
+            for k in 0..3000 {
+                s += h * fast_reaching(g, s);
+                if k >= 2990 {
+                    tail.push(s);
+                }
+            }
+            tail
+        };
+        // Pure Eq. 40 under sampling: period-2 orbit of amplitude ~ (h k1 / 2)^2 = 6.25e-6.
+        let t = run(&exact);
+        assert!(t.windows(2).all(|w| w[0] * w[1] < 0.0), "{t:?}");
+        assert!(t.iter().all(|x| x.abs() > 1e-6));
+        // With the layer: monotone convergence to zero.
+        let t = run(&layered);
+        assert!(t.iter().all(|x| x.abs() < 1e-12 && *x >= 0.0), "{t:?}");
     }
 
     #[test]
