@@ -150,6 +150,11 @@ pub fn forces_from_torques(model: &Model, q: &Vec7, tau: &Vec7) -> Result<[f64; 
     let mut f = [0.0; 5];
     for k in 0..5 {
         let joint = model.cylinders[k].joint;
+        if !(2..=crate::N).contains(&joint) {
+            return Err(ModelError::InvalidParameter(format!(
+                "cylinder {k} drives joint {joint}, expected 2..=7"
+            )));
+        }
         let arm = state(model, k, q, &Vec7::zeros()).arm;
         if !(arm.abs() >= DEAD_CENTRE_ARM) {
             return Err(ModelError::DeadCentre { joint, arm_m: arm });
@@ -163,17 +168,32 @@ pub fn forces_from_torques(model: &Model, q: &Vec7, tau: &Vec7) -> Result<[f64; 
 /// `(r_OB x F u) . z_i` with r_OB from the joint origin to the rod pin, u from A to B (N m).
 /// An independent path (world-frame poses from `kinematics::frames`) used to check
 /// [`torques_from_forces`].
-pub fn torque_by_cross_product(model: &Model, k: usize, q: &Vec7, force: f64) -> f64 {
-    let pins = &model.cylinders[k];
+pub fn torque_by_cross_product(model: &Model, k: usize, q: &Vec7, force: f64) -> Result<f64, ModelError> {
+    let pins = model
+        .cylinders
+        .get(k)
+        .ok_or_else(|| ModelError::InvalidParameter(format!("no cylinder {k}")))?;
+    if !(2..=crate::N).contains(&pins.joint) {
+        return Err(ModelError::InvalidParameter(format!(
+            "cylinder {k} drives joint {}, expected 2..=7",
+            pins.joint
+        )));
+    }
     let j = pins.joint - 1;
     let fr = crate::kinematics::frames(model, q);
-    let prev = if j == 0 { crate::Iso3::identity() } else { fr[j - 1] };
-    let a = (prev * nalgebra::Point3::from(pins.base)).coords;
+    let a = (fr[j - 1] * nalgebra::Point3::from(pins.base)).coords;
     let b = (fr[j] * nalgebra::Point3::from(pins.rod)).coords;
     let o = fr[j].translation.vector;
     let z = fr[j].rotation * Vec3::z();
-    let u = (b - a).normalize();
-    (b - o).cross(&(u * force)).dot(&z)
+    let ab = b - a;
+    let len = ab.norm();
+    if !(len > 0.0) {
+        return Err(ModelError::DeadCentre {
+            joint: pins.joint,
+            arm_m: 0.0,
+        });
+    }
+    Ok((b - o).cross(&(ab * (force / len))).dot(&z))
 }
 
 #[cfg(test)]
@@ -259,7 +279,7 @@ mod tests {
         for k in 0..5 {
             for q in grid(&m, k).step_by(97) {
                 let tau = torques_from_forces(&m, &q, &f);
-                let cross = torque_by_cross_product(&m, k, &q, f[k]);
+                let cross = torque_by_cross_product(&m, k, &q, f[k]).unwrap();
                 assert!(
                     (tau[k + 1] - cross).abs() < 1e-9 * f[k].abs(),
                     "joint {}: {} vs {cross}",

@@ -200,6 +200,29 @@ pub fn joints_beyond_stops(model: &Model, q: &Vec7) -> [bool; N] {
     core::array::from_fn(|i| q[i] > model.limits.q_max[i] || q[i] < model.limits.q_min[i])
 }
 
+/// What the plant reports at one instant (the FMU's outputs besides q, dq and the pose).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlantOutputs {
+    /// Joint acceleration (rad/s^2); depends directly on the inputs.
+    pub ddq: Vec7,
+    /// Every torque acting (N m); `friction` is the FMU's `tau_f`.
+    pub torques: PlantTorques,
+    /// Cylinder length (m), rate (m/s) and moment arm (m) of joints 2..6.
+    pub cylinders: [cylinders::CylinderState; 5],
+    /// Joints beyond an end stop.
+    pub beyond_stops: [bool; N],
+}
+
+/// The outputs at `state` with `inputs`.
+pub fn outputs(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &PlantInputs) -> Result<PlantOutputs, ModelError> {
+    Ok(PlantOutputs {
+        ddq: acceleration(model, cfg, state, inputs)?,
+        torques: torques(model, cfg, state, inputs),
+        cylinders: cylinders::states(model, &state.q, &state.dq),
+        beyond_stops: joints_beyond_stops(model, &state.q),
+    })
+}
+
 /// Total mechanical energy (J): kinetic + gravitational + end-stop springs (if on).
 pub fn energy(model: &Model, cfg: &PlantConfig, state: &PlantState) -> f64 {
     let mut e = dynamics::kinetic_energy(model, &state.q, &state.dq) + dynamics::potential_energy(model, &state.q);

@@ -172,6 +172,11 @@ fn acceleration_is_forward_dynamics_of_net_torque() {
     assert!(tf.abs().min() > 0.0);
     let want = dynamics::forward_dynamics(&m, &s.q, &s.dq, &(inputs.tau - tf)).unwrap();
     assert!((a - want).abs().max() < 1e-12 * want.abs().max());
+    let out = plant::outputs(&m, &cfg, &s, &inputs).unwrap();
+    assert_eq!(out.ddq, a);
+    assert_eq!(out.torques.friction, tf);
+    assert_eq!(out.cylinders, cylinders::states(&m, &s.q, &s.dq));
+    assert_eq!(out.beyond_stops, [false; N]);
     let off = plant::friction_torque(&m, &free_config(false, true), &s.dq);
     assert_eq!(off, Vec7::zeros());
 }
