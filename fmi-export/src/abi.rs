@@ -598,6 +598,32 @@ pub unsafe fn get_string_status<M: FmuModel>(c: fmi2Component, _kind: fmi2Status
     unsafe { status_common::<M, fmi2String>(c, Call::GetStringStatus, value, |_| None) }
 }
 
+/// Artifact `kind` of model `M` as text: 0 = modelDescription.xml, 1 = documentation/index.html;
+/// a generation failure gives `"ERROR: <message>"`. Copies at most `len - 1` bytes and a NUL
+/// into `buf` (if non-NULL, `len > 0`) and returns the full length in bytes (without NUL).
+/// Exported by [`export_fmi2!`] as `hydroarm_fmi_artifact` so the packager reads the text from
+/// the very library it packages (two FMU rlibs cannot be linked into one binary: their
+/// unprefixed `fmi2*` symbols would clash).
+pub unsafe fn artifact<M: FmuModel>(kind: std::ffi::c_int, buf: *mut c_char, len: usize) -> usize {
+    let text = catch_unwind(|| {
+        let r = match kind {
+            0 => crate::description::model_description_xml::<M>(),
+            1 => crate::description::documentation_html::<M>(),
+            k => Err(format!("unknown artifact kind {k}")),
+        };
+        r.unwrap_or_else(|e| format!("ERROR: {e}"))
+    })
+    .unwrap_or_else(|p| format!("ERROR: panic: {}", panic_text(&*p)));
+    if let Some(out) = unsafe { slice_mut(buf as *mut u8, len) } {
+        if !out.is_empty() {
+            let n = text.len().min(out.len() - 1);
+            out[..n].copy_from_slice(&text.as_bytes()[..n]);
+            out[n] = 0;
+        }
+    }
+    text.len()
+}
+
 /// Emit the 34 FMI 2.0 common + Co-Simulation functions for `$model` (a type implementing
 /// [`FmuModel`]) as `#[no_mangle] extern "C"` symbols, plus `model_description()`,
 /// `documentation_html()` and `MODEL_IDENTIFIER`-style accessors for the packager.
@@ -625,6 +651,11 @@ macro_rules! export_fmi2 {
             use $crate::types::*;
             type M = $model;
 
+            /// modelDescription.xml (kind 0) / documentation (kind 1) for the packager.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn hydroarm_fmi_artifact(kind: ::std::ffi::c_int, buf: *mut fmi2Char, len: usize) -> usize {
+                unsafe { a::artifact::<M>(kind, buf, len) }
+            }
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const fmi2Char {
                 a::get_types_platform()

@@ -13,6 +13,31 @@ pub struct FmuFiles<'a> {
     pub shared_library: &'a Path,
 }
 
+/// modelDescription.xml and documentation/index.html read from a built FMU library (its
+/// exported `hydroarm_fmi_artifact`, see [`crate::abi::artifact`]): the text comes from the very
+/// binary that is packaged, so it cannot drift from the C ABI.
+pub fn artifacts_from_library(so: &Path) -> Result<(String, String), String> {
+    type Artifact = unsafe extern "C" fn(std::ffi::c_int, *mut std::ffi::c_char, usize) -> usize;
+    // SAFETY: loading a library of this workspace, built by `export_fmi2!`; its initialisers are
+    // Rust's (none run user code). The symbol has the `Artifact` signature (same macro).
+    let lib = unsafe { libloading::Library::new(so) }.map_err(|e| format!("{}: {e}", so.display()))?;
+    let f: libloading::Symbol<Artifact> = unsafe { lib.get(b"hydroarm_fmi_artifact\0") }
+        .map_err(|e| format!("{}: no hydroarm_fmi_artifact ({e}): not built with export_fmi2!", so.display()))?;
+    let read = |kind| -> Result<String, String> {
+        // SAFETY: NULL buffer with len 0 only returns the length; then a buffer of len + 1.
+        let n = unsafe { f(kind, std::ptr::null_mut(), 0) };
+        let mut buf = vec![0u8; n + 1];
+        unsafe { f(kind, buf.as_mut_ptr() as *mut std::ffi::c_char, buf.len()) };
+        buf.truncate(n);
+        let s = String::from_utf8(buf).map_err(|e| e.to_string())?;
+        match s.strip_prefix("ERROR: ") {
+            Some(e) => Err(e.to_string()),
+            None => Ok(s),
+        }
+    };
+    Ok((read(0)?, read(1)?))
+}
+
 /// The archive as bytes.
 pub fn fmu_bytes(f: &FmuFiles) -> std::io::Result<Vec<u8>> {
     let so = std::fs::read(f.shared_library)?;

@@ -1,10 +1,12 @@
 //! `hydroarm package [--out dist] [--only ID]...`: build each FMU crate's release cdylib and
 //! zip it with its modelDescription.xml and documentation/index.html into
-//! `<out>/<modelIdentifier>.fmu`. The XML comes from the FMU crate itself (linked here as an
-//! rlib), generated from the same variable table its C ABI serves, so the two cannot drift.
-//! Adding an FMU crate = one line in [`fmus`] (plus its dependency in tools/Cargo.toml).
+//! `<out>/<modelIdentifier>.fmu`. The XML and the documentation are read from the built library
+//! itself (`hydroarm_fmi_export::package::artifacts_from_library`): generated from the same
+//! variable table its C ABI serves, by the same binary, so the two cannot drift. (The FMU crates
+//! are not linked into this tool: two of them in one binary would clash on their `fmi2*` symbols.)
+//! Adding an FMU crate = one line in [`FMUS`].
 use anyhow::{bail, Context as _};
-use hydroarm_fmi_export::package::{write_fmu, FmuFiles};
+use hydroarm_fmi_export::package::{artifacts_from_library, write_fmu, FmuFiles};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -21,33 +23,12 @@ pub struct Args {
     pub no_build: bool,
 }
 
-/// One FMU crate: its cargo package and the functions `export_fmi2!` generated in it.
-pub struct FmuCrate {
-    pub package: &'static str,
-    pub model_identifier: fn() -> &'static str,
-    pub model_description: fn() -> Result<String, String>,
-    pub documentation_html: fn() -> Result<String, String>,
-}
-
-macro_rules! fmu_crate {
-    ($package:literal, $lib:ident) => {
-        FmuCrate {
-            package: $package,
-            model_identifier: $lib::model_identifier,
-            model_description: $lib::model_description,
-            documentation_html: $lib::documentation_html,
-        }
-    };
-}
-
-/// Every FMU crate of the workspace.
-pub fn fmus() -> Vec<FmuCrate> {
-    vec![
-        fmu_crate!("hydroarm-fmu-oscillator", hydroarm_oscillator),
-        // fmu_crate!("hydroarm-fmu-plant", hydroarm_plant),
-        // fmu_crate!("hydroarm-fmu-controller", hydroarm_controller),
-    ]
-}
+/// Every FMU crate of the workspace: (cargo package, model identifier = its `[lib] name`).
+pub const FMUS: &[(&str, &str)] = &[
+    ("hydroarm-fmu-oscillator", "hydroarm_oscillator"),
+    ("hydroarm-fmu-plant", "hydroarm_plant"),
+    // ("hydroarm-fmu-controller", "hydroarm_controller"),
+];
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -78,9 +59,10 @@ fn target_dir(root: &Path) -> anyhow::Result<PathBuf> {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let root = workspace_root();
-    let selected: Vec<FmuCrate> = fmus()
-        .into_iter()
-        .filter(|f| args.only.is_empty() || args.only.iter().any(|o| o == (f.model_identifier)()))
+    let selected: Vec<(&str, &str)> = FMUS
+        .iter()
+        .copied()
+        .filter(|(_, id)| args.only.is_empty() || args.only.iter().any(|o| o == id))
         .collect();
     if selected.is_empty() {
         bail!("no FMU crate matches {:?}", args.only);
@@ -88,8 +70,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !args.no_build {
         let mut cmd = Command::new(cargo());
         cmd.args(["build", "--release", "--lib"]).current_dir(&root);
-        for f in &selected {
-            cmd.args(["-p", f.package]);
+        for (package, _) in &selected {
+            cmd.args(["-p", package]);
         }
         let status = cmd.status().context("running cargo build")?;
         if !status.success() {
@@ -102,14 +84,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         std::env::current_dir()?.join(&args.out)
     };
-    for f in &selected {
-        let id = (f.model_identifier)();
-        let xml = (f.model_description)().map_err(|e| anyhow::anyhow!("{id}: modelDescription: {e}"))?;
-        let html = (f.documentation_html)().map_err(|e| anyhow::anyhow!("{id}: documentation: {e}"))?;
+    for (package, id) in selected {
         let so = target.join("release").join(format!("lib{id}.so"));
         if !so.exists() {
-            bail!("{} not found (is [lib] name = \"{id}\" in {}?)", so.display(), f.package);
+            bail!("{} not found (is [lib] name = \"{id}\" in {package}?)", so.display());
         }
+        let (xml, html) = artifacts_from_library(&so).map_err(|e| anyhow::anyhow!("{id}: {e}"))?;
         let path = write_fmu(
             &out,
             &FmuFiles {

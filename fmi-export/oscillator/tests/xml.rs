@@ -163,3 +163,18 @@ fn fmi_schema_reads_it() {
     let n_out = Oscillator::variables().iter().filter(|v| v.causality == Causality::Output).count();
     assert_eq!(md.model_structure.outputs.unknowns.len(), n_out);
 }
+
+#[test]
+fn packager_reads_the_same_text_from_the_built_library() {
+    // The cdylib is built next to the rlib the tests link.
+    let target = std::env::var("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|_| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"));
+    let so = target.join("release/libhydroarm_oscillator.so");
+    if !so.exists() {
+        panic!("{} missing: run with --release", so.display());
+    }
+    let (xml, html) = hydroarm_fmi_export::package::artifacts_from_library(&so).unwrap();
+    assert_eq!(xml, model_description_xml::<Oscillator>().unwrap());
+    assert_eq!(html, documentation_html::<Oscillator>().unwrap());
+}
