@@ -1,1 +1,382 @@
-//! The plant FMU. STUB.
+//! The plant FMU: the 7-DOF hydraulic manipulator as an FMI 2.0 Co-Simulation slave.
+//!
+//! All physics is [`hydroarm_model::plant`]: this file only maps value references to fields,
+//! builds the `Model` and `PlantConfig` from the parameters, calls [`plant::advance`] with the
+//! inputs held over each communication step, and recomputes the outputs from the library
+//! (acceleration, friction, cylinder states, tool pose, energy). The result is bit-identical
+//! to an in-process simulation that calls `plant::advance` with the same steps.
+//!
+//! Each doStep of size h takes `n = integrator::substeps(h, h_max)` equal sub-steps, each one
+//! `plant::advance` call of size h / n (one RK4 step, exactly what `plant::advance(h)` does
+//! internally), so that entry into an end stop is seen at every sub-step: it is logged once
+//! per entry (category logStatusWarning) and that doStep returns fmi2Warning.
+use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome, Variable};
+use hydroarm_model::cylinders::{self, CylinderState};
+use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
+use hydroarm_model::{integrator, kinematics, params, Model, ModelError, Vec7, N};
+
+pub mod variables;
+pub use variables::{vr, NCYL};
+
+/// The outputs other than q and dq, computed by [`Plant::update_outputs`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Outputs {
+    ddq: Vec7,
+    tau_f: Vec7,
+    cyl: [CylinderState; NCYL],
+    /// x, y, z (m), roll, pitch, yaw (rad), qw, qx, qy, qz.
+    ee: [f64; 10],
+    energy: f64,
+    stop_active: [bool; N],
+}
+
+/// One plant instance: parameters (held in `model` and `cfg`), inputs, state and outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plant {
+    /// Gravity, friction, cylinder pins, stop positions, payload and mass scale are the
+    /// parameters; `model.links` follows from them (rebuilt when `stale`).
+    model: Model,
+    cfg: PlantConfig,
+    q0: Vec7,
+    dq0: Vec7,
+    inputs: PlantInputs,
+    state: PlantState,
+    out: Outputs,
+    /// Joints beyond a stop at the last sub-step (a warning is logged on entry).
+    in_stop: [bool; N],
+    initialized: bool,
+    /// A parameter changed since `model.links` was built.
+    stale: bool,
+}
+
+/// Index of `r` in the block `base .. base + n`.
+fn at(r: u32, base: u32, n: usize) -> Option<usize> {
+    (r >= base && r < base + n as u32).then(|| (r - base) as usize)
+}
+
+/// The stored Real behind value reference `$r` (inputs and parameters) as `Option<&f64>`, or
+/// `Option<&mut f64>` with a trailing `mut`. One table for get, set and serialization.
+macro_rules! stored_real {
+    ($s:expr, $r:expr $(, $m:ident)?) => {{
+        let r: u32 = $r;
+        let i = (r % 10) as usize;
+        let base = r - r % 10;
+        use $crate::vr::*;
+        match base {
+            TAU if i < N => Some(& $($m)? $s.inputs.tau[i]),
+            CYL_F if i < NCYL => Some(& $($m)? $s.inputs.cylinder_force[i]),
+            TAU_EXT if i < N => Some(& $($m)? $s.inputs.tau_ext[i]),
+            Q0 if i < N => Some(& $($m)? $s.q0[i]),
+            DQ0 if i < N => Some(& $($m)? $s.dq0[i]),
+            SCALARS => match r {
+                G => Some(& $($m)? $s.model.gravity),
+                PAYLOAD_MASS => Some(& $($m)? $s.model.payload_mass),
+                MASS_SCALE => Some(& $($m)? $s.model.mass_scale),
+                H_MAX => Some(& $($m)? $s.cfg.h_max),
+                _ => None,
+            },
+            b if i < N && at(b, FRICTION_A, 21).is_some() => Some(& $($m)? $s.model.friction.a[i][((b - FRICTION_A) / 10) as usize]),
+            b if i < N && at(b, FRICTION_B, 21).is_some() => Some(& $($m)? $s.model.friction.b[i][((b - FRICTION_B) / 10) as usize]),
+            STOP_K if i < N => Some(& $($m)? $s.cfg.stop_stiffness[i]),
+            STOP_C if i < N => Some(& $($m)? $s.cfg.stop_damping[i]),
+            STOP_Q_MIN if i < N => Some(& $($m)? $s.model.limits.q_min[i]),
+            STOP_Q_MAX if i < N => Some(& $($m)? $s.model.limits.q_max[i]),
+            b if i < 6 && at(b, PIN, 10 * NCYL - 9).is_some() => {
+                let p = & $($m)? $s.model.cylinders[((b - PIN) / 10) as usize];
+                Some(if i < 3 { & $($m)? p.base[i] } else { & $($m)? p.rod[i - 3] })
+            }
+            _ => None,
+        }
+    }};
+}
+
+fn model_err(what: &str, e: ModelError) -> FmuError {
+    FmuError::new(format!("{what}: {e}"))
+}
+
+impl Plant {
+    /// The rigid-body model as the FMU uses it (links include payload and mass scale).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+    pub fn config(&self) -> &PlantConfig {
+        &self.cfg
+    }
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+    pub fn inputs(&self) -> &PlantInputs {
+        &self.inputs
+    }
+
+    /// Rebuild `model.links` from the payload and mass scale after a parameter changed.
+    fn rebuild(&mut self) -> Result<(), FmuError> {
+        if !self.stale {
+            return Ok(());
+        }
+        if let Some(i) = (0..N).find(|&i| !(self.model.limits.q_min[i] < self.model.limits.q_max[i])) {
+            return Err(FmuError::new(format!(
+                "stop.q_min[{0}] = {1} rad must be below stop.q_max[{0}] = {2} rad",
+                i + 1,
+                self.model.limits.q_min[i],
+                self.model.limits.q_max[i]
+            )));
+        }
+        let (payload, scale) = (self.model.payload_mass, self.model.mass_scale);
+        self.model = self
+            .model
+            .clone()
+            .with_uncertainty(payload, scale)
+            .map_err(|e| model_err("payload_mass / mass_scale", e))?;
+        self.stale = false;
+        Ok(())
+    }
+
+    fn stops(&self, q: &Vec7) -> [bool; N] {
+        if self.cfg.end_stops_on {
+            plant::joints_beyond_stops(&self.model, q)
+        } else {
+            [false; N]
+        }
+    }
+
+    /// Log a warning for each joint that is beyond a stop now and was not before.
+    fn note_stops(&mut self, ctx: &Context, q: &Vec7, t: f64) -> bool {
+        let now = self.stops(q);
+        let mut entered = false;
+        for i in 0..N {
+            if now[i] && !self.in_stop[i] {
+                let (lo, hi) = (self.model.limits.q_min[i], self.model.limits.q_max[i]);
+                let (side, lim) = if q[i] > hi { ("upper", hi) } else { ("lower", lo) };
+                ctx.warning(&format!(
+                    "joint {} hit its {side} end stop at t = {t:.6} s (q = {:.6} rad, stop at {lim} rad)",
+                    i + 1,
+                    q[i]
+                ));
+                entered = true;
+            }
+        }
+        self.in_stop = now;
+        entered
+    }
+}
+
+impl FmuModel for Plant {
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "hydroarm_plant",
+            model_name: "hydroarm_plant",
+            description: "7-DOF redundant hydraulic manipulator (Wang, Su & Li 2026): rigid-body dynamics with joint friction (Eq. 47), cylinder forces on joints 2..6, end stops; RK4 sub-steps <= h_max",
+            author: "hydroarm",
+            version: env!("CARGO_PKG_VERSION"),
+            start_time: 0.0,
+            stop_time: 5.0,
+            tolerance: 1e-6,
+            step_size: 1e-3,
+            can_handle_variable_step: true,
+            enum_types: vec![],
+        }
+    }
+
+    fn variables() -> Vec<Variable> {
+        variables::variables()
+    }
+
+    fn new() -> Self {
+        let q0 = params::paper_waypoints()[0];
+        Plant {
+            model: Model::paper(),
+            cfg: PlantConfig::default(),
+            q0,
+            dq0: Vec7::zeros(),
+            inputs: PlantInputs::default(),
+            state: PlantState::at_rest(q0),
+            out: Outputs::default(),
+            in_stop: [false; N],
+            initialized: false,
+            stale: true,
+        }
+    }
+
+    fn get_real(&self, r: u32) -> Result<f64, FmuError> {
+        if let Some(x) = stored_real!(self, r) {
+            return Ok(*x);
+        }
+        let o = &self.out;
+        let (s, k) = (&self.state, (r % 10) as usize);
+        Ok(match r - r % 10 {
+            vr::Q if k < N => s.q[k],
+            vr::DQ if k < N => s.dq[k],
+            vr::DDQ if k < N => o.ddq[k],
+            vr::TAU_F if k < N => o.tau_f[k],
+            vr::CYL_L if k < NCYL => o.cyl[k].length,
+            vr::CYL_V if k < NCYL => o.cyl[k].velocity,
+            vr::CYL_ARM if k < NCYL => o.cyl[k].arm,
+            vr::EE => o.ee[k],
+            _ if r == vr::ENERGY => o.energy,
+            _ => return Err(FmuError::new(format!("no Real vr {r}"))),
+        })
+    }
+
+    fn set_real(&mut self, r: u32, value: f64) -> Result<(), FmuError> {
+        let input = at(r, vr::TAU, 40).is_some();
+        let slot = stored_real!(self, r, mut).ok_or_else(|| FmuError::new(format!("Real vr {r} is not settable")))?;
+        *slot = value;
+        self.stale |= !input;
+        Ok(())
+    }
+
+    fn get_boolean(&self, r: u32) -> Result<bool, FmuError> {
+        match r {
+            vr::FRICTION_ON => Ok(self.cfg.friction_on),
+            vr::END_STOPS_ON => Ok(self.cfg.end_stops_on),
+            _ => match at(r, vr::STOP_ACTIVE, N) {
+                Some(i) => Ok(self.out.stop_active[i]),
+                None => Err(FmuError::new(format!("no Boolean vr {r}"))),
+            },
+        }
+    }
+
+    fn set_boolean(&mut self, r: u32, value: bool) -> Result<(), FmuError> {
+        match r {
+            vr::FRICTION_ON => self.cfg.friction_on = value,
+            vr::END_STOPS_ON => self.cfg.end_stops_on = value,
+            _ => return Err(FmuError::new(format!("Boolean vr {r} is not settable"))),
+        }
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _ctx: &Context, _time: f64) -> Result<(), FmuError> {
+        self.rebuild()?;
+        if !self.initialized {
+            self.state = PlantState {
+                q: self.q0,
+                dq: self.dq0,
+            };
+        }
+        let (m, c, s) = (&self.model, &self.cfg, &self.state);
+        let ddq = plant::acceleration(m, c, s, &self.inputs).map_err(|e| model_err("joint acceleration", e))?;
+        let pose = kinematics::tool_pose(m, &s.q);
+        let [roll, pitch, yaw] = kinematics::rpy(&pose);
+        let t = pose.translation.vector;
+        let qr = pose.rotation.quaternion();
+        self.out = Outputs {
+            ddq,
+            tau_f: plant::friction_torque(m, c, &s.dq),
+            cyl: cylinders::states(m, &s.q, &s.dq),
+            ee: [t.x, t.y, t.z, roll, pitch, yaw, qr.w, qr.i, qr.j, qr.k],
+            energy: plant::energy(m, c, s),
+            stop_active: self.stops(&s.q),
+        };
+        Ok(())
+    }
+
+    fn enter_initialization(&mut self, _ctx: &Context, _start_time: f64) -> Result<(), FmuError> {
+        self.initialized = false;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self, ctx: &Context, time: f64) -> Result<(), FmuError> {
+        self.stale = true;
+        self.rebuild()?;
+        self.state = PlantState {
+            q: self.q0,
+            dq: self.dq0,
+        };
+        self.in_stop = [false; N];
+        let q = self.state.q;
+        self.note_stops(ctx, &q, time);
+        self.initialized = true;
+        ctx.event(&format!(
+            "plant initialised at t = {time} s: q0 = {:?} rad, payload {} kg, mass scale {}, friction {}, end stops {}",
+            q.as_slice(),
+            self.model.payload_mass,
+            self.model.mass_scale,
+            self.cfg.friction_on,
+            self.cfg.end_stops_on
+        ));
+        Ok(())
+    }
+
+    fn do_step(&mut self, ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError> {
+        self.rebuild()?;
+        let n = integrator::substeps(step, self.cfg.h_max);
+        let dt = step / n as f64;
+        let mut s = self.state;
+        let mut warned = false;
+        for j in 0..n {
+            plant::advance(&self.model, &self.cfg, &mut s, &self.inputs, dt).map_err(|e| {
+                model_err(
+                    &format!("plant step from t = {time} s (h = {step} s), sub-step {} of {n}", j + 1),
+                    e,
+                )
+            })?;
+            warned |= self.note_stops(ctx, &s.q, time + (j + 1) as f64 * dt);
+        }
+        self.state = s;
+        Ok(if warned { StepOutcome::Warning } else { StepOutcome::Ok })
+    }
+
+    fn serialize(&self, w: &mut ByteWriter) {
+        for r in variables::stored_real_vrs() {
+            w.f64(*stored_real!(self, r).expect("stored vr"));
+        }
+        w.bool(self.cfg.friction_on);
+        w.bool(self.cfg.end_stops_on);
+        w.f64s(self.state.q.as_slice());
+        w.f64s(self.state.dq.as_slice());
+        let o = &self.out;
+        w.f64s(o.ddq.as_slice());
+        w.f64s(o.tau_f.as_slice());
+        for c in &o.cyl {
+            w.f64s(&[c.length, c.velocity, c.arm]);
+        }
+        w.f64s(&o.ee);
+        w.f64(o.energy);
+        for i in 0..N {
+            w.bool(o.stop_active[i]);
+            w.bool(self.in_stop[i]);
+        }
+        w.bool(self.initialized);
+    }
+
+    fn deserialize(&mut self, r: &mut ByteReader) -> Result<(), FmuError> {
+        for v in variables::stored_real_vrs() {
+            let x = r.f64()?;
+            *stored_real!(self, v, mut).expect("stored vr") = x;
+        }
+        self.cfg.friction_on = r.bool()?;
+        self.cfg.end_stops_on = r.bool()?;
+        let read7 = |r: &mut ByteReader| -> Result<Vec7, FmuError> {
+            let mut a = [0.0; N];
+            r.f64s(&mut a)?;
+            Ok(Vec7::from(a))
+        };
+        self.state = PlantState {
+            q: read7(r)?,
+            dq: read7(r)?,
+        };
+        self.out.ddq = read7(r)?;
+        self.out.tau_f = read7(r)?;
+        for c in self.out.cyl.iter_mut() {
+            let mut a = [0.0; 3];
+            r.f64s(&mut a)?;
+            *c = CylinderState {
+                length: a[0],
+                velocity: a[1],
+                arm: a[2],
+            };
+        }
+        r.f64s(&mut self.out.ee)?;
+        self.out.energy = r.f64()?;
+        for i in 0..N {
+            self.out.stop_active[i] = r.bool()?;
+            self.in_stop[i] = r.bool()?;
+        }
+        self.initialized = r.bool()?;
+        self.stale = true;
+        self.rebuild()
+    }
+}
+
+export_fmi2!(Plant);
