@@ -214,9 +214,22 @@ pub fn run(args: Args) -> Result<()> {
     }
 
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let plan = PlanFile::new(&waypoints, &result.best.times, Some(result.best.objectives));
+    // plan.json holds exactly {"waypoints", "t_seg"} (the format simulate and the controller
+    // FMU read); the objective values go beside it.
+    let plan = PlanFile::new(&waypoints, &result.best.times, None);
     let plan_path = args.out.join("plan.json");
     std::fs::write(&plan_path, plan.to_json()).with_context(|| format!("writing {}", plan_path.display()))?;
+    let obj_path = args.out.join("objectives.json");
+    let report = serde_json::json!({
+        "definitions": Definitions::default(),
+        "weights": weights,
+        "ga": { "generations": args.generations, "population": cfg.population, "seed": args.seed, "pc": args.pc, "pm": args.pm,
+                "evaluations": result.ga.evaluations, "wall_s": wall },
+        "ga_result": result.best,
+        "paper_times": if default_waypoints { Some(problem.evaluate_times_direct(&PAPER_SEGMENT_TIMES)?) } else { None },
+        "baseline_2_5s": problem.evaluate_times_direct(&baseline)?,
+    });
+    std::fs::write(&obj_path, serde_json::to_string_pretty(&report)?).with_context(|| format!("writing {}", obj_path.display()))?;
 
     let csv_path = args.out.join("convergence.csv");
     let mut w = csv::Writer::from_path(&csv_path).with_context(|| format!("writing {}", csv_path.display()))?;
@@ -234,7 +247,13 @@ pub fn run(args: Args) -> Result<()> {
     let png_path = args.out.join("convergence.png");
     hydroarm_planning::plot::convergence_png(&result.ga.history, "GA convergence (segment times, Sec. 4.2)", &png_path)
         .map_err(|e| anyhow::anyhow!("writing {}: {e}", png_path.display()))?;
-    println!("wrote {}, {}, {}", plan_path.display(), csv_path.display(), png_path.display());
+    println!(
+        "wrote {}, {}, {}, {}",
+        plan_path.display(),
+        obj_path.display(),
+        csv_path.display(),
+        png_path.display()
+    );
     Ok(())
 }
 
@@ -279,6 +298,36 @@ mod tests {
         assert!(back.iter().zip(&w).all(|(a, b)| (a - b).norm() < 1e-6));
         std::fs::write(&jcsv, "1,2,3\n").unwrap();
         assert!(load_waypoints(&m, &jcsv, 7).is_err());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn run_writes_plan_objectives_and_convergence() {
+        let dir = std::env::temp_dir().join(format!("hydroarm-plan-run-{}", std::process::id()));
+        let args = Args {
+            waypoints: None,
+            generations: 40,
+            population: 30,
+            seed: 7,
+            pc: 0.9,
+            pm: 0.1,
+            weights: vec![0.3, 0.2, 0.2, 0.2],
+            t_min: 0.3,
+            t_max: 6.0,
+            out: dir.clone(),
+            quiet: true,
+        };
+        run(args).unwrap();
+        let plan = PlanFile::from_json(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+        assert_eq!((plan.waypoints.len(), plan.t_seg.len(), plan.objectives), (8, 7, None));
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+        assert_eq!(v.as_object().unwrap().len(), 2, "plan.json has exactly waypoints and t_seg");
+        let csv = std::fs::read_to_string(dir.join("convergence.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 1 + 41);
+        let png = std::fs::read(dir.join("convergence.png")).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+        let o: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("objectives.json")).unwrap()).unwrap();
+        assert!(o["ga_result"]["objectives"]["f"].as_f64().unwrap() <= o["paper_times"]["objectives"]["f"].as_f64().unwrap());
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
