@@ -18,7 +18,10 @@ fn run(label: &str, p: ControllerParams, traj: &Trajectory) {
             scenario.name(),
             m.paper.ce,
             m.paper.ec,
-            [0, 1, 2, 3, 4, 6].iter().map(|&i| m.error.max_abs[i]).fold(0.0, f64::max),
+            [0, 1, 2, 3, 4, 6]
+                .iter()
+                .map(|&i| m.error.max_abs[i])
+                .fold(0.0, f64::max),
             m.error.max_abs[5],
             [0, 1, 2, 3, 4, 6].iter().map(|&i| rel[i]).fold(0.0, f64::max),
         );

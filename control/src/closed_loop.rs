@@ -29,7 +29,10 @@ use hydroarm_model::{Model, ModelError, Vec7, N};
 pub enum Disturbance {
     None,
     /// `amplitude_i sin(omega t)`.
-    Sinusoid { amplitude: Vec7, omega: f64 },
+    Sinusoid {
+        amplitude: Vec7,
+        omega: f64,
+    },
     /// Constant torque.
     Constant(Vec7),
 }
@@ -105,7 +108,10 @@ impl ClosedLoopConfig {
             Scenario::Nominal => (nominal, Disturbance::None),
             Scenario::Robustness => (
                 nominal.with_uncertainty(0.0, 1.1)?,
-                Disturbance::Sinusoid { amplitude: tau_max * 0.05, omega: std::f64::consts::PI },
+                Disturbance::Sinusoid {
+                    amplitude: tau_max * 0.05,
+                    omega: std::f64::consts::PI,
+                },
             ),
             Scenario::ObserverCheck => (
                 nominal,
@@ -120,7 +126,10 @@ impl ClosedLoopConfig {
             t_end,
             plant_model,
             plant_cfg,
-            initial: PlantState { q: s0.q, dq: Vec7::zeros() },
+            initial: PlantState {
+                q: s0.q,
+                dq: Vec7::zeros(),
+            },
             disturbance,
             t_metrics_end: t_end,
             t_stats_from: 0.2,
@@ -194,7 +203,16 @@ impl Record {
         writeln!(w, "{}", header.join(","))?;
         for k in 0..self.t.len() {
             let mut row = vec![format!("{:.6}", self.t[k])];
-            for v in [&self.q[k], &self.q_d[k], &self.tau[k], &self.e[k], &self.s[k], &self.f_obs[k], &self.f_fuzzy[k], &self.f_true[k]] {
+            for v in [
+                &self.q[k],
+                &self.q_d[k],
+                &self.tau[k],
+                &self.e[k],
+                &self.s[k],
+                &self.f_obs[k],
+                &self.f_fuzzy[k],
+                &self.f_true[k],
+            ] {
                 row.extend(v.iter().map(|x| format!("{x:.9e}")));
             }
             writeln!(w, "{}", row.join(","))?;
@@ -207,7 +225,10 @@ impl Record {
 /// `reset` first for a fresh run).
 pub fn simulate(controller: &mut Controller, cfg: &ClosedLoopConfig) -> Result<Record, ModelError> {
     if !(cfg.h.is_finite() && cfg.h > 0.0 && cfg.t_end.is_finite() && cfg.t_end >= 0.0) {
-        return Err(ModelError::InvalidParameter(format!("bad step {} or end time {}", cfg.h, cfg.t_end)));
+        return Err(ModelError::InvalidParameter(format!(
+            "bad step {} or end time {}",
+            cfg.h, cfg.t_end
+        )));
     }
     let n = (cfg.t_end / cfg.h).round() as usize;
     let mut rec = Record::default();
@@ -239,7 +260,11 @@ pub fn simulate(controller: &mut Controller, cfg: &ClosedLoopConfig) -> Result<R
         if k == n {
             break;
         }
-        let inputs = PlantInputs { tau: out.tau, cylinder_force: [0.0; 5], tau_ext };
+        let inputs = PlantInputs {
+            tau: out.tau,
+            cylinder_force: [0.0; 5],
+            tau_ext,
+        };
         plant::advance(&cfg.plant_model, &cfg.plant_cfg, &mut state, &inputs, cfg.h)?;
         controller.advance(t, cfg.h, &q, &dq)?;
     }

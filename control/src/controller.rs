@@ -115,7 +115,11 @@ impl Controller {
         self.obs = ObserverState::default();
         self.eta = [[0.0; NSETS]; N];
         let s0 = self.trajectory.sample(0.0);
-        self.leso = LesoState { x1: s0.q, x2: s0.dq, x3: Vec7::zeros() };
+        self.leso = LesoState {
+            x1: s0.q,
+            x2: s0.dq,
+            x3: Vec7::zeros(),
+        };
     }
 
     pub fn params(&self) -> &ControllerParams {
@@ -133,7 +137,9 @@ impl Controller {
 
     fn evaluate(&self, t: f64, q: &Vec7, dq: &Vec7) -> Result<Evaluation, ModelError> {
         if !t.is_finite() {
-            return Err(ModelError::NonFinite { what: "controller time t" });
+            return Err(ModelError::NonFinite {
+                what: "controller time t",
+            });
         }
         check_finite(q, "controller input q")?;
         check_finite(dq, "controller input dq")?;
@@ -197,7 +203,9 @@ impl Controller {
             }
         };
         if tau_unsat.iter().any(|x| !x.is_finite()) {
-            return Err(ModelError::NonFinite { what: "controller torque" });
+            return Err(ModelError::NonFinite {
+                what: "controller torque",
+            });
         }
         let tau = Vec7::from_fn(|i, _| tau_unsat[i].clamp(-p.tau_max[i], p.tau_max[i]));
         let a_nom = d
@@ -236,13 +244,24 @@ impl Controller {
     /// [`Controller::outputs`] returns at `t` for these inputs. On error the state is unchanged.
     pub fn advance(&mut self, t: f64, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(ModelError::InvalidParameter(format!("step h must be finite and > 0, got {h}")));
+            return Err(ModelError::InvalidParameter(format!(
+                "step h must be finite and > 0, got {h}"
+            )));
         }
         let ev = self.evaluate(t, q, dq)?;
         let p = &self.params;
         match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
-                observer::step(&mut self.obs, &p.eps, &p.eps_layer, &p.gamma, &ev.sl.s, &ev.a_nom, &ev.sl.ddq_r, h);
+                observer::step(
+                    &mut self.obs,
+                    &p.eps,
+                    &p.eps_layer,
+                    &p.gamma,
+                    &ev.sl.s,
+                    &ev.a_nom,
+                    &ev.sl.ddq_r,
+                    h,
+                );
                 if p.method == Method::Afsmc {
                     let rate = fuzzy::weight_rate(&self.sets, &p.fuzzy_rho, &ev.sl.s, dq); // Eq. 37
                     for i in 0..N {
@@ -289,7 +308,9 @@ impl Controller {
             )));
         }
         if v.iter().any(|x| !x.is_finite()) {
-            return Err(ModelError::NonFinite { what: "controller state vector" });
+            return Err(ModelError::NonFinite {
+                what: "controller state vector",
+            });
         }
         let take = |k: usize| Vec7::from_fn(|i, _| v[k * N + i]);
         self.obs.z = take(0);

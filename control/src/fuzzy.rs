@@ -26,7 +26,10 @@ impl FuzzySets {
     /// `NSETS` centres evenly spaced over [lo, hi] (rad/s), common width (rad/s).
     pub fn evenly_spaced(lo: f64, hi: f64, width: f64) -> Self {
         let step = (hi - lo) / (NSETS as f64 - 1.0);
-        FuzzySets { centres: core::array::from_fn(|l| lo + step * l as f64), width }
+        FuzzySets {
+            centres: core::array::from_fn(|l| lo + step * l as f64),
+            width,
+        }
     }
 }
 

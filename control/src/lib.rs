@@ -8,15 +8,15 @@
 //! - [`method`], [`params`], [`controller`]: the sampled controller (Eq. 41) used by the FMU;
 //! - [`closed_loop`]: in-process plant + controller co-simulation and the paper's metrics.
 
-pub mod sliding;
-pub mod observer;
-pub mod fuzzy;
-pub mod reaching_law;
-pub mod tsmc_leso;
-pub mod method;
-pub mod params;
-pub mod controller;
 pub mod closed_loop;
+pub mod controller;
+pub mod fuzzy;
+pub mod method;
+pub mod observer;
+pub mod params;
+pub mod reaching_law;
+pub mod sliding;
+pub mod tsmc_leso;
 
 pub use controller::{ControlOutputs, Controller, STATE_LEN};
 pub use method::Method;

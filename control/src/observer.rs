@@ -64,7 +64,16 @@ pub fn estimate(d: &hydroarm_model::Mat7, st: &ObserverState) -> Vec7 {
 /// Advance the observer over one held step of `h` seconds, given the sliding variable s, the
 /// nominal acceleration a_nom and the reference acceleration ddq_r at the start of the step.
 #[inline]
-pub fn step(st: &mut ObserverState, eps: &Vec7, layer: &Vec7, gamma: &Vec7, s: &Vec7, a_nom: &Vec7, ddq_r: &Vec7, h: f64) {
+pub fn step(
+    st: &mut ObserverState,
+    eps: &Vec7,
+    layer: &Vec7,
+    gamma: &Vec7,
+    s: &Vec7,
+    a_nom: &Vec7,
+    ddq_r: &Vec7,
+    h: f64,
+) {
     let u = injection(eps, layer, &sigma(s, st));
     st.z += (u - (a_nom - ddq_r)) * h; // Eq. 33
     for i in 0..N {

@@ -121,7 +121,10 @@ impl ControllerParams {
 
     /// Fuzzy sets of joint i.
     pub fn fuzzy_sets(&self) -> [FuzzySets; N] {
-        core::array::from_fn(|i| FuzzySets { centres: self.fuzzy_centres[i], width: self.fuzzy_width[i] })
+        core::array::from_fn(|i| FuzzySets {
+            centres: self.fuzzy_centres[i],
+            width: self.fuzzy_width[i],
+        })
     }
 
     /// Check every constraint stated in the field docs (finite, signs, exponent orderings).
@@ -154,9 +157,8 @@ impl ControllerParams {
             ("leso_omega", &self.leso_omega),
             ("tau_max", &self.tau_max),
         ];
-        let bad = |name: &str, i: usize, why: &str| {
-            Err(ModelError::InvalidParameter(format!("{name}[{}] {why}", i + 1)))
-        };
+        let bad =
+            |name: &str, i: usize, why: &str| Err(ModelError::InvalidParameter(format!("{name}[{}] {why}", i + 1)));
         for (name, v) in all.iter() {
             for i in 0..N {
                 if !v[i].is_finite() {

@@ -45,7 +45,11 @@ pub fn fast_reaching(g: &FastReachingGains, s: f64) -> f64 {
 #[inline]
 pub fn fast_reaching_exact(g: &FastReachingGains, s: f64) -> f64 {
     let a = s.abs();
-    let (l, m) = if a >= 1.0 { (g.lambda1, g.mu1) } else { (g.lambda2, g.mu2) };
+    let (l, m) = if a >= 1.0 {
+        (g.lambda1, g.mu1)
+    } else {
+        (g.lambda2, g.mu2)
+    };
     -(g.k1 * a.powf(l) + g.k2 * a.powf(m)) * sign(s) - g.k3 * s // Eq. 40
 }
 
@@ -85,7 +89,16 @@ mod tests {
     use super::*;
 
     fn gains() -> FastReachingGains {
-        FastReachingGains { k1: 5.0, k2: 2.0, k3: 20.0, lambda1: 1.5, mu1: 1.2, lambda2: 0.5, mu2: 0.8, layer: 0.0 }
+        FastReachingGains {
+            k1: 5.0,
+            k2: 2.0,
+            k3: 20.0,
+            lambda1: 1.5,
+            mu1: 1.2,
+            lambda2: 0.5,
+            mu2: 0.8,
+            layer: 0.0,
+        }
     }
 
     #[test]

@@ -41,7 +41,10 @@ pub fn surface(g: &TsmcGains, e: f64, de: f64) -> f64 {
 #[inline]
 pub fn commanded_acceleration(g: &TsmcGains, ddq_d: f64, e: f64, de: f64) -> f64 {
     let st = surface(g, e, de);
-    ddq_d - sig(de, 2.0 - g.r) * (1.0 + g.a * g.p * e.abs().powf(g.p - 1.0)) / (g.b * g.r) - g.ks * st - g.kt * sig(st, g.kappa)
+    ddq_d
+        - sig(de, 2.0 - g.r) * (1.0 + g.a * g.p * e.abs().powf(g.p - 1.0)) / (g.b * g.r)
+        - g.ks * st
+        - g.kt * sig(st, g.kappa)
 }
 
 /// LESO state: x1 (rad), x2 (rad/s), x3 (rad/s^2) per joint.
@@ -79,7 +82,15 @@ mod tests {
 
     #[test]
     fn surface_and_command_are_nonsingular_at_rest() {
-        let g = TsmcGains { a: 1.0, p: 2.0, b: 0.133, r: 1.25, ks: 400.0, kt: 20.0, kappa: 0.5 };
+        let g = TsmcGains {
+            a: 1.0,
+            p: 2.0,
+            b: 0.133,
+            r: 1.25,
+            ks: 400.0,
+            kt: 20.0,
+            kappa: 0.5,
+        };
         assert_eq!(surface(&g, 0.0, 0.0), 0.0);
         assert_eq!(commanded_acceleration(&g, 0.7, 0.0, 0.0), 0.7);
         for &(e, de) in &[(1e-9, 0.0), (0.0, 1e-9), (-0.3, 2.0), (1e-3, -1e-3)] {

@@ -2,13 +2,16 @@
 //! saturation, typed errors.
 
 use hydroarm_control::closed_loop::{run_paper, Scenario};
-use hydroarm_control::{ControllerParams, Controller, Method, STATE_LEN};
+use hydroarm_control::{Controller, ControllerParams, Method, STATE_LEN};
 use hydroarm_model::trajectory::Trajectory;
 use hydroarm_model::{cylinders, Model, Vec7};
 
 fn off_reference(t: f64, c: &Controller) -> (Vec7, Vec7) {
     let r = c.trajectory().sample(t);
-    (r.q + Vec7::from([1e-3, -2e-3, 3e-3, -1e-3, 2e-3, -3e-3, 1e-3]), r.dq + Vec7::repeat(0.01))
+    (
+        r.q + Vec7::from([1e-3, -2e-3, 3e-3, -1e-3, 2e-3, -3e-3, 1e-3]),
+        r.dq + Vec7::repeat(0.01),
+    )
 }
 
 #[test]
@@ -106,7 +109,11 @@ fn torque_is_saturated_and_cylinder_forces_match_it() {
     // Cylinder forces reproduce the (saturated) torques of joints 2..6 through the moment arms.
     let back = cylinders::torques_from_forces(c.model(), &q, &out.cylinder_force);
     for i in 1..6 {
-        assert!((back[i] - out.tau[i]).abs() < 1e-9 * (1.0 + out.tau[i].abs()), "joint {}", i + 1);
+        assert!(
+            (back[i] - out.tau[i]).abs() < 1e-9 * (1.0 + out.tau[i].abs()),
+            "joint {}",
+            i + 1
+        );
     }
 }
 
@@ -136,4 +143,37 @@ fn closed_loop_is_deterministic() {
     assert_eq!(a.tau, b.tau);
     assert_eq!(a.q, b.q);
     assert_eq!(a.metrics, b.metrics);
+}
+
+/// The observer integrates the nominal acceleration of the *saturated* torque:
+/// z(t+h) = z + h (u - (D^-1 (tau_sat - H dq - G) - ddq_r)), u = -eps sat(sigma/layer).
+#[test]
+fn observer_sees_the_saturated_torque() {
+    use hydroarm_model::dynamics;
+    let mut p = ControllerParams::paper(Method::AfsmcNoFuzzy).unwrap();
+    p.tau_max = Vec7::repeat(20.0);
+    let mut c = Controller::new(Model::paper(), p.clone(), Trajectory::paper()).unwrap();
+    let (q, dq) = off_reference(1.0, &c);
+    let out = c.outputs(1.0, &q, &dq).unwrap();
+    assert!(out.tau_unsat.abs().max() > 20.0, "test needs saturation");
+    let m = Model::paper();
+    let d = dynamics::mass_matrix(&m, &q);
+    let rhs = out.tau - dynamics::coriolis_matrix(&m, &q, &dq) * dq - dynamics::gravity(&m, &q);
+    let a_nom = d.cholesky().unwrap().solve(&rhs);
+    let de = dq - out.dq_d;
+    let ddq_r = out.ddq_d - p.c.component_mul(&de);
+    let h = 1e-3;
+    c.advance(1.0, h, &q, &dq).unwrap();
+    let z = &c.state_vector()[0..7];
+    for i in 0..7 {
+        let u = -p.eps[i] * (out.s[i] / p.eps_layer[i]).clamp(-1.0, 1.0);
+        let expect = h * (u - (a_nom[i] - ddq_r[i]));
+        assert!(
+            (z[i] - expect).abs() < 1e-9 * (1.0 + expect.abs()),
+            "joint {}: {} vs {}",
+            i + 1,
+            z[i],
+            expect
+        );
+    }
 }
