@@ -1,1 +1,382 @@
-//! The controller FMU. STUB.
+//! The controller FMU: the paper's trajectory-tracking controller (Sec. 5) and its comparison
+//! methods as an FMI 2.0 Co-Simulation slave.
+//!
+//! All control maths is [`hydroarm_control::Controller`]: this file only maps value references
+//! to fields, builds the controller (its own nominal `Model::paper()`, the gains, the reference
+//! trajectory through the waypoint parameters) when the parameters are final, computes the
+//! outputs with `Controller::outputs` from the current inputs (direct feedthrough, in
+//! `update_outputs`) and advances the internal states with `Controller::advance` over each
+//! communication step with the inputs held. A run against the library plant is bit-identical
+//! to `hydroarm_control::closed_loop::simulate` (tested).
+//!
+//! # Controller time
+//!
+//! The reference is sampled at the controller time. While the master steps with one constant
+//! step h from t0, the controller time after n steps is `t0 + n h` (a product, as the
+//! in-process closed loop and fmpy compute it), not the rounded sum the instance time
+//! accumulates; the two differ by rounding only (the value is used only when it agrees with
+//! the instance time to 1e-9 relative, the machinery's own tolerance). Any other step
+//! re-anchors the grid at the instance time.
+use hydroarm_control::{ControlOutputs, Controller, ControllerParams, Method};
+use hydroarm_fmi_export::{
+    export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome,
+    Variable,
+};
+use hydroarm_model::trajectory::Trajectory;
+use hydroarm_model::{params, Model, ModelError, Vec7, N};
+
+pub mod variables;
+use variables::{at, fuzzy_c_of, gain_of, t_seg_of, wp_of};
+pub use variables::{vr, NCYL, NSEG, NWP};
+
+/// The grid of controller times, see the module docs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Clock {
+    t0: f64,
+    h: f64,
+    /// Steps of size h taken since t0 (0: no grid yet).
+    n: u64,
+}
+
+impl Clock {
+    fn start(t0: f64) -> Self {
+        Clock { t0, h: 0.0, n: 0 }
+    }
+    fn grid(&self) -> f64 {
+        self.t0 + self.n as f64 * self.h
+    }
+    /// Controller time for the instance time `t` (s).
+    fn at(&self, t: f64) -> f64 {
+        let g = self.grid();
+        if self.n > 0 && (g - t).abs() <= 1e-9 * t.abs().max(1.0) {
+            g
+        } else {
+            t
+        }
+    }
+    /// A step of `h` from the controller time `t` was taken.
+    fn stepped(&mut self, t: f64, h: f64) {
+        if self.n > 0 && h == self.h && t == self.grid() {
+            self.n += 1;
+        } else {
+            *self = Clock { t0: t, h, n: 1 };
+        }
+    }
+}
+
+/// One controller instance: parameters, inputs, the library controller and its outputs.
+#[derive(Debug, Clone)]
+pub struct ControllerFmu {
+    /// Gains, limits and method (the controller is rebuilt from them when `stale`).
+    params: ControllerParams,
+    waypoints: [Vec7; NWP],
+    t_seg: [f64; NSEG],
+    n_seg: i32,
+    payload_mass: f64,
+    mass_scale: f64,
+    /// Inputs: measured joint angles (rad) and velocities (rad/s).
+    q: Vec7,
+    dq: Vec7,
+    ctrl: Controller,
+    out: ControlOutputs,
+    clock: Clock,
+    /// A parameter changed since `ctrl` was built.
+    stale: bool,
+}
+
+/// The stored Real behind value reference `$r` (inputs and parameters) as `Option<&f64>`, or
+/// `Option<&mut f64>` with a trailing `mut`: one table for get, set and serialization.
+macro_rules! stored_real {
+    ($s:expr, $r:expr $(, $m:ident)?) => {{
+        let r: u32 = $r;
+        if let Some(i) = at(r, vr::Q, N) {
+            Some(& $($m)? $s.q[i])
+        } else if let Some(i) = at(r, vr::DQ, N) {
+            Some(& $($m)? $s.dq[i])
+        } else if r == vr::PAYLOAD_MASS {
+            Some(& $($m)? $s.payload_mass)
+        } else if r == vr::MASS_SCALE {
+            Some(& $($m)? $s.mass_scale)
+        } else if let Some((g, i)) = gain_of(r) {
+            stored_real!(@gain g, $s, i $(, $m)?)
+        } else if let Some((i, l)) = fuzzy_c_of(r) {
+            Some(& $($m)? $s.params.fuzzy_centres[i][l])
+        } else if let Some((j, i)) = wp_of(r) {
+            Some(& $($m)? $s.waypoints[j][i])
+        } else if let Some(k) = t_seg_of(r) {
+            Some(& $($m)? $s.t_seg[k])
+        } else {
+            None
+        }
+    }};
+    (@gain $g:ident, $s:expr, $i:ident) => { Some(&($g.get)(&$s.params)[$i]) };
+    (@gain $g:ident, $s:expr, $i:ident, mut) => { Some(&mut ($g.get_mut)(&mut $s.params)[$i]) };
+}
+
+fn model_err(what: &str, e: ModelError) -> FmuError {
+    FmuError::new(format!("{what}: {e}"))
+}
+
+impl ControllerFmu {
+    /// The library controller as currently built.
+    pub fn controller(&self) -> &Controller {
+        &self.ctrl
+    }
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+    /// The outputs of the last evaluation.
+    pub fn outputs(&self) -> &ControlOutputs {
+        &self.out
+    }
+
+    /// Build the controller from the parameters: nominal model, gains, trajectory.
+    fn build(&self) -> Result<Controller, FmuError> {
+        let model = Model::paper()
+            .with_uncertainty(self.payload_mass, self.mass_scale)
+            .map_err(|e| model_err("nominal.payload_mass / nominal.mass_scale", e))?;
+        let n = self.n_seg.clamp(1, NSEG as i32) as usize;
+        let traj = Trajectory::through_waypoints(&self.waypoints[..=n], &self.t_seg[..n])
+            .map_err(|e| model_err("reference trajectory (wp, t_seg, n_seg)", e))?;
+        Controller::new(model, self.params.clone(), traj)
+            .map_err(|e| model_err("controller parameters", e))
+    }
+
+    /// Rebuild the controller (fresh internal state) if a parameter changed.
+    fn rebuild(&mut self) -> Result<(), FmuError> {
+        if self.stale {
+            self.ctrl = self.build()?;
+            self.stale = false;
+        }
+        Ok(())
+    }
+
+    fn write_outputs(o: &ControlOutputs, w: &mut ByteWriter) {
+        for v in [
+            &o.tau,
+            &o.tau_unsat,
+            &o.q_d,
+            &o.dq_d,
+            &o.ddq_d,
+            &o.e,
+            &o.s,
+            &o.f_obs,
+            &o.f_fuzzy,
+            &o.f_rl,
+        ] {
+            w.f64s(v.as_slice());
+        }
+        w.f64s(&o.cylinder_force);
+    }
+
+    fn read_outputs(r: &mut ByteReader) -> Result<ControlOutputs, FmuError> {
+        let mut o = ControlOutputs::default();
+        for v in [
+            &mut o.tau,
+            &mut o.tau_unsat,
+            &mut o.q_d,
+            &mut o.dq_d,
+            &mut o.ddq_d,
+            &mut o.e,
+            &mut o.s,
+            &mut o.f_obs,
+            &mut o.f_fuzzy,
+            &mut o.f_rl,
+        ] {
+            r.f64s(v.as_mut_slice())?;
+        }
+        r.f64s(&mut o.cylinder_force)?;
+        Ok(o)
+    }
+}
+
+impl FmuModel for ControllerFmu {
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "hydroarm_controller",
+            model_name: "hydroarm_controller",
+            description: "Trajectory-tracking controller of the 7-DOF hydraulic manipulator (Wang, Su & Li 2026, Sec. 5): adaptive fuzzy sliding mode control with a sliding mode disturbance observer and fast reaching law, and the comparison methods; own nominal model; 7th-order reference through the waypoints",
+            author: "hydroarm",
+            version: env!("CARGO_PKG_VERSION"),
+            start_time: 0.0,
+            stop_time: 13.87,
+            tolerance: 1e-6,
+            step_size: 1e-3,
+            can_handle_variable_step: true,
+            enum_types: vec![variables::method_type()],
+        }
+    }
+
+    fn variables() -> Vec<Variable> {
+        variables::variables()
+    }
+
+    fn new() -> Self {
+        let params = variables::default_params();
+        let waypoints = params::paper_waypoints();
+        let ctrl = Controller::new(Model::paper(), params.clone(), Trajectory::paper())
+            .expect("the paper's controller is valid");
+        let q = waypoints[0];
+        let out = ctrl
+            .outputs(0.0, &q, &Vec7::zeros())
+            .expect("outputs at the start are finite");
+        ControllerFmu {
+            params,
+            waypoints,
+            t_seg: params::PAPER_SEGMENT_TIMES,
+            n_seg: NSEG as i32,
+            payload_mass: 0.0,
+            mass_scale: 1.0,
+            q,
+            dq: Vec7::zeros(),
+            ctrl,
+            out,
+            clock: Clock::start(0.0),
+            stale: false,
+        }
+    }
+
+    fn get_real(&self, r: u32) -> Result<f64, FmuError> {
+        if let Some(x) = stored_real!(self, r) {
+            return Ok(*x);
+        }
+        let o = &self.out;
+        let k = (r % 10) as usize;
+        let v7 = |v: &Vec7| (k < N).then(|| v[k]);
+        let x = match r - r % 10 {
+            vr::TAU => v7(&o.tau),
+            vr::CYL_F => (k < NCYL).then(|| o.cylinder_force[k]),
+            vr::Q_D => v7(&o.q_d),
+            vr::DQ_D => v7(&o.dq_d),
+            vr::DDQ_D => v7(&o.ddq_d),
+            vr::E => v7(&o.e),
+            vr::S => v7(&o.s),
+            vr::F_OBS => v7(&o.f_obs),
+            vr::F_FUZZY => v7(&o.f_fuzzy),
+            vr::TAU_UNSAT => v7(&o.tau_unsat),
+            vr::F_RL => v7(&o.f_rl),
+            _ => None,
+        };
+        x.ok_or_else(|| FmuError::new(format!("no Real vr {r}")))
+    }
+
+    fn set_real(&mut self, r: u32, value: f64) -> Result<(), FmuError> {
+        let input = at(r, vr::Q, N).is_some() || at(r, vr::DQ, N).is_some();
+        let slot = stored_real!(self, r, mut)
+            .ok_or_else(|| FmuError::new(format!("Real vr {r} is not settable")))?;
+        *slot = value;
+        self.stale |= !input;
+        Ok(())
+    }
+
+    fn get_integer(&self, r: u32) -> Result<i32, FmuError> {
+        match r {
+            vr::METHOD => Ok(self.params.method.code()),
+            vr::LESO_SUBSTEPS => Ok(self.params.leso_substeps as i32),
+            vr::N_SEG => Ok(self.n_seg),
+            _ => Err(FmuError::new(format!("no Integer vr {r}"))),
+        }
+    }
+
+    fn set_integer(&mut self, r: u32, value: i32) -> Result<(), FmuError> {
+        match r {
+            vr::METHOD => {
+                self.params.method = Method::from_code(value).map_err(|e| model_err("method", e))?
+            }
+            vr::LESO_SUBSTEPS => {
+                self.params.leso_substeps = usize::try_from(value)
+                    .map_err(|_| FmuError::new(format!("leso.substeps = {value} must be >= 1")))?
+            }
+            vr::N_SEG => self.n_seg = value,
+            _ => return Err(FmuError::new(format!("Integer vr {r} is not settable"))),
+        }
+        self.stale = true;
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _ctx: &Context, time: f64) -> Result<(), FmuError> {
+        self.rebuild()?;
+        let t = self.clock.at(time);
+        self.out = self
+            .ctrl
+            .outputs(t, &self.q, &self.dq)
+            .map_err(|e| model_err(&format!("controller outputs at t = {t} s"), e))?;
+        Ok(())
+    }
+
+    fn enter_initialization(&mut self, _ctx: &Context, start_time: f64) -> Result<(), FmuError> {
+        self.clock = Clock::start(start_time);
+        self.stale = true;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self, ctx: &Context, time: f64) -> Result<(), FmuError> {
+        self.stale = true;
+        self.rebuild()?;
+        self.clock = Clock::start(time);
+        let tr = self.ctrl.trajectory();
+        ctx.event(&format!(
+            "controller initialised at t = {time} s: method {}, {} segments, reference ends at t = {} s, nominal payload {} kg, mass scale {}",
+            self.params.method,
+            tr.segments.len(),
+            tr.duration(),
+            self.payload_mass,
+            self.mass_scale
+        ));
+        Ok(())
+    }
+
+    fn do_step(&mut self, _ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError> {
+        self.rebuild()?;
+        let t = self.clock.at(time);
+        self.ctrl
+            .advance(t, step, &self.q, &self.dq)
+            .map_err(|e| model_err(&format!("controller step from t = {t} s (h = {step} s)"), e))?;
+        self.clock.stepped(t, step);
+        Ok(StepOutcome::Ok)
+    }
+
+    fn serialize(&self, w: &mut ByteWriter) {
+        for r in variables::stored_real_vrs() {
+            w.f64(*stored_real!(self, r).expect("stored vr"));
+        }
+        w.i32(self.params.method.code());
+        w.u64(self.params.leso_substeps as u64);
+        w.i32(self.n_seg);
+        w.f64s(&self.ctrl.state_vector());
+        Self::write_outputs(&self.out, w);
+        w.f64s(&[self.clock.t0, self.clock.h]);
+        w.u64(self.clock.n);
+        w.bool(self.stale);
+    }
+
+    fn deserialize(&mut self, r: &mut ByteReader) -> Result<(), FmuError> {
+        for v in variables::stored_real_vrs() {
+            let x = r.f64()?;
+            *stored_real!(self, v, mut).expect("stored vr") = x;
+        }
+        self.params.method = Method::from_code(r.i32()?).map_err(|e| model_err("method", e))?;
+        self.params.leso_substeps = r.u64()? as usize;
+        self.n_seg = r.i32()?;
+        let mut state = vec![0.0; hydroarm_control::STATE_LEN];
+        r.f64s(&mut state)?;
+        self.out = Self::read_outputs(r)?;
+        let mut th = [0.0; 2];
+        r.f64s(&mut th)?;
+        self.clock = Clock {
+            t0: th[0],
+            h: th[1],
+            n: r.u64()?,
+        };
+        let stale = r.bool()?;
+        // The controller follows from the parameters; its internal state is restored exactly.
+        self.ctrl = self.build()?;
+        self.ctrl
+            .set_state_vector(&state)
+            .map_err(|e| model_err("controller state", e))?;
+        self.stale = stale;
+        Ok(())
+    }
+}
+
+export_fmi2!(ControllerFmu);
