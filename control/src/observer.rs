@@ -23,7 +23,8 @@
 //! sat(sigma/layer): inside the layer the injection is linear, `u = -(eps/layer) sigma`, a
 //! discrete loop `sigma_(k+1) = (1 - h eps/layer) sigma_k - h f` that converges without a limit
 //! cycle for `h eps / layer < 2` and still has u_eq = f at equilibrium (no bias); outside it is
-//! the finite-time sign injection of Eq. 34. Default layer = 2 eps h for h = 1 ms.
+//! the finite-time sign injection of Eq. 34. Default layer = 2 eps h for h = 1 ms; a positive
+//! layer smaller than eps h is raised to eps h in [`step`] (larger communication steps).
 
 use crate::reaching_law::{sat, sign};
 use hydroarm_model::{Vec7, N};
@@ -74,7 +75,10 @@ pub fn step(
     ddq_r: &Vec7,
     h: f64,
 ) {
-    let u = injection(eps, layer, &sigma(s, st));
+    // Keep the sampled loop inside its stability region whatever h is: layer >= eps h
+    // (h eps / layer <= 1); a zero layer stays the pure sign of Eq. 34.
+    let layer = Vec7::from_fn(|i, _| if layer[i] > 0.0 { layer[i].max(eps[i] * h) } else { 0.0 });
+    let u = injection(eps, &layer, &sigma(s, st));
     st.z += (u - (a_nom - ddq_r)) * h; // Eq. 33
     for i in 0..N {
         let alpha = 1.0 - (-h / gamma[i]).exp();
