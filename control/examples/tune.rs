@@ -1,6 +1,7 @@
 //! Gain sweep helper: `cargo run --release -p hydroarm-control --example tune`.
 //! Runs afsmc with the defaults, with a range of fuzzy rates, and in the "literal" sampled
 //! form (pure sign injection with eps = 3 rad/s^2, Eq. 40 without the linear layer).
+//! `tune steps`: afsmc in the nominal scenario at communication steps 0.5, 1, 2, 5 ms.
 use hydroarm_control::closed_loop::{simulate, ClosedLoopConfig, Scenario};
 use hydroarm_control::{Controller, ControllerParams, Method};
 use hydroarm_model::{trajectory::Trajectory, Model, Vec7};
@@ -30,6 +31,28 @@ fn run(label: &str, p: ControllerParams, traj: &Trajectory) {
 
 fn main() {
     let traj = Trajectory::paper();
+    if std::env::args().nth(1).as_deref() == Some("steps") {
+        for h in [0.5e-3, 1e-3, 2e-3, 5e-3] {
+            let p = ControllerParams::paper(Method::Afsmc).unwrap();
+            let mut c = Controller::new(Model::paper(), p, traj.clone()).unwrap();
+            let mut cfg = ClosedLoopConfig::scenario(Scenario::Nominal, &traj).unwrap();
+            cfg.h = h;
+            match simulate(&mut c, &cfg) {
+                Ok(r) => println!(
+                    "h = {h:e} s: CE {:.4} EC {:.5e} max|e| {:.2e} (joint 6 {:.2e})",
+                    r.metrics.paper.ce,
+                    r.metrics.paper.ec,
+                    [0, 1, 2, 3, 4, 6]
+                        .iter()
+                        .map(|&i| r.metrics.error.max_abs[i])
+                        .fold(0.0, f64::max),
+                    r.metrics.error.max_abs[5]
+                ),
+                Err(e) => println!("h = {h:e} s: error {e}"),
+            }
+        }
+        return;
+    }
     let base = ControllerParams::paper(Method::Afsmc).unwrap();
     run("defaults", base.clone(), &traj);
     for scale in [100.0, 10.0, 0.1] {
