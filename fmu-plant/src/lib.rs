@@ -11,7 +11,7 @@
 //! internally), so that entry into an end stop is seen at every sub-step: it is logged once
 //! per entry (category logStatusWarning) and that doStep returns fmi2Warning.
 use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome, Variable};
-use hydroarm_model::cylinders::{self, CylinderState};
+use hydroarm_model::cylinders::CylinderState;
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
 use hydroarm_model::{integrator, kinematics, params, Model, ModelError, Vec7, N};
 
@@ -255,18 +255,18 @@ impl FmuModel for Plant {
             };
         }
         let (m, c, s) = (&self.model, &self.cfg, &self.state);
-        let ddq = plant::acceleration(m, c, s, &self.inputs).map_err(|e| model_err("joint acceleration", e))?;
+        let o = plant::outputs(m, c, s, &self.inputs).map_err(|e| model_err("plant outputs", e))?;
         let pose = kinematics::tool_pose(m, &s.q);
         let [roll, pitch, yaw] = kinematics::rpy(&pose);
         let t = pose.translation.vector;
         let qr = pose.rotation.quaternion();
         self.out = Outputs {
-            ddq,
-            tau_f: plant::friction_torque(m, c, &s.dq),
-            cyl: cylinders::states(m, &s.q, &s.dq),
+            ddq: o.ddq,
+            tau_f: o.torques.friction,
+            cyl: o.cylinders,
             ee: [t.x, t.y, t.z, roll, pitch, yaw, qr.w, qr.i, qr.j, qr.k],
             energy: plant::energy(m, c, s),
-            stop_active: self.stops(&s.q),
+            stop_active: o.beyond_stops.map(|b| b && c.end_stops_on),
         };
         Ok(())
     }

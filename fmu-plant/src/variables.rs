@@ -389,3 +389,46 @@ pub fn stored_real_vrs() -> Vec<u32> {
         .map(|v| v.vr)
         .collect()
 }
+
+/// The README's variable table (markdown), one row per variable in table order; the test
+/// `readme_lists_every_variable` keeps README.md in step with it.
+pub fn markdown_table() -> String {
+    use hydroarm_fmi_export::variable::Kind;
+    let mut s = String::from(
+        "| name | vr | causality | variability | unit | start | range | description |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for v in variables() {
+        let (unit, start, range) = match &v.kind {
+            Kind::Real { start, unit, min, max } => (
+                unit.unwrap_or("").to_string(),
+                start.map(|x| x.to_string()).unwrap_or_default(),
+                match (min, max) {
+                    (None, None) => String::new(),
+                    (a, b) => format!(
+                        "{} .. {}",
+                        a.map(|x| x.to_string()).unwrap_or_default(),
+                        b.map(|x| x.to_string()).unwrap_or_default()
+                    ),
+                },
+            ),
+            Kind::Boolean { start } => (
+                "Boolean".into(),
+                start.map(|x| x.to_string()).unwrap_or_default(),
+                String::new(),
+            ),
+            _ => (String::new(), String::new(), String::new()),
+        };
+        s.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} |\n",
+            v.name,
+            v.vr,
+            v.causality.as_str(),
+            v.variability.as_str(),
+            unit,
+            start,
+            range,
+            v.description.replace('|', "\\|")
+        ));
+    }
+    s
+}
