@@ -48,7 +48,7 @@ pub mod vr {
     pub const N_SEG: u32 = 302;
     pub const PAYLOAD_MASS: u32 = 303;
     pub const MASS_SCALE: u32 = 304;
-    // Per-joint gains: see [`super::GAINS`] (blocks 400 ..= 640).
+    // Per-joint gains: see [`super::GAINS`] (blocks 400 ..= 650).
     pub const GAIN0: u32 = 400;
     /// `fuzzy.c[i,l]` at FUZZY_C + 10 (i - 1) + (l - 1).
     pub const FUZZY_C: u32 = 700;
@@ -82,7 +82,7 @@ macro_rules! gain {
 }
 
 /// Every per-joint Real gain of [`ControllerParams`], in table order.
-pub const GAINS: [Gain; 25] = [
+pub const GAINS: [Gain; 26] = [
     gain!(0, "C", Some("1/s"), "sliding surface slope C in s = de + C e (Eq. 31)", c),
     gain!(1, "k1", None, "fast reaching law (Eq. 40) gain k1 of |s|^lambda sign(s), unit rad/s2 per (rad/s)^lambda (torque = D(q) times it); k1 > k2", k1),
     gain!(2, "k2", None, "fast reaching law (Eq. 40) gain k2 of |s|^mu sign(s), unit rad/s2 per (rad/s)^mu", k2),
@@ -91,6 +91,7 @@ pub const GAINS: [Gain; 25] = [
     gain!(5, "mu1", Some("1"), "fast reaching law exponent mu for |s| >= 1", mu1),
     gain!(6, "lambda2", Some("1"), "fast reaching law exponent lambda for |s| < 1 (0 < lambda2 < mu2 < 1)", lambda2),
     gain!(7, "mu2", Some("1"), "fast reaching law exponent mu for |s| < 1", mu2),
+    gain!(25, "rl_layer", Some("rad/s"), "fast reaching law linear layer for the sampled implementation (|s| below it: linear law); 0 = Eq. 40 exactly", rl_layer),
     gain!(8, "eps", Some("rad/s2"), "sliding mode observer injection gain eps, u = -eps sign(sigma) (Eq. 34)", eps),
     gain!(9, "eps_layer", Some("rad/s"), "observer boundary layer: sign(sigma) replaced by sat(sigma/eps_layer); 0 = pure sign", eps_layer),
     gain!(10, "gamma", Some("s"), "observer low-pass time constant gamma of the equivalent control (Eq. 35)", gamma),
@@ -112,9 +113,8 @@ pub const GAINS: [Gain; 25] = [
 
 /// The gain and joint (0-based) of a value reference in the gain blocks.
 pub fn gain_of(r: u32) -> Option<(&'static Gain, usize)> {
-    let k = r.checked_sub(vr::GAIN0)? / 10;
     let i = (r % 10) as usize;
-    let g = GAINS.get(k as usize)?;
+    let g = GAINS.iter().find(|g| g.base == r - r % 10)?;
     (i < N).then_some((g, i))
 }
 

@@ -1,0 +1,623 @@
+//! The controller FMU through its real C ABI: variable table and defaults, ModelStructure,
+//! the method enumeration, direct feedthrough, reference sampling, FMU state replay, and errors.
+mod common;
+use common::{bits, Fmu};
+use hydroarm_control::closed_loop::{ClosedLoopConfig, Scenario};
+use hydroarm_control::fuzzy::NSETS;
+use hydroarm_control::{Controller, ControllerParams, Method};
+use hydroarm_controller::fmi2_abi::*;
+use hydroarm_controller::variables::{self, GAINS};
+use hydroarm_controller::{vr, ControllerFmu, NCYL};
+use hydroarm_fmi_export::types::*;
+use hydroarm_fmi_export::variable::Kind;
+use hydroarm_fmi_export::{Causality, FmuModel, Variability};
+use hydroarm_model::plant::{self, PlantInputs, PlantState};
+use hydroarm_model::trajectory::Trajectory;
+use hydroarm_model::{cylinders, params, Model, Vec7, N};
+use std::ptr::null_mut;
+
+fn var(name: &str) -> hydroarm_fmi_export::Variable {
+    ControllerFmu::variables()
+        .into_iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+}
+
+#[test]
+fn table_is_valid() {
+    let errs = hydroarm_fmi_export::description::check_table(
+        &ControllerFmu::info(),
+        &ControllerFmu::variables(),
+    );
+    assert!(errs.is_empty(), "{errs:?}");
+    let vars = ControllerFmu::variables();
+    let count = |c: Causality| vars.iter().filter(|v| v.causality == c).count();
+    assert_eq!(count(Causality::Input), 2 * N);
+    assert_eq!(count(Causality::Output), 10 * N + NCYL);
+    // 26 gains x 7, 42 fuzzy centres, 56 waypoint angles, 7 segment times, 5 scalars.
+    assert_eq!(
+        count(Causality::Parameter),
+        26 * N + N * NSETS + 8 * N + 7 + 5
+    );
+    // Every parameter is fixed: the controller is built once, at exitInitializationMode.
+    assert!(vars
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+        .all(|v| v.variability == Variability::Fixed));
+    for name in [
+        "tau[7]",
+        "cyl2.F",
+        "cyl6.F",
+        "q_d[1]",
+        "dq_d[3]",
+        "ddq_d[7]",
+        "e[2]",
+        "s[4]",
+        "F_obs[5]",
+        "F_fuzzy[6]",
+        "C[1]",
+        "k1[7]",
+        "lambda2[3]",
+        "eps[1]",
+        "gamma[2]",
+        "rho[3]",
+        "fuzzy.c[7,6]",
+        "wp[8].q[7]",
+        "t_seg[7]",
+        "tau_max[6]",
+        "tsmc.kappa[1]",
+        "leso.omega[2]",
+        "smc_exp.phi[4]",
+    ] {
+        var(name);
+    }
+    let xml = hydroarm_controller::model_description().unwrap();
+    assert!(
+        xml.contains("<SimpleType name=\"Method\""),
+        "no enumeration type Method"
+    );
+    assert!(
+        xml.contains("declaredType=\"Method\""),
+        "method is not of type Method"
+    );
+    for m in Method::ALL {
+        assert!(
+            xml.contains(&format!("name=\"{}\"", m.name())),
+            "item {m} missing"
+        );
+    }
+}
+
+/// Every start value in the table is what a fresh instance reports and what the library's
+/// defaults are (ControllerParams::paper, Tables 5/6, the GA segment times, Table 2 limits).
+#[test]
+fn starts_match_the_library() {
+    let p = ControllerParams::paper(Method::Afsmc).unwrap();
+    // The FMU has one set of starts for all methods: the library must agree.
+    for m in Method::ALL {
+        let mut pm = ControllerParams::paper(m).unwrap();
+        pm.method = Method::Afsmc;
+        assert_eq!(
+            pm, p,
+            "{m} has method-specific defaults: the FMU table cannot express them"
+        );
+    }
+    // Every field of ControllerParams is mapped (this fails to compile when a field is added).
+    let ControllerParams {
+        method,
+        c,
+        k1,
+        k2,
+        k3,
+        lambda1,
+        mu1,
+        lambda2,
+        mu2,
+        rl_layer,
+        eps,
+        eps_layer,
+        gamma,
+        fuzzy_centres,
+        fuzzy_width,
+        fuzzy_rho,
+        exp_k_sw,
+        exp_k,
+        exp_phi,
+        tsmc_a,
+        tsmc_p,
+        tsmc_b,
+        tsmc_r,
+        tsmc_ks,
+        tsmc_kt,
+        tsmc_kappa,
+        leso_omega,
+        leso_substeps,
+        tau_max,
+    } = p.clone();
+    let _ = (
+        method,
+        c,
+        k1,
+        k2,
+        k3,
+        lambda1,
+        mu1,
+        lambda2,
+        mu2,
+        rl_layer,
+        eps,
+        eps_layer,
+        gamma,
+        fuzzy_centres,
+        fuzzy_width,
+        fuzzy_rho,
+    );
+    let _ = (
+        exp_k_sw,
+        exp_k,
+        exp_phi,
+        tsmc_a,
+        tsmc_p,
+        tsmc_b,
+        tsmc_r,
+        tsmc_ks,
+        tsmc_kt,
+        tsmc_kappa,
+        leso_omega,
+        leso_substeps,
+    );
+    assert_eq!(GAINS.len(), 26);
+    assert_eq!(tau_max, Model::paper().limits.tau_max);
+    assert_eq!(
+        tau_max,
+        Vec7::from([9000.0, 8000.0, 7000.0, 3000.0, 800.0, 100.0, 50.0])
+    );
+
+    let f = Fmu::init_mode();
+    for v in ControllerFmu::variables() {
+        match v.kind {
+            Kind::Real { start: Some(s), .. } => {
+                assert_eq!(f.get(v.vr).to_bits(), s.to_bits(), "{}", v.name)
+            }
+            Kind::Integer { start: Some(s), .. } | Kind::Enumeration { start: Some(s), .. } => {
+                assert_eq!(f.get_int(v.vr), s, "{}", v.name)
+            }
+            _ => {}
+        }
+    }
+    for g in GAINS.iter() {
+        for i in 0..N {
+            assert_eq!(var(&format!("{}[{}]", g.name, i + 1)).vr, g.base + i as u32);
+            let Kind::Real { start: Some(s), .. } = var(&format!("{}[{}]", g.name, i + 1)).kind
+            else {
+                panic!()
+            };
+            assert_eq!(s, (g.get)(&p)[i]);
+        }
+    }
+    let w = params::paper_waypoints();
+    assert_eq!(f.get(vr::WP + 10 * 7 + 6), w[7][6]);
+    assert_eq!(f.get(vr::WP + 10 * 2 + 3), w[2][3]);
+    assert_eq!(f.get(vr::T_SEG + 6), 2.34);
+    assert_eq!(f.get(vr::FUZZY_C + 10 * 6 + 5), p.fuzzy_centres[6][5]);
+    assert_eq!(f.get_int(vr::METHOD), 1);
+    assert_eq!(f.get_int(vr::N_SEG), 7);
+    assert_eq!(f.get_int(vr::LESO_SUBSTEPS), p.leso_substeps as i32);
+    // Inputs start on the reference at rest: the outputs are the holding torques.
+    assert_eq!(f.get7(vr::Q), w[0]);
+    assert_eq!(f.get7(vr::E), Vec7::zeros());
+}
+
+/// ModelStructure: feedthrough outputs list exactly the inputs they depend on; the reference
+/// outputs depend on no input.
+#[test]
+fn model_structure_dependencies() {
+    let q: Vec<u32> = (0..N as u32).map(|i| vr::Q + i).collect();
+    let dq: Vec<u32> = (0..N as u32).map(|i| vr::DQ + i).collect();
+    let all: Vec<u32> = q.iter().chain(dq.iter()).copied().collect();
+    for i in 1..=N {
+        let k = (i - 1) as u32;
+        assert_eq!(
+            var(&format!("tau[{i}]")).dependencies.as_deref(),
+            Some(&all[..])
+        );
+        assert_eq!(
+            var(&format!("tau_unsat[{i}]")).dependencies.as_deref(),
+            Some(&all[..])
+        );
+        assert_eq!(
+            var(&format!("F_RL[{i}]")).dependencies.as_deref(),
+            Some(&all[..])
+        );
+        assert_eq!(
+            var(&format!("e[{i}]")).dependencies.as_deref(),
+            Some(&[vr::Q + k][..])
+        );
+        assert_eq!(
+            var(&format!("s[{i}]")).dependencies.as_deref(),
+            Some(&[vr::Q + k, vr::DQ + k][..])
+        );
+        assert_eq!(
+            var(&format!("F_obs[{i}]")).dependencies.as_deref(),
+            Some(&q[..])
+        );
+        assert_eq!(
+            var(&format!("F_fuzzy[{i}]")).dependencies.as_deref(),
+            Some(&[vr::DQ + k][..])
+        );
+        for r in ["q_d", "dq_d", "ddq_d"] {
+            let v = var(&format!("{r}[{i}]"));
+            assert_eq!(v.dependencies.as_deref(), Some(&[][..]), "{r}[{i}]");
+            let init = v.initial_dependencies.unwrap();
+            assert!(
+                init.contains(&(vr::WP + 10 * 3 + k))
+                    && init.contains(&(vr::T_SEG + 2))
+                    && init.contains(&vr::N_SEG)
+            );
+            assert!(!init.contains(&(vr::WP + 10 * 3 + (k + 1) % N as u32)));
+        }
+    }
+    for k in 2..=6 {
+        assert_eq!(
+            var(&format!("cyl{k}.F")).dependencies.as_deref(),
+            Some(&all[..])
+        );
+    }
+    // In the XML: the Unknown of q_d[1] has dependencies="" and tau[1] lists 14 indices.
+    let xml = hydroarm_controller::model_description().unwrap();
+    let index = |name: &str| {
+        ControllerFmu::variables()
+            .iter()
+            .position(|v| v.name == name)
+            .unwrap()
+            + 1
+    };
+    assert!(
+        xml.contains(&format!(
+            "<Unknown index=\"{}\" dependencies=\"\"",
+            index("q_d[1]")
+        )),
+        "q_d[1]"
+    );
+    let tau_deps: Vec<String> = all
+        .iter()
+        .map(|&r| {
+            (ControllerFmu::variables()
+                .iter()
+                .position(|v| v.vr == r)
+                .unwrap()
+                + 1)
+            .to_string()
+        })
+        .collect();
+    assert!(
+        xml.contains(&format!(
+            "<Unknown index=\"{}\" dependencies=\"{}\"",
+            index("tau[1]"),
+            tau_deps.join(" ")
+        )),
+        "tau[1]"
+    );
+}
+
+#[test]
+fn method_enumeration_items_and_out_of_range_rejected() {
+    let t = variables::method_type();
+    assert_eq!(t.name, "Method");
+    let items: Vec<(&str, i32)> = t.items.iter().map(|it| (it.0, it.1)).collect();
+    assert_eq!(
+        items,
+        vec![
+            ("afsmc", 1),
+            ("afsmc_nofuzzy", 2),
+            ("smc_exp", 3),
+            ("tsmc_leso", 4)
+        ]
+    );
+    for bad in [0, 5, -1, i32::MAX] {
+        let f = Fmu::init_mode();
+        assert_eq!(f.set_int(vr::METHOD, bad), fmi2Error);
+        let msg = f.last_error();
+        assert!(
+            msg.contains("fmi2SetInteger")
+                && msg.contains("method")
+                && msg.contains("enumeration Method"),
+            "{msg}"
+        );
+        assert_eq!(
+            f.get_int(vr::METHOD),
+            1,
+            "rejected value must not be stored"
+        );
+    }
+    // Each value is accepted in initialization mode and selects its law (the closed-loop tests
+    // run each one against the library); it cannot change after initialisation (fixed).
+    for m in Method::ALL {
+        let f = Fmu::with_method(m.code());
+        assert_eq!(f.get_int(vr::METHOD), m.code());
+        let ff = f.get7(vr::F_FUZZY);
+        assert_eq!(ff, Vec7::zeros());
+        assert_eq!(f.set_int(vr::METHOD, 2), fmi2Error);
+        assert!(
+            f.last_error()
+                .contains("cannot be set in state StepComplete"),
+            "{}",
+            f.last_error()
+        );
+    }
+}
+
+/// tau follows a change of the q input without a step, and equals the library's outputs for
+/// the same inputs and state; the reference outputs at t are the trajectory at t.
+#[test]
+fn outputs_depend_on_inputs_at_the_same_instant() {
+    let f = Fmu::ready();
+    let lib = Controller::paper(Method::Afsmc).unwrap();
+    let w = params::paper_waypoints();
+    let tau0 = f.get7(vr::TAU);
+    let mut q = w[0];
+    q[0] += 0.01;
+    q[3] -= 0.02;
+    let dq = Vec7::from([0.1, -0.2, 0.0, 0.05, 0.0, 0.3, -0.1]);
+    f.set_inputs(&q, &dq);
+    let tau1 = f.get7(vr::TAU);
+    assert!(
+        (tau1 - tau0).amax() > 1.0,
+        "tau did not follow q: {tau0} -> {tau1}"
+    );
+    let o = lib.outputs(0.0, &q, &dq).unwrap();
+    assert_eq!(bits(&[tau1]), bits(&[o.tau]));
+    assert_eq!(bits(&[f.get7(vr::E)]), bits(&[o.e]));
+    assert_eq!(bits(&[f.get7(vr::S)]), bits(&[o.s]));
+    assert_eq!(bits(&[f.get7(vr::TAU_UNSAT)]), bits(&[o.tau_unsat]));
+    assert_eq!(f.get7(vr::E)[0], q[0] - w[0][0]);
+    let cyl: [f64; NCYL] = core::array::from_fn(|k| f.get(vr::CYL_F + k as u32));
+    assert_eq!(cyl, o.cylinder_force);
+    // cyl.F is tau through the moment arm at the measured q.
+    let arms = cylinders::states(&Model::paper(), &q, &dq);
+    for k in 0..NCYL {
+        assert!(
+            (cyl[k] * arms[k].arm - tau1[k + 1]).abs() < 1e-9 * tau1[k + 1].abs().max(1.0),
+            "cyl{}",
+            k + 2
+        );
+    }
+    // Back to the reference: the first torque again, bit for bit.
+    f.set_inputs(&w[0], &Vec7::zeros());
+    assert_eq!(bits(&[f.get7(vr::TAU)]), bits(&[tau0]));
+
+    // Reference outputs at t = k h (inputs held at the reference, 2.5 s: into segment 2).
+    let traj = Trajectory::paper();
+    let h = 1e-3;
+    for k in 0..=2500usize {
+        let t = k as f64 * h;
+        let r = traj.sample(t);
+        f.set_inputs(&r.q, &r.dq);
+        if k % 250 == 0 {
+            assert_eq!(bits(&[f.get7(vr::Q_D)]), bits(&[r.q]), "q_d at t = {t}");
+            assert_eq!(bits(&[f.get7(vr::DQ_D)]), bits(&[r.dq]), "dq_d at t = {t}");
+            assert_eq!(
+                bits(&[f.get7(vr::DDQ_D)]),
+                bits(&[r.ddq]),
+                "ddq_d at t = {t}"
+            );
+            assert_eq!(f.get7(vr::E), Vec7::zeros());
+        }
+        assert_eq!(f.step(t, h), fmi2OK);
+    }
+}
+
+/// The waypoint and segment-time parameters are how a master applies a plan file: a shorter
+/// plan (3 segments, other times) gives the library trajectory through the same points.
+#[test]
+fn waypoint_parameters_define_the_reference() {
+    let w = params::paper_waypoints();
+    let times = [1.5, 2.0, 2.5];
+    let f = Fmu::init_mode();
+    assert_eq!(f.set_int(vr::N_SEG, 3), fmi2OK);
+    for (s, t) in times.iter().enumerate() {
+        f.set_ok(vr::T_SEG + s as u32, *t);
+    }
+    let mut w2 = w[2];
+    w2[4] += 0.1;
+    for i in 0..N {
+        f.set_ok(vr::WP + 20 + i as u32, w2[i]);
+    }
+    f.exit_init();
+    let traj = Trajectory::through_waypoints(&[w[0], w[1], w2, w[3]], &times).unwrap();
+    let h = 1e-3;
+    for k in 0..=7000usize {
+        let t = k as f64 * h;
+        if k % 500 == 0 {
+            let r = traj.sample(t);
+            assert_eq!(bits(&[f.get7(vr::Q_D)]), bits(&[r.q]), "t = {t}");
+            assert_eq!(bits(&[f.get7(vr::DQ_D)]), bits(&[r.dq]), "t = {t}");
+        }
+        assert_eq!(f.step(t, h), fmi2OK);
+    }
+    // Past the end (6 s) the last used waypoint is held.
+    assert!((f.get7(vr::Q_D) - w[3]).amax() < 1e-12);
+    assert_eq!(bits(&[f.get7(vr::Q_D)]), bits(&[traj.sample(7.0).q]));
+    assert_eq!(f.get7(vr::DQ_D), Vec7::zeros());
+}
+
+struct Loop {
+    state: PlantState,
+    cfg: ClosedLoopConfig,
+}
+
+impl Loop {
+    fn new() -> Self {
+        let cfg = ClosedLoopConfig::scenario(Scenario::Nominal, &Trajectory::paper()).unwrap();
+        Loop {
+            state: cfg.initial,
+            cfg,
+        }
+    }
+    /// Steps k0..k1 of the loop; returns tau and F_obs bits at every step.
+    fn run(&mut self, f: &Fmu, k0: usize, k1: usize) -> Vec<[u64; N]> {
+        let mut out = Vec::new();
+        for k in k0..k1 {
+            let t = k as f64 * self.cfg.h;
+            f.set_inputs(&self.state.q, &self.state.dq);
+            let tau = f.get7(vr::TAU);
+            out.extend(bits(&[tau, f.get7(vr::F_OBS), f.get7(vr::F_FUZZY)]));
+            let inp = PlantInputs {
+                tau,
+                ..Default::default()
+            };
+            plant::advance(
+                &self.cfg.plant_model,
+                &self.cfg.plant_cfg,
+                &mut self.state,
+                &inp,
+                self.cfg.h,
+            )
+            .unwrap();
+            assert_eq!(f.step(t, self.cfg.h), fmi2OK);
+        }
+        out
+    }
+}
+
+/// Save, run, restore, run again: identical; also through serialize/deserialize into a
+/// second instance.
+#[test]
+fn fmu_state_replays_bit_identically() {
+    let f = Fmu::ready();
+    let mut lp = Loop::new();
+    lp.run(&f, 0, 400);
+    let saved_plant = lp.state;
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
+    let first = lp.run(&f, 400, 700);
+    // The fuzzy weights moved: the replay covers adapted internal state.
+    assert!(first
+        .iter()
+        .any(|b| b.iter().any(|x| f64::from_bits(*x) != 0.0)));
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, fmi2OK);
+    lp.state = saved_plant;
+    let again = lp.run(&f, 400, 700);
+    assert_eq!(first, again);
+
+    // Serialize, deserialize into a fresh instance, replay there.
+    let mut size = 0usize;
+    assert_eq!(
+        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) },
+        fmi2OK
+    );
+    let mut buf = vec![0 as fmi2Byte; size];
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(f.c, s, buf.as_mut_ptr(), size) },
+        fmi2OK
+    );
+    let g = Fmu::ready();
+    let mut s2: fmi2FMUstate = null_mut();
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(g.c, buf.as_ptr(), size, &mut s2) },
+        fmi2OK,
+        "{:?}",
+        g.messages()
+    );
+    assert_eq!(unsafe { fmi2SetFMUstate(g.c, s2) }, fmi2OK);
+    lp.state = saved_plant;
+    let third = lp.run(&g, 400, 700);
+    assert_eq!(first, third);
+    unsafe {
+        fmi2FreeFMUstate(f.c, &mut s);
+        fmi2FreeFMUstate(g.c, &mut s2);
+    }
+}
+
+#[test]
+fn non_finite_input_is_rejected_and_nothing_is_lost() {
+    let f = Fmu::ready();
+    let tau = f.get7(vr::TAU);
+    for bad in [f64::NAN, f64::INFINITY] {
+        let f = Fmu::ready();
+        assert_eq!(f.set(vr::Q + 2, bad), fmi2Error);
+        assert!(f.last_error().contains("not finite"), "{}", f.last_error());
+        assert_eq!(f.get(vr::Q + 2), params::paper_waypoints()[0][2]);
+        assert_eq!(bits(&[f.get7(vr::TAU)]), bits(&[tau]));
+    }
+}
+
+#[test]
+fn invalid_parameters_fail_initialisation_with_a_clear_message() {
+    // lambda1 must exceed mu1 (Eq. 40): checked when the controller is built.
+    let f = Fmu::init_mode();
+    f.set_ok(var("lambda1[3]").vr, 1.1);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2Error);
+    let msg = f.last_error();
+    assert!(
+        msg.contains("fmi2ExitInitializationMode")
+            && msg.contains("controller parameters")
+            && msg.contains("lambda1/mu1[3]"),
+        "{msg}"
+    );
+    // Below a declared minimum: rejected by the machinery at the set.
+    let f = Fmu::init_mode();
+    assert_eq!(f.set(var("gamma[1]").vr, -0.1), fmi2Error);
+    assert!(f.last_error().contains("outside"), "{}", f.last_error());
+    // Fixed parameters cannot change after initialisation.
+    let f = Fmu::ready();
+    assert_eq!(f.set(var("C[1]").vr, 10.0), fmi2Error);
+    assert!(
+        f.last_error().contains("cannot be set"),
+        "{}",
+        f.last_error()
+    );
+    assert_eq!(f.get(var("C[1]").vr), 20.0);
+}
+
+/// A controller error at run time (a cylinder at dead centre for the measured q) is fmi2Error
+/// with the library's message; a state saved before resumes exactly.
+#[test]
+fn controller_error_is_reported_and_recoverable() {
+    let model = Model::paper();
+    // Find a q2 (joint 2) where the cylinder of joint 2 has a zero moment arm.
+    let w = params::paper_waypoints()[0];
+    let arm = |x: f64| {
+        let mut q = w;
+        q[1] = x;
+        cylinders::states(&model, &q, &Vec7::zeros())[0].arm
+    };
+    let n = 3600;
+    let grid: Vec<f64> = (0..=n)
+        .map(|k| -std::f64::consts::PI + 2.0 * std::f64::consts::PI * k as f64 / n as f64)
+        .collect();
+    let k = (0..n)
+        .find(|&k| arm(grid[k]).signum() != arm(grid[k + 1]).signum())
+        .expect("the arm changes sign somewhere");
+    let (mut lo, mut hi) = (grid[k], grid[k + 1]);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if arm(mid).signum() == arm(lo).signum() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let mut q = w;
+    q[1] = lo;
+    assert!(arm(lo).abs() < cylinders::DEAD_CENTRE_ARM);
+
+    let f = Fmu::ready();
+    let tau0 = f.get7(vr::TAU);
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
+    f.set_inputs(&q, &Vec7::zeros());
+    let r = vr::TAU;
+    let mut v = 0.0;
+    assert_eq!(unsafe { fmi2GetReal(f.c, &r, 1, &mut v) }, fmi2Error);
+    let msg = f.last_error();
+    assert!(
+        msg.contains("controller outputs at t = 0 s") && msg.contains("dead centre"),
+        "{msg}"
+    );
+    // Resume from the saved state: same outputs as before.
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, fmi2OK);
+    assert_eq!(bits(&[f.get7(vr::TAU)]), bits(&[tau0]));
+    assert_eq!(f.step(0.0, 1e-3), fmi2OK);
+    unsafe { fmi2FreeFMUstate(f.c, &mut s) };
+}
