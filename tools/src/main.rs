@@ -1,10 +1,14 @@
 //! `hydroarm`: the project's command-line tool. Each subcommand lives in its own module.
 use clap::{Parser, Subcommand};
 
+mod cosim;
 mod demo;
 mod package;
 mod plan;
+mod plots;
 mod simulate;
+mod ssp;
+mod table;
 
 #[derive(Parser)]
 #[command(name = "hydroarm", version, about = "7-DOF hydraulic manipulator and its AFSMC controller as FMI 2.0 FMUs")]

@@ -4,7 +4,9 @@
 //! itself (`hydroarm_fmi_export::package::artifacts_from_library`): generated from the same
 //! variable table its C ABI serves, by the same binary, so the two cannot drift. (The FMU crates
 //! are not linked into this tool: two of them in one binary would clash on their `fmi2*` symbols.)
-//! Adding an FMU crate = one line in [`FMUS`].
+//! Adding an FMU crate = one line in [`FMUS`]. When both the plant and the controller are in
+//! the output folder, the coupled system is written beside them as `hydroarm_system.ssp`
+//! (SSP 1.0, [`crate::ssp`]).
 use anyhow::{bail, Context as _};
 use hydroarm_fmi_export::package::{artifacts_from_library, write_fmu, FmuFiles};
 use std::path::{Path, PathBuf};
@@ -27,7 +29,7 @@ pub struct Args {
 pub const FMUS: &[(&str, &str)] = &[
     ("hydroarm-fmu-oscillator", "hydroarm_oscillator"),
     ("hydroarm-fmu-plant", "hydroarm_plant"),
-    // ("hydroarm-fmu-controller", "hydroarm_controller"),
+    ("hydroarm-fmu-controller", "hydroarm_controller"),
 ];
 
 fn workspace_root() -> PathBuf {
@@ -101,6 +103,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         )
         .with_context(|| format!("writing {id}.fmu"))?;
         println!("{}", path.display());
+    }
+    // The coupled system (SSP 1.0) whenever both FMUs of the closed loop are in `out`.
+    let (p, c) = (crate::ssp::PLANT.1, crate::ssp::CONTROLLER.1);
+    if out.join(format!("{p}.fmu")).exists() && out.join(format!("{c}.fmu")).exists() {
+        let stop = hydroarm_model::trajectory::Trajectory::paper().duration();
+        println!("{}", crate::ssp::write_ssp(&out, stop)?.display());
     }
     Ok(())
 }

@@ -1,0 +1,562 @@
+//! The co-simulation master: the plant and controller FMUs loaded from their `.fmu` archives
+//! through the `fmi` crate (fmi-rs importer: unzip, `dlopen`, the real FMI 2.0 C ABI) and
+//! coupled at a fixed communication step h.
+//!
+//! Step sequence (the same as `hydroarm_control::closed_loop::simulate`, which this run must
+//! reproduce), k = 0..=n, n = round(t_stop / h), t_k = k h as a product:
+//! 1. plant `fmi2GetReal(q, dq, tau_f)` at t_k;
+//! 2. controller `fmi2SetReal(q, dq)`;
+//! 3. controller `fmi2GetReal(tau, q_d, dq_d, ddq_d, e, s, F_obs, F_fuzzy)` (direct feedthrough);
+//! 4. record sample k and the metrics (CE/EC on the 10 ms instants up to the trajectory end,
+//!    RMS/max |e| from 0.2 s, peak |tau|, observer error from 1 s);
+//! 5. stop if k = n; plant `fmi2SetReal(tau, tau_ext(t_k))` (cylinder forces stay 0: the
+//!    controller's `cylN.F` outputs are not coupled, else the torque would act twice);
+//! 6. `fmi2DoStep(t_k, h)` on the plant, then on the controller (its inputs are held).
+//!
+//! Nothing is allocated inside the loop: value-reference arrays, value buffers and the
+//! recorded series are sized before it.
+
+use anyhow::{anyhow, bail, Context as _};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::schema::fmi2::{Causality, ScalarVariableElement};
+use fmi::traits::FmiImport;
+use hydroarm_control::closed_loop::{ClosedLoopConfig, Disturbance, RunMetrics, Scenario};
+use hydroarm_control::Method;
+use hydroarm_model::metrics::is_sample_instant;
+use hydroarm_model::trajectory::Trajectory;
+use hydroarm_model::{Vec7, N};
+use hydroarm_planning::plan_file::PlanFile;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Model identifiers (file stems in dist/) of the two coupled FMUs.
+pub const PLANT_ID: &str = "hydroarm_plant";
+pub const CONTROLLER_ID: &str = "hydroarm_controller";
+/// Plant mass scale of the robustness scenario (as `closed_loop::ClosedLoopConfig::scenario`).
+pub const ROBUSTNESS_MASS_SCALE: f64 = 1.1;
+/// Start of the RMS/max error statistics (s) and of the observer error statistics (s).
+pub const T_STATS_FROM: f64 = 0.2;
+pub const T_OBSERVER_FROM: f64 = 1.0;
+
+/// Type of an FMI scalar variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    Enumeration,
+    String,
+}
+
+/// One variable of a modelDescription.
+#[derive(Debug, Clone)]
+pub struct Var {
+    pub vr: u32,
+    pub kind: Kind,
+    pub causality: Causality,
+}
+
+/// A loaded FMU and one Co-Simulation instance of it. Field order matters: the instance is
+/// dropped (fmi2FreeInstance) before the import (library and unzipped directory).
+pub struct Slave {
+    pub inst: InstanceCS,
+    pub import: Fmi2Import,
+    pub label: String,
+    pub vars: HashMap<String, Var>,
+}
+
+impl Slave {
+    /// Unzip and load `fmu`, instantiate it for Co-Simulation under `label`.
+    pub fn load(fmu: &Path, label: &str) -> anyhow::Result<Self> {
+        let import: Fmi2Import =
+            fmi::import::from_path(fmu).map_err(|e| anyhow!("{}: the fmi crate cannot import it: {e}", fmu.display()))?;
+        let vars = import
+            .model_description()
+            .model_variables
+            .variables
+            .iter()
+            .map(|v| {
+                let kind = match v.elem {
+                    ScalarVariableElement::Real(_) => Kind::Real,
+                    ScalarVariableElement::Integer(_) => Kind::Integer,
+                    ScalarVariableElement::Boolean(_) => Kind::Boolean,
+                    ScalarVariableElement::Enumeration => Kind::Enumeration,
+                    ScalarVariableElement::String => Kind::String,
+                };
+                (
+                    v.name.clone(),
+                    Var {
+                        vr: v.value_reference,
+                        kind,
+                        causality: v.causality.clone(),
+                    },
+                )
+            })
+            .collect();
+        let inst = import
+            .instantiate_cs(label, false, false)
+            .map_err(|e| anyhow!("{}: fmi2Instantiate failed: {e}", fmu.display()))?;
+        Ok(Slave {
+            inst,
+            import,
+            label: label.to_string(),
+            vars,
+        })
+    }
+
+    pub fn var(&self, name: &str) -> anyhow::Result<&Var> {
+        self.vars
+            .get(name)
+            .ok_or_else(|| anyhow!("{}: no variable named {name:?}", self.label))
+    }
+
+    /// Value references of the Reals `base[1]..base[7]`.
+    pub fn vrs7(&self, base: &str) -> anyhow::Result<[u32; N]> {
+        let mut out = [0u32; N];
+        for (i, o) in out.iter_mut().enumerate() {
+            let v = self.var(&format!("{base}[{}]", i + 1))?;
+            if v.kind != Kind::Real {
+                bail!("{}: {base}[{}] is not a Real", self.label, i + 1);
+            }
+            *o = v.vr;
+        }
+        Ok(out)
+    }
+
+    pub fn set_real(&mut self, name: &str, value: f64) -> anyhow::Result<()> {
+        let vr = self.var(name)?.vr;
+        self.inst
+            .set_real(&[vr], &[value])
+            .map_err(|e| anyhow!("{}: fmi2SetReal({name} = {value}): {e}", self.label))?;
+        Ok(())
+    }
+
+    /// Set `name` from text according to its type: Real and Integer as numbers, Boolean as
+    /// true/false/1/0, Enumeration as its integer code or, for `method`, a method name.
+    pub fn set_text(&mut self, name: &str, value: &str) -> anyhow::Result<()> {
+        let v = self.var(name)?.clone();
+        let bad = |e: &dyn std::fmt::Display| anyhow!("{}: {name} = {value:?}: {e}", self.label);
+        let res = match v.kind {
+            Kind::Real => {
+                let x: f64 = value.parse().map_err(|e| bad(&e))?;
+                self.inst.set_real(&[v.vr], &[x])
+            }
+            Kind::Integer | Kind::Enumeration => {
+                let x: i32 = match value.parse() {
+                    Ok(x) => x,
+                    Err(_) if name == "method" => Method::from_name(value).map_err(|e| bad(&e))?.code(),
+                    Err(e) => return Err(bad(&e)),
+                };
+                self.inst.set_integer(&[v.vr], &[x])
+            }
+            Kind::Boolean => {
+                let x = match value {
+                    "true" | "1" => 1,
+                    "false" | "0" => 0,
+                    _ => return Err(bad(&"expected true/false/1/0")),
+                };
+                self.inst.set_boolean(&[v.vr], &[x])
+            }
+            Kind::String => bail!("{}: String variable {name} cannot be set with --set", self.label),
+        };
+        res.map_err(|e| anyhow!("{}: setting {name} = {value}: {e}", self.label))?;
+        Ok(())
+    }
+
+    fn start(&mut self, t0: f64) -> anyhow::Result<()> {
+        let l = self.label.clone();
+        self.inst
+            .setup_experiment(None, t0, None)
+            .map_err(|e| anyhow!("{l}: fmi2SetupExperiment: {e}"))?;
+        self.inst
+            .enter_initialization_mode()
+            .map_err(|e| anyhow!("{l}: fmi2EnterInitializationMode: {e}"))?;
+        self.inst
+            .exit_initialization_mode()
+            .map_err(|e| anyhow!("{l}: fmi2ExitInitializationMode: {e}"))?;
+        Ok(())
+    }
+}
+
+/// Everything one run needs.
+#[derive(Debug, Clone)]
+pub struct RunConfig {
+    pub method: Method,
+    pub scenario: Scenario,
+    /// Communication step (s).
+    pub h: f64,
+    /// Stop time (s); None: the trajectory's end.
+    pub stop_time: Option<f64>,
+    /// Waypoints and segment times for the controller (and the plant's initial state).
+    pub plan: Option<PlanFile>,
+    /// `NAME=VALUE` overrides, NAME optionally prefixed `plant.` / `controller.`.
+    pub overrides: Vec<(String, String)>,
+    /// Folder holding hydroarm_plant.fmu and hydroarm_controller.fmu.
+    pub dist: PathBuf,
+}
+
+impl RunConfig {
+    pub fn new(method: Method, scenario: Scenario, dist: &Path) -> Self {
+        RunConfig {
+            method,
+            scenario,
+            h: 1e-3,
+            stop_time: None,
+            plan: None,
+            overrides: Vec::new(),
+            dist: dist.to_path_buf(),
+        }
+    }
+
+    /// File-name tag of the run: `<method>_<scenario>`.
+    pub fn tag(&self) -> String {
+        format!("{}_{}", self.method.name(), self.scenario.name())
+    }
+
+    pub fn trajectory(&self) -> anyhow::Result<Trajectory> {
+        match &self.plan {
+            Some(p) => p.trajectory().map_err(|e| anyhow!("plan: {e}")),
+            None => Ok(Trajectory::paper()),
+        }
+    }
+}
+
+/// The recorded time series, one entry per communication instant t_k.
+#[derive(Debug, Clone, Default)]
+pub struct Series {
+    pub t: Vec<f64>,
+    pub q: Vec<[f64; N]>,
+    pub dq: Vec<[f64; N]>,
+    pub tau_f: Vec<[f64; N]>,
+    pub q_d: Vec<[f64; N]>,
+    pub dq_d: Vec<[f64; N]>,
+    pub ddq_d: Vec<[f64; N]>,
+    pub e: Vec<[f64; N]>,
+    pub tau: Vec<[f64; N]>,
+    pub s: Vec<[f64; N]>,
+    pub f_obs: Vec<[f64; N]>,
+    pub f_fuzzy: Vec<[f64; N]>,
+    pub tau_ext: Vec<[f64; N]>,
+}
+
+impl Series {
+    fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Series {
+            t: Vec::with_capacity(n),
+            q: v(),
+            dq: v(),
+            tau_f: v(),
+            q_d: v(),
+            dq_d: v(),
+            ddq_d: v(),
+            e: v(),
+            tau: v(),
+            s: v(),
+            f_obs: v(),
+            f_fuzzy: v(),
+            tau_ext: v(),
+        }
+    }
+
+    /// (column group name = the FMI variable name without index, series), in CSV order.
+    pub fn groups(&self) -> [(&'static str, &Vec<[f64; N]>); 12] {
+        [
+            ("q", &self.q),
+            ("dq", &self.dq),
+            ("q_d", &self.q_d),
+            ("dq_d", &self.dq_d),
+            ("ddq_d", &self.ddq_d),
+            ("e", &self.e),
+            ("tau", &self.tau),
+            ("s", &self.s),
+            ("F_obs", &self.f_obs),
+            ("F_fuzzy", &self.f_fuzzy),
+            ("tau_ext", &self.tau_ext),
+            ("tau_f", &self.tau_f),
+        ]
+    }
+
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+}
+
+/// Result of one run.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub method: Method,
+    pub scenario: Scenario,
+    pub h: f64,
+    pub t_stop: f64,
+    pub series: Series,
+    pub metrics: RunMetrics,
+    /// Wall time of the stepping loop alone (s).
+    pub loop_wall: Duration,
+    /// Wall time including unzip, load, instantiate and initialisation (s).
+    pub total_wall: Duration,
+}
+
+impl RunResult {
+    /// Simulated time / loop wall time.
+    pub fn real_time_factor(&self) -> f64 {
+        self.t_stop / self.loop_wall.as_secs_f64().max(1e-12)
+    }
+    pub fn tag(&self) -> String {
+        format!("{}_{}", self.method.name(), self.scenario.name())
+    }
+}
+
+fn split_override<'a>(name: &'a str, plant: &Slave, ctrl: &Slave) -> anyhow::Result<(bool, &'a str)> {
+    if let Some(n) = name.strip_prefix("plant.") {
+        if plant.vars.contains_key(n) {
+            return Ok((true, n));
+        }
+    }
+    if let Some(n) = name.strip_prefix("controller.") {
+        if ctrl.vars.contains_key(n) {
+            return Ok((false, n));
+        }
+    }
+    match (plant.vars.contains_key(name), ctrl.vars.contains_key(name)) {
+        (true, false) => Ok((true, name)),
+        (false, true) => Ok((false, name)),
+        (true, true) => bail!("{name:?} exists in both FMUs: write plant.{name} or controller.{name}"),
+        (false, false) => bail!("no variable {name:?} in {PLANT_ID} or {CONTROLLER_ID}"),
+    }
+}
+
+/// Run one co-simulation (sequence in the module docs).
+pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
+    let t0_wall = Instant::now();
+    if !(cfg.h.is_finite() && cfg.h > 0.0) {
+        bail!("bad communication step {}", cfg.h);
+    }
+    let traj = cfg.trajectory()?;
+    let t_traj = traj.duration();
+    let t_stop = cfg.stop_time.unwrap_or(t_traj);
+    if !(t_stop.is_finite() && t_stop >= 0.0) {
+        bail!("bad stop time {t_stop}");
+    }
+    // The disturbance of the scenario, exactly as the in-process closed loop builds it.
+    let disturbance: Disturbance = ClosedLoopConfig::scenario(cfg.scenario, &traj)
+        .map_err(|e| anyhow!("scenario: {e}"))?
+        .disturbance;
+
+    let tag = cfg.tag();
+    let plant_fmu = cfg.dist.join(format!("{PLANT_ID}.fmu"));
+    let ctrl_fmu = cfg.dist.join(format!("{CONTROLLER_ID}.fmu"));
+    for f in [&plant_fmu, &ctrl_fmu] {
+        if !f.exists() {
+            bail!(
+                "{} not found: run `cargo run --release --bin hydroarm -- package --out {}`",
+                f.display(),
+                cfg.dist.display()
+            );
+        }
+    }
+    let mut plant = Slave::load(&plant_fmu, &format!("plant_{tag}"))?;
+    let mut ctrl = Slave::load(&ctrl_fmu, &format!("controller_{tag}"))?;
+
+    // Parameters: method, scenario, plan, then the user's overrides (last word).
+    ctrl.set_text("method", &cfg.method.code().to_string())?;
+    if cfg.scenario == Scenario::Robustness {
+        plant.set_real("mass_scale", ROBUSTNESS_MASS_SCALE)?;
+    }
+    if let Some(p) = &cfg.plan {
+        if p.waypoints.len() > 8 {
+            bail!("plan has {} waypoints; the controller FMU holds at most 8", p.waypoints.len());
+        }
+        for (j, w) in p.waypoints.iter().enumerate() {
+            for (i, x) in w.iter().enumerate() {
+                ctrl.set_real(&format!("wp[{}].q[{}]", j + 1, i + 1), *x)?;
+            }
+        }
+        for (s, t) in p.t_seg.iter().enumerate() {
+            ctrl.set_real(&format!("t_seg[{}]", s + 1), *t)?;
+        }
+        ctrl.set_text("n_seg", &p.t_seg.len().to_string())?;
+    }
+    // The plant starts at the reference's first point, at rest (as closed_loop does).
+    let s0 = traj.sample(0.0);
+    for i in 0..N {
+        plant.set_real(&format!("q0[{}]", i + 1), s0.q[i])?;
+        plant.set_real(&format!("dq0[{}]", i + 1), 0.0)?;
+    }
+    for (name, value) in &cfg.overrides {
+        let (is_plant, n) = split_override(name, &plant, &ctrl)?;
+        if is_plant {
+            plant.set_text(n, value)?
+        } else {
+            ctrl.set_text(n, value)?
+        }
+    }
+    plant.start(0.0)?;
+    ctrl.start(0.0)?;
+
+    // Value references and buffers, sized once.
+    let mut plant_out_vr = [0u32; 3 * N];
+    for (g, name) in ["q", "dq", "tau_f"].iter().enumerate() {
+        plant_out_vr[g * N..(g + 1) * N].copy_from_slice(&plant.vrs7(name)?);
+    }
+    let mut plant_in_vr = [0u32; 2 * N];
+    plant_in_vr[..N].copy_from_slice(&plant.vrs7("tau")?);
+    plant_in_vr[N..].copy_from_slice(&plant.vrs7("tau_ext")?);
+    let mut ctrl_in_vr = [0u32; 2 * N];
+    ctrl_in_vr[..N].copy_from_slice(&ctrl.vrs7("q")?);
+    ctrl_in_vr[N..].copy_from_slice(&ctrl.vrs7("dq")?);
+    const CTRL_OUT: [&str; 8] = ["tau", "q_d", "dq_d", "ddq_d", "e", "s", "F_obs", "F_fuzzy"];
+    let mut ctrl_out_vr = [0u32; 8 * N];
+    for (g, name) in CTRL_OUT.iter().enumerate() {
+        ctrl_out_vr[g * N..(g + 1) * N].copy_from_slice(&ctrl.vrs7(name)?);
+    }
+    let mut yp = [0.0f64; 3 * N];
+    let mut up = [0.0f64; 2 * N];
+    let mut uc = [0.0f64; 2 * N];
+    let mut yc = [0.0f64; 8 * N];
+    let blk = |y: &[f64], g: usize| -> [f64; N] { core::array::from_fn(|i| y[g * N + i]) };
+
+    let h = cfg.h;
+    let n = (t_stop / h).round() as usize;
+    let mut rec = Series::with_capacity(n + 1);
+    let mut m = RunMetrics::default();
+    let mut obs_sq = Vec7::zeros();
+    let (pl, cl) = (plant.label.clone(), ctrl.label.clone());
+    let loop_start = Instant::now();
+    for k in 0..=n {
+        let t = k as f64 * h;
+        plant
+            .inst
+            .get_real(&plant_out_vr, &mut yp)
+            .map_err(|e| anyhow!("{pl}: fmi2GetReal at t = {t}: {e}"))?;
+        uc.copy_from_slice(&yp[..2 * N]);
+        ctrl.inst
+            .set_real(&ctrl_in_vr, &uc)
+            .map_err(|e| anyhow!("{cl}: fmi2SetReal at t = {t}: {e}"))?;
+        ctrl.inst
+            .get_real(&ctrl_out_vr, &mut yc)
+            .map_err(|e| anyhow!("{cl}: fmi2GetReal at t = {t}: {e}"))?;
+        let tau_ext = disturbance.at(t);
+        let (tau, e, f_obs) = (Vec7::from(blk(&yc, 0)), Vec7::from(blk(&yc, 4)), Vec7::from(blk(&yc, 6)));
+        let f_true = Vec7::from(blk(&yp, 2)) - tau_ext;
+        // Metrics, as closed_loop::simulate computes them.
+        if is_sample_instant(k, h) && t <= t_traj + 1e-9 {
+            m.paper.add(&e, &tau);
+        }
+        if t >= T_STATS_FROM - 1e-12 {
+            m.error.add(&e);
+        }
+        if t >= T_OBSERVER_FROM - 1e-12 {
+            let d = f_obs - f_true;
+            obs_sq += d.component_mul(&d);
+            m.observer_count += 1;
+        }
+        for i in 0..N {
+            m.peak_tau[i] = m.peak_tau[i].max(tau[i].abs());
+        }
+        rec.t.push(t);
+        rec.q.push(blk(&yp, 0));
+        rec.dq.push(blk(&yp, 1));
+        rec.tau_f.push(blk(&yp, 2));
+        rec.tau.push(blk(&yc, 0));
+        rec.q_d.push(blk(&yc, 1));
+        rec.dq_d.push(blk(&yc, 2));
+        rec.ddq_d.push(blk(&yc, 3));
+        rec.e.push(blk(&yc, 4));
+        rec.s.push(blk(&yc, 5));
+        rec.f_obs.push(blk(&yc, 6));
+        rec.f_fuzzy.push(blk(&yc, 7));
+        rec.tau_ext.push(tau_ext.into());
+        if k == n {
+            break;
+        }
+        up[..N].copy_from_slice(&yc[..N]);
+        up[N..].copy_from_slice(tau_ext.as_slice());
+        plant
+            .inst
+            .set_real(&plant_in_vr, &up)
+            .map_err(|e| anyhow!("{pl}: fmi2SetReal at t = {t}: {e}"))?;
+        plant
+            .inst
+            .do_step(t, h, true)
+            .map_err(|e| anyhow!("{pl}: fmi2DoStep({t}, {h}): {e}"))?;
+        ctrl.inst
+            .do_step(t, h, true)
+            .map_err(|e| anyhow!("{cl}: fmi2DoStep({t}, {h}): {e}"))?;
+    }
+    let loop_wall = loop_start.elapsed();
+    if m.observer_count > 0 {
+        m.observer_rms_error = (obs_sq / m.observer_count as f64).map(f64::sqrt);
+    }
+    plant.inst.terminate().map_err(|e| anyhow!("{pl}: fmi2Terminate: {e}"))?;
+    ctrl.inst.terminate().map_err(|e| anyhow!("{cl}: fmi2Terminate: {e}"))?;
+    drop(plant);
+    drop(ctrl);
+    Ok::<_, anyhow::Error>(RunResult {
+        method: cfg.method,
+        scenario: cfg.scenario,
+        h,
+        t_stop: n as f64 * h,
+        series: rec,
+        metrics: m,
+        loop_wall,
+        total_wall: t0_wall.elapsed(),
+    })
+    .with_context(|| format!("run {tag}"))
+}
+
+/// Write the series as CSV: `t` then `<group>[i]` for every group of [`Series::groups`] and
+/// joint i = 1..7, every value in Rust's shortest round-trip scientific form (`{:e}`), so a
+/// reader gets the exact f64 back.
+pub fn write_csv(series: &Series, path: &Path) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
+    let groups = series.groups();
+    w.write_field("t")?;
+    for (g, _) in &groups {
+        for i in 1..=N {
+            w.write_field(format!("{g}[{i}]"))?;
+        }
+    }
+    w.write_record(None::<&[u8]>)?;
+    let mut buf = String::with_capacity(32);
+    for k in 0..series.len() {
+        buf.clear();
+        write!(buf, "{:e}", series.t[k])?;
+        w.write_field(&buf)?;
+        for (_, s) in &groups {
+            for x in &s[k] {
+                buf.clear();
+                write!(buf, "{x:e}")?;
+                w.write_field(&buf)?;
+            }
+        }
+        w.write_record(None::<&[u8]>)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// The run's figures of merit as JSON (full precision; read back by the tests).
+pub fn metrics_json(r: &RunResult) -> serde_json::Value {
+    let v = |x: &Vec7| x.iter().copied().collect::<Vec<f64>>();
+    let m = &r.metrics;
+    serde_json::json!({
+        "method": r.method.name(),
+        "scenario": r.scenario.name(),
+        "h": r.h,
+        "t_stop": r.t_stop,
+        "ce": m.paper.ce,
+        "ec": m.paper.ec,
+        "samples": m.paper.samples,
+        "rms_e": v(&m.error.rms()),
+        "max_e": v(&m.error.max_abs),
+        "peak_tau": v(&m.peak_tau),
+        "observer_rms_error": v(&m.observer_rms_error),
+        "loop_wall_s": r.loop_wall.as_secs_f64(),
+        "total_wall_s": r.total_wall.as_secs_f64(),
+        "real_time_factor": r.real_time_factor(),
+    })
+}

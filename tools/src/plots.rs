@@ -1,0 +1,1 @@
+//! PNG figures (plotters); written by `hydroarm demo`.

@@ -1,0 +1,227 @@
+//! SSP 1.0 description of the coupled system: `hydroarm_system.ssp` = zip of
+//! `SystemStructure.ssd` + `resources/hydroarm_plant.fmu` + `resources/hydroarm_controller.fmu`,
+//! so SSP-aware tools load the pair already wired.
+//!
+//! Coupling (the one `hydroarm simulate` uses): plant `q[i]`, `dq[i]` -> controller `q[i]`,
+//! `dq[i]`; controller `tau[i]` -> plant `tau[i]`, i = 1..7. The controller's `cylN.F` outputs
+//! are NOT connected to the plant's `cylN.F` inputs: the plant adds `F dL/dq` to `tau`, and
+//! `cylN.F` is `tau[N]` divided by the moment arm, so wiring both would apply the torque twice.
+//! Connect `cylN.F` instead of `tau[N]` only when a hydraulic circuit model sits between them
+//! (and then set the controller's `tau[N]` connection aside).
+//!
+//! Every connector's kind and type are taken from the FMUs' own modelDescription.xml, and a
+//! connection is only written if its start is an output and its end an input there. The
+//! archive's bytes depend only on the two .fmu files (fixed timestamps, fixed order).
+
+use anyhow::{anyhow, bail, Context as _};
+use fmi::schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariableElement};
+use hydroarm_model::N;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+/// Archive name written by `hydroarm package`.
+pub const SSP_FILE: &str = "hydroarm_system.ssp";
+/// Component names in the SSD and the FMUs they load.
+pub const PLANT: (&str, &str) = ("plant", "hydroarm_plant");
+pub const CONTROLLER: (&str, &str) = ("controller", "hydroarm_controller");
+
+/// One connection: (start element, start connector, end element, end connector).
+pub type Connection = (&'static str, String, &'static str, String);
+
+/// The coupled variables (see the module docs).
+pub fn connections() -> Vec<Connection> {
+    let mut c = Vec::new();
+    for i in 1..=N {
+        c.push((PLANT.0, format!("q[{i}]"), CONTROLLER.0, format!("q[{i}]")));
+        c.push((PLANT.0, format!("dq[{i}]"), CONTROLLER.0, format!("dq[{i}]")));
+        c.push((CONTROLLER.0, format!("tau[{i}]"), PLANT.0, format!("tau[{i}]")));
+    }
+    c
+}
+
+/// modelDescription.xml of an .fmu (zip) given as bytes.
+pub fn model_description_of(fmu: &[u8]) -> anyhow::Result<String> {
+    let mut z = zip::ZipArchive::new(std::io::Cursor::new(fmu)).context("an .fmu is a zip archive")?;
+    let mut xml = String::new();
+    z.by_name("modelDescription.xml")
+        .context("modelDescription.xml at the archive root")?
+        .read_to_string(&mut xml)?;
+    Ok(xml)
+}
+
+fn type_tag(e: &ScalarVariableElement) -> &'static str {
+    match e {
+        ScalarVariableElement::Real(_) => "Real",
+        ScalarVariableElement::Integer(_) => "Integer",
+        ScalarVariableElement::Boolean(_) => "Boolean",
+        ScalarVariableElement::String => "String",
+        ScalarVariableElement::Enumeration => "Enumeration",
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// SystemStructure.ssd for the plant and controller modelDescriptions; `stop_time` (s) goes
+/// into the DefaultExperiment.
+pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::Result<String> {
+    let plant = Fmi2ModelDescription::from_str(plant_md).map_err(|e| anyhow!("plant modelDescription: {e}"))?;
+    let ctrl =
+        Fmi2ModelDescription::from_str(controller_md).map_err(|e| anyhow!("controller modelDescription: {e}"))?;
+    let md_of = |el: &str| if el == PLANT.0 { &plant } else { &ctrl };
+    let conns = connections();
+    // Connectors per component, in first-use order: (name, kind, type).
+    let mut connectors: [Vec<(String, &str, &str)>; 2] = [Vec::new(), Vec::new()];
+    for (se, sc, ee, ec) in &conns {
+        for (el, name, want) in [(se, sc, Causality::Output), (ee, ec, Causality::Input)] {
+            let md = md_of(el);
+            let v = md
+                .model_variables
+                .variables
+                .iter()
+                .find(|v| &v.name == name)
+                .ok_or_else(|| anyhow!("{el}: no variable {name} in its modelDescription"))?;
+            if v.causality != want {
+                bail!("{el}.{name} has causality {:?}, the connection needs {want:?}", v.causality);
+            }
+            let kind = if want == Causality::Output { "output" } else { "input" };
+            let list = &mut connectors[usize::from(*el == CONTROLLER.0)];
+            if !list.iter().any(|(n, _, _)| n == name) {
+                list.push((name.clone(), kind, type_tag(&v.elem)));
+            }
+        }
+    }
+    let mut x = String::new();
+    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    x.push_str(
+        "<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
+         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" version=\"1.0\" \
+         name=\"hydroarm\" generationTool=\"hydroarm package\" \
+         description=\"7-DOF hydraulic manipulator plant and its adaptive fuzzy sliding mode controller, coupled at a fixed communication step (1 ms default)\">\n",
+    );
+    x.push_str(
+        "  <ssd:System name=\"hydroarm_closed_loop\" description=\"plant q, dq to controller q, dq; controller tau to plant tau (joint torques, N.m). \
+         The controller's cylN.F outputs are not connected: the plant adds cylN.F dL/dq to tau, so connecting both would apply the torque twice\">\n",
+    );
+    x.push_str("    <ssd:Elements>\n");
+    for (k, (el, id)) in [PLANT, CONTROLLER].iter().enumerate() {
+        let md = md_of(el);
+        x.push_str(&format!(
+            "      <ssd:Component name=\"{el}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\" implementation=\"CoSimulation\" description=\"{}\">\n",
+            escape(md.description.as_deref().unwrap_or(id))
+        ));
+        x.push_str("        <ssd:Connectors>\n");
+        for (name, kind, ty) in &connectors[k] {
+            x.push_str(&format!(
+                "          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{ty}/></ssd:Connector>\n",
+                escape(name)
+            ));
+        }
+        x.push_str("        </ssd:Connectors>\n");
+        x.push_str("      </ssd:Component>\n");
+    }
+    x.push_str("    </ssd:Elements>\n");
+    x.push_str("    <ssd:Connections>\n");
+    for (se, sc, ee, ec) in &conns {
+        x.push_str(&format!(
+            "      <ssd:Connection startElement=\"{se}\" startConnector=\"{}\" endElement=\"{ee}\" endConnector=\"{}\"/>\n",
+            escape(sc),
+            escape(ec)
+        ));
+    }
+    x.push_str("    </ssd:Connections>\n");
+    x.push_str("  </ssd:System>\n");
+    x.push_str(&format!(
+        "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop_time}\"/>\n"
+    ));
+    x.push_str("</ssd:SystemStructureDescription>\n");
+    Ok(x)
+}
+
+/// The .ssp archive as bytes: SystemStructure.ssd (deflated) and the two FMUs (stored:
+/// already compressed), fixed timestamps and order.
+pub fn ssp_bytes(plant_fmu: &[u8], controller_fmu: &[u8], stop_time: f64) -> anyhow::Result<Vec<u8>> {
+    let ssd = ssd_xml(
+        &model_description_of(plant_fmu)?,
+        &model_description_of(controller_fmu)?,
+        stop_time,
+    )?;
+    let mut buf = std::io::Cursor::new(Vec::new());
+    {
+        let mut z = zip::ZipWriter::new(&mut buf);
+        let base = zip::write::SimpleFileOptions::default()
+            .last_modified_time(zip::DateTime::default())
+            .unix_permissions(0o644);
+        let deflate = base
+            .compression_method(zip::CompressionMethod::Deflated)
+            .compression_level(Some(6));
+        let stored = base.compression_method(zip::CompressionMethod::Stored);
+        z.start_file("SystemStructure.ssd", deflate)?;
+        z.write_all(ssd.as_bytes())?;
+        z.start_file(format!("resources/{}.fmu", CONTROLLER.1), stored)?;
+        z.write_all(controller_fmu)?;
+        z.start_file(format!("resources/{}.fmu", PLANT.1), stored)?;
+        z.write_all(plant_fmu)?;
+        z.finish()?;
+    }
+    Ok(buf.into_inner())
+}
+
+/// Write `<dist>/hydroarm_system.ssp` from `<dist>/hydroarm_plant.fmu` and
+/// `<dist>/hydroarm_controller.fmu`; returns its path.
+pub fn write_ssp(dist: &Path, stop_time: f64) -> anyhow::Result<PathBuf> {
+    let read = |id: &str| {
+        let p = dist.join(format!("{id}.fmu"));
+        std::fs::read(&p).with_context(|| format!("reading {}", p.display()))
+    };
+    let bytes = ssp_bytes(&read(PLANT.1)?, &read(CONTROLLER.1)?, stop_time)?;
+    let path = dist.join(SSP_FILE);
+    std::fs::write(&path, bytes).with_context(|| format!("writing {}", path.display()))?;
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn md(name: &str, vars: &str) -> String {
+        format!(
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{name}\" guid=\"{{0}}\">\
+             <CoSimulation modelIdentifier=\"{name}\"/><ModelVariables>{vars}</ModelVariables><ModelStructure/></fmiModelDescription>"
+        )
+    }
+
+    fn vars(pairs: &[(&str, &str)]) -> String {
+        let mut s = String::new();
+        for (k, (name, caus)) in pairs.iter().enumerate() {
+            for i in 1..=N {
+                s.push_str(&format!(
+                    "<ScalarVariable name=\"{name}[{i}]\" valueReference=\"{}\" causality=\"{caus}\"><Real/></ScalarVariable>",
+                    10 * k + i
+                ));
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn ssd_lists_every_connection_and_rejects_wrong_causality() {
+        let plant = md("p", &vars(&[("tau", "input"), ("q", "output"), ("dq", "output")]));
+        let ctrl = md("c", &vars(&[("q", "input"), ("dq", "input"), ("tau", "output")]));
+        let x = ssd_xml(&plant, &ctrl, 13.87).unwrap();
+        assert_eq!(x.matches("<ssd:Connection ").count(), 3 * N);
+        assert_eq!(x.matches("<ssd:Connector ").count(), 6 * N);
+        assert!(x.contains("version=\"1.0\"") && x.contains("stopTime=\"13.87\""));
+        assert!(!x.contains("cyl"), "cylinder forces must not be connected");
+        // controller tau declared as an input: the connection controller.tau -> plant.tau is wrong
+        let bad = md("c", &vars(&[("q", "input"), ("dq", "input"), ("tau", "input")]));
+        assert!(ssd_xml(&plant, &bad, 13.87).is_err());
+        let missing = md("c", &vars(&[("q", "input"), ("tau", "output")]));
+        assert!(ssd_xml(&plant, &missing, 13.87).is_err());
+    }
+}
