@@ -75,13 +75,12 @@ fn fmu_equals_in_process_closed_loop_and_tracks() {
     );
 }
 
-/// Every method through the FMU equals the in-process run with the same method (1 s prefix).
+/// Every method through the FMU equals the in-process run with the same method (whole
+/// trajectory); prints the paper-style figures of each.
 #[test]
 fn every_method_equals_in_process_run() {
     let traj = Trajectory::paper();
-    let mut cfg = ClosedLoopConfig::scenario(Scenario::Nominal, &traj).unwrap();
-    cfg.t_end = 1.0;
-    cfg.t_metrics_end = 1.0;
+    let cfg = ClosedLoopConfig::scenario(Scenario::Nominal, &traj).unwrap();
     for m in Method::ALL {
         let rec = reference(m, &cfg);
         let f = Fmu::with_method(m.code());
@@ -94,9 +93,18 @@ fn every_method_equals_in_process_run() {
             rec.metrics.paper.ce.to_bits(),
             "{m}: CE"
         );
+        assert_eq!(
+            run.paper.ec.to_bits(),
+            rec.metrics.paper.ec.to_bits(),
+            "{m}: EC"
+        );
+        let (rms, max) = (run.error.rms(), run.error.max_abs);
         println!(
-            "{m}: CE(0..1 s) = {:.6} rad, EC = {:.6e} N m",
-            run.paper.ce, run.paper.ec
+            "{m}: CE = {:.4} rad, EC = {:.5e} N m, max RMS |e| = {:.3e} rad, max |e| = {:.3e} rad (after 0.2 s)",
+            run.paper.ce,
+            run.paper.ec,
+            rms.max(),
+            max.max()
         );
     }
 }
