@@ -6,7 +6,7 @@ the fixed-step loop of issue 6 (the controller's outputs depend on its inputs at
 instant, the plant's q, dq on none of its inputs):
 
     for k = 0..n, t_k = k h (a product, never accumulated), n = round(t_end / h):
-        1. plant getReal (q, dq)                       -> one fmi2GetReal call
+        1. plant getReal (q, dq, tau_f)                -> one fmi2GetReal call
         2. controller setReal (q, dq)                  -> one fmi2SetReal call (same buffer)
         3. controller getReal (tau, cyl F, q_d, ...)   -> one fmi2GetReal call
         4. record sample k; stop if k == n
@@ -53,6 +53,8 @@ SAMPLE_PERIOD = 0.01
 STATS_FROM = 0.2
 # Controller outputs recorded every step, in this order (tau first: it is also the plant input).
 CONTROLLER_GROUPS = ("tau", "q_d", "dq_d", "ddq_d", "e", "s", "F_obs", "F_fuzzy")
+# Plant outputs recorded every step (q, dq first: they are the controller's inputs).
+PLANT_GROUPS = ("q", "dq", "tau_f")
 CYL_NAMES = tuple(f"cyl{j}.F" for j in range(2, 2 + NCYL))
 
 
@@ -243,9 +245,7 @@ class Run:
     step: float
     t_end: float
     t: np.ndarray
-    q: np.ndarray
-    dq: np.ndarray
-    series: dict  # controller output group -> (n+1, 7) array; "cyl_F" -> (n+1, 5)
+    series: dict  # plant/controller output group -> (n+1, 7) array; "cyl_F" -> (n+1, 5)
     tau_ext: np.ndarray
     metrics: Metrics
     wall_s: float  # wall-clock seconds of the coupled loop (instantiation excluded)
@@ -261,10 +261,7 @@ class Run:
     def columns(self) -> dict:
         """Flat name -> column (1-D array) view: t, q[i], dq[i], tau[i], q_d[i], ... cylN.F."""
         cols = {"t": self.t}
-        for g, a in (("q", self.q), ("dq", self.dq)):
-            for i in range(N):
-                cols[f"{g}[{i + 1}]"] = a[:, i]
-        for g in CONTROLLER_GROUPS:
+        for g in PLANT_GROUPS + CONTROLLER_GROUPS:
             for i in range(N):
                 cols[f"{g}[{i + 1}]"] = self.series[g][:, i]
         for j, name in enumerate(CYL_NAMES):
@@ -314,7 +311,8 @@ def run(
             s.fmu.exitInitializationMode()
 
         joint = [f"[{i + 1}]" for i in range(N)]
-        p_out_vr = plant.vrs([f"q{j}" for j in joint] + [f"dq{j}" for j in joint])
+        # q, dq first: the controller's inputs are the first 14 entries of the same buffer.
+        p_out_vr = plant.vrs([f"{g}{j}" for g in PLANT_GROUPS for j in joint])
         c_in_vr = ctrl.vrs([f"q{j}" for j in joint] + [f"dq{j}" for j in joint])
         out_names = [f"{g}{j}" for g in CONTROLLER_GROUPS for j in joint] + list(CYL_NAMES)
         c_out_vr = ctrl.vrs(out_names)
@@ -338,7 +336,7 @@ def run(
         for k in range(n + 1):
             t = k * step
             p_get(pc, p_out_vr, n_y, y)
-            c_set(cc, c_in_vr, n_y, y)
+            c_set(cc, c_in_vr, 2 * N, y)
             c_get(cc, c_out_vr, n_u, u)
             rec[k, :n_y] = y_np
             rec[k, n_y:] = u_np
@@ -359,10 +357,11 @@ def run(
         ctrl.close()
 
     tt = np.arange(n + 1) * step
-    series = {g: rec[:, n_y + N * i : n_y + N * (i + 1)] for i, g in enumerate(CONTROLLER_GROUPS)}
-    series["cyl_F"] = rec[:, n_y + N * len(CONTROLLER_GROUPS) :]
+    groups = PLANT_GROUPS + CONTROLLER_GROUPS
+    series = {g: rec[:, N * i : N * (i + 1)] for i, g in enumerate(groups)}
+    series["cyl_F"] = rec[:, N * len(groups) :]
     metrics = paper_metrics(tt, series["e"], series["tau"], step, t_end)
-    return Run(method, scenario, step, t_end, tt, rec[:, :N], rec[:, N:2 * N], series, ext, metrics, wall, n)
+    return Run(method, scenario, step, t_end, tt, series, ext, metrics, wall, n)
 
 
 def main(argv=None) -> int:
