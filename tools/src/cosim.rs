@@ -62,7 +62,8 @@ pub struct Var {
 /// dropped (fmi2FreeInstance) before the import (library and unzipped directory).
 pub struct Slave {
     pub inst: InstanceCS,
-    pub import: Fmi2Import,
+    /// Kept alive for the instance (unzipped directory, loaded library).
+    pub _import: Fmi2Import,
     pub label: String,
     pub vars: HashMap<String, Var>,
 }
@@ -100,7 +101,7 @@ impl Slave {
             .map_err(|e| anyhow!("{}: fmi2Instantiate failed: {e}", fmu.display()))?;
         Ok(Slave {
             inst,
-            import,
+            _import: import,
             label: label.to_string(),
             vars,
         })
@@ -137,6 +138,9 @@ impl Slave {
     /// true/false/1/0, Enumeration as its integer code or, for `method`, a method name.
     pub fn set_text(&mut self, name: &str, value: &str) -> anyhow::Result<()> {
         let v = self.var(name)?.clone();
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+            bail!("{}: {name} has causality {:?}: only parameters and inputs can be set", self.label, v.causality);
+        }
         let bad = |e: &dyn std::fmt::Display| anyhow!("{}: {name} = {value:?}: {e}", self.label);
         let res = match v.kind {
             Kind::Real => {
