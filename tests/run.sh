@@ -16,84 +16,99 @@ exec </dev/null
 
 T0=$(date +%s)
 declare -a SUMMARY=()
-stage_start() { STAGE="$1"; TS=$(date +%s); echo; echo "=== [$STAGE] $(date -u +%H:%M:%S)"; }
-stage_end() { SUMMARY+=("$(printf '%-28s ok   %4ds' "$STAGE" $(( $(date +%s) - TS )))"); }
-on_exit() {
-    local rc=$?
+NPASS=0
+NFAIL=0
+# run_stage NAME CMD...: runs every stage even after a failure, so that one run reports all
+run_stage() {
+    local name="$1"; shift
+    local ts rc
+    ts=$(date +%s)
+    echo
+    echo "=== [$name] $(date -u +%H:%M:%S)"
+    ( set -e; "$@" )   # not in a conditional context: set -e holds inside the stage
+    rc=$?
+    if [ "$rc" -eq 0 ]; then
+        NPASS=$((NPASS + 1))
+        SUMMARY+=("$(printf '%-20s ok      %4ds' "$name" $(( $(date +%s) - ts )))")
+    else
+        NFAIL=$((NFAIL + 1))
+        SUMMARY+=("$(printf '%-20s FAILED  %4ds  (exit %d)' "$name" $(( $(date +%s) - ts )) "$rc")")
+    fi
+    return "$rc"
+}
+summary() {
     echo
     echo "=== summary (total $(( $(date +%s) - T0 ))s)"
     for l in "${SUMMARY[@]}"; do echo "  $l"; done
-    if [ "$rc" -ne 0 ]; then
-        echo "  $(printf '%-28s FAILED (exit %d)' "${STAGE:-setup}" "$rc")"
-        echo "tests/run.sh: FAILED"
-        echo "stages: ${#SUMMARY[@]} passed, 1 failed"
-    else
-        echo "tests/run.sh: all stages passed"
-        echo "stages: ${#SUMMARY[@]} passed, 0 failed"
-    fi
+    if [ "$NFAIL" -eq 0 ]; then echo "tests/run.sh: all stages passed"; else echo "tests/run.sh: FAILED"; fi
+    echo "stages: $NPASS passed, $NFAIL failed"
 }
-trap on_exit EXIT
 
 # ---------------------------------------------------------------- 1. system packages
-stage_start "debian packages"
-missing=()
-have_pkg() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
-command -v gcc >/dev/null || missing+=(gcc libc6-dev)
-command -v valgrind >/dev/null || missing+=(valgrind)
-# bindgen (fmi-sys, used by the `fmi` importer crate) needs libclang
-have_pkg libclang-dev || ls /usr/lib/llvm-*/lib/libclang.so >/dev/null 2>&1 || missing+=(libclang-dev)
-command -v python3 >/dev/null || missing+=(python3)
-python3 -c 'import venv, ensurepip' 2>/dev/null || missing+=(python3-venv)
-if [ "${#missing[@]}" -gt 0 ]; then
+debian_packages() {
+    local missing=()
+    have_pkg() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
+    command -v gcc >/dev/null || missing+=(gcc libc6-dev)
+    command -v valgrind >/dev/null || missing+=(valgrind)
+    # bindgen (fmi-sys, used by the `fmi` importer crate and the ABI signature checks) needs libclang
+    have_pkg libclang-dev || ls /usr/lib/llvm-*/lib/libclang.so >/dev/null 2>&1 || missing+=(libclang-dev)
+    command -v python3 >/dev/null || missing+=(python3)
+    python3 -c 'import venv, ensurepip' 2>/dev/null || missing+=(python3-venv)
+    if [ "${#missing[@]}" -eq 0 ]; then
+        echo "all present (gcc, valgrind, libclang, python3 venv)"
+        return 0
+    fi
     echo "installing: ${missing[*]}"
-    SUDO=""
-    [ "$(id -u)" -eq 0 ] || SUDO="sudo -n"
-    $SUDO apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-else
-    echo "all present (gcc, valgrind, libclang, python3 venv)"
-fi
-stage_end
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo -n"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
 
 # ---------------------------------------------------------------- 2. python venv
-stage_start "python venv"
 VENV="$ROOT/tests/.venv"
-REQ="$ROOT/tests/requirements.txt"
-STAMP="$VENV/.requirements.sha256"
-want="$( (cat "$REQ"; python3 --version) | sha256sum | cut -d' ' -f1)"
-if [ -x "$VENV/bin/python" ] && [ -f "$STAMP" ] && [ "$(cat "$STAMP")" = "$want" ]; then
-    echo "reusing $VENV (requirements unchanged)"
-else
+python_venv() {
+    local req="$ROOT/tests/requirements.txt" stamp="$VENV/.requirements.sha256" want
+    want="$( (cat "$req"; python3 --version) | sha256sum | cut -d' ' -f1)"
+    if [ -x "$VENV/bin/python" ] && [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
+        echo "reusing $VENV (requirements unchanged)"
+        return 0
+    fi
     rm -rf "$VENV"
     python3 -m venv "$VENV"
-    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-input -r "$REQ"
-    echo "$want" >"$STAMP"
-fi
-PY="$VENV/bin/python"
-export PATH="$VENV/bin:$PATH"
-stage_end
+    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-input -r "$req"
+    echo "$want" >"$stamp"
+}
 
 # ---------------------------------------------------------------- 3. package the FMUs
-stage_start "hydroarm package"
-rm -rf "$HYDROARM_DIST"
-cargo run --release --bin hydroarm -- package --out "$HYDROARM_DIST"
-ls -l "$HYDROARM_DIST"/*.fmu
-stage_end
+package_fmus() {
+    rm -rf "$HYDROARM_DIST"
+    cargo run --release --bin hydroarm -- package --out "$HYDROARM_DIST"
+    ls -l "$HYDROARM_DIST"/*.fmu
+}
 
 # ---------------------------------------------------------------- 4. Rust tests
-stage_start "cargo test"
-cargo test --workspace --release
-stage_end
+# (tests/fmi-import reads dist/: packaging runs first)
+rust_tests() { cargo test --workspace --release --no-fail-fast; }
 
 # ---------------------------------------------------------------- 5. Python harness
-stage_start "pytest"
+python_tests() {
+    local rc=0
+    PATH="$VENV/bin:$PATH" "$VENV/bin/python" -m pytest -c "$ROOT/tests/pytest.ini" --rootdir "$ROOT/tests" \
+        -p no:cacheprovider || rc=$?
+    if [ "$rc" -eq 5 ]; then
+        echo "pytest collected no test: that is a failure" >&2
+        return 1
+    fi
+    return "$rc"
+}
+
 set +e
-"$PY" -m pytest -c "$ROOT/tests/pytest.ini" --rootdir "$ROOT/tests" -p no:cacheprovider
-rc=$?
-set -e
-if [ "$rc" -eq 5 ]; then
-    echo "pytest collected no test: that is a failure" >&2
-    exit 1
-fi
-[ "$rc" -eq 0 ] || exit "$rc"
-stage_end
+run_stage "debian packages" debian_packages
+run_stage "python venv" python_venv
+venv_rc=$?
+run_stage "hydroarm package" package_fmus
+run_stage "cargo test" rust_tests
+if [ "$venv_rc" -eq 0 ]; then run_stage "pytest" python_tests; else NFAIL=$((NFAIL + 1)); fi
+summary
+[ "$NFAIL" -eq 0 ]
