@@ -214,9 +214,9 @@ impl RunConfig {
         }
     }
 
-    /// File-name tag of the run: `<method>_<scenario>`.
+    /// File-name tag of the run: `<method>_<scenario>`, plus `_h<ms>ms` unless h = 1 ms.
     pub fn tag(&self) -> String {
-        format!("{}_{}", self.method.name(), self.scenario.name())
+        tag(self.method, self.scenario, self.h)
     }
 
     pub fn trajectory(&self) -> anyhow::Result<Trajectory> {
@@ -309,7 +309,17 @@ impl RunResult {
         self.t_stop / self.loop_wall.as_secs_f64().max(1e-12)
     }
     pub fn tag(&self) -> String {
-        format!("{}_{}", self.method.name(), self.scenario.name())
+        tag(self.method, self.scenario, self.h)
+    }
+}
+
+/// `<method>_<scenario>`, plus `_h<ms>ms` unless h = 1 ms.
+pub fn tag(method: Method, scenario: Scenario, h: f64) -> String {
+    let base = format!("{}_{}", method.name(), scenario.name());
+    if (h - 1e-3).abs() < 1e-15 {
+        base
+    } else {
+        format!("{base}_h{}ms", h * 1e3)
     }
 }
 

@@ -2,6 +2,7 @@
 //! into the README): CE and EC beside the paper's figures, error statistics, wall time.
 
 use crate::cosim::RunResult;
+use hydroarm_control::closed_loop::Scenario;
 use hydroarm_control::Method;
 use hydroarm_model::N;
 use std::fmt::Write as _;
@@ -30,7 +31,12 @@ pub fn results_table(results: &[RunResult]) -> String {
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
     for r in results {
-        let (pce, pec) = paper_figures(r.method);
+        // The paper's figures belong to its (nominal) scenario only.
+        let (pce, pec) = if r.scenario == Scenario::Nominal {
+            paper_figures(r.method)
+        } else {
+            (None, None)
+        };
         let m = &r.metrics;
         let rms = m.error.rms();
         let (jr, jm) = (rms.imax(), m.error.max_abs.imax());
@@ -85,6 +91,36 @@ pub fn joint_table(results: &[RunResult]) -> String {
             }
             s.push('\n');
         }
+    }
+    s
+}
+
+/// CE against the communication step (the runs of one method and scenario, any order).
+pub fn step_table(results: &[RunResult]) -> String {
+    let ce_1ms = results
+        .iter()
+        .find(|r| (r.h - 1e-3).abs() < 1e-15)
+        .map(|r| r.metrics.paper.ce);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| h (ms) | CE (rad) | CE / CE(1 ms) | EC (N m) | max_i RMS e_i (rad) | max_i max e_i (rad) | wall (s) | real-time factor |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    for r in results {
+        let m = &r.metrics;
+        let _ = writeln!(
+            s,
+            "| {} | {:.4} | {} | {:.4e} | {:.2e} | {:.2e} | {:.3} | {:.0}x |",
+            r.h * 1e3,
+            m.paper.ce,
+            opt(ce_1ms, |c| format!("{:.3}", m.paper.ce / c)),
+            m.paper.ec,
+            m.error.rms().max(),
+            m.error.max_abs.max(),
+            r.loop_wall.as_secs_f64(),
+            r.real_time_factor()
+        );
     }
     s
 }
