@@ -20,6 +20,7 @@ use crate::reaching_law::{exponential_saturated, fast_reaching, FastReachingGain
 use crate::sliding::{sliding_state, SlidingState};
 use crate::tsmc_leso::{self, LesoState, TsmcGains};
 use hydroarm_model::trajectory::Trajectory;
+use std::sync::Arc;
 use hydroarm_model::{cylinders, dynamics, Mat7, Model, ModelError, Vec7, N};
 
 /// Length of [`Controller::state_vector`]: z (7), u_eq (7), fuzzy weights (7 x 6), LESO x1, x2,
@@ -67,7 +68,9 @@ struct Evaluation {
 pub struct Controller {
     model: Model,
     params: ControllerParams,
-    trajectory: Trajectory,
+    /// Constant after construction; shared (not copied) by clones, so an FMU's per-step
+    /// rollback copy of the controller allocates nothing.
+    trajectory: Arc<Trajectory>,
     sets: [FuzzySets; N],
     obs: ObserverState,
     eta: FuzzyWeights,
@@ -94,7 +97,7 @@ impl Controller {
         let mut c = Controller {
             model,
             params,
-            trajectory,
+            trajectory: Arc::new(trajectory),
             sets,
             obs: ObserverState::default(),
             eta: [[0.0; NSETS]; N],
