@@ -138,12 +138,13 @@ def paper_metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, h: float, t_end
     ce = float(np.sum(np.abs(e[ks]).sum(axis=1) / N))
     ec = float(np.sum(np.abs(tau[ks]).sum(axis=1) / N))
     late = e[t >= STATS_FROM - 1e-12]
+    none = np.zeros(N)  # no step after 0.2 s (short run): 0, as the Rust ErrorStats
     return Metrics(
         ce=ce,
         ec=ec,
         samples=len(ks),
-        rms=np.sqrt(np.mean(late**2, axis=0)),
-        max=np.max(np.abs(late), axis=0),
+        rms=np.sqrt(np.mean(late**2, axis=0)) if len(late) else none,
+        max=np.max(np.abs(late), axis=0) if len(late) else none,
         peak_tau=np.max(np.abs(tau), axis=0),
     )
 
@@ -217,6 +218,14 @@ class Slave:
             self.fmu.terminate()
         finally:
             self.fmu.freeInstance()
+
+
+def out_dir() -> pathlib.Path:
+    """Folder of the harness's artefacts (tables for the README): out/cosim, or
+    HYDROARM_COSIM_OUT."""
+    d = pathlib.Path(os.environ.get("HYDROARM_COSIM_OUT", fmu_info.REPO / "out" / "cosim"))
+    d.mkdir(parents=True, exist_ok=True)
+    return d
 
 
 def real_buffer(n: int):

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import csv
 import json
-import os
 import pathlib
 import subprocess
 import sys
@@ -34,10 +33,7 @@ CSV_TOL = 1e-12  # fmpy vs hydroarm simulate, relative to max(1, |value|)
 STEPS = (0.5e-3, 1e-3, 2e-3, 5e-3)
 
 
-def out_dir() -> pathlib.Path:
-    d = pathlib.Path(os.environ.get("HYDROARM_COSIM_OUT", REPO / "out" / "cosim"))
-    d.mkdir(parents=True, exist_ok=True)
-    return d
+out_dir = cosim.out_dir
 
 
 @pytest.fixture(scope="module", autouse=True)
