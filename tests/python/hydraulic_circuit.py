@@ -74,7 +74,7 @@ class Circuit:
     # Force loop gain (m of spool per N of force error): closed-loop force bandwidth about
     # k_f * beta * (A_A K_q / V_A + A_B K_q / V_B) ~ 1e3 rad/s, i.e. well above the controller's
     # joint-3 loop (measured: 4e-8 .. 2e-7 track joint 3 to ~1e-6 rad; 3e-8 and below let the
-    # hydraulic mode ring, max |e3| 1.4e-3 .. 1e-2 rad).
+    # hydraulic mode ring, max |e3| 1.4e-3 rad at 3e-8, 5.1e-3 rad at 1.5e-8).
     k_f: float = 1e-7
     dp_min: float = 0.5e6  # smallest pressure drop used in the feed-forward gain (Pa)
 
