@@ -17,8 +17,8 @@ CASES = [c for c in re.findall(r"\bC\((\w+)\)", _TABLE.split("#define C(n)")[1].
 _results: dict = {}
 
 
-def _run_matrix(driver, fmu, prefix=()):
-    cmd = [*prefix, str(driver), "matrix", *fmu.driver_args()]
+def _run_matrix(driver, fmu, prefix=(), extra=()):
+    cmd = [*prefix, str(driver), "matrix", *extra, *fmu.driver_args()]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=1200)
 
 
@@ -63,8 +63,8 @@ def test_matrix_runs_at_least_30_cases(driver, fmu):
 @pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind not installed (tests/run.sh installs it)")
 def test_misuse_matrix_under_valgrind(driver, fmu):
     vg = ["valgrind", "--tool=memcheck", "--error-exitcode=99", "--leak-check=full",
-          "--errors-for-leak-kinds=definite", "--track-origins=yes", "-q"]
-    r = _run_matrix(driver, fmu, vg)
+          "--errors-for-leak-kinds=definite", "-q"]
+    r = _run_matrix(driver, fmu, vg, ["case_timeout=300"])  # driver runs each case in a forked child: all are checked
     assert r.returncode == 0, f"rc {r.returncode}\n{r.stdout[-4000:]}\n{r.stderr[-8000:]}"
     res = _parse(r.stdout)
     assert set(res) == set(CASES) and all(s != "FAIL" for s, _ in res.values()), r.stdout
