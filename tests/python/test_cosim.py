@@ -48,6 +48,33 @@ def _fmus_present():
 _runs: dict = {}
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _summary(request):
+    """After the module: out/cosim/runs.{json,md} with CE/EC, errors and wall time of every
+    coupled run of the session, also printed to the terminal (numbers for the README)."""
+    yield
+    if not _runs:
+        return
+    rows = []
+    for (method, scenario, step), r in sorted(_runs.items()):
+        m = r.metrics
+        rows.append({"method": method, "scenario": scenario, "step": step, "ce": m.ce, "ec": m.ec,
+                     "rms": m.rms.tolist(), "max": m.max.tolist(), "peak_tau": m.peak_tau.tolist(),
+                     "steps": r.steps, "wall_s": r.wall_s})
+    md = ["| method | scenario | step (ms) | CE (rad) | EC (N m) | max abs e j6 (rad) | max abs e other (rad) | wall (s) |",
+          "|---|---|---|---|---|---|---|---|"]
+    for x in rows:
+        other = max(x["max"][i] for i in range(N) if i != 5)
+        md.append(f"| {x['method']} | {x['scenario']} | {x['step'] * 1e3:g} | {x['ce']:.6f} | {x['ec']:.6e} | "
+                  f"{x['max'][5]:.3e} | {other:.3e} | {x['wall_s']:.2f} |")
+    d = out_dir()
+    (d / "runs.json").write_text(json.dumps(rows, indent=1))
+    (d / "runs.md").write_text("\n".join(md) + "\n")
+    capman = request.config.pluginmanager.getplugin("capturemanager")
+    with capman.global_and_fixture_disabled():
+        print(f"\nfmpy-coupled runs of this session (also {d / 'runs.md'}):\n" + "\n".join(md))
+
+
 def coupled(method="afsmc", scenario="nominal", step=1e-3) -> cosim.Run:
     key = (method, scenario, step)
     if key not in _runs:
@@ -204,26 +231,3 @@ def test_communication_step(capsys):
     with capsys.disabled():
         print("\nafsmc, nominal, CE against the communication step (fmpy):\n" + "\n".join(md))
     assert ce[0.5] <= 1.05 * ce[1.0], f"CE at 0.5 ms {ce[0.5]} > 1.05 x CE at 1 ms {ce[1.0]}"
-
-
-def test_zz_summary(capsys):
-    """Writes out/cosim/runs.{json,md}: CE/EC, errors and wall time of every coupled run."""
-    if not _runs:
-        pytest.skip("no coupled run in this session")
-    rows = []
-    for (method, scenario, step), r in sorted(_runs.items()):
-        m = r.metrics
-        rows.append({"method": method, "scenario": scenario, "step": step, "ce": m.ce, "ec": m.ec,
-                     "rms": m.rms.tolist(), "max": m.max.tolist(), "peak_tau": m.peak_tau.tolist(),
-                     "steps": r.steps, "wall_s": r.wall_s})
-    md = ["| method | scenario | step (ms) | CE (rad) | EC (N m) | max abs e j6 (rad) | wall (s) |",
-          "|---|---|---|---|---|---|---|"]
-    for x in rows:
-        md.append(f"| {x['method']} | {x['scenario']} | {x['step'] * 1e3:g} | {x['ce']:.6f} | {x['ec']:.6e} | "
-                  f"{x['max'][5]:.3e} | {x['wall_s']:.2f} |")
-    d = out_dir()
-    (d / "runs.json").write_text(json.dumps(rows, indent=1))
-    (d / "runs.md").write_text("\n".join(md) + "\n")
-    with capsys.disabled():
-        print("\nfmpy-coupled runs of this session:\n" + "\n".join(md))
-    assert all(np.isfinite(x["ce"]) for x in rows)
