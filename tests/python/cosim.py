@@ -373,6 +373,20 @@ def run(
     return Run(method, scenario, step, t_end, tt, series, ext, metrics, wall, n)
 
 
+def _parse_value(text: str):
+    """Command-line override value: true/false, an integer, a float, else the text (an
+    enumeration item name such as a method)."""
+    low = text.strip().lower()
+    if low in ("true", "false"):
+        return low == "true"
+    for conv in (int, float):
+        try:
+            return conv(text)
+        except ValueError:
+            pass
+    return text
+
+
 def main(argv=None) -> int:
     import argparse
     import json
@@ -388,7 +402,7 @@ def main(argv=None) -> int:
     for s in a.set:
         key, val = s.split("=", 1)
         fmu, name = key.split(".", 1)
-        over[fmu][name] = val if fmu == "controller" and name == "method" else float(val)
+        over[fmu][name] = _parse_value(val)
     r = run(a.method, a.scenario, a.step, a.stop_time, over["plant"], over["controller"])
     m = r.metrics
     print(json.dumps({

@@ -141,6 +141,25 @@ def test_every_method_runs_and_matches_the_in_process_loop(method, scenario):
         assert rel(m.rms[i], ref["rms"][i]) < CE_EC_REL and rel(m.max[i], ref["max"][i]) < CE_EC_REL
 
 
+def test_controller_issue_bars_through_the_fmus():
+    """Issue 5's remaining bars, now through the two FMUs: nominal CE below the paper's and EC
+    within 5 % of it; robustness max |e| after 0.2 s under 5e-3 rad on joints 1-5, 7 (joint 6 is
+    torque-limited); observer check RMS(F_obs - (tau_f - tau_ext)) after 1 s under 20 % of
+    |tau_ext| on joints 1-5, 7."""
+    nom = coupled("afsmc", "nominal").metrics
+    assert nom.ce < 5.3573 and abs(nom.ec / 2.2522e6 - 1) < 0.05
+    rob = coupled("afsmc", "robustness").metrics
+    for i in (0, 1, 2, 3, 4, 6):
+        assert rob.max[i] < 5e-3, f"robustness, joint {i + 1}: max |e| {rob.max[i]:.3e}"
+    r = coupled("afsmc", "observer_check")
+    late = r.t >= 1.0 - 1e-12
+    f_true = r.tau_f - r.tau_ext
+    rms = np.sqrt(np.mean((r.F_obs[late] - f_true[late]) ** 2, axis=0))
+    ratio = rms / np.abs(r.tau_ext[0])
+    for i in (0, 1, 2, 3, 4, 6):
+        assert ratio[i] < 0.2, f"observer check, joint {i + 1}: RMS error {100 * ratio[i]:.1f} % of tau_ext"
+
+
 @pytest.mark.parametrize("scenario", ["nominal", "robustness"])
 def test_afsmc_lowers_ce_against_traditional_smc(scenario):
     a, s = coupled("afsmc", scenario).metrics, coupled("smc_exp", scenario).metrics
