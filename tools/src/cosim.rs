@@ -71,8 +71,8 @@ pub struct Slave {
 impl Slave {
     /// Unzip and load `fmu`, instantiate it for Co-Simulation under `label`.
     pub fn load(fmu: &Path, label: &str) -> anyhow::Result<Self> {
-        let import: Fmi2Import =
-            fmi::import::from_path(fmu).map_err(|e| anyhow!("{}: the fmi crate cannot import it: {e}", fmu.display()))?;
+        let import: Fmi2Import = fmi::import::from_path(fmu)
+            .map_err(|e| anyhow!("{}: the fmi crate cannot import it: {e}", fmu.display()))?;
         let vars = import
             .model_description()
             .model_variables
@@ -139,7 +139,11 @@ impl Slave {
     pub fn set_text(&mut self, name: &str, value: &str) -> anyhow::Result<()> {
         let v = self.var(name)?.clone();
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
-            bail!("{}: {name} has causality {:?}: only parameters and inputs can be set", self.label, v.causality);
+            bail!(
+                "{}: {name} has causality {:?}: only parameters and inputs can be set",
+                self.label,
+                v.causality
+            );
         }
         let bad = |e: &dyn std::fmt::Display| anyhow!("{}: {name} = {value:?}: {e}", self.label);
         let res = match v.kind {
@@ -381,7 +385,10 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     }
     if let Some(p) = &cfg.plan {
         if p.waypoints.len() > 8 {
-            bail!("plan has {} waypoints; the controller FMU holds at most 8", p.waypoints.len());
+            bail!(
+                "plan has {} waypoints; the controller FMU holds at most 8",
+                p.waypoints.len()
+            );
         }
         for (j, w) in p.waypoints.iter().enumerate() {
             for (i, x) in w.iter().enumerate() {
@@ -453,7 +460,11 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
             .get_real(&ctrl_out_vr, &mut yc)
             .map_err(|e| anyhow!("{cl}: fmi2GetReal at t = {t}: {e}"))?;
         let tau_ext = disturbance.at(t);
-        let (tau, e, f_obs) = (Vec7::from(blk(&yc, 0)), Vec7::from(blk(&yc, 4)), Vec7::from(blk(&yc, 6)));
+        let (tau, e, f_obs) = (
+            Vec7::from(blk(&yc, 0)),
+            Vec7::from(blk(&yc, 4)),
+            Vec7::from(blk(&yc, 6)),
+        );
         let f_true = Vec7::from(blk(&yp, 2)) - tau_ext;
         // Metrics, as closed_loop::simulate computes them.
         if is_sample_instant(k, h) && t <= t_traj + 1e-9 {
@@ -504,7 +515,10 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     if m.observer_count > 0 {
         m.observer_rms_error = (obs_sq / m.observer_count as f64).map(f64::sqrt);
     }
-    plant.inst.terminate().map_err(|e| anyhow!("{pl}: fmi2Terminate: {e}"))?;
+    plant
+        .inst
+        .terminate()
+        .map_err(|e| anyhow!("{pl}: fmi2Terminate: {e}"))?;
     ctrl.inst.terminate().map_err(|e| anyhow!("{cl}: fmi2Terminate: {e}"))?;
     drop(plant);
     drop(ctrl);

@@ -63,7 +63,10 @@ fn figures(results: &[RunResult], traj: &Trajectory, out: &Path) -> anyhow::Resu
     };
     let nominal = find(results, Method::Afsmc, Scenario::Nominal)?;
     let robust = find(results, Method::Afsmc, Scenario::Robustness)?;
-    put(p("fig09_trajectory.png"), plots::trajectory(traj, &p("fig09_trajectory.png")))?;
+    put(
+        p("fig09_trajectory.png"),
+        plots::trajectory(traj, &p("fig09_trajectory.png")),
+    )?;
     for r in [nominal, robust] {
         let f = p(&format!("fig11_tracking_{}.png", r.tag()));
         put(f.clone(), plots::tracking(r, &f))?;
@@ -74,7 +77,11 @@ fn figures(results: &[RunResult], traj: &Trajectory, out: &Path) -> anyhow::Resu
         let f = p(&format!("fig13_fuzzy_{}.png", s.name()));
         put(
             f.clone(),
-            plots::fuzzy(find(results, Method::Afsmc, s)?, find(results, Method::AfsmcNoFuzzy, s)?, &f),
+            plots::fuzzy(
+                find(results, Method::Afsmc, s)?,
+                find(results, Method::AfsmcNoFuzzy, s)?,
+                &f,
+            ),
         )?;
         let all: Vec<&RunResult> = Method::ALL.iter().filter_map(|&m| find(results, m, s).ok()).collect();
         let f = p(&format!("methods_{}.png", s.name()));
@@ -128,7 +135,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     print!("{}", table::results_table(&results));
     print!("{}", table::joint_table(&results));
 
-    println!("\n== communication step study (afsmc, nominal; CSV/JSON in {}/steps/)", args.out.display());
+    println!(
+        "\n== communication step study (afsmc, nominal; CSV/JSON in {}/steps/)",
+        args.out.display()
+    );
     let steps_out = args.out.join("steps");
     let step_cfgs: Vec<RunConfig> = step_study
         .iter()

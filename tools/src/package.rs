@@ -8,7 +8,7 @@
 //! the output folder, the coupled system is written beside them as `hydroarm_system.ssp`
 //! (SSP 1.0, [`crate::ssp`]).
 use anyhow::{bail, Context as _};
-use hydroarm_fmi_export::package::{artifacts_from_library, write_fmu, FmuFiles};
+use hydroarm_fmi_export::package::{artifacts_from_library, fmu_bytes, FmuFiles};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -59,6 +59,18 @@ fn target_dir(root: &Path) -> anyhow::Result<PathBuf> {
     Ok(PathBuf::from(v["target_directory"].as_str().context("no target_directory")?))
 }
 
+/// Write `bytes` to `path` through a temporary file and a rename, so a reader (a test, a
+/// co-simulation) never sees a half-written archive.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let dir = path.parent().context("output path has a parent")?;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let name = path.file_name().context("output file name")?.to_string_lossy();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
+    Ok(())
+}
+
 pub fn run(args: Args) -> anyhow::Result<()> {
     let root = workspace_root();
     let selected: Vec<(&str, &str)> = FMUS
@@ -92,16 +104,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             bail!("{} not found (is [lib] name = \"{id}\" in {package}?)", so.display());
         }
         let (xml, html) = artifacts_from_library(&so).map_err(|e| anyhow::anyhow!("{id}: {e}"))?;
-        let path = write_fmu(
-            &out,
-            &FmuFiles {
-                model_identifier: id,
-                model_description: &xml,
-                documentation_html: &html,
-                shared_library: &so,
-            },
-        )
-        .with_context(|| format!("writing {id}.fmu"))?;
+        let bytes = fmu_bytes(&FmuFiles {
+            model_identifier: id,
+            model_description: &xml,
+            documentation_html: &html,
+            shared_library: &so,
+        })
+        .with_context(|| format!("building {id}.fmu"))?;
+        let path = out.join(format!("{id}.fmu"));
+        write_atomically(&path, &bytes)?;
         println!("{}", path.display());
     }
     // The coupled system (SSP 1.0) whenever both FMUs of the closed loop are in `out`.

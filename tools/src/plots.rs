@@ -59,7 +59,11 @@ pub fn grid(path: &Path, title: &str, rows: usize, cols: usize, panels: &[Panel]
     for (p, area) in panels.iter().zip(areas.iter()) {
         let xs = p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0));
         let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-        let ys = p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.1)).filter(|y| y.is_finite());
+        let ys = p
+            .lines
+            .iter()
+            .flat_map(|l| l.points.iter().map(|q| q.1))
+            .filter(|y| y.is_finite());
         let (mut y0, mut y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
         if !(x0.is_finite() && x1 > x0 && y0.is_finite()) {
             continue;
@@ -312,7 +316,10 @@ pub fn methods(results: &[&RunResult], path: &Path) -> anyhow::Result<()> {
                     &format!("{} (CE {:.4})", r.method.name(), r.metrics.paper.ce),
                     color(j),
                     false,
-                    (0..s.len()).step_by(every).map(|k| (s.t[k], 1e3 * f(&s.e[k]))).collect(),
+                    (0..s.len())
+                        .step_by(every)
+                        .map(|k| (s.t[k], 1e3 * f(&s.e[k])))
+                        .collect(),
                 )
             })
             .collect()

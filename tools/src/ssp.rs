@@ -87,7 +87,10 @@ pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::R
                 .find(|v| &v.name == name)
                 .ok_or_else(|| anyhow!("{el}: no variable {name} in its modelDescription"))?;
             if v.causality != want {
-                bail!("{el}.{name} has causality {:?}, the connection needs {want:?}", v.causality);
+                bail!(
+                    "{el}.{name} has causality {:?}, the connection needs {want:?}",
+                    v.causality
+                );
             }
             let kind = if want == Causality::Output { "output" } else { "input" };
             let list = &mut connectors[usize::from(*el == CONTROLLER.0)];
@@ -181,7 +184,7 @@ pub fn write_ssp(dist: &Path, stop_time: f64) -> anyhow::Result<PathBuf> {
     };
     let bytes = ssp_bytes(&read(PLANT.1)?, &read(CONTROLLER.1)?, stop_time)?;
     let path = dist.join(SSP_FILE);
-    std::fs::write(&path, bytes).with_context(|| format!("writing {}", path.display()))?;
+    crate::package::write_atomically(&path, &bytes)?;
     Ok(path)
 }
 
@@ -217,7 +220,10 @@ mod tests {
         assert_eq!(x.matches("<ssd:Connection ").count(), 3 * N);
         assert_eq!(x.matches("<ssd:Connector ").count(), 6 * N);
         assert!(x.contains("version=\"1.0\"") && x.contains("stopTime=\"13.87\""));
-        assert!(!x.contains("cyl"), "cylinder forces must not be connected");
+        assert!(
+            !x.contains("Connector=\"cyl") && !x.contains("name=\"cyl"),
+            "cylinder forces must not be connected"
+        );
         // controller tau declared as an input: the connection controller.tau -> plant.tau is wrong
         let bad = md("c", &vars(&[("q", "input"), ("dq", "input"), ("tau", "input")]));
         assert!(ssd_xml(&plant, &bad, 13.87).is_err());

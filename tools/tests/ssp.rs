@@ -16,14 +16,20 @@ const SSC: &[u8] = b"http://ssp-standard.org/SSP1/SystemStructureCommon";
 
 fn entry(z: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Vec<u8> {
     let mut v = Vec::new();
-    z.by_name(name).unwrap_or_else(|_| panic!("{name} in the .ssp")).read_to_end(&mut v).unwrap();
+    z.by_name(name)
+        .unwrap_or_else(|_| panic!("{name} in the .ssp"))
+        .read_to_end(&mut v)
+        .unwrap();
     v
 }
 
 fn model_description(fmu: &[u8]) -> Fmi2ModelDescription {
     let mut z = zip::ZipArchive::new(std::io::Cursor::new(fmu)).expect("resource .fmu is a zip");
     let mut xml = String::new();
-    z.by_name("modelDescription.xml").unwrap().read_to_string(&mut xml).unwrap();
+    z.by_name("modelDescription.xml")
+        .unwrap()
+        .read_to_string(&mut xml)
+        .unwrap();
     Fmi2ModelDescription::from_str(&xml).expect("fmi-schema parses it")
 }
 
@@ -36,7 +42,10 @@ struct Ssd {
 }
 
 fn attr(e: &quick_xml::events::BytesStart, key: &str) -> Option<String> {
-    e.try_get_attribute(key).ok().flatten().map(|a| a.unescape_value().unwrap().into_owned())
+    e.try_get_attribute(key)
+        .ok()
+        .flatten()
+        .map(|a| a.unescape_value().unwrap().into_owned())
 }
 
 fn parse(xml: &str) -> Ssd {
@@ -88,9 +97,9 @@ fn parse(xml: &str) -> Ssd {
                 assert!(start, "Connector {} has no type element", c.0);
                 connector = Some(c);
             }
-            "Connection" => ssd.connections.push(
-                ["startElement", "startConnector", "endElement", "endConnector"].map(|k| attr(&e, k).expect(k)),
-            ),
+            "Connection" => ssd
+                .connections
+                .push(["startElement", "startConnector", "endElement", "endConnector"].map(|k| attr(&e, k).expect(k))),
             _ => {}
         }
     }
@@ -114,8 +123,17 @@ fn ssp_connections_name_existing_variables_with_the_right_causality() {
             "{source}"
         );
         for (c, (kind, ty)) in connectors {
-            let v = md.model_variables.variables.iter().find(|v| &v.name == c).unwrap_or_else(|| panic!("{name}.{c} missing"));
-            let want = if kind == "output" { Causality::Output } else { Causality::Input };
+            let v = md
+                .model_variables
+                .variables
+                .iter()
+                .find(|v| &v.name == c)
+                .unwrap_or_else(|| panic!("{name}.{c} missing"));
+            let want = if kind == "output" {
+                Causality::Output
+            } else {
+                Causality::Input
+            };
             assert_eq!(v.causality, want, "{name}.{c}: connector kind {kind}");
             assert_eq!(ty, "Real", "{name}.{c}");
         }
@@ -124,12 +142,23 @@ fn ssp_connections_name_existing_variables_with_the_right_causality() {
     assert_eq!(ssd.connections.len(), 21);
     for [se, sc, ee, ec] in &ssd.connections {
         let cau = |el: &str, c: &str| {
-            mds[el].model_variables.variables.iter().find(|v| v.name == c).map(|v| v.causality.clone())
+            mds[el]
+                .model_variables
+                .variables
+                .iter()
+                .find(|v| v.name == c)
+                .map(|v| v.causality.clone())
         };
         assert_eq!(cau(se, sc), Some(Causality::Output), "start {se}.{sc}");
         assert_eq!(cau(ee, ec), Some(Causality::Input), "end {ee}.{ec}");
-        assert!(ssd.components[se].1.contains_key(sc) && ssd.components[ee].1.contains_key(ec), "connector declared");
-        assert!(!ec.starts_with("cyl"), "cylinder force connected: torque would be applied twice");
+        assert!(
+            ssd.components[se].1.contains_key(sc) && ssd.components[ee].1.contains_key(ec),
+            "connector declared"
+        );
+        assert!(
+            !ec.starts_with("cyl"),
+            "cylinder force connected: torque would be applied twice"
+        );
     }
     for i in 1..=7 {
         for (se, sc, ee, ec) in [
@@ -137,7 +166,10 @@ fn ssp_connections_name_existing_variables_with_the_right_causality() {
             ("plant", format!("dq[{i}]"), "controller", format!("dq[{i}]")),
             ("controller", format!("tau[{i}]"), "plant", format!("tau[{i}]")),
         ] {
-            assert!(ssd.connections.contains(&[se.into(), sc, ee.into(), ec]), "connection {se} -> {ee} for joint {i}");
+            assert!(
+                ssd.connections.contains(&[se.into(), sc, ee.into(), ec]),
+                "connection {se} -> {ee} for joint {i}"
+            );
         }
     }
 }
@@ -149,7 +181,15 @@ fn ssp_bytes_are_reproducible() {
     let b = common::tmp("ssp_b");
     for d in [&a, &b] {
         let st = common::bin()
-            .args(["package", "--no-build", "--only", "hydroarm_plant", "--only", "hydroarm_controller", "--out"])
+            .args([
+                "package",
+                "--no-build",
+                "--only",
+                "hydroarm_plant",
+                "--only",
+                "hydroarm_controller",
+                "--out",
+            ])
             .arg(d)
             .status()
             .unwrap();
@@ -158,7 +198,10 @@ fn ssp_bytes_are_reproducible() {
     let ra = std::fs::read(a.join("hydroarm_system.ssp")).unwrap();
     let rb = std::fs::read(b.join("hydroarm_system.ssp")).unwrap();
     assert!(ra.len() > 1000);
-    assert!(ra == rb, "two packagings of the same libraries give different .ssp bytes");
+    assert!(
+        ra == rb,
+        "two packagings of the same libraries give different .ssp bytes"
+    );
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }

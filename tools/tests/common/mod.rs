@@ -20,8 +20,16 @@ pub fn dist() -> PathBuf {
     let _g = PACKAGE.lock().unwrap_or_else(|e| e.into_inner());
     let need = ["hydroarm_plant.fmu", "hydroarm_controller.fmu", "hydroarm_system.ssp"];
     if need.iter().any(|f| !dist.join(f).exists()) {
-        eprintln!("{} lacks a packaged FMU or the SSP: running `hydroarm package --out {}`", dist.display(), dist.display());
-        let st = bin().args(["package", "--out"]).arg(&dist).status().expect("run hydroarm package");
+        eprintln!(
+            "{} lacks a packaged FMU or the SSP: running `hydroarm package --out {}`",
+            dist.display(),
+            dist.display()
+        );
+        let st = bin()
+            .args(["package", "--out"])
+            .arg(&dist)
+            .status()
+            .expect("run hydroarm package");
         assert!(st.success(), "hydroarm package failed");
     }
     dist
