@@ -175,3 +175,32 @@ fn overrides_reach_the_fmu_and_bad_names_are_rejected() {
     assert!(!st.status.success());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn plan_file_sets_the_controller_reference_and_the_plant_start() {
+    use hydroarm_control::closed_loop::{simulate as closed_loop, ClosedLoopConfig};
+    use hydroarm_control::{Controller, ControllerParams};
+    use hydroarm_model::params::{paper_waypoints, PAPER_SEGMENT_TIMES};
+    use hydroarm_model::trajectory::Trajectory;
+    use hydroarm_model::Model;
+    let out = common::tmp("sim_plan");
+    // the paper's waypoints 2..8 only (6 segments, slower), as `hydroarm plan` writes them
+    let wps: Vec<[f64; N]> = paper_waypoints()[1..]
+        .iter()
+        .map(|w| core::array::from_fn(|i| w[i]))
+        .collect();
+    let t_seg: Vec<f64> = PAPER_SEGMENT_TIMES[1..].iter().map(|t| t * 1.2).collect();
+    let plan = serde_json::json!({"waypoints": wps, "t_seg": t_seg});
+    let path = out.join("plan.json");
+    std::fs::write(&path, plan.to_string()).unwrap();
+    let js = simulate("afsmc", "nominal", &out, &["--plan", path.to_str().unwrap()]);
+    let wv: Vec<hydroarm_model::Vec7> = wps.iter().map(|w| hydroarm_model::Vec7::from(*w)).collect();
+    let traj = Trajectory::through_waypoints(&wv, &t_seg).unwrap();
+    assert!((js["t_stop"].as_f64().unwrap() - traj.duration()).abs() < 1e-9);
+    let params = ControllerParams::paper(Method::Afsmc).unwrap();
+    let mut c = Controller::new(Model::paper(), params, traj.clone()).unwrap();
+    let cfg = ClosedLoopConfig::scenario(Scenario::Nominal, &traj).unwrap();
+    let rec = closed_loop(&mut c, &cfg).unwrap();
+    compare(&js, &rec, &out.join("afsmc_nominal.csv"));
+    let _ = std::fs::remove_dir_all(&out);
+}
