@@ -92,9 +92,10 @@ fn logger() -> fmi2CallbackLogger {
     // leading arguments are passed identically to a variadic and a non-variadic callee on
     // x86-64 and aarch64.
     Some(unsafe {
-        std::mem::transmute::<Fixed, unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...)>(
-            quiet_logger,
-        )
+        std::mem::transmute::<
+            Fixed,
+            unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
+        >(quiet_logger)
     })
 }
 
@@ -169,7 +170,10 @@ impl Fmu {
     }
 
     fn vr(&self, name: &str) -> u32 {
-        *self.vrs.get(name).unwrap_or_else(|| panic!("{}: no variable {name}", self.id))
+        *self
+            .vrs
+            .get(name)
+            .unwrap_or_else(|| panic!("{}: no variable {name}", self.id))
     }
     /// Value references of `prefix[1] .. prefix[n]`.
     fn vrs_of(&self, prefix: &str, n: usize) -> Vec<u32> {
@@ -193,7 +197,10 @@ impl Fmu {
         };
         assert!(!c.is_null(), "{}: fmi2Instantiate failed", self.id);
         let i = Inst { fmu: self, c };
-        i.ok(unsafe { (self.api.setup)(c, fmi2False, 0.0, 0.0, fmi2True, t_stop) }, "fmi2SetupExperiment");
+        i.ok(
+            unsafe { (self.api.setup)(c, fmi2False, 0.0, 0.0, fmi2True, t_stop) },
+            "fmi2SetupExperiment",
+        );
         i.ok(unsafe { (self.api.enter_init)(c) }, "fmi2EnterInitializationMode");
         i
     }
@@ -213,18 +220,30 @@ impl Inst<'_> {
         }
     }
     fn exit_init(&self) {
-        self.ok(unsafe { (self.fmu.api.exit_init)(self.c) }, "fmi2ExitInitializationMode");
+        self.ok(
+            unsafe { (self.fmu.api.exit_init)(self.c) },
+            "fmi2ExitInitializationMode",
+        );
     }
     #[inline(always)]
     fn get(&self, vrs: &[u32], out: &mut [f64]) {
-        self.ok(unsafe { (self.fmu.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, "fmi2GetReal");
+        self.ok(
+            unsafe { (self.fmu.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
+            "fmi2GetReal",
+        );
     }
     #[inline(always)]
     fn set(&self, vrs: &[u32], vals: &[f64]) {
-        self.ok(unsafe { (self.fmu.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }, "fmi2SetReal");
+        self.ok(
+            unsafe { (self.fmu.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) },
+            "fmi2SetReal",
+        );
     }
     fn set_int(&self, vr: u32, x: i32) {
-        self.ok(unsafe { (self.fmu.api.set_integer)(self.c, &vr, 1, &x) }, "fmi2SetInteger");
+        self.ok(
+            unsafe { (self.fmu.api.set_integer)(self.c, &vr, 1, &x) },
+            "fmi2SetInteger",
+        );
     }
     #[inline(always)]
     fn step(&self, t: f64, h: f64) {
@@ -398,7 +417,10 @@ fn main() {
     let wall = best_wall.as_secs_f64();
     let rtf = T_STOP / wall;
     let get_set = ns(sp.plant_get) + ns(sp.plant_set) + ns(sp.ctrl_get) + ns(sp.ctrl_set);
-    println!("paper scenario (nominal, afsmc), {T_STOP} s at h = {H} s, {} steps, best of {repeats}:", sp.steps);
+    println!(
+        "paper scenario (nominal, afsmc), {T_STOP} s at h = {H} s, {} steps, best of {repeats}:",
+        sp.steps
+    );
     println!(
         "  coupled loop through the C ABI: {:.1} ms wall = {:.0} ns per communication step, real-time factor {:.0}x (max |e| {:.2e} rad)",
         wall * 1e3,
@@ -412,8 +434,13 @@ fn main() {
     println!("    plant get q,dq,tau_f (21)  {:>8.0} ns", ns(sp.plant_get));
     println!("    plant set tau,tau_ext (14) {:>8.0} ns", ns(sp.plant_set));
     println!("    controller set q,dq (14)   {:>8.0} ns", ns(sp.ctrl_set));
-    println!("    controller get tau.. (56)  {:>8.0} ns (direct feedthrough: the control law runs here)", ns(sp.ctrl_get));
-    println!("  FMI overhead (oscillator FMU): doStep of zero work {osc_step:.0} ns, set+get of one Real {osc_rt:.0} ns");
+    println!(
+        "    controller get tau.. (56)  {:>8.0} ns (direct feedthrough: the control law runs here)",
+        ns(sp.ctrl_get)
+    );
+    println!(
+        "  FMI overhead (oscillator FMU): doStep of zero work {osc_step:.0} ns, set+get of one Real {osc_rt:.0} ns"
+    );
 
     if let Some(path) = jsonl {
         let scen = format!("paper {T_STOP} s, {} ms step, nominal, afsmc", H * 1e3);
@@ -430,7 +457,11 @@ fn main() {
             serde_json::json!({"what": "dostep", "fmu": "oscillator (zero work)", "ns_per_call": osc_step}),
             serde_json::json!({"what": "getset", "fmu": "oscillator", "call": "set + get one Real", "ns_per_call": osc_rt}),
         ];
-        let mut f = std::fs::OpenOptions::new().create(true).append(true).open(&path).expect("open --jsonl");
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .expect("open --jsonl");
         for l in lines {
             writeln!(f, "{l}").unwrap();
         }
