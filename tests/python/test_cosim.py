@@ -182,8 +182,8 @@ def test_reference_equals_the_independent_trajectory():
     r = coupled("afsmc", "nominal")
     q, dq, ddq = cosim.reference(r.t)
     np.testing.assert_allclose(r.q_d, q, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(r.dq_d, dq, rtol=0, atol=1e-10)
-    np.testing.assert_allclose(r.ddq_d, ddq, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(r.dq_d, dq, rtol=0, atol=1e-11)
+    np.testing.assert_allclose(r.ddq_d, ddq, rtol=0, atol=1e-10)
     # The reference passes through every waypoint at the segment boundaries, at rest.
     t_wp = np.cumsum((0.0,) + cosim.T_SEG)
     k = np.rint(t_wp / r.step).astype(int)
