@@ -303,6 +303,9 @@ pub struct RunResult {
     pub metrics: RunMetrics,
     /// Wall time of the stepping loop alone (s).
     pub loop_wall: Duration,
+    /// Wall time inside the plant's / the controller's FMI calls (get, set, doStep).
+    pub plant_wall: Duration,
+    pub controller_wall: Duration,
     /// Wall time including unzip, load, instantiate and initialisation (s).
     pub total_wall: Duration,
 }
@@ -446,12 +449,16 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     let mut obs_sq = Vec7::zeros();
     let (pl, cl) = (plant.label.clone(), ctrl.label.clone());
     let loop_start = Instant::now();
+    let (mut t_plant, mut t_ctrl) = (Duration::ZERO, Duration::ZERO);
     for k in 0..=n {
         let t = k as f64 * h;
+        let c0 = Instant::now();
         plant
             .inst
             .get_real(&plant_out_vr, &mut yp)
             .map_err(|e| anyhow!("{pl}: fmi2GetReal at t = {t}: {e}"))?;
+        let c1 = Instant::now();
+        t_plant += c1 - c0;
         uc.copy_from_slice(&yp[..2 * N]);
         ctrl.inst
             .set_real(&ctrl_in_vr, &uc)
@@ -459,6 +466,7 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         ctrl.inst
             .get_real(&ctrl_out_vr, &mut yc)
             .map_err(|e| anyhow!("{cl}: fmi2GetReal at t = {t}: {e}"))?;
+        t_ctrl += c1.elapsed();
         let tau_ext = disturbance.at(t);
         let (tau, e, f_obs) = (
             Vec7::from(blk(&yc, 0)),
@@ -499,6 +507,7 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         }
         up[..N].copy_from_slice(&yc[..N]);
         up[N..].copy_from_slice(tau_ext.as_slice());
+        let c2 = Instant::now();
         plant
             .inst
             .set_real(&plant_in_vr, &up)
@@ -507,9 +516,12 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
             .inst
             .do_step(t, h, true)
             .map_err(|e| anyhow!("{pl}: fmi2DoStep({t}, {h}): {e}"))?;
+        let c3 = Instant::now();
+        t_plant += c3 - c2;
         ctrl.inst
             .do_step(t, h, true)
             .map_err(|e| anyhow!("{cl}: fmi2DoStep({t}, {h}): {e}"))?;
+        t_ctrl += c3.elapsed();
     }
     let loop_wall = loop_start.elapsed();
     if m.observer_count > 0 {
@@ -530,6 +542,8 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         series: rec,
         metrics: m,
         loop_wall,
+        plant_wall: t_plant,
+        controller_wall: t_ctrl,
         total_wall: t0_wall.elapsed(),
     })
     .with_context(|| format!("run {tag}"))
@@ -584,6 +598,8 @@ pub fn metrics_json(r: &RunResult) -> serde_json::Value {
         "peak_tau": v(&m.peak_tau),
         "observer_rms_error": v(&m.observer_rms_error),
         "loop_wall_s": r.loop_wall.as_secs_f64(),
+        "plant_calls_wall_s": r.plant_wall.as_secs_f64(),
+        "controller_calls_wall_s": r.controller_wall.as_secs_f64(),
         "total_wall_s": r.total_wall.as_secs_f64(),
         "real_time_factor": r.real_time_factor(),
     })

@@ -134,6 +134,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     println!();
     print!("{}", table::results_table(&results));
     print!("{}", table::joint_table(&results));
+    println!("\nwall time split (runs {jobs} in parallel on a shared machine: per-run figures are upper bounds)");
+    print!("{}", table::timing_table(&results));
 
     println!(
         "\n== communication step study (afsmc, nominal; CSV/JSON in {}/steps/)",

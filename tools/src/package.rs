@@ -56,7 +56,9 @@ fn target_dir(root: &Path) -> anyhow::Result<PathBuf> {
         bail!("cargo metadata failed: {}", String::from_utf8_lossy(&out.stderr));
     }
     let v: serde_json::Value = serde_json::from_slice(&out.stdout)?;
-    Ok(PathBuf::from(v["target_directory"].as_str().context("no target_directory")?))
+    Ok(PathBuf::from(
+        v["target_directory"].as_str().context("no target_directory")?,
+    ))
 }
 
 /// Write `bytes` to `path` through a temporary file and a rename, so a reader (a test, a

@@ -145,6 +145,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let results = run_all(&cfgs, args.jobs, &args.out, !args.no_csv)?;
     print!("{}", table::results_table(&results));
     print!("{}", table::joint_table(&results));
+    println!();
+    print!("{}", table::timing_table(&results));
     println!(
         "CSV and metrics JSON per run in {}/ (<method>_<scenario>.csv/.json)",
         args.out.display()

@@ -124,3 +124,30 @@ pub fn step_table(results: &[RunResult]) -> String {
     }
     s
 }
+
+/// Where the loop's wall time goes: plant calls, controller calls, the master itself.
+pub fn timing_table(results: &[RunResult]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| run | steps | loop wall (s) | plant FMI calls (s) | controller FMI calls (s) | master (s) | us per step | real-time factor |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    for r in results {
+        let (l, p, c) = (
+            r.loop_wall.as_secs_f64(),
+            r.plant_wall.as_secs_f64(),
+            r.controller_wall.as_secs_f64(),
+        );
+        let steps = r.series.len().saturating_sub(1).max(1);
+        let _ = writeln!(
+            s,
+            "| {} | {steps} | {l:.3} | {p:.3} | {c:.3} | {:.3} | {:.1} | {:.0}x |",
+            r.tag(),
+            l - p - c,
+            1e6 * l / steps as f64,
+            r.real_time_factor()
+        );
+    }
+    s
+}
