@@ -89,17 +89,14 @@ pub fn grid(path: &Path, title: &str, rows: usize, cols: usize, panels: &[Panel]
         for l in &p.lines {
             let style = ShapeStyle::from(&l.color).stroke_width(if l.dashed { 1 } else { 2 });
             let c = l.color;
-            if l.dashed {
-                chart
-                    .draw_series(DashedLineSeries::new(l.points.iter().copied(), 6, 4, style))
-                    .map_err(err)?
-                    .label(l.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
+            let anno = if l.dashed {
+                chart.draw_series(DashedLineSeries::new(l.points.iter().copied(), 6, 4, style))
             } else {
-                chart
-                    .draw_series(LineSeries::new(l.points.iter().copied(), style))
-                    .map_err(err)?
-                    .label(l.label.as_str())
+                chart.draw_series(LineSeries::new(l.points.iter().copied(), style))
+            }
+            .map_err(err)?;
+            if !l.label.is_empty() {
+                anno.label(l.label.as_str())
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
             }
         }
