@@ -15,6 +15,8 @@ pub mod model;
 pub mod package;
 pub mod state;
 pub mod types;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod variable;
 
 pub use bytes::{ByteReader, ByteWriter};

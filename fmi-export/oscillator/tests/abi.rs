@@ -1,34 +1,15 @@
 //! The machinery driven through the real exported C functions of the example FMU, with a
 //! recording logger: lifecycle, state table, argument checks, logging, FMU state, threads.
 #![allow(clippy::missing_safety_doc)]
+use hydroarm_fmi_export::testing::{callbacks, Log};
 use hydroarm_fmi_export::types::*;
 use hydroarm_oscillator::fmi2_abi::*;
 use hydroarm_oscillator::vr;
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
-use std::sync::Mutex;
 
-type Log = Mutex<Vec<(fmi2Status, String, String)>>;
 
-/// Non-variadic logger with the same leading arguments; called by the FMU as
-/// `(env, name, status, category, "%s", msg)`, which the x86-64/aarch64 C ABIs pass
-/// identically to a non-variadic callee for pointer/int arguments.
-unsafe extern "C" fn record(env: *mut c_void, _name: fmi2String, status: fmi2Status, cat: fmi2String, fmt: fmi2String, msg: *const c_char) {
-    let log = unsafe { &*(env as *const Log) };
-    let fmt = unsafe { CStr::from_ptr(fmt) }.to_string_lossy().into_owned();
-    assert_eq!(fmt, "%s", "the message must never be the format");
-    let cat = unsafe { CStr::from_ptr(cat) }.to_string_lossy().into_owned();
-    let msg = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
-    log.lock().unwrap().push((status, cat, msg));
-}
 
-fn logger() -> fmi2CallbackLogger {
-    type Fixed = unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
-    // SAFETY: see `record`.
-    Some(unsafe {
-        std::mem::transmute::<Fixed, unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...)>(record)
-    })
-}
 
 struct Fmu {
     c: fmi2Component,
@@ -43,13 +24,7 @@ fn guid() -> CString {
 impl Fmu {
     fn try_new(name: Option<&str>, ty: fmi2Type, guid: &CStr, logging: bool) -> (fmi2Component, Box<Log>, Box<fmi2CallbackFunctions>) {
         let log: Box<Log> = Box::default();
-        let cb = Box::new(fmi2CallbackFunctions {
-            logger: logger(),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*log as *const Log as *mut c_void,
-        });
+        let cb = callbacks(&log);
         let name = name.map(|n| CString::new(n).unwrap());
         let c = unsafe {
             fmi2Instantiate(

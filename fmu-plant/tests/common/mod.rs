@@ -1,43 +1,17 @@
 //! The plant driven through its real exported C functions (`hydroarm_plant::fmi2_abi`), with a
 //! recording logger, plus the library's own in-process simulation to compare against.
 #![allow(dead_code, clippy::missing_safety_doc)]
+use hydroarm_fmi_export::testing::{callbacks, Log};
 use hydroarm_fmi_export::types::*;
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
 use hydroarm_model::{params, Model, Vec7, N};
 use hydroarm_plant::fmi2_abi::*;
 use hydroarm_plant::vr;
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::CString;
 use std::ptr::null;
-use std::sync::Mutex;
 
-pub type Log = Mutex<Vec<(fmi2Status, String, String)>>;
 
-/// Non-variadic logger with the same leading arguments as fmi2CallbackLogger; the FMU calls it
-/// as `(env, name, status, category, "%s", msg)`, passed identically on x86-64/aarch64.
-unsafe extern "C" fn record(
-    env: *mut c_void,
-    _name: fmi2String,
-    status: fmi2Status,
-    cat: fmi2String,
-    fmt: fmi2String,
-    msg: *const c_char,
-) {
-    let log = unsafe { &*(env as *const Log) };
-    assert_eq!(unsafe { CStr::from_ptr(fmt) }.to_str().unwrap(), "%s");
-    let cat = unsafe { CStr::from_ptr(cat) }.to_string_lossy().into_owned();
-    let msg = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
-    log.lock().unwrap().push((status, cat, msg));
-}
 
-fn logger() -> fmi2CallbackLogger {
-    type Fixed = unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
-    // SAFETY: see `record`.
-    Some(unsafe {
-        std::mem::transmute::<Fixed, unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...)>(
-            record,
-        )
-    })
-}
 
 pub struct Fmu {
     pub c: fmi2Component,
@@ -54,13 +28,7 @@ impl Fmu {
     /// Instantiated, experiment set up (t = 0, no stop time), in initialization mode.
     pub fn init_mode() -> Fmu {
         let log: Box<Log> = Box::default();
-        let cb = Box::new(fmi2CallbackFunctions {
-            logger: logger(),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*log as *const Log as *mut c_void,
-        });
+        let cb = callbacks(&log);
         let g = guid();
         let c = unsafe { fmi2Instantiate(c"plant".as_ptr(), fmi2CoSimulation, g.as_ptr(), null(), &*cb, 0, 1) };
         assert!(!c.is_null());
