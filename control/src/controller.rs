@@ -19,9 +19,10 @@ use crate::params::ControllerParams;
 use crate::reaching_law::{exponential_saturated, fast_reaching, FastReachingGains};
 use crate::sliding::{sliding_state, SlidingState};
 use crate::tsmc_leso::{self, LesoState, TsmcGains};
+use hydroarm_model::dynamics::{coriolis, crba, placement::Placements, rnea};
 use hydroarm_model::trajectory::Trajectory;
+use hydroarm_model::{cylinders, Mat7, Model, ModelError, Vec7, N};
 use std::sync::Arc;
-use hydroarm_model::{cylinders, dynamics, Mat7, Model, ModelError, Vec7, N};
 
 /// Length of [`Controller::state_vector`]: z (7), u_eq (7), fuzzy weights (7 x 6), LESO x1, x2,
 /// x3 (3 x 7).
@@ -55,9 +56,14 @@ pub struct ControlOutputs {
     pub f_rl: Vec7,
 }
 
-/// Intermediate values shared by `outputs` and `advance`.
-struct Evaluation {
-    out: ControlOutputs,
+/// Everything the controller computes at one instant for given inputs: the outputs and the
+/// intermediate values the state advance needs ([`Controller::evaluate`]). A pure function of
+/// the controller's internal state and (t, q, dq), so a caller may keep it and hand it back to
+/// [`Controller::advance_evaluated`] instead of computing it twice (the controller FMU does:
+/// its outputs at t and the step from t see the same inputs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    pub out: ControlOutputs,
     sl: SlidingState,
     /// Nominal acceleration D^-1 (tau - H dq - G) with the saturated tau (rad/s^2).
     a_nom: Vec7,
@@ -138,7 +144,9 @@ impl Controller {
         self.params.method
     }
 
-    fn evaluate(&self, t: f64, q: &Vec7, dq: &Vec7) -> Result<Evaluation, ModelError> {
+    /// The outputs and intermediate values at time `t` (s) for the inputs `q` (rad), `dq`
+    /// (rad/s); see [`Controller::outputs`] for the errors.
+    pub fn evaluate(&self, t: f64, q: &Vec7, dq: &Vec7) -> Result<Evaluation, ModelError> {
         if !t.is_finite() {
             return Err(ModelError::NonFinite {
                 what: "controller time t",
@@ -149,9 +157,12 @@ impl Controller {
         let p = &self.params;
         let r = self.trajectory.sample(t);
         let sl = sliding_state(&p.c, q, dq, &r.q, &r.dq, &r.ddq);
-        let d: Mat7 = dynamics::mass_matrix(&self.model, q);
-        let hm: Mat7 = dynamics::coriolis_matrix(&self.model, q, dq);
-        let g = dynamics::gravity(&self.model, q);
+        // D, H and G from one set of link placements (what dynamics::mass_matrix,
+        // coriolis_matrix and gravity each compute on their own: same numbers, a third of the work).
+        let pl = Placements::new(&self.model, q);
+        let d: Mat7 = crba::crba(&self.model, &pl);
+        let hm: Mat7 = coriolis::coriolis(&self.model, &pl, &coriolis::Velocities::new(&pl, dq));
+        let g = rnea::rnea(&self.model, &pl, &Vec7::zeros(), &Vec7::zeros(), 1.0);
         let h_dq = hm * dq;
 
         let f_obs;
@@ -252,6 +263,17 @@ impl Controller {
             )));
         }
         let ev = self.evaluate(t, q, dq)?;
+        self.advance_evaluated(&ev, h, q, dq)
+    }
+
+    /// [`Controller::advance`] with `ev = self.evaluate(t, q, dq)` already computed (for the
+    /// same internal state: no advance in between). Error only on a bad `h`.
+    pub fn advance_evaluated(&mut self, ev: &Evaluation, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ModelError::InvalidParameter(format!(
+                "step h must be finite and > 0, got {h}"
+            )));
+        }
         let p = &self.params;
         match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {

@@ -18,6 +18,6 @@ pub mod reaching_law;
 pub mod sliding;
 pub mod tsmc_leso;
 
-pub use controller::{ControlOutputs, Controller, STATE_LEN};
+pub use controller::{ControlOutputs, Controller, Evaluation, STATE_LEN};
 pub use method::Method;
 pub use params::ControllerParams;

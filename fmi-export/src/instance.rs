@@ -10,6 +10,44 @@ use crate::variable::{BaseType, Causality, Kind, Variable};
 use std::collections::HashMap;
 use std::ffi::CString;
 
+/// Value reference -> index into the variable table. A dense table when the value references
+/// are small (they are in every model of this workspace, < 1000): one bounds-checked load per
+/// lookup instead of hashing, which dominated fmi2GetReal/fmi2SetReal of a few dozen values.
+enum VrIndex {
+    Dense(Vec<u32>),
+    Hashed(HashMap<u32, usize>),
+}
+
+impl VrIndex {
+    const NONE: u32 = u32::MAX;
+    /// Largest value reference for the dense table.
+    const DENSE_MAX: u32 = 1 << 16;
+
+    fn new(vars: &[Variable]) -> Self {
+        let max = vars.iter().map(|v| v.vr).max().unwrap_or(0);
+        if max < Self::DENSE_MAX && vars.len() < Self::NONE as usize {
+            let mut t = vec![Self::NONE; max as usize + 1];
+            for (i, v) in vars.iter().enumerate() {
+                t[v.vr as usize] = i as u32; // the last of aliases wins, as with the map
+            }
+            VrIndex::Dense(t)
+        } else {
+            VrIndex::Hashed(vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect())
+        }
+    }
+
+    #[inline]
+    fn get(&self, vr: u32) -> Option<usize> {
+        match self {
+            VrIndex::Dense(t) => match t.get(vr as usize) {
+                Some(&i) if i != Self::NONE => Some(i as usize),
+                _ => None,
+            },
+            VrIndex::Hashed(m) => m.get(&vr).copied(),
+        }
+    }
+}
+
 pub(crate) const INSTANCE_MAGIC: u64 = 0x4859_4452_4f49_4e53; // "HYDROINS"
 pub(crate) const SNAPSHOT_MAGIC: u64 = 0x4859_4452_4f53_4e50; // "HYDROSNP"
 const SERIAL_MAGIC: &[u8; 8] = b"HYDROFMU";
@@ -37,7 +75,7 @@ pub struct Instance<M: FmuModel> {
     model: M,
     backup: M,
     vars: Vec<Variable>,
-    index: HashMap<u32, usize>,
+    index: VrIndex,
     pub(crate) state: MachineState,
     time: f64,
     start_time: f64,
@@ -67,7 +105,7 @@ impl<M: FmuModel> Instance<M> {
     /// A new instance after all instantiation checks passed.
     pub fn new(logger: Logger, guid: String) -> Self {
         let vars = M::variables();
-        let index = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
+        let index = VrIndex::new(&vars);
         let info = M::info();
         let model = M::new();
         Instance {
@@ -109,7 +147,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     fn lookup(&self, call: Call, vr: u32, ty: BaseType) -> Res<&Variable> {
-        let Some(&i) = self.index.get(&vr) else {
+        let Some(i) = self.index.get(vr) else {
             return self.err(call, format!("unknown value reference {vr}"));
         };
         let v = &self.vars[i];
@@ -123,7 +161,15 @@ impl<M: FmuModel> Instance<M> {
     }
 
     fn refresh(&mut self, call: Call) -> Res {
-        if self.dirty && matches!(self.state, MachineState::InitializationMode | MachineState::StepComplete) {
+        if self.dirty
+            && matches!(
+                self.state,
+                MachineState::InitializationMode
+                    | MachineState::StepComplete
+                    | MachineState::StepFailed
+                    | MachineState::Terminated
+            )
+        {
             let ctx = Context { logger: &self.logger };
             if let Err(e) = self.model.update_outputs(&ctx, self.time) {
                 return self.model_err(call, e);
@@ -148,7 +194,8 @@ impl<M: FmuModel> Instance<M> {
         }
         self.refresh(call)?;
         for (k, &vr) in vrs.iter().enumerate() {
-            let independent = self.vars[self.index[&vr]].causality == Causality::Independent;
+            // Every vr was checked by `lookup` above.
+            let independent = self.index.get(vr).is_some_and(|i| self.vars[i].causality == Causality::Independent);
             out[k] = if independent {
                 time(self.time)
             } else {
@@ -387,20 +434,19 @@ impl<M: FmuModel> Instance<M> {
                 format!("communicationStepSize {h} differs from the fixed step {}", self.step_size),
             );
         }
-        self.refresh(call)?;
+        // The outputs are not computed here, neither before the step (the step recomputes
+        // them) nor after it: a master sets new inputs before it reads most outputs, so they are
+        // computed once, by the fmi2Get* that needs them (`refresh`), from the final inputs.
         self.backup.clone_from(&self.model);
         let ctx = Context { logger: &self.logger };
-        let r = self
-            .model
-            .do_step(&ctx, self.time, h)
-            .and_then(|o| self.model.update_outputs(&ctx, t + h).map(|_| o));
+        let r = self.model.do_step(&ctx, self.time, h);
         match r {
             Err(e) => {
                 self.model.clone_from(&self.backup);
                 self.model_err(call, FmuError(format!("{} (state at t = {} s kept)", e.0, self.time)))
             }
             Ok(outcome) => {
-                self.dirty = false;
+                self.dirty = true;
                 Ok(match outcome {
                     StepOutcome::Ok => {
                         self.time = t + h;

@@ -119,8 +119,10 @@ pub trait FmuModel: Clone + Send + 'static {
         Err(FmuError::new("model has no settable String variables"))
     }
 
-    /// Recompute outputs after inputs/parameters changed (called before any fmi2Get* that
-    /// follows a fmi2Set*, and after initialisation and each step). Direct feedthrough lives here.
+    /// Recompute outputs after inputs/parameters changed (called after initialisation and by
+    /// the first fmi2Get* that follows a fmi2Set* or a fmi2DoStep: lazily, so a step followed by
+    /// new inputs computes them once). Direct feedthrough lives here. An error is reported by
+    /// that fmi2Get*, the step itself stays done.
     fn update_outputs(&mut self, _ctx: &Context, _time: f64) -> Result<(), FmuError> {
         Ok(())
     }

@@ -17,7 +17,7 @@
 //! accumulates; the two differ by rounding only (the value is used only when it agrees with
 //! the instance time to 1e-9 relative, the machinery's own tolerance). Any other step
 //! re-anchors the grid at the instance time.
-use hydroarm_control::{ControlOutputs, Controller, ControllerParams, Method};
+use hydroarm_control::{ControlOutputs, Controller, ControllerParams, Evaluation, Method};
 use hydroarm_fmi_export::{
     export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome,
     Variable,
@@ -79,6 +79,11 @@ pub struct ControllerFmu {
     dq: Vec7,
     ctrl: Controller,
     out: ControlOutputs,
+    /// The evaluation behind `out`: (controller time, q, dq, evaluation) of the last
+    /// `update_outputs`, valid for `ctrl`'s current internal state (cleared whenever that
+    /// changes). The step from the same (t, q, dq) reuses it instead of evaluating again:
+    /// `Controller::advance` is exactly `evaluate` + `advance_evaluated`.
+    last: Option<(f64, Vec7, Vec7, Evaluation)>,
     clock: Clock,
     /// A parameter changed since `ctrl` was built.
     stale: bool,
@@ -146,6 +151,7 @@ impl ControllerFmu {
     fn rebuild(&mut self) -> Result<(), FmuError> {
         if self.stale {
             self.ctrl = self.build()?;
+            self.last = None;
             self.stale = false;
         }
         Ok(())
@@ -231,6 +237,7 @@ impl FmuModel for ControllerFmu {
             dq: Vec7::zeros(),
             ctrl,
             out,
+            last: None,
             clock: Clock::start(0.0),
             stale: false,
         }
@@ -297,10 +304,12 @@ impl FmuModel for ControllerFmu {
     fn update_outputs(&mut self, _ctx: &Context, time: f64) -> Result<(), FmuError> {
         self.rebuild()?;
         let t = self.clock.at(time);
-        self.out = self
+        let ev = self
             .ctrl
-            .outputs(t, &self.q, &self.dq)
+            .evaluate(t, &self.q, &self.dq)
             .map_err(|e| model_err(&format!("controller outputs at t = {t} s"), e))?;
+        self.out = ev.out;
+        self.last = Some((t, self.q, self.dq, ev));
         Ok(())
     }
 
@@ -329,9 +338,20 @@ impl FmuModel for ControllerFmu {
     fn do_step(&mut self, _ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError> {
         self.rebuild()?;
         let t = self.clock.at(time);
-        self.ctrl
-            .advance(t, step, &self.q, &self.dq)
-            .map_err(|e| model_err(&format!("controller step from t = {t} s (h = {step} s)"), e))?;
+        let bits = |v: &Vec7| v.map(f64::to_bits);
+        let r = match self.last.take() {
+            // Same time and inputs, bit for bit, and no state change since: the evaluation
+            // `advance` would compute is this one.
+            Some((t0, q0, dq0, ev))
+                if t0.to_bits() == t.to_bits()
+                    && bits(&q0) == bits(&self.q)
+                    && bits(&dq0) == bits(&self.dq) =>
+            {
+                self.ctrl.advance_evaluated(&ev, step, &self.q, &self.dq)
+            }
+            _ => self.ctrl.advance(t, step, &self.q, &self.dq),
+        };
+        r.map_err(|e| model_err(&format!("controller step from t = {t} s (h = {step} s)"), e))?;
         self.clock.stepped(t, step);
         Ok(StepOutcome::Ok)
     }
@@ -371,6 +391,7 @@ impl FmuModel for ControllerFmu {
         let stale = r.bool()?;
         // The controller follows from the parameters; its internal state is restored exactly.
         self.ctrl = self.build()?;
+        self.last = None;
         self.ctrl
             .set_state_vector(&state)
             .map_err(|e| model_err("controller state", e))?;

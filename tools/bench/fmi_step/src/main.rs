@@ -335,6 +335,7 @@ fn coupled(plant: &Fmu, ctrl: &Fmu, method_code: Option<i32>, timed: bool, max_s
 /// of one 1-variable set + get round trip, over `n` calls.
 fn overhead(osc: &Fmu, n: usize) -> (f64, f64) {
     let o = osc.instantiate(1e9);
+    o.set_int(osc.vr("substeps"), 1); // the least work a step can do: one explicit sub-step
     o.exit_init();
     let f = [osc.vr("F")];
     let x = [osc.vr("x")];
