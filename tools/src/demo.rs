@@ -46,7 +46,7 @@ fn planned_ec(m: &Model, traj: &Trajectory) -> PaperMetrics {
     metrics
 }
 
-fn find<'a>(rs: &'a [RunResult], m: Method, s: Scenario) -> anyhow::Result<&'a RunResult> {
+fn find(rs: &[RunResult], m: Method, s: Scenario) -> anyhow::Result<&RunResult> {
     rs.iter()
         .find(|r| r.method == m && r.scenario == s && (r.h - 1e-3).abs() < 1e-15)
         .with_context(|| format!("no run {} / {}", m.name(), s.name()))

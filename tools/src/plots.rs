@@ -153,7 +153,8 @@ pub fn trajectory(traj: &Trajectory, path: &Path) -> anyhow::Result<()> {
             (t, traj.sample(t))
         })
         .collect();
-    let quantities: [(&str, &str, fn(&hydroarm_model::trajectory::Sample) -> &Vec7); 4] = [
+    type Pick = fn(&hydroarm_model::trajectory::Sample) -> &Vec7;
+    let quantities: [(&str, &str, Pick); 4] = [
         ("position", "q (rad)", |s| &s.q),
         ("velocity", "dq (rad/s)", |s| &s.dq),
         ("acceleration", "ddq (rad/s^2)", |s| &s.ddq),

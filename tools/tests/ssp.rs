@@ -33,11 +33,14 @@ fn model_description(fmu: &[u8]) -> Fmi2ModelDescription {
     Fmi2ModelDescription::from_str(&xml).expect("fmi-schema parses it")
 }
 
+/// connector name -> (kind, type element)
+type Connectors = BTreeMap<String, (String, String)>;
+
 #[derive(Debug, Default)]
 struct Ssd {
     root_version: Option<String>,
     /// component name -> (source, connectors name -> (kind, type element))
-    components: BTreeMap<String, (String, BTreeMap<String, (String, String)>)>,
+    components: BTreeMap<String, (String, Connectors)>,
     connections: Vec<[String; 4]>,
 }
 
