@@ -14,6 +14,7 @@ use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Context, FmuError
 use hydroarm_model::cylinders::CylinderState;
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
 use hydroarm_model::{integrator, kinematics, params, Model, ModelError, Vec7, N};
+use std::cell::Cell;
 
 pub mod variables;
 pub use variables::{vr, NCYL};
@@ -41,7 +42,11 @@ pub struct Plant {
     dq0: Vec7,
     inputs: PlantInputs,
     state: PlantState,
-    out: Outputs,
+    /// The outputs at `state` and `inputs`: `tau_f` is computed by `update_outputs`, the rest
+    /// (forward dynamics, cylinders, pose, energy) only when first read (`complete` false until
+    /// then), because a master typically reads q, dq and tau_f after each step and nothing else.
+    out: Cell<Outputs>,
+    complete: Cell<bool>,
     /// Joints beyond a stop at the last sub-step (a warning is logged on entry).
     in_stop: [bool; N],
     initialized: bool,
@@ -95,6 +100,30 @@ fn model_err(what: &str, e: ModelError) -> FmuError {
 }
 
 impl Plant {
+    /// All outputs at the current state and inputs (computed now if not yet).
+    fn outputs(&self) -> Result<Outputs, FmuError> {
+        if self.complete.get() {
+            return Ok(self.out.get());
+        }
+        let (m, c, s) = (&self.model, &self.cfg, &self.state);
+        let o = plant::outputs(m, c, s, &self.inputs).map_err(|e| model_err("plant outputs", e))?;
+        let pose = kinematics::tool_pose(m, &s.q);
+        let [roll, pitch, yaw] = kinematics::rpy(&pose);
+        let t = pose.translation.vector;
+        let qr = pose.rotation.quaternion();
+        let out = Outputs {
+            ddq: o.ddq,
+            tau_f: o.torques.friction,
+            cyl: o.cylinders,
+            ee: [t.x, t.y, t.z, roll, pitch, yaw, qr.w, qr.i, qr.j, qr.k],
+            energy: plant::energy(m, c, s),
+            stop_active: o.beyond_stops.map(|b| b && c.end_stops_on),
+        };
+        self.out.set(out);
+        self.complete.set(true);
+        Ok(out)
+    }
+
     /// The rigid-body model as the FMU uses it (links include payload and mass scale).
     pub fn model(&self) -> &Model {
         &self.model
@@ -191,7 +220,8 @@ impl FmuModel for Plant {
             dq0: Vec7::zeros(),
             inputs: PlantInputs::default(),
             state: PlantState::at_rest(q0),
-            out: Outputs::default(),
+            out: Cell::new(Outputs::default()),
+            complete: Cell::new(false),
             in_stop: [false; N],
             initialized: false,
             stale: true,
@@ -202,11 +232,15 @@ impl FmuModel for Plant {
         if let Some(x) = stored_real!(self, r) {
             return Ok(*x);
         }
-        let o = &self.out;
         let (s, k) = (&self.state, (r % 10) as usize);
+        match r - r % 10 {
+            vr::Q if k < N => return Ok(s.q[k]),
+            vr::DQ if k < N => return Ok(s.dq[k]),
+            vr::TAU_F if k < N => return Ok(self.out.get().tau_f[k]),
+            _ => {}
+        }
+        let o = &self.outputs()?;
         Ok(match r - r % 10 {
-            vr::Q if k < N => s.q[k],
-            vr::DQ if k < N => s.dq[k],
             vr::DDQ if k < N => o.ddq[k],
             vr::TAU_F if k < N => o.tau_f[k],
             vr::CYL_L if k < NCYL => o.cyl[k].length,
@@ -231,7 +265,7 @@ impl FmuModel for Plant {
             vr::FRICTION_ON => Ok(self.cfg.friction_on),
             vr::END_STOPS_ON => Ok(self.cfg.end_stops_on),
             _ => match at(r, vr::STOP_ACTIVE, N) {
-                Some(i) => Ok(self.out.stop_active[i]),
+                Some(i) => Ok(self.outputs()?.stop_active[i]),
                 None => Err(FmuError::new(format!("no Boolean vr {r}"))),
             },
         }
@@ -254,20 +288,9 @@ impl FmuModel for Plant {
                 dq: self.dq0,
             };
         }
-        let (m, c, s) = (&self.model, &self.cfg, &self.state);
-        let o = plant::outputs(m, c, s, &self.inputs).map_err(|e| model_err("plant outputs", e))?;
-        let pose = kinematics::tool_pose(m, &s.q);
-        let [roll, pitch, yaw] = kinematics::rpy(&pose);
-        let t = pose.translation.vector;
-        let qr = pose.rotation.quaternion();
-        self.out = Outputs {
-            ddq: o.ddq,
-            tau_f: o.torques.friction,
-            cyl: o.cylinders,
-            ee: [t.x, t.y, t.z, roll, pitch, yaw, qr.w, qr.i, qr.j, qr.k],
-            energy: plant::energy(m, c, s),
-            stop_active: o.beyond_stops.map(|b| b && c.end_stops_on),
-        };
+        let tau_f = plant::friction_torque(&self.model, &self.cfg, &self.state.dq);
+        self.out.set(Outputs { tau_f, ..self.out.get() });
+        self.complete.set(false);
         Ok(())
     }
 
@@ -325,7 +348,8 @@ impl FmuModel for Plant {
         w.bool(self.cfg.end_stops_on);
         w.f64s(self.state.q.as_slice());
         w.f64s(self.state.dq.as_slice());
-        let o = &self.out;
+        // A state whose outputs cannot be computed keeps the last ones (the get would fail).
+        let o = &self.outputs().unwrap_or(self.out.get());
         w.f64s(o.ddq.as_slice());
         w.f64s(o.tau_f.as_slice());
         for c in &o.cyl {
@@ -356,9 +380,10 @@ impl FmuModel for Plant {
             q: read7(r)?,
             dq: read7(r)?,
         };
-        self.out.ddq = read7(r)?;
-        self.out.tau_f = read7(r)?;
-        for c in self.out.cyl.iter_mut() {
+        let mut out = Outputs::default();
+        out.ddq = read7(r)?;
+        out.tau_f = read7(r)?;
+        for c in out.cyl.iter_mut() {
             let mut a = [0.0; 3];
             r.f64s(&mut a)?;
             *c = CylinderState {
@@ -367,12 +392,14 @@ impl FmuModel for Plant {
                 arm: a[2],
             };
         }
-        r.f64s(&mut self.out.ee)?;
-        self.out.energy = r.f64()?;
+        r.f64s(&mut out.ee)?;
+        out.energy = r.f64()?;
         for i in 0..N {
-            self.out.stop_active[i] = r.bool()?;
+            out.stop_active[i] = r.bool()?;
             self.in_stop[i] = r.bool()?;
         }
+        self.out.set(out);
+        self.complete.set(true);
         self.initialized = r.bool()?;
         self.stale = true;
         self.rebuild()

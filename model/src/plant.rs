@@ -184,8 +184,12 @@ pub fn torques(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &Pl
 
 /// Joint acceleration ddq (rad/s^2) at `state` with `inputs` (forward dynamics of the net torque).
 pub fn acceleration(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &PlantInputs) -> Result<Vec7, ModelError> {
-    let tau = torques(model, cfg, state, inputs).total();
-    let a = dynamics::forward_dynamics(model, &state.q, &state.dq, &tau)?;
+    acceleration_under(model, state, &torques(model, cfg, state, inputs))
+}
+
+/// Forward dynamics of the net torque of `t` (the torques at `state`).
+fn acceleration_under(model: &Model, state: &PlantState, t: &PlantTorques) -> Result<Vec7, ModelError> {
+    let a = dynamics::forward_dynamics(model, &state.q, &state.dq, &t.total())?;
     if a.iter().all(|x| x.is_finite()) {
         Ok(a)
     } else {
@@ -215,9 +219,10 @@ pub struct PlantOutputs {
 
 /// The outputs at `state` with `inputs`.
 pub fn outputs(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &PlantInputs) -> Result<PlantOutputs, ModelError> {
+    let t = torques(model, cfg, state, inputs);
     Ok(PlantOutputs {
-        ddq: acceleration(model, cfg, state, inputs)?,
-        torques: torques(model, cfg, state, inputs),
+        ddq: acceleration_under(model, state, &t)?,
+        torques: t,
         cylinders: cylinders::states(model, &state.q, &state.dq),
         beyond_stops: joints_beyond_stops(model, &state.q),
     })
@@ -225,7 +230,10 @@ pub fn outputs(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &Pl
 
 /// Total mechanical energy (J): kinetic + gravitational + end-stop springs (if on).
 pub fn energy(model: &Model, cfg: &PlantConfig, state: &PlantState) -> f64 {
-    let mut e = dynamics::kinetic_energy(model, &state.q, &state.dq) + dynamics::potential_energy(model, &state.q);
+    // Both terms from one set of placements (as dynamics::kinetic_energy + potential_energy).
+    let p = dynamics::placement::Placements::new(model, &state.q);
+    let v = dynamics::coriolis::Velocities::new(&p, &state.dq);
+    let mut e = dynamics::energy::kinetic(model, &p, &v) + dynamics::energy::potential(model, &p);
     if cfg.end_stops_on {
         for i in 0..N {
             let over = (state.q[i] - model.limits.q_max[i]).max(0.0) + (model.limits.q_min[i] - state.q[i]).max(0.0);
