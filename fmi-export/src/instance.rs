@@ -242,8 +242,10 @@ impl<M: FmuModel> Instance<M> {
         check: impl Fn(&Variable, T) -> Result<(), String>,
         write: impl Fn(&mut M, u32, T) -> Result<(), FmuError>,
     ) -> Res {
+        let mut only_inputs = true;
         for (&vr, &x) in vrs.iter().zip(vals) {
             let v = self.lookup(call, vr, ty)?;
+            only_inputs &= v.causality == Causality::Input;
             if !v.settable_in(self.state) {
                 return self.err(
                     call,
@@ -260,10 +262,16 @@ impl<M: FmuModel> Instance<M> {
                 return self.err(call, format!("{} (vr {vr}): {m}", v.name));
             }
         }
-        self.backup.clone_from(&self.model);
+        // Inputs are written without a rollback copy (their writes cannot fail, see
+        // FmuModel::set_real); parameters with one, so that a failed write changes nothing.
+        if !only_inputs {
+            self.backup.clone_from(&self.model);
+        }
         for (&vr, &x) in vrs.iter().zip(vals) {
             if let Err(e) = write(&mut self.model, vr, x) {
-                self.model.clone_from(&self.backup);
+                if !only_inputs {
+                    self.model.clone_from(&self.backup);
+                }
                 return self.model_err(call, e);
             }
         }
@@ -437,12 +445,16 @@ impl<M: FmuModel> Instance<M> {
         // The outputs are not computed here, neither before the step (the step recomputes
         // them) nor after it: a master sets new inputs before it reads most outputs, so they are
         // computed once, by the fmi2Get* that needs them (`refresh`), from the final inputs.
-        self.backup.clone_from(&self.model);
+        if !M::ATOMIC_STEP {
+            self.backup.clone_from(&self.model);
+        }
         let ctx = Context { logger: &self.logger };
         let r = self.model.do_step(&ctx, self.time, h);
         match r {
             Err(e) => {
-                self.model.clone_from(&self.backup);
+                if !M::ATOMIC_STEP {
+                    self.model.clone_from(&self.backup);
+                }
                 self.model_err(call, FmuError(format!("{} (state at t = {} s kept)", e.0, self.time)))
             }
             Ok(outcome) => {

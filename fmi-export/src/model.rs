@@ -87,6 +87,11 @@ pub struct ModelInfo {
 ///
 /// `Clone` is the FMU state (fmi2GetFMUstate) and the rollback of a failed call.
 pub trait FmuModel: Clone + Send + 'static {
+    /// True if `do_step` leaves the model exactly as it was when it returns `Err` (it works on
+    /// copies and commits at the end): the machinery then skips its rollback copy of the whole
+    /// model before every step.
+    const ATOMIC_STEP: bool = false;
+
     fn info() -> ModelInfo;
     /// The variable table (value references unique; vr of `time` included).
     fn variables() -> Vec<Variable>;
@@ -96,6 +101,8 @@ pub trait FmuModel: Clone + Send + 'static {
     fn get_real(&self, _vr: u32) -> Result<f64, FmuError> {
         Err(FmuError::new("model has no Real variables"))
     }
+    /// Writing an input (causality input) that passed the machinery's checks must not fail:
+    /// inputs are written without a rollback copy of the model (they change every step).
     fn set_real(&mut self, _vr: u32, _value: f64) -> Result<(), FmuError> {
         Err(FmuError::new("model has no settable Real variables"))
     }

@@ -197,6 +197,10 @@ impl ControllerFmu {
 }
 
 impl FmuModel for ControllerFmu {
+    /// `Controller::advance` leaves the state unchanged on error; a rebuild before it only
+    /// anticipates the one the next call would do, and `last` is a cache.
+    const ATOMIC_STEP: bool = true;
+
     fn info() -> ModelInfo {
         ModelInfo {
             model_identifier: "hydroarm_controller",

@@ -191,6 +191,9 @@ impl Plant {
 }
 
 impl FmuModel for Plant {
+    /// `do_step` integrates a copy of the state and restores `in_stop` on error.
+    const ATOMIC_STEP: bool = true;
+
     fn info() -> ModelInfo {
         ModelInfo {
             model_identifier: "hydroarm_plant",
@@ -327,8 +330,10 @@ impl FmuModel for Plant {
         let dt = step / n as f64;
         let mut s = self.state;
         let mut warned = false;
+        let in_stop = self.in_stop;
         for j in 0..n {
             plant::advance(&self.model, &self.cfg, &mut s, &self.inputs, dt).map_err(|e| {
+                self.in_stop = in_stop;
                 model_err(
                     &format!("plant step from t = {time} s (h = {step} s), sub-step {} of {n}", j + 1),
                     e,
