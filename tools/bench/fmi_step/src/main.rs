@@ -272,11 +272,11 @@ struct Split {
 /// The coupled paper run (nominal, afsmc, h = 1 ms) through the C ABI; `timed` wraps every call
 /// in Instant::now(). Returns the loop wall time, the split, and the final |e| max (a check
 /// that the run tracked: the paper scenario stays within millirad).
-fn coupled(plant: &Fmu, ctrl: &Fmu, method_code: Option<i32>, timed: bool, max_steps: usize) -> (Duration, Split, f64) {
+fn coupled(plant: &Fmu, ctrl: &Fmu, h_max: Option<f64>, timed: bool, max_steps: usize) -> (Duration, Split, f64) {
     let p = plant.instantiate(T_STOP);
     let c = ctrl.instantiate(T_STOP);
-    if let Some(m) = method_code {
-        c.set_int(ctrl.vr("method"), m);
+    if let Some(x) = h_max {
+        p.set(&[plant.vr("h_max")], &[x]);
     }
     p.exit_init();
     c.exit_init();
@@ -361,15 +361,17 @@ fn main() {
     let mut jsonl: Option<PathBuf> = None;
     let mut repeats = 5usize;
     let mut profile: Option<usize> = None;
+    let mut h_max: Option<f64> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--dist" => dist = args.next().expect("--dist DIR").into(),
             "--jsonl" => jsonl = Some(args.next().expect("--jsonl FILE").into()),
             "--repeats" => repeats = args.next().expect("--repeats N").parse().expect("--repeats N"),
+            "--h-max" => h_max = Some(args.next().expect("--h-max S").parse().expect("--h-max S")),
             "--profile" => profile = Some(args.next().expect("--profile STEPS").parse().expect("--profile STEPS")),
             "-h" | "--help" => {
-                println!("fmi_step [--dist DIR (dist)] [--repeats N (5)] [--jsonl FILE]");
+                println!("fmi_step [--dist DIR (dist)] [--repeats N (5)] [--h-max S (plant default)] [--jsonl FILE]");
                 println!("fmi_step --profile STEPS   (for valgrind: one untimed coupled run of STEPS steps, STEPS oscillator doSteps)");
                 return;
             }
@@ -383,7 +385,7 @@ fn main() {
     let osc = load("hydroarm_oscillator");
 
     if let Some(n) = profile {
-        let (_, sp, _) = coupled(&plant, &ctrl, None, false, n);
+        let (_, sp, _) = coupled(&plant, &ctrl, h_max, false, n);
         let o = overhead(&osc, n);
         println!("profile run: {} coupled steps, {n} oscillator steps ({o:?})", sp.steps);
         let _ = std::fs::remove_dir_all(&work);
@@ -392,13 +394,13 @@ fn main() {
     let mut best_wall = Duration::MAX;
     let mut e_max = 0.0;
     for _ in 0..repeats {
-        let (w, _, e) = coupled(&plant, &ctrl, None, false, usize::MAX);
+        let (w, _, e) = coupled(&plant, &ctrl, h_max, false, usize::MAX);
         best_wall = best_wall.min(w);
         e_max = e;
     }
     let mut best: Option<Split> = None;
     for _ in 0..repeats {
-        let (_, s, _) = coupled(&plant, &ctrl, None, true, usize::MAX);
+        let (_, s, _) = coupled(&plant, &ctrl, h_max, true, usize::MAX);
         let total = |s: &Split| s.plant_step + s.ctrl_step + s.plant_get + s.plant_set + s.ctrl_get + s.ctrl_set;
         if best.is_none_or(|b| total(&s) < total(&b)) {
             best = Some(s);
@@ -419,7 +421,8 @@ fn main() {
     let rtf = T_STOP / wall;
     let get_set = ns(sp.plant_get) + ns(sp.plant_set) + ns(sp.ctrl_get) + ns(sp.ctrl_set);
     println!(
-        "paper scenario (nominal, afsmc), {T_STOP} s at h = {H} s, {} steps, best of {repeats}:",
+        "paper scenario (nominal, afsmc), {T_STOP} s at h = {H} s, plant h_max {}, {} steps, best of {repeats}:",
+        h_max.map_or("default (0.5 ms)".to_string(), |x| format!("{x} s")),
         sp.steps
     );
     println!(
@@ -444,7 +447,8 @@ fn main() {
     );
 
     if let Some(path) = jsonl {
-        let scen = format!("paper {T_STOP} s, {} ms step, nominal, afsmc", H * 1e3);
+        let hm = h_max.map_or("plant default h_max".to_string(), |x| format!("h_max {x} s"));
+        let scen = format!("paper {T_STOP} s, {} ms step, nominal, afsmc, {hm}", H * 1e3);
         let lines = [
             serde_json::json!({"what": "rust_master_loop", "master": "fmi_step (libloading, C ABI)", "scenario": scen,
                 "wall_s": wall, "rtf": rtf, "ns_per_step": wall * 1e9 / steps, "steps": sp.steps, "repeats": repeats}),
