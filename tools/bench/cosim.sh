@@ -85,3 +85,4 @@ if [ "$CALLGRIND" = 1 ]; then
     --jsonl "$OUT"
 fi
 echo "results: $OUT"
+python3 "$HERE/cosim_report.py" "$OUT" | tee "$BUILD/cosim.md"
