@@ -248,9 +248,8 @@ impl FmuModel for ControllerFmu {
     }
 
     fn get_real(&self, r: u32) -> Result<f64, FmuError> {
-        if let Some(x) = stored_real!(self, r) {
-            return Ok(*x);
-        }
+        // Outputs first (the blocks 100 ..= 206 are disjoint from the stored variables'): a
+        // master reads dozens of them per step, the gain table lookup is a linear search.
         let o = &self.out;
         let k = (r % 10) as usize;
         let v7 = |v: &Vec7| (k < N).then(|| v[k]);
@@ -268,7 +267,13 @@ impl FmuModel for ControllerFmu {
             vr::F_RL => v7(&o.f_rl),
             _ => None,
         };
-        x.ok_or_else(|| FmuError::new(format!("no Real vr {r}")))
+        if let Some(x) = x {
+            return Ok(x);
+        }
+        if let Some(x) = stored_real!(self, r) {
+            return Ok(*x);
+        }
+        Err(FmuError::new(format!("no Real vr {r}")))
     }
 
     fn set_real(&mut self, r: u32, value: f64) -> Result<(), FmuError> {
