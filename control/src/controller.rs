@@ -67,6 +67,8 @@ pub struct Evaluation {
     sl: SlidingState,
     /// Nominal acceleration D^-1 (tau - H dq - G) with the saturated tau (rad/s^2).
     a_nom: Vec7,
+    /// Fuzzy memberships of dq (afsmc only, else zero): the output and the adaptation share them.
+    xi: FuzzyWeights,
 }
 
 /// The controller of Sec. 5 and its comparison methods.
@@ -169,11 +171,13 @@ impl Controller {
         let mut f_fuzzy = Vec7::zeros();
         let mut f_rl = Vec7::zeros();
         let mut s_out = sl.s;
+        let mut xi: FuzzyWeights = [[0.0; NSETS]; N];
         let tau_unsat = match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
                 f_obs = observer::estimate(&d, &self.obs); // Eq. 36
                 if p.method == Method::Afsmc {
-                    f_fuzzy = fuzzy::output(&self.sets, &self.eta, dq); // Eq. 37
+                    xi = fuzzy::bases(&self.sets, dq);
+                    f_fuzzy = fuzzy::output_from(&self.eta, &xi); // Eq. 37
                 }
                 for i in 0..N {
                     f_rl[i] = if p.method == Method::SmcExp {
@@ -243,6 +247,7 @@ impl Controller {
             },
             sl,
             a_nom,
+            xi,
         })
     }
 
@@ -288,7 +293,8 @@ impl Controller {
                     h,
                 );
                 if p.method == Method::Afsmc {
-                    let rate = fuzzy::weight_rate(&self.sets, &p.fuzzy_rho, &ev.sl.s, dq); // Eq. 37
+                    // The memberships of dq of the evaluation: advance's dq is evaluate's.
+                    let rate = fuzzy::weight_rate_from(&ev.xi, &p.fuzzy_rho, &ev.sl.s); // Eq. 37
                     for i in 0..N {
                         // Anti-windup: no adaptation while the joint's torque is saturated
                         // (the fuzzy term cannot act there, it would only wind up).

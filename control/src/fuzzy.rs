@@ -60,19 +60,32 @@ pub type FuzzyWeights = [[f64; NSETS]; N];
 /// Fuzzy output per joint `F_fuzzy_i = eta_i^T xi(dq_i)` (N m). Eq. 37
 #[inline]
 pub fn output(sets: &[FuzzySets; N], eta: &FuzzyWeights, dq: &Vec7) -> Vec7 {
-    Vec7::from_fn(|i, _| {
-        let xi = basis(&sets[i], dq[i]);
-        (0..NSETS).map(|l| eta[i][l] * xi[l]).sum()
-    })
+    output_from(eta, &bases(sets, dq))
+}
+
+/// The normalised memberships `xi_i(dq_i)` of every joint ([`basis`]): [`output`] and
+/// [`weight_rate`] at the same dq share them ([`output_from`], [`weight_rate_from`]).
+#[inline]
+pub fn bases(sets: &[FuzzySets; N], dq: &Vec7) -> FuzzyWeights {
+    core::array::from_fn(|i| basis(&sets[i], dq[i]))
+}
+
+/// [`output`] from the memberships `xi = bases(sets, dq)`. Eq. 37
+#[inline]
+pub fn output_from(eta: &FuzzyWeights, xi: &FuzzyWeights) -> Vec7 {
+    Vec7::from_fn(|i, _| (0..NSETS).map(|l| eta[i][l] * xi[i][l]).sum())
 }
 
 /// Weight rate `d eta_i / dt = -(1/rho_i) s_i xi(dq_i)` (N m/s). Eq. 37
 #[inline]
 pub fn weight_rate(sets: &[FuzzySets; N], rho: &Vec7, s: &Vec7, dq: &Vec7) -> FuzzyWeights {
-    core::array::from_fn(|i| {
-        let xi = basis(&sets[i], dq[i]);
-        core::array::from_fn(|l| -s[i] * xi[l] / rho[i])
-    })
+    weight_rate_from(&bases(sets, dq), rho, s)
+}
+
+/// [`weight_rate`] from the memberships `xi = bases(sets, dq)`. Eq. 37
+#[inline]
+pub fn weight_rate_from(xi: &FuzzyWeights, rho: &Vec7, s: &Vec7) -> FuzzyWeights {
+    core::array::from_fn(|i| core::array::from_fn(|l| -s[i] * xi[i][l] / rho[i]))
 }
 
 #[cfg(test)]
