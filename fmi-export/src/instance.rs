@@ -76,6 +76,9 @@ pub struct Instance<M: FmuModel> {
     backup: M,
     vars: Vec<Variable>,
     index: VrIndex,
+    /// Per variable (same order as `vars`): its base type and whether it is the independent
+    /// variable, the two facts every fmi2Get*/fmi2Set* checks per value.
+    facts: Vec<(BaseType, bool)>,
     pub(crate) state: MachineState,
     time: f64,
     start_time: f64,
@@ -106,6 +109,10 @@ impl<M: FmuModel> Instance<M> {
     pub fn new(logger: Logger, guid: String) -> Self {
         let vars = M::variables();
         let index = VrIndex::new(&vars);
+        let facts = vars
+            .iter()
+            .map(|v| (v.kind.base_type(), v.causality == Causality::Independent))
+            .collect();
         let info = M::info();
         let model = M::new();
         Instance {
@@ -114,6 +121,7 @@ impl<M: FmuModel> Instance<M> {
             model,
             vars,
             index,
+            facts,
             state: MachineState::Instantiated,
             time: info.start_time,
             start_time: info.start_time,
@@ -146,7 +154,17 @@ impl<M: FmuModel> Instance<M> {
         self.err(call, e.0)
     }
 
+    /// Index of the variable `vr` if it is of type `ty` (the fast path of `lookup`).
+    #[inline]
+    fn index_of(&self, vr: u32, ty: BaseType) -> Option<usize> {
+        let i = self.index.get(vr)?;
+        (self.facts[i].0 == ty).then_some(i)
+    }
+
     fn lookup(&self, call: Call, vr: u32, ty: BaseType) -> Res<&Variable> {
+        if let Some(i) = self.index_of(vr, ty) {
+            return Ok(&self.vars[i]);
+        }
         let Some(i) = self.index.get(vr) else {
             return self.err(call, format!("unknown value reference {vr}"));
         };
@@ -190,12 +208,14 @@ impl<M: FmuModel> Instance<M> {
         time: impl Fn(f64) -> T,
     ) -> Res {
         for &vr in vrs {
-            self.lookup(call, vr, ty)?;
+            if self.index_of(vr, ty).is_none() {
+                self.lookup(call, vr, ty)?;
+            }
         }
         self.refresh(call)?;
         for (k, &vr) in vrs.iter().enumerate() {
-            // Every vr was checked by `lookup` above.
-            let independent = self.index.get(vr).is_some_and(|i| self.vars[i].causality == Causality::Independent);
+            // Every vr was checked above.
+            let independent = self.index.get(vr).is_some_and(|i| self.facts[i].1);
             out[k] = if independent {
                 time(self.time)
             } else {
