@@ -47,6 +47,8 @@ pub struct Plant {
     /// then), because a master typically reads q, dq and tau_f after each step and nothing else.
     out: Cell<Outputs>,
     complete: Cell<bool>,
+    /// `out.tau_f`, readable without copying the whole `out` out of its cell per value.
+    tau_f: Vec7,
     /// Joints beyond a stop at the last sub-step (a warning is logged on entry).
     in_stop: [bool; N],
     initialized: bool,
@@ -225,6 +227,7 @@ impl FmuModel for Plant {
             state: PlantState::at_rest(q0),
             out: Cell::new(Outputs::default()),
             complete: Cell::new(false),
+            tau_f: Vec7::zeros(),
             in_stop: [false; N],
             initialized: false,
             stale: true,
@@ -239,7 +242,7 @@ impl FmuModel for Plant {
         match r - r % 10 {
             vr::Q if k < N => return Ok(s.q[k]),
             vr::DQ if k < N => return Ok(s.dq[k]),
-            vr::TAU_F if k < N => return Ok(self.out.get().tau_f[k]),
+            vr::TAU_F if k < N => return Ok(self.tau_f[k]),
             _ => {}
         }
         let o = &self.outputs()?;
@@ -293,6 +296,7 @@ impl FmuModel for Plant {
         }
         let tau_f = plant::friction_torque(&self.model, &self.cfg, &self.state.dq);
         self.out.set(Outputs { tau_f, ..self.out.get() });
+        self.tau_f = tau_f;
         self.complete.set(false);
         Ok(())
     }
@@ -403,6 +407,7 @@ impl FmuModel for Plant {
             out.stop_active[i] = r.bool()?;
             self.in_stop[i] = r.bool()?;
         }
+        self.tau_f = out.tau_f;
         self.out.set(out);
         self.complete.set(true);
         self.initialized = r.bool()?;
