@@ -348,18 +348,19 @@ impl FmuModel for ControllerFmu {
         self.rebuild()?;
         let t = self.clock.at(time);
         let bits = |v: &Vec7| v.map(f64::to_bits);
-        let r = match self.last.take() {
+        let r = match &self.last {
             // Same time and inputs, bit for bit, and no state change since: the evaluation
             // `advance` would compute is this one.
             Some((t0, q0, dq0, ev))
                 if t0.to_bits() == t.to_bits()
-                    && bits(&q0) == bits(&self.q)
-                    && bits(&dq0) == bits(&self.dq) =>
+                    && bits(q0) == bits(&self.q)
+                    && bits(dq0) == bits(&self.dq) =>
             {
-                self.ctrl.advance_evaluated(&ev, step, &self.q, &self.dq)
+                self.ctrl.advance_evaluated(ev, step, &self.q, &self.dq)
             }
             _ => self.ctrl.advance(t, step, &self.q, &self.dq),
         };
+        self.last = None;
         r.map_err(|e| model_err(&format!("controller step from t = {t} s (h = {step} s)"), e))?;
         self.clock.stepped(t, step);
         Ok(StepOutcome::Ok)
