@@ -160,10 +160,11 @@ def main():
             md.append(f"| {r['quantity']} | {fmt_ns(r['ours_ir'])} | {fmt_ns(r['pinocchio_ir']['header-only'])} | "
                       f"{fmt_ns(r['pinocchio_ir']['wheel-lib'])} | {ratio} |")
     md.append("")
-    # ---- co-simulation (issue 8, phase 2): HOOK, filled once the FMUs exist --------------------
-    md.append("Co-simulation (Rust master vs fmpy master, real-time factor, fmi2DoStep cost): "
-              + ("; ".join(json.dumps(c) for c in cosim) if cosim else "not measured yet (hook in run.sh)."))
-    # ---- end of co-simulation hook ----------------------------------------------------------------
+    # ---- co-simulation (issue 8, phase 2): the table of cosim_report.py --------------------------
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import cosim_report  # noqa: E402  (tools/bench/cosim_report.py)
+    md.append(cosim_report.table(cosim))
+    # ---- end of co-simulation section ---------------------------------------------------------------
 
     text = "\n".join(md)
     print(text)

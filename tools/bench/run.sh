@@ -147,16 +147,17 @@ for line in sys.stdin:
   fi
 fi
 
-# ---- co-simulation timings (issue 8, phase 2) -- HOOK, not implemented yet --------------------
-# When the FMUs exist, measure here and append JSON lines to "$BUILD/cosim.jsonl":
-#   {"what": "rust_master", "scenario": "paper 13.87 s, 1 ms step", "wall_s": ..., "rtf": ...}
-#       `hydroarm simulate` (Rust master through the FMI C ABI), real-time factor = 13.87 / wall_s
-#   {"what": "fmpy_master", ..., "wall_s": ..., "rtf": ..., "fmu_share": ...}
-#       fmpy as master (tests/.venv), with the split fmpy overhead / time inside our FMUs
-#   {"what": "dostep", "fmu": "plant"|"controller", "ns_per_call": ...}
-#       one fmi2DoStep of each FMU, and of a zero-work doStep (FMI call overhead alone)
-: > "$BUILD/cosim.jsonl"
-# ---- end of co-simulation hook -----------------------------------------------------------------
+# ---- co-simulation timings (issue 8, phase 2): tools/bench/cosim.sh ----------------------------
+# fmi_step (Rust master loop through the dlopen'ed FMUs: RTF, each FMI call, zero-work doStep),
+# `hydroarm simulate --method afsmc`, the fmpy master and its split; with --callgrind also the
+# instructions per communication step. Writes "$BUILD/cosim.jsonl" (report.py prints it).
+if [ "$OURS" = 1 ]; then
+  COSIM_ARGS=(); [ "$CALLGRIND" = 1 ] && COSIM_ARGS=(--callgrind)
+  "$HERE/cosim.sh" "${COSIM_ARGS[@]}" || echo "co-simulation timings failed (see above); the table goes on without them" >&2
+else
+  : > "$BUILD/cosim.jsonl"
+fi
+# ---- end of co-simulation timings ---------------------------------------------------------------
 
 # ---- (d) the table ----------------------------------------------------------------------------
 MACHINE="$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores"
