@@ -235,15 +235,17 @@ impl FmuModel for Plant {
     }
 
     fn get_real(&self, r: u32) -> Result<f64, FmuError> {
-        if let Some(x) = stored_real!(self, r) {
-            return Ok(*x);
-        }
+        // q, dq, tau_f first (what a master reads every step; their blocks are disjoint from
+        // the stored variables', whose table is a chain of guarded arms).
         let (s, k) = (&self.state, (r % 10) as usize);
         match r - r % 10 {
             vr::Q if k < N => return Ok(s.q[k]),
             vr::DQ if k < N => return Ok(s.dq[k]),
             vr::TAU_F if k < N => return Ok(self.tau_f[k]),
             _ => {}
+        }
+        if let Some(x) = stored_real!(self, r) {
+            return Ok(*x);
         }
         let o = &self.outputs()?;
         Ok(match r - r % 10 {
