@@ -22,4 +22,4 @@ pub mod variable;
 pub use bytes::{ByteReader, ByteWriter};
 pub use logging::Category;
 pub use model::{Context, EnumType, FmuError, FmuModel, ModelInfo, StepOutcome};
-pub use variable::{real_array, Causality, Initial, Variability, Variable};
+pub use variable::{joint_reals, real_array, Causality, Initial, Variability, Variable};

@@ -415,3 +415,15 @@ pub fn real_array(vr0: u32, base: &str, n: usize, description: &str, f: impl Fn(
         })
         .collect()
 }
+
+/// `n` Reals `name[1]..name[n]` with consecutive value references from `vr0`, element `i`
+/// (0-based) described as "`description` (joint i+1)" and finished by `f(variable, i)`: the
+/// per-joint blocks of the arm's FMUs.
+pub fn joint_reals(vr0: u32, name: &str, description: &str, n: usize, f: &dyn Fn(Variable, usize) -> Variable) -> Vec<Variable> {
+    (0..n)
+        .map(|i| {
+            let v = Variable::real(vr0 + i as u32, &format!("{name}[{}]", i + 1), &format!("{description} (joint {})", i + 1));
+            f(v, i)
+        })
+        .collect()
+}

@@ -7,7 +7,7 @@
 //! `starts_match_the_library` checks that the table and `ControllerFmu::new()` agree.
 use hydroarm_control::fuzzy::NSETS;
 use hydroarm_control::{ControllerParams, Method};
-use hydroarm_fmi_export::{EnumType, Variable};
+use hydroarm_fmi_export::{joint_reals, EnumType, Variable};
 use hydroarm_model::params::{paper_waypoints, PAPER_SEGMENT_TIMES};
 use hydroarm_model::{Vec7, N};
 
@@ -194,24 +194,7 @@ pub fn variables() -> Vec<Variable> {
     let inputs = input_vrs();
     let none: &[u32] = &[];
     let traj = trajectory_vrs();
-    let joints = |base: u32,
-                  name: &str,
-                  desc: &str,
-                  f: &dyn Fn(Variable, usize) -> Variable|
-     -> Vec<Variable> {
-        (0..N)
-            .map(|i| {
-                f(
-                    Variable::real(
-                        base + i as u32,
-                        &format!("{name}[{}]", i + 1),
-                        &format!("{desc} (joint {})", i + 1),
-                    ),
-                    i,
-                )
-            })
-            .collect()
-    };
+    let joints = |base: u32, name: &str, desc: &str, f: &dyn Fn(Variable, usize) -> Variable| joint_reals(base, name, desc, N, f);
     let q_of = |i: usize| [Q + i as u32];
     let q_dq_of = |i: usize| [Q + i as u32, DQ + i as u32];
     let all_q: Vec<u32> = (0..N as u32).map(|i| Q + i).collect();

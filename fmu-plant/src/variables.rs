@@ -4,7 +4,7 @@
 //! and its element follow from `vr - vr % 10` and `vr % 10`. Start values are the defaults of
 //! the library (`Model::paper()`, `PlantConfig::default()`, waypoint 1 at rest); the test
 //! `starts_match_the_model` checks that the table and `Plant::new()` agree.
-use hydroarm_fmi_export::{Causality, Variable};
+use hydroarm_fmi_export::{joint_reals, Causality, Variable};
 use hydroarm_model::params::{paper_friction, paper_limits, paper_waypoints};
 use hydroarm_model::plant::PlantConfig;
 use hydroarm_model::{cylinders, N};
@@ -95,20 +95,7 @@ pub fn variables() -> Vec<Variable> {
     let pins = cylinders::default_pins();
     let none: &[u32] = &[];
     // Element i (0-based) of a 7-vector block, named base[i+1].
-    let joints = |base: u32, name: &str, desc: &str, f: &dyn Fn(Variable, usize) -> Variable| -> Vec<Variable> {
-        (0..N)
-            .map(|i| {
-                f(
-                    Variable::real(
-                        base + i as u32,
-                        &format!("{name}[{}]", i + 1),
-                        &format!("{desc} (joint {})", i + 1),
-                    ),
-                    i,
-                )
-            })
-            .collect()
-    };
+    let joints = |base: u32, name: &str, desc: &str, f: &dyn Fn(Variable, usize) -> Variable| joint_reals(base, name, desc, N, f);
     let cyls = |base: u32, field: &str, desc: &str, f: &dyn Fn(Variable, usize) -> Variable| -> Vec<Variable> {
         (0..NCYL)
             .map(|k| {
