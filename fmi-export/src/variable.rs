@@ -427,3 +427,13 @@ pub fn joint_reals(vr0: u32, name: &str, description: &str, n: usize, f: &dyn Fn
         })
         .collect()
 }
+
+/// Value references of the Reals a model stores itself (inputs and parameters), in table
+/// order: what an FMU writes into its serialized state besides its continuous state.
+pub fn stored_real_vrs(variables: &[Variable]) -> Vec<u32> {
+    variables
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter) && matches!(v.kind, Kind::Real { .. }))
+        .map(|v| v.vr)
+        .collect()
+}

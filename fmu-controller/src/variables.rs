@@ -403,13 +403,5 @@ pub fn variables() -> Vec<Variable> {
 
 /// Value references of the Reals the model stores (inputs and parameters), in table order.
 pub fn stored_real_vrs() -> Vec<u32> {
-    use hydroarm_fmi_export::Causality;
-    variables()
-        .into_iter()
-        .filter(|v| {
-            matches!(v.causality, Causality::Input | Causality::Parameter)
-                && matches!(v.kind, hydroarm_fmi_export::variable::Kind::Real { .. })
-        })
-        .map(|v| v.vr)
-        .collect()
+    hydroarm_fmi_export::variable::stored_real_vrs(&variables())
 }

@@ -4,7 +4,7 @@
 //! and its element follow from `vr - vr % 10` and `vr % 10`. Start values are the defaults of
 //! the library (`Model::paper()`, `PlantConfig::default()`, waypoint 1 at rest); the test
 //! `starts_match_the_model` checks that the table and `Plant::new()` agree.
-use hydroarm_fmi_export::{joint_reals, Causality, Variable};
+use hydroarm_fmi_export::{joint_reals, Variable};
 use hydroarm_model::params::{paper_friction, paper_limits, paper_waypoints};
 use hydroarm_model::plant::PlantConfig;
 use hydroarm_model::{cylinders, N};
@@ -367,14 +367,7 @@ pub fn variables() -> Vec<Variable> {
 
 /// Value references of the Reals the model stores (inputs and parameters), in table order.
 pub fn stored_real_vrs() -> Vec<u32> {
-    variables()
-        .into_iter()
-        .filter(|v| {
-            matches!(v.causality, Causality::Input | Causality::Parameter)
-                && matches!(v.kind, hydroarm_fmi_export::variable::Kind::Real { .. })
-        })
-        .map(|v| v.vr)
-        .collect()
+    hydroarm_fmi_export::variable::stored_real_vrs(&variables())
 }
 
 /// The README's variable table (markdown), one row per variable in table order; the test
