@@ -16,9 +16,9 @@ use crate::fuzzy::{self, FuzzySets, FuzzyWeights, NSETS};
 use crate::method::Method;
 use crate::observer::{self, ObserverState};
 use crate::params::ControllerParams;
-use crate::reaching_law::{exponential_saturated, fast_reaching, FastReachingGains};
+use crate::reaching_law::{exponential_saturated, fast_reaching};
 use crate::sliding::{sliding_state, SlidingState};
-use crate::tsmc_leso::{self, LesoState, TsmcGains};
+use crate::tsmc_leso::{self, LesoState};
 use hydroarm_model::dynamics::{coriolis, crba, placement::Placements, rnea};
 use hydroarm_model::trajectory::Trajectory;
 use hydroarm_model::{cylinders, Mat7, Model, ModelError, Vec7, N};
@@ -183,17 +183,7 @@ impl Controller {
                     f_rl[i] = if p.method == Method::SmcExp {
                         exponential_saturated(p.exp_k_sw[i], p.exp_k[i], p.exp_phi[i], sl.s[i])
                     } else {
-                        let gains = FastReachingGains {
-                            k1: p.k1[i],
-                            k2: p.k2[i],
-                            k3: p.k3[i],
-                            lambda1: p.lambda1[i],
-                            mu1: p.mu1[i],
-                            lambda2: p.lambda2[i],
-                            mu2: p.mu2[i],
-                            layer: p.rl_layer[i],
-                        };
-                        fast_reaching(&gains, sl.s[i]) // Eq. 40
+                        fast_reaching(&p.fast_reaching_gains(i), sl.s[i]) // Eq. 40
                     };
                 }
                 // The reaching law prescribes ds/dt (Eq. 40, rad/s^2): its torque is D times it,
@@ -204,15 +194,7 @@ impl Controller {
             Method::TsmcLeso => {
                 let mut ddq_c = Vec7::zeros();
                 for i in 0..N {
-                    let tg = TsmcGains {
-                        a: p.tsmc_a[i],
-                        p: p.tsmc_p[i],
-                        b: p.tsmc_b[i],
-                        r: p.tsmc_r[i],
-                        ks: p.tsmc_ks[i],
-                        kt: p.tsmc_kt[i],
-                        kappa: p.tsmc_kappa[i],
-                    };
+                    let tg = p.tsmc_gains(i);
                     s_out[i] = tsmc_leso::surface(&tg, sl.e[i], sl.de[i]);
                     ddq_c[i] = tsmc_leso::commanded_acceleration(&tg, r.ddq[i], sl.e[i], sl.de[i]);
                 }

@@ -3,6 +3,8 @@
 
 use crate::fuzzy::{FuzzySets, NSETS};
 use crate::method::Method;
+use crate::reaching_law::FastReachingGains;
+use crate::tsmc_leso::TsmcGains;
 use hydroarm_model::{dynamics, Model, ModelError, Vec7, N};
 
 /// Default observer injection gain (rad/s^2).
@@ -125,6 +127,33 @@ impl ControllerParams {
             centres: self.fuzzy_centres[i],
             width: self.fuzzy_width[i],
         })
+    }
+
+    /// Gains of the fast reaching law (Eq. 40) of joint i.
+    pub fn fast_reaching_gains(&self, i: usize) -> FastReachingGains {
+        FastReachingGains {
+            k1: self.k1[i],
+            k2: self.k2[i],
+            k3: self.k3[i],
+            lambda1: self.lambda1[i],
+            mu1: self.mu1[i],
+            lambda2: self.lambda2[i],
+            mu2: self.mu2[i],
+            layer: self.rl_layer[i],
+        }
+    }
+
+    /// Gains of the terminal sliding mode law of joint i (method `tsmc_leso`).
+    pub fn tsmc_gains(&self, i: usize) -> TsmcGains {
+        TsmcGains {
+            a: self.tsmc_a[i],
+            p: self.tsmc_p[i],
+            b: self.tsmc_b[i],
+            r: self.tsmc_r[i],
+            ks: self.tsmc_ks[i],
+            kt: self.tsmc_kt[i],
+            kappa: self.tsmc_kappa[i],
+        }
     }
 
     /// Check every constraint stated in the field docs (finite, signs, exponent orderings).
