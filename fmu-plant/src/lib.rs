@@ -55,6 +55,10 @@ pub struct Plant {
     /// Friction torque Ff(dq) (N m) at `state`, computed by `update_outputs` (what the master
     /// reads every step, so not left to `outputs`); equal to `outputs().tau_f` at that state.
     tau_f: Vec7,
+    /// `tau_f` was computed by `update_outputs` at the current state, and no parameter has
+    /// been set since (`stale` false): the next step's first stage takes it instead of
+    /// evaluating the friction again (`plant::advance_prepared`'s `start_friction`).
+    tau_f_current: bool,
     /// Joints beyond a stop at the last sub-step (a warning is logged on entry).
     in_stop: [bool; N],
     initialized: bool,
@@ -281,6 +285,7 @@ impl FmuModel for Plant {
             out: Cell::new(Outputs::default()),
             complete: Cell::new(false),
             tau_f: Vec7::zeros(),
+            tau_f_current: false,
             in_stop: [false; N],
             initialized: false,
             stale: true,
@@ -348,6 +353,7 @@ impl FmuModel for Plant {
         }
         // The other outputs (`outputs`, friction included) follow when first read.
         self.tau_f = plant::friction_torque(&self.model, &self.cfg, &self.state.dq);
+        self.tau_f_current = true;
         self.complete.set(false);
         Ok(())
     }
@@ -365,6 +371,7 @@ impl FmuModel for Plant {
             dq: self.dq0,
         };
         self.in_stop = [false; N];
+        self.tau_f_current = false;
         let q = self.state.q;
         note_stops(&self.model, &self.cfg, &mut self.in_stop, ctx, &q, time);
         self.initialized = true;
@@ -380,12 +387,14 @@ impl FmuModel for Plant {
     }
 
     fn do_step(&mut self, ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError> {
+        let friction_known = self.tau_f_current && !self.stale;
         self.rebuild()?;
+        let start_friction = friction_known.then_some(&self.tau_f);
         let mut s = self.state;
         let (mut warned, mut done, mut t_done) = (false, 0usize, 0.0);
         let in_stop = self.in_stop;
         let (model, cfg, now) = (&self.model, &self.cfg, &mut self.in_stop);
-        let r = plant::advance_prepared(model, cfg, &self.prep, &mut s, &self.inputs, step, |t, s| {
+        let r = plant::advance_prepared(model, cfg, &self.prep, &mut s, &self.inputs, step, start_friction, |t, s| {
             warned |= note_stops(model, cfg, now, ctx, &s.q, time + t);
             (done, t_done) = (done + 1, t);
         });
@@ -401,6 +410,7 @@ impl FmuModel for Plant {
             ));
         }
         self.state = s;
+        self.tau_f_current = false;
         Ok(if warned { StepOutcome::Warning } else { StepOutcome::Ok })
     }
 
@@ -467,6 +477,7 @@ impl FmuModel for Plant {
             self.in_stop[i] = r.bool()?;
         }
         self.tau_f = out.tau_f;
+        self.tau_f_current = false;
         self.out.set(out);
         self.complete.set(true);
         self.initialized = r.bool()?;

@@ -339,11 +339,17 @@ pub fn advance_observed(
     h: f64,
     observe: impl FnMut(f64, &PlantState),
 ) -> Result<AdvanceStats, ModelError> {
-    advance_prepared(model, cfg, &Prepared::new(model, cfg), state, inputs, h, observe)
+    advance_prepared(model, cfg, &Prepared::new(model, cfg), state, inputs, h, None, observe)
 }
 
 /// [`advance_observed`] with `prep` = `Prepared::new(model, cfg)` kept by the caller (the same
 /// result and the same errors, in the same order, bit for bit).
+///
+/// `start_friction`, if given, must be `friction_torque(model, cfg, &state.dq)` (what the
+/// plant FMU has already computed for its `tau_f` output at this state): the first stage
+/// evaluation, at the start state, then takes it instead of evaluating Eq. 47 again (the same
+/// value, so the same result bit for bit; one friction evaluation less per step).
+#[allow(clippy::too_many_arguments)]
 pub fn advance_prepared(
     model: &Model,
     cfg: &PlantConfig,
@@ -351,6 +357,7 @@ pub fn advance_prepared(
     state: &mut PlantState,
     inputs: &PlantInputs,
     h: f64,
+    start_friction: Option<&Vec7>,
     mut observe: impl FnMut(f64, &PlantState),
 ) -> Result<AdvanceStats, ModelError> {
     if !(h.is_finite() && h > 0.0) {
@@ -386,8 +393,10 @@ pub fn advance_prepared(
     };
     let mut s = *state;
     for j in 0..n {
+        // Friction at this slot's start state if known (only at the step's start).
+        let start = if j == 0 { start_friction } else { None };
         if k > 1 {
-            if let Some(next) = free_step(&held, &s, dt, &mut st.stages) {
+            if let Some(next) = free_step(&held, &s, dt, start, &mut st.stages) {
                 s = next;
                 st.rk4_steps += 1;
                 observe((j + 1) as f64 * dt, &s);
@@ -396,9 +405,10 @@ pub fn advance_prepared(
             st.contact_slots += 1;
         }
         for i in 0..k {
+            let mut first = if i == 0 { start } else { None };
             let (q, dq) = rk4_step(&s.q, &s.dq, ds, |q, dq| {
                 st.stages += 1;
-                held.acceleration(q, dq, true)
+                held.acceleration(q, dq, true, first.take())
             })?;
             s = PlantState { q, dq };
             if !s.is_finite() {
@@ -427,9 +437,10 @@ struct Held<'a> {
 impl Held<'_> {
     /// [`acceleration`] at (q, dq), bit for bit: the same net torque `applied + cylinder -
     /// friction + stop` summed in the same order. `stops` false where no joint is beyond a
-    /// stop (then `stop_torque` is exactly zero, and zero is added).
+    /// stop (then `stop_torque` is exactly zero, and zero is added); `friction` is
+    /// `friction_torque(model, cfg, dq)` where the caller has it.
     #[inline(always)]
-    fn acceleration(&self, q: &Vec7, dq: &Vec7, stops: bool) -> Result<Vec7, ModelError> {
+    fn acceleration(&self, q: &Vec7, dq: &Vec7, stops: bool, friction: Option<&Vec7>) -> Result<Vec7, ModelError> {
         let (model, cfg) = (self.model, self.cfg);
         let cylinder = if self.cylinders {
             cylinders::torques_from_forces(model, q, &self.inputs.cylinder_force)
@@ -437,7 +448,11 @@ impl Held<'_> {
             Vec7::zeros()
         };
         let stop = if stops { stop_torque(model, cfg, q, dq) } else { Vec7::zeros() };
-        let total = self.applied + cylinder - friction_torque(model, cfg, dq) + stop;
+        let friction = match friction {
+            Some(f) => *f,
+            None => friction_torque(model, cfg, dq),
+        };
+        let total = self.applied + cylinder - friction + stop;
         finite_acceleration(aba::forward_dynamics_rigid(model, &self.prep.rigid, q, dq, &total)?)
     }
 }
@@ -452,14 +467,15 @@ fn beyond_any_stop(model: &Model, q: &Vec7) -> bool {
 /// everything stays finite; `None` (at the first stage beyond a stop, before its forward
 /// dynamics) otherwise.
 #[inline]
-fn free_step(held: &Held, s: &PlantState, dt: f64, stages: &mut usize) -> Option<PlantState> {
+fn free_step(held: &Held, s: &PlantState, dt: f64, start_friction: Option<&Vec7>, stages: &mut usize) -> Option<PlantState> {
     let model = held.model;
+    let mut first = start_friction;
     let (q, dq) = rk4_step(&s.q, &s.dq, dt, |q, dq| {
         if beyond_any_stop(model, q) {
             return Err(());
         }
         *stages += 1;
-        held.acceleration(q, dq, false).map_err(|_| ())
+        held.acceleration(q, dq, false, first.take()).map_err(|_| ())
     })
     .ok()?;
     let next = PlantState { q, dq };
@@ -505,14 +521,56 @@ mod tests {
                 let q = Vec7::from_fn(|i, _| r.gen_range(lim.q_min[i] - over..lim.q_max[i] + over));
                 let dq = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
                 let want = acceleration(&model, &cfg, &PlantState { q, dq }, &inputs).unwrap();
-                let got = held.acceleration(&q, &dq, true).unwrap();
+                let got = held.acceleration(&q, &dq, true, None).unwrap();
                 assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}");
+                let f = friction_torque(&model, &cfg, &dq);
+                let got = held.acceleration(&q, &dq, true, Some(&f)).unwrap();
+                assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, friction given");
                 if !beyond_any_stop(&model, &q) {
-                    let got = held.acceleration(&q, &dq, false).unwrap();
+                    let got = held.acceleration(&q, &dq, false, None).unwrap();
                     assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, no stop");
                 }
             }
         }
+    }
+
+    /// The friction at the start state, passed in, gives the same step bit for bit as
+    /// evaluating it (one slot, several slots, a slot redone because a stop acts); a wrong
+    /// value would change the result, so it is used where it belongs (the first stage only).
+    #[test]
+    fn start_friction_gives_the_same_step() {
+        let model = Model::paper();
+        let cfg = PlantConfig::default();
+        let prep = Prepared::new(&model, &cfg);
+        let lim = model.limits;
+        let mut r = rand::rngs::SmallRng::seed_from_u64(0xf51c);
+        let mut contact_seen = false;
+        for k in 0..60 {
+            // Every third state starts beyond joint 4's upper stop, moving outwards.
+            let mut q = Vec7::from_fn(|i, _| r.gen_range(lim.q_min[i] + 0.1..lim.q_max[i] - 0.1));
+            let mut dq = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
+            if k % 3 == 0 {
+                q[3] = lim.q_max[3] + 1e-3;
+                dq[3] = 0.5;
+            }
+            let inputs = PlantInputs {
+                tau: Vec7::from_fn(|i, _| r.gen_range(-0.3 * lim.tau_max[i]..0.3 * lim.tau_max[i])),
+                ..Default::default()
+            };
+            let h = [1e-3, 5e-3, 2.5e-3][k % 3];
+            let s0 = PlantState { q, dq };
+            let (mut want, mut got, mut wrong) = (s0, s0, s0);
+            let st = advance_prepared(&model, &cfg, &prep, &mut want, &inputs, h, None, |_, _| {}).unwrap();
+            contact_seen |= st.contact_slots > 0;
+            let f = friction_torque(&model, &cfg, &dq);
+            advance_prepared(&model, &cfg, &prep, &mut got, &inputs, h, Some(&f), |_, _| {}).unwrap();
+            assert_eq!(got.q.map(f64::to_bits), want.q.map(f64::to_bits), "state {k}");
+            assert_eq!(got.dq.map(f64::to_bits), want.dq.map(f64::to_bits), "state {k}");
+            let off = f + Vec7::repeat(1.0);
+            advance_prepared(&model, &cfg, &prep, &mut wrong, &inputs, h, Some(&off), |_, _| {}).unwrap();
+            assert_ne!(wrong.dq, want.dq, "state {k}: the given friction is not used");
+        }
+        assert!(contact_seen, "no slot was redone for a stop");
     }
 
     #[test]
@@ -524,10 +582,10 @@ mod tests {
         };
         let prep = Prepared::new(&m, &bad);
         let mut s = PlantState::at_rest(crate::params::paper_waypoints()[0]);
-        let e = advance_prepared(&m, &bad, &prep, &mut s, &PlantInputs::default(), 1e-3, |_, _| {});
+        let e = advance_prepared(&m, &bad, &prep, &mut s, &PlantInputs::default(), 1e-3, None, |_, _| {});
         assert_eq!(e.unwrap_err(), bad.validate().unwrap_err());
         // The step size is checked first, as by `advance`.
-        let e = advance_prepared(&m, &bad, &prep, &mut s, &PlantInputs::default(), -1.0, |_, _| {});
+        let e = advance_prepared(&m, &bad, &prep, &mut s, &PlantInputs::default(), -1.0, None, |_, _| {});
         assert_eq!(e, advance_observed(&m, &bad, &mut s, &PlantInputs::default(), -1.0, |_, _| {}));
         let stiff = PlantConfig {
             stop_damping: Vec7::from_fn(|i, _| if i == 3 { -1.0 } else { 0.0 }),
