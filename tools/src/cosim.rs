@@ -292,6 +292,32 @@ impl Series {
     }
 }
 
+/// The split of the loop's wall time between the FMUs is measured on every `SPLIT_EVERY`-th
+/// communication step (six clock reads there, none on the others).
+pub const SPLIT_EVERY: usize = 8;
+
+/// Sampled wall time of one kind of call: the sum over the timed steps and their count.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sampled {
+    sum: Duration,
+    steps: u32,
+}
+
+impl Sampled {
+    fn add(&mut self, d: Duration) {
+        self.sum += d;
+        self.steps += 1;
+    }
+    /// The sum scaled from the timed steps to `all` steps.
+    fn scaled(&self, all: usize) -> Duration {
+        if self.steps == 0 {
+            Duration::ZERO
+        } else {
+            self.sum.mul_f64(all as f64 / self.steps as f64)
+        }
+    }
+}
+
 /// Result of one run.
 #[derive(Debug, Clone)]
 pub struct RunResult {
@@ -303,7 +329,9 @@ pub struct RunResult {
     pub metrics: RunMetrics,
     /// Wall time of the stepping loop alone (s).
     pub loop_wall: Duration,
-    /// Wall time inside the plant's / the controller's FMI calls (get, set, doStep).
+    /// Wall time inside the plant's / the controller's FMI calls (get, set, doStep), from
+    /// the calls of every [`SPLIT_EVERY`]-th step scaled to all steps (reading the clock
+    /// around every call would cost ~1 % of the loop).
     pub plant_wall: Duration,
     pub controller_wall: Duration,
     /// Wall time including unzip, load, instantiate and initialisation (s).
@@ -449,16 +477,18 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     let mut obs_sq = Vec7::zeros();
     let (pl, cl) = (plant.label.clone(), ctrl.label.clone());
     let loop_start = Instant::now();
-    let (mut t_plant, mut t_ctrl) = (Duration::ZERO, Duration::ZERO);
+    // [plant get, controller set + get] at n + 1 instants, [plant set + doStep, controller
+    // doStep] at n: sampled on every SPLIT_EVERY-th step.
+    let [mut plant_get, mut ctrl_get, mut plant_step, mut ctrl_step] = [Sampled::default(); 4];
     for k in 0..=n {
         let t = k as f64 * h;
-        let c0 = Instant::now();
+        let timed = k % SPLIT_EVERY == 0;
+        let c0 = timed.then(Instant::now);
         plant
             .inst
             .get_real(&plant_out_vr, &mut yp)
             .map_err(|e| anyhow!("{pl}: fmi2GetReal at t = {t}: {e}"))?;
-        let c1 = Instant::now();
-        t_plant += c1 - c0;
+        let c1 = timed.then(Instant::now);
         uc.copy_from_slice(&yp[..2 * N]);
         ctrl.inst
             .set_real(&ctrl_in_vr, &uc)
@@ -466,7 +496,10 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         ctrl.inst
             .get_real(&ctrl_out_vr, &mut yc)
             .map_err(|e| anyhow!("{cl}: fmi2GetReal at t = {t}: {e}"))?;
-        t_ctrl += c1.elapsed();
+        if let (Some(c0), Some(c1)) = (c0, c1) {
+            plant_get.add(c1 - c0);
+            ctrl_get.add(c1.elapsed());
+        }
         let tau_ext = disturbance.at(t);
         let (tau, e, f_obs) = (
             Vec7::from(blk(&yc, 0)),
@@ -507,7 +540,7 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         }
         up[..N].copy_from_slice(&yc[..N]);
         up[N..].copy_from_slice(tau_ext.as_slice());
-        let c2 = Instant::now();
+        let c2 = timed.then(Instant::now);
         plant
             .inst
             .set_real(&plant_in_vr, &up)
@@ -516,12 +549,14 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
             .inst
             .do_step(t, h, true)
             .map_err(|e| anyhow!("{pl}: fmi2DoStep({t}, {h}): {e}"))?;
-        let c3 = Instant::now();
-        t_plant += c3 - c2;
+        let c3 = timed.then(Instant::now);
         ctrl.inst
             .do_step(t, h, true)
             .map_err(|e| anyhow!("{cl}: fmi2DoStep({t}, {h}): {e}"))?;
-        t_ctrl += c3.elapsed();
+        if let (Some(c2), Some(c3)) = (c2, c3) {
+            plant_step.add(c3 - c2);
+            ctrl_step.add(c3.elapsed());
+        }
     }
     let loop_wall = loop_start.elapsed();
     if m.observer_count > 0 {
@@ -542,8 +577,8 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         series: rec,
         metrics: m,
         loop_wall,
-        plant_wall: t_plant,
-        controller_wall: t_ctrl,
+        plant_wall: plant_get.scaled(n + 1) + plant_step.scaled(n),
+        controller_wall: ctrl_get.scaled(n + 1) + ctrl_step.scaled(n),
         total_wall: t0_wall.elapsed(),
     })
     .with_context(|| format!("run {tag}"))

@@ -125,7 +125,8 @@ pub fn step_table(results: &[RunResult]) -> String {
     s
 }
 
-/// Where the loop's wall time goes: plant calls, controller calls, the master itself.
+/// Where the loop's wall time goes: plant calls, controller calls (both sampled on every
+/// `cosim::SPLIT_EVERY`-th step and scaled), the master itself (the rest, >= 0).
 pub fn timing_table(results: &[RunResult]) -> String {
     let mut s = String::new();
     let _ = writeln!(
@@ -144,7 +145,7 @@ pub fn timing_table(results: &[RunResult]) -> String {
             s,
             "| {} | {steps} | {l:.3} | {p:.3} | {c:.3} | {:.3} | {:.1} | {:.0}x |",
             r.tag(),
-            l - p - c,
+            (l - p - c).max(0.0),
             1e6 * l / steps as f64,
             r.real_time_factor()
         );
