@@ -18,18 +18,41 @@
 //! factorisation of [`super::forward`]; non-finite rates or torques give a non-finite ddq, as
 //! there (the plant checks it).
 
-use super::spatial::{Inertia, LinkTransform, Projected, RigidTerms, Spatial};
-use crate::{Model, ModelError, Vec3, Vec7, N};
+use super::pair::Pair;
+use super::spatial::{BiasTerms, Inertia, LinkTransform, Projected, RigidTerms, Spatial};
+use crate::{Model, ModelError, Vec7, N};
 
-/// The links' rigid spatial inertias in their own frames ([`RigidTerms`]), constant for a
-/// model: computed once by [`RigidLinks::new`] for [`forward_dynamics_rigid`]. A function of
-/// `model.links` only; build it again after changing them (payload, mass scale).
+/// What the algorithm needs of the links' inertial data, constant for a model: computed once
+/// by [`RigidLinks::new`] for [`forward_dynamics_rigid`]. A function of `model.links` only;
+/// build it again after changing them (payload, mass scale).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidLinks([RigidTerms; N]);
+pub struct RigidLinks {
+    /// Rigid spatial inertias in the links' own frames ([`RigidTerms`]).
+    terms: [RigidTerms; N],
+    /// For the bias forces of pass 1 ([`BiasTerms`]).
+    bias: [BiasTerms; N],
+    /// The tool link's articulated inertia is its rigid one: its `U`, `D`, `1 / D` and
+    /// projection across its joint.
+    last_u: Spatial,
+    last_d: f64,
+    last_inv_d: f64,
+    last_proj: Projected,
+}
 
 impl RigidLinks {
     pub fn new(model: &Model) -> Self {
-        RigidLinks(core::array::from_fn(|i| RigidTerms::new(&model.links[i])))
+        let last = Inertia::rigid(&model.links[N - 1]);
+        let last_u = last.column_z();
+        let last_d = last_u.z.lo();
+        let last_inv_d = 1.0 / last_d;
+        RigidLinks {
+            terms: core::array::from_fn(|i| RigidTerms::new(&model.links[i])),
+            bias: core::array::from_fn(|i| BiasTerms::new(&model.links[i])),
+            last_u,
+            last_d,
+            last_inv_d,
+            last_proj: last.project_z(&last_u, last_inv_d),
+        }
     }
 }
 
@@ -39,59 +62,57 @@ pub fn forward_dynamics(model: &Model, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Resul
     forward_dynamics_rigid(model, &RigidLinks::new(model), q, dq, tau)
 }
 
-/// [`forward_dynamics`] with the rigid inertias `rigid` = `RigidLinks::new(model)` kept by the
-/// caller (bit for bit the same result).
+/// [`forward_dynamics`] with `rigid` = `RigidLinks::new(model)` kept by the caller (bit for
+/// bit the same result).
 #[inline]
 pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Result<Vec7, ModelError> {
-    let (sq, cq) = super::trig::sin_cos(&(*q).into());
-    let x: [LinkTransform; N] = core::array::from_fn(|i| LinkTransform::new(&model.dh[i], sq[i], cq[i]));
-    // Pass 1: link velocities, velocity-product accelerations c_i (z components zero) and
-    // rigid-body bias forces p_i.
-    let mut c = [Spatial::ZERO; N];
+    const L: usize = N - 1;
+    let (sq, cq) = super::trig::sin_cos(&q.data.0[0]);
+    // The link transforms, made where they are used (cheaper than an array of them).
+    let x = |i: usize| LinkTransform::new(&model.dh[i], sq[i], cq[i]);
+    // Pass 1: link velocities, velocity-product accelerations c_i (x and y pairs; the z
+    // components are zero) and rigid-body bias forces p_i. The base link's v_0 = e_z dq_0
+    // gives c_0 = 0 and a p_0 without angular z component, which is all of p_0 that is used.
+    let mut v = Spatial {
+        z: Pair::new(dq[0], 0.0),
+        ..Spatial::ZERO
+    };
+    let mut c = [[Pair::ZERO; 2]; N];
     let mut p = [Spatial::ZERO; N];
-    let mut v = Spatial::ZERO;
-    for i in 0..N {
-        v = x[i].motion_to_child(&v);
+    for i in 1..N {
+        v = x(i).motion_to_child(&v);
         let r = dq[i];
         // v x (e_z dq); the joint's own rate does not contribute.
-        c[i] = Spatial {
-            ang: Vec3::new(v.ang.y * r, -v.ang.x * r, 0.0),
-            lin: Vec3::new(v.lin.y * r, -v.lin.x * r, 0.0),
-        };
-        v.ang.z += r;
-        // v x* (I v) (Featherstone Eq. 2.32) about the CoM: with vc = v_o + w x c,
-        // f = m w x vc and n_o = w x I_c w + c x f.
-        let l = &model.links[i];
-        let (w, c) = (&v.ang, &l.com);
-        let vc = v.lin + w.cross(c);
-        let f = w.cross(&vc) * l.mass;
-        p[i] = Spatial {
-            ang: w.cross(&(l.inertia_com * w)) + c.cross(&f),
-            lin: f,
-        };
+        c[i] = [v.y * r, v.x * -r];
+        v.z = v.z.add_lo(r);
+        p[i] = rigid.bias[i].bias(&v);
     }
     // Pass 2a: articulated inertias, tool to base; `ia` holds what the children of link i
-    // have passed to it.
+    // have passed to it. The tool link's are its rigid ones (precomputed).
     let mut big_u = [Spatial::ZERO; N];
     let mut inv_d = [0.0; N];
     let mut proj = [Projected::default(); N];
-    let mut ia = Inertia::default();
-    let mut positive = true;
-    for i in (0..N).rev() {
-        ia.add_rigid_terms(&rigid.0[i]);
+    big_u[L] = rigid.last_u;
+    inv_d[L] = rigid.last_inv_d;
+    proj[L] = rigid.last_proj;
+    let mut positive = rigid.last_d > 0.0;
+    let mut ia = x(L).inertia_to_parent(&rigid.last_proj);
+    for i in (1..L).rev() {
+        ia.add_rigid_terms(&rigid.terms[i]);
         let ui_col = ia.column_z();
-        let d = ui_col.ang.z;
+        let d = ui_col.z.lo();
         positive &= d > 0.0;
         let inv = 1.0 / d;
         big_u[i] = ui_col;
         inv_d[i] = inv;
-        // (also for the base, unused there: no early exit and no branch in the loop, ~130
-        // instructions per communication step less)
         proj[i] = ia.project_z(&ui_col, inv);
-        if i > 0 {
-            ia = x[i].inertia_to_parent(&proj[i]);
-        }
+        ia = x(i).inertia_to_parent(&proj[i]);
     }
+    ia.add_rigid_terms(&rigid.terms[0]);
+    big_u[0] = ia.column_z();
+    let d = big_u[0].z.lo();
+    positive &= d > 0.0;
+    inv_d[0] = 1.0 / d;
     // A non-positive (or NaN) pivot D_i: the same error as the Cholesky factorisation.
     if !positive {
         return Err(ModelError::NotPositiveDefinite);
@@ -99,25 +120,33 @@ pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &
     // Pass 2b: bias forces, tool to base.
     let mut u = [0.0; N];
     let mut pa = Spatial::ZERO;
-    for i in (0..N).rev() {
+    for i in (1..N).rev() {
         pa += p[i];
-        let ui = tau[i] - pa.ang.z;
+        let ui = tau[i] - pa.z.lo();
         u[i] = ui;
-        if i > 0 {
-            let f = pa + proj[i].mul_xy(&c[i]) + big_u[i] * (ui * inv_d[i]);
-            pa = x[i].force_to_parent(&f);
-        }
+        let ci = Spatial {
+            x: c[i][0],
+            y: c[i][1],
+            z: Pair::ZERO,
+        };
+        let f = pa + proj[i].mul_xy(&ci) + big_u[i] * (ui * inv_d[i]);
+        pa = x(i).force_to_parent(&f);
     }
+    u[0] = tau[0] - pa.z.lo();
     // Pass 3: accelerations, base to tool.
-    let mut a = Spatial {
-        ang: Vec3::zeros(),
-        lin: Vec3::new(0.0, 0.0, model.gravity),
-    };
+    let mut a = x(0).motion_to_child(&Spatial {
+        z: Pair::new(0.0, model.gravity),
+        ..Spatial::ZERO
+    });
     let mut ddq = Vec7::zeros();
     for i in 0..N {
-        a = x[i].motion_to_child(&a) + c[i];
+        if i > 0 {
+            a = x(i).motion_to_child(&a);
+            a.x += c[i][0];
+            a.y += c[i][1];
+        }
         let qdd = (u[i] - big_u[i].dot(&a)) * inv_d[i];
-        a.ang.z += qdd;
+        a.z = a.z.add_lo(qdd);
         ddq[i] = qdd;
     }
     Ok(ddq)

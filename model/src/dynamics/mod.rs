@@ -13,6 +13,7 @@ pub mod crba;
 pub mod energy;
 pub mod forward;
 pub mod lagrange;
+pub mod pair;
 pub mod placement;
 pub mod rnea;
 pub mod spatial;

@@ -15,26 +15,51 @@
 //! (the paper's arm has alpha in {0, +-90 deg}) is a signed permutation. The translations are
 //! applied also for a = 0 or d = 0 (a branch per link costs more than their products).
 
+use super::pair::Pair;
 use crate::params::{DhRow, LinkInertia};
 use crate::{Mat3, Vec3};
 
-/// A motion or force vector (see the module docs for which part is which).
+/// A motion or force vector (see the module docs for which part is which), one [`Pair`]
+/// `[angular, linear]` per coordinate: x, y, z.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Spatial {
-    pub ang: Vec3,
-    pub lin: Vec3,
+    pub x: Pair,
+    pub y: Pair,
+    pub z: Pair,
 }
 
 impl Spatial {
     pub const ZERO: Spatial = Spatial {
-        ang: Vec3::new(0.0, 0.0, 0.0),
-        lin: Vec3::new(0.0, 0.0, 0.0),
+        x: Pair::ZERO,
+        y: Pair::ZERO,
+        z: Pair::ZERO,
     };
+
+    #[inline(always)]
+    pub fn new(ang: &Vec3, lin: &Vec3) -> Spatial {
+        Spatial {
+            x: Pair::new(ang.x, lin.x),
+            y: Pair::new(ang.y, lin.y),
+            z: Pair::new(ang.z, lin.z),
+        }
+    }
+
+    /// The angular part (w or n).
+    #[inline(always)]
+    pub fn ang(&self) -> Vec3 {
+        Vec3::new(self.x.lo(), self.y.lo(), self.z.lo())
+    }
+
+    /// The linear part (v or f).
+    #[inline(always)]
+    pub fn lin(&self) -> Vec3 {
+        Vec3::new(self.x.hi(), self.y.hi(), self.z.hi())
+    }
 
     /// Scalar product (a power when one is motion and the other force).
     #[inline(always)]
     pub fn dot(&self, o: &Spatial) -> f64 {
-        self.ang.dot(&o.ang) + self.lin.dot(&o.lin)
+        (self.x * o.x + self.y * o.y + self.z * o.z).sum()
     }
 }
 
@@ -43,8 +68,9 @@ impl core::ops::Add for Spatial {
     #[inline(always)]
     fn add(self, o: Spatial) -> Spatial {
         Spatial {
-            ang: self.ang + o.ang,
-            lin: self.lin + o.lin,
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
         }
     }
 }
@@ -52,8 +78,7 @@ impl core::ops::Add for Spatial {
 impl core::ops::AddAssign for Spatial {
     #[inline(always)]
     fn add_assign(&mut self, o: Spatial) {
-        self.ang += o.ang;
-        self.lin += o.lin;
+        *self = *self + o;
     }
 }
 
@@ -62,8 +87,9 @@ impl core::ops::Mul<f64> for Spatial {
     #[inline(always)]
     fn mul(self, k: f64) -> Spatial {
         Spatial {
-            ang: self.ang * k,
-            lin: self.lin * k,
+            x: self.x * k,
+            y: self.y * k,
+            z: self.z * k,
         }
     }
 }
@@ -226,18 +252,17 @@ impl Inertia {
     /// Momentum `I v` of motion `v` (or the force `I a`).
     #[inline(always)]
     pub fn mul(&self, v: &Spatial) -> Spatial {
-        Spatial {
-            ang: self.a.mul_vec(&v.ang) + self.h * v.lin,
-            lin: self.h.tr_mul(&v.ang) + self.m.mul_vec(&v.lin),
-        }
+        let (w, u) = (v.ang(), v.lin());
+        Spatial::new(&(self.a.mul_vec(&w) + self.h * u), &(self.h.tr_mul(&w) + self.m.mul_vec(&u)))
     }
 
     /// Column of angular z (`I e_z`, the joint's motion subspace in its own frame).
     #[inline(always)]
     pub fn column_z(&self) -> Spatial {
         Spatial {
-            ang: Vec3::new(self.a.xz, self.a.yz, self.a.zz),
-            lin: Vec3::new(self.h[(2, 0)], self.h[(2, 1)], self.h[(2, 2)]),
+            x: Pair::new(self.a.xz, self.h[(2, 0)]),
+            y: Pair::new(self.a.yz, self.h[(2, 1)]),
+            z: Pair::new(self.a.zz, self.h[(2, 2)]),
         }
     }
 
@@ -245,6 +270,7 @@ impl Inertia {
     /// for a revolute-z joint); its angular-z row and column are zero.
     #[inline(always)]
     pub fn project_z(&self, u: &Spatial, inv_d: f64) -> Projected {
+        let u = &UnpackedU { ang: u.ang(), lin: u.lin() };
         let (w, l) = (u.ang * inv_d, u.lin * inv_d);
         Projected {
             axx: self.a.xx - w.x * u.ang.x,
@@ -329,6 +355,57 @@ impl RigidTerms {
     }
 }
 
+/// What the rigid-body bias force `p = v x* (I v)` (Featherstone Eq. 2.32, a link's velocity
+/// product force) needs of a link, laid out for [`Pair`] lanes: with CoM velocity
+/// `v_c = v + w x c`, `(I_c w, m v_c) = sum_k K_jk (w_k | v_k)` row by row (`k[j][k]`,
+/// `(I_c,jk, m or +-m c_l)`), then `(n', f) = w x (I_c w, m v_c)` in both lanes and
+/// `n = n' + c x f`. Constant for a link.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BiasTerms {
+    k: [[Pair; 3]; 3],
+    /// `(c_x, 0)`, `(c_y, 0)`, `(c_z, 0)` (m).
+    c: [Pair; 3],
+}
+
+impl BiasTerms {
+    pub fn new(l: &LinkInertia) -> BiasTerms {
+        let (m, c, ic) = (l.mass, l.com, &l.inertia_com);
+        let mc = c * m;
+        let p = Pair::new;
+        BiasTerms {
+            // m v_c = m v + w x (m c).
+            k: [
+                [p(ic[(0, 0)], m), p(ic[(0, 1)], mc.z), p(ic[(0, 2)], -mc.y)],
+                [p(ic[(1, 0)], -mc.z), p(ic[(1, 1)], m), p(ic[(1, 2)], mc.x)],
+                [p(ic[(2, 0)], mc.y), p(ic[(2, 1)], -mc.x), p(ic[(2, 2)], m)],
+            ],
+            c: [p(c.x, 0.0), p(c.y, 0.0), p(c.z, 0.0)],
+        }
+    }
+
+    /// `p = v x* (I v)` (N m, N) for the link's velocity `v` (rad/s, m/s) in its own frame.
+    #[inline(always)]
+    pub fn bias(&self, v: &Spatial) -> Spatial {
+        let k = &self.k;
+        let (wx, wy, wz) = (v.x.dup_lo(), v.y.dup_lo(), v.z.dup_lo());
+        let gx = k[0][0] * v.x + k[0][1] * wy + k[0][2] * wz;
+        let gy = k[1][0] * wx + k[1][1] * v.y + k[1][2] * wz;
+        let gz = k[2][0] * wx + k[2][1] * wy + k[2][2] * v.z;
+        let (fx, fy, fz) = (wy * gz - wz * gy, wz * gx - wx * gz, wx * gy - wy * gx);
+        let (c, hx, hy, hz) = (&self.c, fx.dup_hi(), fy.dup_hi(), fz.dup_hi());
+        Spatial {
+            x: fx + c[1] * hz - c[2] * hy,
+            y: fy + c[2] * hx - c[0] * hz,
+            z: fz + c[0] * hy - c[1] * hx,
+        }
+    }
+}
+
+struct UnpackedU {
+    ang: Vec3,
+    lin: Vec3,
+}
+
 /// An articulated inertia projected across a revolute-z joint, `I - U U^T / D`: its angular-z
 /// row and column vanish, leaving A's xx, xy, yy, the first two rows of H and all of M.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -354,18 +431,18 @@ impl Projected {
     /// `(I - U U^T / D) c` for a `c` with zero z components (the `c_i` of a revolute-z joint).
     #[inline(always)]
     pub fn mul_xy(&self, c: &Spatial) -> Spatial {
-        let (w, v) = (&c.ang, &c.lin);
+        let (w, v) = (&c.ang(), &c.lin());
         let m = &self.m;
-        Spatial {
-            ang: Vec3::new(
+        Spatial::new(
+            &Vec3::new(
                 self.axx * w.x + self.axy * w.y + self.h0.x * v.x + self.h0.y * v.y,
                 self.axy * w.x + self.ayy * w.y + self.h1.x * v.x + self.h1.y * v.y,
                 0.0,
             ),
-            lin: self.h0 * w.x
+            &(self.h0 * w.x
                 + self.h1 * w.y
-                + Vec3::new(m.xx * v.x + m.xy * v.y, m.xy * v.x + m.yy * v.y, m.xz * v.x + m.yz * v.y),
-        }
+                + Vec3::new(m.xx * v.x + m.xy * v.y, m.xy * v.x + m.yy * v.y, m.xz * v.x + m.yz * v.y)),
+        )
     }
 
     /// `R I R^T` for R = RotZ(r) (the z row and column stay zero).
@@ -450,11 +527,29 @@ impl Projected {
 
 /// A D-H twist: 0 and +-90 deg (most arms) rotate without products.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Twist {
+pub enum Twist {
     Zero,
     /// +-90 deg, with sin alpha = +-1.
     Half(f64),
     Any(Rot),
+}
+
+impl Twist {
+    /// Of the twist angle `alpha` (rad).
+    #[inline(always)]
+    pub fn new(alpha: f64) -> Twist {
+        const H: f64 = core::f64::consts::FRAC_PI_2;
+        if alpha == 0.0 {
+            Twist::Zero
+        } else if alpha == H {
+            Twist::Half(1.0)
+        } else if alpha == -H {
+            Twist::Half(-1.0)
+        } else {
+            let (sa, ca) = alpha.sin_cos();
+            Twist::Any(Rot::new(sa, ca))
+        }
+    }
 }
 
 /// The transform between link frame {i} and its parent {i-1} at joint angle q.
@@ -471,16 +566,12 @@ impl LinkTransform {
     /// From a D-H row and sin, cos of the joint angle.
     #[inline(always)]
     pub fn new(row: &DhRow, s: f64, c: f64) -> LinkTransform {
-        const H: f64 = core::f64::consts::FRAC_PI_2;
-        let alpha = row.alpha_prev;
-        let twist = if alpha == 0.0 {
-            Twist::Zero
-        } else if alpha == H || alpha == -H {
-            Twist::Half(alpha.signum())
-        } else {
-            let (sa, ca) = alpha.sin_cos();
-            Twist::Any(Rot::new(sa, ca))
-        };
+        LinkTransform::with_twist(row, Twist::new(row.alpha_prev), s, c)
+    }
+
+    /// [`LinkTransform::new`] with the row's twist given (`Twist::new(row.alpha_prev)`).
+    #[inline(always)]
+    pub fn with_twist(row: &DhRow, twist: Twist, s: f64, c: f64) -> LinkTransform {
         LinkTransform {
             a: row.a_prev,
             d: row.d,
@@ -492,29 +583,28 @@ impl LinkTransform {
     /// A motion vector of frame {i-1} expressed in frame {i} (`X_i m`).
     #[inline(always)]
     pub fn motion_to_child(&self, m: &Spatial) -> Spatial {
-        let (mut w, mut v) = (m.ang, m.lin);
-        // v -= (a e_x) x w.
-        v.y += self.a * w.z;
-        v.z -= self.a * w.y;
-        match self.twist {
-            Twist::Zero => {}
+        let (x, mut y, mut z) = (m.x, m.y, m.z);
+        // v -= (a e_x) x w: v_y += a w_z, v_z -= a w_y (angular lane into linear).
+        let a = Pair::new(0.0, self.a);
+        let wy = y.dup_lo();
+        y += z.dup_lo() * a;
+        z -= wy * a;
+        let (mut x, mut y, z) = match self.twist {
+            Twist::Zero => (x, y, z),
             // RotX^T: (x, y, z) -> (x, s z, -s y).
-            Twist::Half(s) => {
-                w = Vec3::new(w.x, s * w.z, -s * w.y);
-                v = Vec3::new(v.x, s * v.z, -s * v.y);
-            }
-            Twist::Any(r) => {
-                w = Vec3::new(w.x, r.c * w.y + r.s * w.z, r.c * w.z - r.s * w.y);
-                v = Vec3::new(v.x, r.c * v.y + r.s * v.z, r.c * v.z - r.s * v.y);
-            }
-        }
-        // v -= (d e_z) x w.
-        v.x += self.d * w.y;
-        v.y -= self.d * w.x;
+            Twist::Half(s) => (x, z * s, y * -s),
+            Twist::Any(r) => (x, y * r.c + z * r.s, z * r.c - y * r.s),
+        };
+        // v -= (d e_z) x w: v_x += d w_y, v_y -= d w_x.
+        let d = Pair::new(0.0, self.d);
+        let wx = x.dup_lo();
+        x += y.dup_lo() * d;
+        y -= wx * d;
         let r = &self.q;
         Spatial {
-            ang: Vec3::new(r.c * w.x + r.s * w.y, r.c * w.y - r.s * w.x, w.z),
-            lin: Vec3::new(r.c * v.x + r.s * v.y, r.c * v.y - r.s * v.x, v.z),
+            x: x * r.c + y * r.s,
+            y: y * r.c - x * r.s,
+            z,
         }
     }
 
@@ -522,28 +612,24 @@ impl LinkTransform {
     #[inline(always)]
     pub fn force_to_parent(&self, f: &Spatial) -> Spatial {
         let r = &self.q;
-        let (n, g) = (f.ang, f.lin);
-        let mut n = Vec3::new(r.c * n.x - r.s * n.y, r.s * n.x + r.c * n.y, n.z);
-        let mut g = Vec3::new(r.c * g.x - r.s * g.y, r.s * g.x + r.c * g.y, g.z);
-        // n += (d e_z) x f.
-        n.x -= self.d * g.y;
-        n.y += self.d * g.x;
-        match self.twist {
-            Twist::Zero => {}
+        let (mut x, mut y) = (f.x * r.c - f.y * r.s, f.x * r.s + f.y * r.c);
+        // n += (d e_z) x f: n_x -= d f_y, n_y += d f_x (linear lane into angular).
+        let d = Pair::new(self.d, 0.0);
+        let fx = x.dup_hi();
+        x -= y.dup_hi() * d;
+        y += fx * d;
+        let (x, mut y, mut z) = match self.twist {
+            Twist::Zero => (x, y, f.z),
             // RotX: (x, y, z) -> (x, -s z, s y).
-            Twist::Half(s) => {
-                n = Vec3::new(n.x, -s * n.z, s * n.y);
-                g = Vec3::new(g.x, -s * g.z, s * g.y);
-            }
-            Twist::Any(r) => {
-                n = Vec3::new(n.x, r.c * n.y - r.s * n.z, r.s * n.y + r.c * n.z);
-                g = Vec3::new(g.x, r.c * g.y - r.s * g.z, r.s * g.y + r.c * g.z);
-            }
-        }
-        // n += (a e_x) x f.
-        n.y -= self.a * g.z;
-        n.z += self.a * g.y;
-        Spatial { ang: n, lin: g }
+            Twist::Half(s) => (x, f.z * -s, y * s),
+            Twist::Any(r) => (x, y * r.c - f.z * r.s, y * r.s + f.z * r.c),
+        };
+        // n += (a e_x) x f: n_y -= a f_z, n_z += a f_y.
+        let a = Pair::new(self.a, 0.0);
+        let fy = y.dup_hi();
+        y -= z.dup_hi() * a;
+        z += fy * a;
+        Spatial { x, y, z }
     }
 
     /// `X_i^T I X_i`: a projected inertia about o_i in frame {i}, about o_{i-1} in frame
@@ -574,7 +660,8 @@ mod tests {
     use rand::{Rng, SeedableRng};
 
     fn v6(s: &Spatial) -> Vector6<f64> {
-        Vector6::new(s.ang.x, s.ang.y, s.ang.z, s.lin.x, s.lin.y, s.lin.z)
+        let (w, v) = (s.ang(), s.lin());
+        Vector6::new(w.x, w.y, w.z, v.x, v.y, v.z)
     }
 
     fn m6(i: &Inertia) -> Matrix6<f64> {
@@ -636,10 +723,10 @@ mod tests {
                 let q: f64 = r.gen_range(-4.0..4.0);
                 let t = LinkTransform::new(&row, q.sin(), q.cos());
                 let x = plucker(&row, q);
-                let m = Spatial {
-                    ang: Vec3::new(r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0)),
-                    lin: Vec3::new(r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0)),
-                };
+                let m = Spatial::new(
+                    &Vec3::new(r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0)),
+                    &Vec3::new(r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0)),
+                );
                 let e = (v6(&t.motion_to_child(&m)) - x * v6(&m)).abs().max();
                 assert!(e < 1e-14, "motion alpha {alpha} a {a} d {d}: {e:e}");
                 let e = (v6(&t.force_to_parent(&m)) - x.transpose() * v6(&m)).abs().max();
@@ -647,21 +734,39 @@ mod tests {
                 let i = random_inertia(&mut r);
                 // Projection: I - U U^T / D has a zero angular-z row and column.
                 let u = i.column_z();
-                let p = i.project_z(&u, 1.0 / u.ang.z);
-                let want = m6(&i) - v6(&u) * v6(&u).transpose() / u.ang.z;
+                let p = i.project_z(&u, 1.0 / u.z.lo());
+                let want = m6(&i) - v6(&u) * v6(&u).transpose() / u.z.lo();
                 assert!((m6(&p.to_full()) - want).abs().max() < 1e-13 * want.abs().max());
                 // Its transform to the parent, added to an inertia there.
                 let want = x.transpose() * m6(&p.to_full()) * x;
                 let e = (m6(&t.inertia_to_parent(&p)) - want).abs().max() / want.abs().max();
                 assert!(e < 1e-14, "inertia alpha {alpha} a {a} d {d}: {e:e}");
                 // (I - U U^T / D) c for c without z components.
-                let c = Spatial {
-                    ang: Vec3::new(m.ang.x, m.ang.y, 0.0),
-                    lin: Vec3::new(m.lin.x, m.lin.y, 0.0),
-                };
+                let c = Spatial { z: Pair::ZERO, ..m };
                 assert!((v6(&p.mul_xy(&c)) - want_mul(&p.to_full(), &c)).abs().max() < 1e-13 * want.abs().max());
                 // Momentum.
                 assert!((v6(&i.mul(&m)) - m6(&i) * v6(&m)).abs().max() < 1e-13);
+            }
+        }
+    }
+
+    /// The bias force of [`BiasTerms`] is `v x* (I v)` with the textbook force cross product
+    /// `v x* = [[w x, v x], [0, w x]]` (Featherstone Eq. 2.32) and rigid inertia (Eq. 2.63).
+    #[test]
+    fn bias_force_is_v_crossf_i_v() {
+        let mut r = rand::rngs::SmallRng::seed_from_u64(3);
+        for l in crate::params::paper_links() {
+            for _ in 0..20 {
+                let mut g = || Vec3::new(r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0));
+                let v = Spatial::new(&g(), &g());
+                let (w, u) = (v.ang(), v.lin());
+                let mut crf = Matrix6::zeros();
+                crf.fixed_view_mut::<3, 3>(0, 0).copy_from(&skew(&w));
+                crf.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&u));
+                crf.fixed_view_mut::<3, 3>(3, 3).copy_from(&skew(&w));
+                let want = crf * m6(&Inertia::rigid(&l)) * v6(&v);
+                let got = v6(&BiasTerms::new(&l).bias(&v));
+                assert!((got - want).abs().max() < 1e-13 * want.abs().max(), "{got} {want}");
             }
         }
     }
