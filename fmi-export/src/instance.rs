@@ -75,14 +75,15 @@ fn read_reals<M: FmuModel>(model: &M, vrs: &[u32], out: &mut [f64]) -> Result<()
         let vr = vrs[k];
         match model.real_run(vr) {
             Some(run) if !run.is_empty() => {
-                // run[j] is the value of vr + j: copy while the call's vrs continue the run.
-                out[k] = run[0];
-                let mut j = 1;
+                // run[j] is the value of vr + j: the call's vrs continue the run for j
+                // values, which are then copied at once.
                 let m = run.len().min(n - k);
-                while j < m && vrs[k + j] == vr.wrapping_add(j as u32) {
-                    out[k + j] = run[j];
+                let want = &vrs[k..k + m];
+                let mut j = 1;
+                while j < m && want[j] == vr.wrapping_add(j as u32) {
                     j += 1;
                 }
+                out[k..k + j].copy_from_slice(&run[..j]);
                 k += j;
             }
             _ => {
