@@ -95,8 +95,18 @@ pub struct Controller {
     leso: LesoState,
 }
 
+/// All entries finite (a plain loop: the iterator adapters are not inlined in every caller).
+#[inline(always)]
+fn all_finite(v: &Vec7) -> bool {
+    let mut ok = true;
+    for i in 0..N {
+        ok &= v[i].is_finite();
+    }
+    ok
+}
+
 fn check_finite(v: &Vec7, what: &'static str) -> Result<(), ModelError> {
-    if v.iter().all(|x| x.is_finite()) {
+    if all_finite(v) {
         Ok(())
     } else {
         Err(ModelError::NonFinite { what })
@@ -231,7 +241,7 @@ impl Controller {
                 d * ddq_c + h_dq_g + f_obs
             }
         };
-        if tau_unsat.iter().any(|x| !x.is_finite()) {
+        if !all_finite(&tau_unsat) {
             return Err(ModelError::NonFinite {
                 what: "controller torque",
             });

@@ -79,10 +79,17 @@ impl FuzzyBasis {
     /// Normalised basis xi(x) (Eq. 38), summing to 1 for every finite x.
     #[inline]
     pub fn eval(&self, x: f64) -> [f64; NSETS] {
-        let Some((s, q)) = &self.even else {
-            return basis(&self.sets, x);
-        };
-        let s = *s;
+        match self.nearest(x) {
+            Some((m, a)) => self.normalised(m, crate::vexp::exp(a)),
+            None => basis(&self.sets, x),
+        }
+    }
+
+    /// For evenly spaced centres: the nearest centre m and the exponent `s (x - c_m) / w` of
+    /// `E` (see [`FuzzyBasis`]); `None` for other centres.
+    #[inline(always)]
+    fn nearest(&self, x: f64) -> Option<(usize, f64)> {
+        let (s, _) = self.even.as_ref()?;
         let c = &self.sets.centres;
         // Nearest centre (any m is exact in exact arithmetic; the nearest keeps E^k bounded).
         let u = (x - c[0]) / (s * self.sets.width);
@@ -94,29 +101,58 @@ impl FuzzyBasis {
         } else {
             0
         };
-        let e = (s * ((x - c[m]) / self.sets.width)).exp();
-        let mut mu = [0.0; NSETS];
-        mu[m] = 1.0;
-        let mut p = 1.0;
-        for k in 1..NSETS - m {
-            p *= e;
-            mu[m + k] = p * q[k];
-        }
+        Some((m, s * ((x - c[m]) / self.sets.width)))
+    }
+
+    /// `mu_(m+k) = E^k Q_|k|` normalised, for `E = exp(s (x - c_m) / w)` (evenly spaced
+    /// centres only).
+    #[inline(always)]
+    fn normalised(&self, m: usize, e: f64) -> [f64; NSETS] {
+        let q = match &self.even {
+            Some((_, q)) => q,
+            None => return [f64::NAN; NSETS],
+        };
+        // The powers E^k and E^-k for every k (branch-free), then each set takes its own.
+        let mut up = [1.0; NSETS];
+        let mut down = [1.0; NSETS];
         let e_inv = 1.0 / e;
-        let mut p = 1.0;
-        for k in 1..=m {
-            p *= e_inv;
-            mu[m - k] = p * q[k];
+        for k in 1..NSETS {
+            up[k] = up[k - 1] * e;
+            down[k] = down[k - 1] * e_inv;
+        }
+        let mut mu = [0.0; NSETS];
+        for l in 0..NSETS {
+            // mu_m = 1 Q_0 = 1 exactly.
+            mu[l] = if l >= m { up[l - m] * q[l - m] } else { down[m - l] * q[m - l] };
         }
         let sum: f64 = mu.iter().sum();
         core::array::from_fn(|l| mu[l] / sum)
     }
 }
 
-/// The memberships of every joint with [`FuzzyBasis`] (what [`bases`] computes, see there).
+/// The memberships of every joint with [`FuzzyBasis`] (what [`bases`] computes, see there):
+/// the nearest centres and exponents of all joints first, then their seven `exp` in one loop
+/// that the compiler vectorises ([`crate::vexp::exp`]), then the normalised powers per joint.
 #[inline]
 pub fn bases_with(basis: &[FuzzyBasis; N], dq: &Vec7) -> FuzzyWeights {
-    core::array::from_fn(|i| basis[i].eval(dq[i]))
+    let mut m = [0usize; N];
+    // One lane more than joints (an even count, exp(0) in the last): the loop over e is
+    // vectorised in pairs without a scalar tail.
+    let mut e = [0.0; N + 1];
+    let mut even = true;
+    for i in 0..N {
+        match basis[i].nearest(dq[i]) {
+            Some((mi, ai)) => (m[i], e[i]) = (mi, ai),
+            None => even = false,
+        }
+    }
+    if !even {
+        return core::array::from_fn(|i| basis[i].eval(dq[i]));
+    }
+    for x in e.iter_mut() {
+        *x = crate::vexp::exp(*x);
+    }
+    core::array::from_fn(|i| basis[i].normalised(m[i], e[i]))
 }
 
 /// Gaussian membership of one set (Eq. 39), in [0, 1].

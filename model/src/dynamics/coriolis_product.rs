@@ -21,10 +21,163 @@
 //!
 //! [`with_bias`] also returns `H dq + G` (the RNEA's bias, x = dq: wr = w, c = 0) from the same
 //! pass, sharing the placements, the link velocities and `I_i w_i`: a controller needs
-//! `D ddq_r + H dq_r + G` (its control law) and `H dq + G` (its nominal acceleration).
+//! `D ddq_r + H dq_r + G` (its control law) and `H dq + G` (its nominal acceleration). The two
+//! chains do the same operations on different vectors (the bias chain is the chain of x = dq,
+//! a = 0, where wr = w, alpha = dw and c = w x w = 0 exactly), so [`with_bias`] runs them as the
+//! two lanes of one [`V2`] (a 3-vector of lane pairs, which the compiler emits as packed SSE2
+//! operations), with what they share (w, w x r, w x z, w x rc, I w) computed once.
 
 use super::placement::Placements;
-use crate::{Model, Vec3, Vec7, N};
+use crate::{Mat3, Model, Vec3, Vec7, N};
+
+/// A 3-vector per lane: `x[k]` is the x component of lane k (lane 0: the chain of x and a,
+/// lane 1: the chain of dq, the RNEA's).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct V2 {
+    x: [f64; 2],
+    y: [f64; 2],
+    z: [f64; 2],
+}
+
+#[inline(always)]
+fn lanes(f: impl Fn(usize) -> f64) -> [f64; 2] {
+    [f(0), f(1)]
+}
+
+impl V2 {
+    /// The same vector in both lanes.
+    #[inline(always)]
+    fn splat(v: &Vec3) -> V2 {
+        V2 {
+            x: [v.x; 2],
+            y: [v.y; 2],
+            z: [v.z; 2],
+        }
+    }
+    #[inline(always)]
+    fn add(&self, o: &V2) -> V2 {
+        V2 {
+            x: lanes(|k| self.x[k] + o.x[k]),
+            y: lanes(|k| self.y[k] + o.y[k]),
+            z: lanes(|k| self.z[k] + o.z[k]),
+        }
+    }
+    #[inline(always)]
+    fn sub(&self, o: &V2) -> V2 {
+        V2 {
+            x: lanes(|k| self.x[k] - o.x[k]),
+            y: lanes(|k| self.y[k] - o.y[k]),
+            z: lanes(|k| self.z[k] - o.z[k]),
+        }
+    }
+    /// Both lanes times one scalar.
+    #[inline(always)]
+    fn scale(&self, m: f64) -> V2 {
+        V2 {
+            x: lanes(|k| self.x[k] * m),
+            y: lanes(|k| self.y[k] * m),
+            z: lanes(|k| self.z[k] * m),
+        }
+    }
+    /// `v s_k` in lane k.
+    #[inline(always)]
+    fn outer(v: &Vec3, s: &[f64; 2]) -> V2 {
+        V2 {
+            x: lanes(|k| v.x * s[k]),
+            y: lanes(|k| v.y * s[k]),
+            z: lanes(|k| v.z * s[k]),
+        }
+    }
+    /// Lane by lane `self x o` (nalgebra's formula).
+    #[inline(always)]
+    fn cross(&self, o: &V2) -> V2 {
+        V2 {
+            x: lanes(|k| self.y[k] * o.z[k] - self.z[k] * o.y[k]),
+            y: lanes(|k| self.z[k] * o.x[k] - self.x[k] * o.z[k]),
+            z: lanes(|k| self.x[k] * o.y[k] - self.y[k] * o.x[k]),
+        }
+    }
+    /// `self x v` for one vector v in both lanes.
+    #[inline(always)]
+    fn cross_v(&self, v: &Vec3) -> V2 {
+        self.cross(&V2::splat(v))
+    }
+    /// `v x self` for one vector v in both lanes.
+    #[inline(always)]
+    fn v_cross(v: &Vec3, o: &V2) -> V2 {
+        V2::splat(v).cross(o)
+    }
+    /// `M self` lane by lane (nalgebra's order: columns 0, 1, 2).
+    #[inline(always)]
+    fn mat_mul(m: &Mat3, v: &V2) -> V2 {
+        let row = |i: usize| lanes(|k| m[(i, 0)] * v.x[k] + m[(i, 1)] * v.y[k] + m[(i, 2)] * v.z[k]);
+        V2 {
+            x: row(0),
+            y: row(1),
+            z: row(2),
+        }
+    }
+    /// `v . self` lane by lane.
+    #[inline(always)]
+    fn dot_v(&self, v: &Vec3) -> [f64; 2] {
+        lanes(|k| v.x * self.x[k] + v.y * self.y[k] + v.z * self.z[k])
+    }
+}
+
+/// [`with_bias`]: the chain of (x, a) in lane 0, the chain of (dq, 0) in lane 1.
+#[inline(always)]
+fn pass_pair(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
+    // Per link, for the inward pass: force f_i and moment n_i + (c_i - o_i) x f_i about o_i.
+    let mut f = [V2::default(); N];
+    let mut n = [V2::default(); N];
+    // Actual angular velocity w (of link i-1 at the top of the loop, then of link i).
+    let mut w = Vec3::zeros();
+    // Reference angular velocity (lane 1: w itself), alpha (lane 1: dw), acceleration of the
+    // link origin, gravity as an upward acceleration of the base in both.
+    let mut wr = V2::default();
+    let mut al = V2::default();
+    let mut ao = V2 {
+        z: [model.gravity; 2],
+        ..V2::default()
+    };
+    let mut o_prev = Vec3::zeros();
+    for i in 0..N {
+        let z = p.axis[i];
+        let r = p.origin[i] - o_prev;
+        // o_i as a point of link i-1.
+        let wxr = w.cross(&r);
+        let dz = w.cross(&z);
+        ao = ao.add(&al.cross_v(&r).add(&wr.cross_v(&wxr)));
+        let xi = [x[i], dq[i]];
+        w += z * dq[i];
+        al = al.add(&V2::outer(&dz, &xi).add(&V2::outer(&z, &[a[i], 0.0])));
+        wr = wr.add(&V2::outer(&z, &xi));
+        let rc = p.com[i] - p.origin[i];
+        let wxrc = w.cross(&rc);
+        let ii = &p.inertia[i];
+        let iw = ii * w;
+        let m = model.links[i].mass;
+        let fi = ao.add(&al.cross_v(&rc)).add(&wr.cross_v(&wxrc)).scale(m);
+        // c = w x wr: zero in lane 1 (w x w, exactly).
+        let c = V2::v_cross(&w, &wr);
+        let ni = V2::mat_mul(ii, &al.sub(&c)).add(&c.scale(0.5 * ii.trace())).sub(&V2::v_cross(&iw, &wr));
+        f[i] = fi;
+        n[i] = ni.add(&V2::v_cross(&rc, &fi));
+        o_prev = p.origin[i];
+    }
+    // About o_i: own force and moment, child's moment and force.
+    let (mut t, mut tb) = (Vec7::zeros(), Vec7::zeros());
+    let (mut ft, mut nt) = (V2::default(), V2::default());
+    for i in (0..N).rev() {
+        let arm_child = if i + 1 < N { p.origin[i + 1] - p.origin[i] } else { Vec3::zeros() };
+        nt = nt.add(&n[i].add(&V2::v_cross(&arm_child, &ft)));
+        ft = ft.add(&f[i]);
+        let ti = nt.dot_v(&p.axis[i]);
+        t[i] = ti[0];
+        tb[i] = ti[1];
+    }
+    (t, tb)
+}
 
 /// The outward and inward passes; `BIAS` adds the chain of x = dq, a = 0, gravity on.
 #[inline(always)]
@@ -103,7 +256,7 @@ pub fn coriolis_product(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &
 
 /// `(D(q) a + H(q, dq) x + G(q), H(q, dq) dq + G(q))` (N m) in one pass.
 pub fn with_bias(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
-    pass::<true>(model, p, dq, x, a, 1.0)
+    pass_pair(model, p, dq, x, a)
 }
 
 #[cfg(test)]
@@ -158,6 +311,21 @@ mod tests {
         assert!(worst_h < 1e-12, "H x: {worst_h}");
         assert!(worst_d < 1e-12, "D a + G: {worst_d}");
         assert!(worst_r < 1e-12, "H dq + G: {worst_r}");
+    }
+
+    /// The two-lane pass of with_bias does the scalar pass's operations: bit for bit.
+    #[test]
+    fn with_bias_is_the_scalar_pass_bit_for_bit() {
+        let model = Model::paper();
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        for _ in 0..2000 {
+            let (q, dq, x, a) = (rng.vec(3.0), rng.vec(2.0), rng.vec(2.0), rng.vec(5.0));
+            let p = Placements::new(&model, &q);
+            let (t, tb) = with_bias(&model, &p, &dq, &x, &a);
+            let (want, want_b) = pass::<true>(&model, &p, &dq, &x, &a, 1.0);
+            assert_eq!(t.map(f64::to_bits), want.map(f64::to_bits));
+            assert_eq!(tb.map(f64::to_bits), want_b.map(f64::to_bits));
+        }
     }
 
     /// The product is linear in x and in a, and a pure velocity term has no gravity.
