@@ -431,18 +431,15 @@ impl Projected {
     /// `(I - U U^T / D) c` for a `c` with zero z components (the `c_i` of a revolute-z joint).
     #[inline(always)]
     pub fn mul_xy(&self, c: &Spatial) -> Spatial {
-        let (w, v) = (&c.ang(), &c.lin());
-        let m = &self.m;
-        Spatial::new(
-            &Vec3::new(
-                self.axx * w.x + self.axy * w.y + self.h0.x * v.x + self.h0.y * v.y,
-                self.axy * w.x + self.ayy * w.y + self.h1.x * v.x + self.h1.y * v.y,
-                0.0,
-            ),
-            &(self.h0 * w.x
-                + self.h1 * w.y
-                + Vec3::new(m.xx * v.x + m.xy * v.y, m.xy * v.x + m.yy * v.y, m.xz * v.x + m.yz * v.y)),
-        )
+        // Column by column: (w_x, v_x, w_y, v_y) times the columns of I^a as lane pairs.
+        let (wx, vx, wy, vy) = (c.x.dup_lo(), c.x.dup_hi(), c.y.dup_lo(), c.y.dup_hi());
+        let (h0, h1, m) = (&self.h0, &self.h1, &self.m);
+        let p = Pair::new;
+        Spatial {
+            x: p(self.axx, h0.x) * wx + p(self.axy, h1.x) * wy + p(h0.x, m.xx) * vx + p(h0.y, m.xy) * vy,
+            y: p(self.axy, h0.y) * wx + p(self.ayy, h1.y) * wy + p(h1.x, m.xy) * vx + p(h1.y, m.yy) * vy,
+            z: p(0.0, h0.z) * wx + p(0.0, h1.z) * wy + p(0.0, m.xz) * vx + p(0.0, m.yz) * vy,
+        }
     }
 
     /// `R I R^T` for R = RotZ(r) (the z row and column stay zero).
@@ -636,7 +633,12 @@ impl LinkTransform {
     /// {i-1}.
     #[inline(always)]
     pub fn inertia_to_parent(&self, i: &Projected) -> Inertia {
-        let o = i.rot_z(&self.q).trans_z(self.d);
+        // (Many D-H rows have d = 0 or a = 0: skipping those translations, ~25 flops each,
+        // pays for the branch.)
+        let mut o = i.rot_z(&self.q);
+        if self.d != 0.0 {
+            o = o.trans_z(self.d);
+        }
         let full = match self.twist {
             Twist::Zero => o.to_full(),
             Twist::Half(s) => o.rot_x_half(s),
@@ -649,7 +651,11 @@ impl LinkTransform {
                 }
             }
         };
-        full.translated_x(self.a)
+        if self.a != 0.0 {
+            full.translated_x(self.a)
+        } else {
+            full
+        }
     }
 }
 
