@@ -105,6 +105,24 @@ fn all_finite(v: &Vec7) -> bool {
     ok
 }
 
+/// `(D a, D b)` in one pass over D, each summed as nalgebra's `D * v` (column by column): the
+/// same numbers bit for bit.
+#[inline(always)]
+fn mul_two(d: &Mat7, a: &Vec7, b: &Vec7) -> (Vec7, Vec7) {
+    let (mut da, mut db) = ([0.0; N], [0.0; N]);
+    for i in 0..N {
+        da[i] = d[(i, 0)] * a[0];
+        db[i] = d[(i, 0)] * b[0];
+    }
+    for j in 1..N {
+        for i in 0..N {
+            da[i] += d[(i, j)] * a[j];
+            db[i] += d[(i, j)] * b[j];
+        }
+    }
+    (Vec7::from(da), Vec7::from(db))
+}
+
 fn check_finite(v: &Vec7, what: &'static str) -> Result<(), ModelError> {
     if all_finite(v) {
         Ok(())
@@ -213,7 +231,6 @@ impl Controller {
         let mut xi: FuzzyWeights = [[0.0; NSETS]; N];
         let tau_unsat = match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
-                f_obs = observer::estimate(&d, &self.obs); // Eq. 36
                 if p.method == Method::Afsmc {
                     xi = fuzzy::bases_with(&self.fuzzy, dq);
                     f_fuzzy = fuzzy::output_from(&self.eta, &xi); // Eq. 37
@@ -226,8 +243,9 @@ impl Controller {
                     };
                 }
                 // The reaching law prescribes ds/dt (Eq. 40, rad/s^2): its torque is D times it,
-                // so that ds/dt = rl(s) holds joint by joint despite the coupling of D.
-                f_rl = d * f_rl;
+                // so that ds/dt = rl(s) holds joint by joint despite the coupling of D. With
+                // F_hat = D u_eq (Eq. 36, observer::estimate) in the same pass over D.
+                (f_obs, f_rl) = mul_two(&d, &self.obs.u_eq, &f_rl);
                 law + f_obs + f_fuzzy + f_rl // Eq. 41: law = D ddq_r + H dq_r + G
             }
             Method::TsmcLeso => {

@@ -195,15 +195,19 @@ impl Trajectory {
     }
 }
 
+/// Lanes of a [`TableSegment`] row: the joints padded to an even count (the padding lane is
+/// zero), so the Horner steps vectorise in pairs without a scalar tail.
+const LANES: usize = N + N % 2;
+
 /// One segment of a [`ReferenceTable`]: the coefficients of q, dq and ddq per power and joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct TableSegment {
     /// Duration of each joint's septic (s).
-    duration: [f64; N],
+    duration: [f64; LANES],
     /// `p[k][j] = c_k`, `v[k][j] = k c_k`, `a[k][j] = k (k - 1) c_k` of joint j.
-    p: [[f64; N]; 8],
-    v: [[f64; N]; 8],
-    a: [[f64; N]; 8],
+    p: [[f64; LANES]; 8],
+    v: [[f64; LANES]; 8],
+    a: [[f64; LANES]; 8],
 }
 
 /// [`Trajectory::sample`] without the jerk, with the derivative factors `k c_k`, `k (k - 1) c_k`
@@ -224,10 +228,10 @@ impl ReferenceTable {
             .iter()
             .map(|seg| {
                 let mut t = TableSegment {
-                    duration: core::array::from_fn(|j| seg[j].duration),
-                    p: [[0.0; N]; 8],
-                    v: [[0.0; N]; 8],
-                    a: [[0.0; N]; 8],
+                    duration: core::array::from_fn(|j| if j < N { seg[j].duration } else { 0.0 }),
+                    p: [[0.0; LANES]; 8],
+                    v: [[0.0; LANES]; 8],
+                    a: [[0.0; LANES]; 8],
                 };
                 for k in 0..8 {
                     let kf = k as f64;
@@ -256,10 +260,18 @@ impl ReferenceTable {
         }
         let (s, local) = locate(&self.breaks, n, t);
         let seg = &self.segments[s];
-        let tj: [f64; N] = core::array::from_fn(|j| local.clamp(0.0, seg.duration[j]));
-        let (mut p, mut v, mut a) = ([0.0; N], [0.0; N], [0.0; N]);
+        // Clamped to the joint's segment by selects (no branch; the padding lane gives 0).
+        let tj: [f64; LANES] = core::array::from_fn(|j| {
+            let x = if local < 0.0 { 0.0 } else { local };
+            if x > seg.duration[j] {
+                seg.duration[j]
+            } else {
+                x
+            }
+        });
+        let (mut p, mut v, mut a) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
         for k in (0..8).rev() {
-            for j in 0..N {
+            for j in 0..LANES {
                 p[j] = p[j] * tj[j] + seg.p[k][j];
                 if k >= 1 {
                     v[j] = v[j] * tj[j] + seg.v[k][j];
