@@ -19,7 +19,7 @@
 //! there (the plant checks it).
 
 use super::pair::Pair;
-use super::spatial::{BiasTerms, Inertia, LinkTransform, Projected, RigidTerms, Spatial};
+use super::spatial::{BiasTerms, Inertia, LinkTransform, PairInertia, PairProjected, RigidPairs, Spatial};
 use crate::{Model, ModelError, Vec7, N};
 
 /// What the algorithm needs of the links' inertial data, constant for a model: computed once
@@ -27,8 +27,8 @@ use crate::{Model, ModelError, Vec7, N};
 /// build it again after changing them (payload, mass scale).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidLinks {
-    /// Rigid spatial inertias in the links' own frames ([`RigidTerms`]).
-    terms: [RigidTerms; N],
+    /// Rigid spatial inertias in the links' own frames ([`RigidPairs`]).
+    terms: [RigidPairs; N],
     /// For the bias forces of pass 1 ([`BiasTerms`]).
     bias: [BiasTerms; N],
     /// The tool link's articulated inertia is its rigid one: its `U`, `D`, `1 / D` and
@@ -36,17 +36,17 @@ pub struct RigidLinks {
     last_u: Spatial,
     last_d: f64,
     last_inv_d: f64,
-    last_proj: Projected,
+    last_proj: PairProjected,
 }
 
 impl RigidLinks {
     pub fn new(model: &Model) -> Self {
-        let last = Inertia::rigid(&model.links[N - 1]);
+        let last = PairInertia::from_inertia(&Inertia::rigid(&model.links[N - 1]));
         let last_u = last.column_z();
         let last_d = last_u.z.lo();
         let last_inv_d = 1.0 / last_d;
         RigidLinks {
-            terms: core::array::from_fn(|i| RigidTerms::new(&model.links[i])),
+            terms: core::array::from_fn(|i| RigidPairs::new(&model.links[i])),
             bias: core::array::from_fn(|i| BiasTerms::new(&model.links[i])),
             last_u,
             last_d,
@@ -104,7 +104,7 @@ pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &
     let mut positive = rigid.last_d > 0.0;
     let mut ia = x(L).inertia_to_parent(&rigid.last_proj);
     for i in (1..L).rev() {
-        ia.add_rigid_terms(&rigid.terms[i]);
+        ia.add_rigid(&rigid.terms[i]);
         let ui_col = ia.column_z();
         let d = ui_col.z.lo();
         positive &= d > 0.0;
@@ -115,7 +115,7 @@ pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &
         ia_c[i] = proj.mul_xy(&c_of(i));
         ia = x(i).inertia_to_parent(&proj);
     }
-    ia.add_rigid_terms(&rigid.terms[0]);
+    ia.add_rigid(&rigid.terms[0]);
     big_u[0] = ia.column_z();
     let d = big_u[0].z.lo();
     positive &= d > 0.0;

@@ -133,20 +133,6 @@ impl Sym3 {
         )
     }
 
-    /// `R S R^T` for R = RotZ by the angle with cosine/sine `r` (double angle `r.c2`, `r.s2`).
-    #[inline(always)]
-    fn rot_z(&self, r: &Rot) -> Sym3 {
-        let (m, h) = (0.5 * (self.xx + self.yy), 0.5 * (self.xx - self.yy));
-        Sym3 {
-            xx: m + r.c2 * h - r.s2 * self.xy,
-            yy: m - r.c2 * h + r.s2 * self.xy,
-            zz: self.zz,
-            xy: r.s2 * h + r.c2 * self.xy,
-            xz: r.c * self.xz - r.s * self.yz,
-            yz: r.s * self.xz + r.c * self.yz,
-        }
-    }
-
     /// `R S R^T` for R = RotX (the same as [`Sym3::rot_z`] with x, y, z relabelled y, z, x).
     #[inline(always)]
     fn rot_x(&self, r: &Rot) -> Sym3 {
@@ -255,70 +241,6 @@ impl Inertia {
         let (w, u) = (v.ang(), v.lin());
         Spatial::new(&(self.a.mul_vec(&w) + self.h * u), &(self.h.tr_mul(&w) + self.m.mul_vec(&u)))
     }
-
-    /// Column of angular z (`I e_z`, the joint's motion subspace in its own frame).
-    #[inline(always)]
-    pub fn column_z(&self) -> Spatial {
-        Spatial {
-            x: Pair::new(self.a.xz, self.h[(2, 0)]),
-            y: Pair::new(self.a.yz, self.h[(2, 1)]),
-            z: Pair::new(self.a.zz, self.h[(2, 2)]),
-        }
-    }
-
-    /// `I - U U^T / D` with `U = I e_z`, `D = U_z` and `inv_d = 1 / D` (Featherstone Eq. 7.43
-    /// for a revolute-z joint); its angular-z row and column are zero.
-    #[inline(always)]
-    pub fn project_z(&self, u: &Spatial, inv_d: f64) -> Projected {
-        let u = &UnpackedU { ang: u.ang(), lin: u.lin() };
-        let (w, l) = (u.ang * inv_d, u.lin * inv_d);
-        Projected {
-            axx: self.a.xx - w.x * u.ang.x,
-            ayy: self.a.yy - w.y * u.ang.y,
-            axy: self.a.xy - w.x * u.ang.y,
-            h0: Vec3::new(self.h[(0, 0)], self.h[(0, 1)], self.h[(0, 2)]) - u.lin * w.x,
-            h1: Vec3::new(self.h[(1, 0)], self.h[(1, 1)], self.h[(1, 2)]) - u.lin * w.y,
-            m: Sym3 {
-                xx: self.m.xx - l.x * u.lin.x,
-                yy: self.m.yy - l.y * u.lin.y,
-                zz: self.m.zz - l.z * u.lin.z,
-                xy: self.m.xy - l.x * u.lin.y,
-                xz: self.m.xz - l.x * u.lin.z,
-                yz: self.m.yz - l.y * u.lin.z,
-            },
-        }
-    }
-
-    /// This inertia (in a frame whose origin is at `(t, 0, 0)` of the target frame, same
-    /// axes) about the target origin: with P = [p]x, `H' = H + P M`,
-    /// `A' = A + P H^T + H P^T + P M P^T` (Featherstone Eq. 2.66 written out).
-    #[inline(always)]
-    fn translated_x(&self, t: f64) -> Inertia {
-        let (a, h, m) = (&self.a, &self.h, &self.m);
-        let (t2, tt) = (t * t, 2.0 * t);
-        Inertia {
-            a: Sym3 {
-                xx: a.xx,
-                xy: a.xy - t * h[(0, 2)],
-                xz: a.xz + t * h[(0, 1)],
-                yy: a.yy - tt * h[(1, 2)] + t2 * m.zz,
-                zz: a.zz + tt * h[(2, 1)] + t2 * m.yy,
-                yz: a.yz + t * (h[(1, 1)] - h[(2, 2)]) - t2 * m.yz,
-            },
-            h: Mat3::new(
-                h[(0, 0)],
-                h[(0, 1)],
-                h[(0, 2)],
-                h[(1, 0)] - t * m.xz,
-                h[(1, 1)] - t * m.yz,
-                h[(1, 2)] - t * m.zz,
-                h[(2, 0)] + t * m.xy,
-                h[(2, 1)] + t * m.yy,
-                h[(2, 2)] + t * m.yz,
-            ),
-            m: *m,
-        }
-    }
 }
 
 /// A link's rigid spatial inertia (Featherstone Eq. 2.63) as [`Inertia::add_rigid_terms`]
@@ -401,24 +323,6 @@ impl BiasTerms {
     }
 }
 
-struct UnpackedU {
-    ang: Vec3,
-    lin: Vec3,
-}
-
-/// An articulated inertia projected across a revolute-z joint, `I - U U^T / D`: its angular-z
-/// row and column vanish, leaving A's xx, xy, yy, the first two rows of H and all of M.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Projected {
-    pub axx: f64,
-    pub axy: f64,
-    pub ayy: f64,
-    /// Rows 0 and 1 of H.
-    pub h0: Vec3,
-    pub h1: Vec3,
-    pub m: Sym3,
-}
-
 /// The 2x2 symmetric `[[xx, xy], [xy, yy]]` rotated, `R S R^T`, by the double angle of `r`.
 #[inline(always)]
 fn rot_sym2(xx: f64, xy: f64, yy: f64, r: &Rot) -> (f64, f64, f64) {
@@ -427,97 +331,249 @@ fn rot_sym2(xx: f64, xy: f64, yy: f64, r: &Rot) -> (f64, f64, f64) {
     (m + p, q, m - p)
 }
 
-impl Projected {
-    /// `(I - U U^T / D) c` for a `c` with zero z components (the `c_i` of a revolute-z joint).
+/// A spatial inertia `[[A, H], [H^T, M]]` with A and M entry by entry in lane pairs
+/// `(A_jk, M_jk)` (they rotate alike), H as plain entries: the layout of the articulated
+/// inertias of the algorithm's pass 2.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PairInertia {
+    pub xx: Pair,
+    pub yy: Pair,
+    pub zz: Pair,
+    pub xy: Pair,
+    pub xz: Pair,
+    pub yz: Pair,
+    /// H by rows.
+    pub h: [[f64; 3]; 3],
+}
+
+impl PairInertia {
+    pub fn from_inertia(i: &Inertia) -> PairInertia {
+        let (a, m, h) = (&i.a, &i.m, &i.h);
+        PairInertia {
+            xx: Pair::new(a.xx, m.xx),
+            yy: Pair::new(a.yy, m.yy),
+            zz: Pair::new(a.zz, m.zz),
+            xy: Pair::new(a.xy, m.xy),
+            xz: Pair::new(a.xz, m.xz),
+            yz: Pair::new(a.yz, m.yz),
+            h: [[h[(0, 0)], h[(0, 1)], h[(0, 2)]], [h[(1, 0)], h[(1, 1)], h[(1, 2)]], [h[(2, 0)], h[(2, 1)], h[(2, 2)]]],
+        }
+    }
+
+    pub fn to_inertia(&self) -> Inertia {
+        let sym = |f: fn(Pair) -> f64| Sym3 {
+            xx: f(self.xx),
+            yy: f(self.yy),
+            zz: f(self.zz),
+            xy: f(self.xy),
+            xz: f(self.xz),
+            yz: f(self.yz),
+        };
+        let h = &self.h;
+        Inertia {
+            a: sym(Pair::lo),
+            h: Mat3::new(h[0][0], h[0][1], h[0][2], h[1][0], h[1][1], h[1][2], h[2][0], h[2][1], h[2][2]),
+            m: sym(Pair::hi),
+        }
+    }
+
+    /// `self += ` a link's rigid inertia ([`RigidPairs`]).
+    #[inline(always)]
+    pub fn add_rigid(&mut self, r: &RigidPairs) {
+        self.xx += r.am[0];
+        self.yy += r.am[1];
+        self.zz += r.am[2];
+        self.xy += r.am[3];
+        self.xz += r.am[4];
+        self.yz += r.am[5];
+        // H = m [c]x.
+        let (mc, h) = (&r.mc, &mut self.h);
+        h[0][1] -= mc.z;
+        h[0][2] += mc.y;
+        h[1][0] += mc.z;
+        h[1][2] -= mc.x;
+        h[2][0] -= mc.y;
+        h[2][1] += mc.x;
+    }
+
+    /// Column of angular z (`I e_z`, the joint's motion subspace in its own frame).
+    #[inline(always)]
+    pub fn column_z(&self) -> Spatial {
+        Spatial {
+            x: Pair::new(self.xz.lo(), self.h[2][0]),
+            y: Pair::new(self.yz.lo(), self.h[2][1]),
+            z: Pair::new(self.zz.lo(), self.h[2][2]),
+        }
+    }
+
+    /// `I - U U^T / D` with `U = I e_z`, `D = U_z` and `inv_d = 1 / D` (Featherstone Eq. 7.43
+    /// for a revolute-z joint): A and M lane by lane, `H -= U_ang U_lin^T / D`.
+    #[inline(always)]
+    pub fn project_z(&self, u: &Spatial, inv_d: f64) -> PairProjected {
+        let (wx, wy, wz) = (u.x * inv_d, u.y * inv_d, u.z * inv_d);
+        let hi = |p: Pair| Pair::new(0.0, p.hi());
+        let (ux, uy, uz) = (u.x.hi(), u.y.hi(), u.z.hi());
+        let (h, w0, w1) = (&self.h, wx.lo(), wy.lo());
+        PairProjected {
+            xx: self.xx - wx * u.x,
+            yy: self.yy - wy * u.y,
+            xy: self.xy - wx * u.y,
+            xz: hi(self.xz - wx * u.z),
+            yz: hi(self.yz - wy * u.z),
+            zz: hi(self.zz - wz * u.z),
+            h0: [h[0][0] - ux * w0, h[0][1] - uy * w0, h[0][2] - uz * w0],
+            h1: [h[1][0] - ux * w1, h[1][1] - uy * w1, h[1][2] - uz * w1],
+        }
+    }
+
+    /// This inertia (in a frame whose origin is at `(t, 0, 0)` of the target frame, same
+    /// axes) about the target origin: with P = [p]x, `H' = H + P M`,
+    /// `A' = A + P H^T + H P^T + P M P^T` (Featherstone Eq. 2.66 written out); A's entries are
+    /// the angular lanes, M is unchanged.
+    #[inline(always)]
+    fn translated_x(&self, t: f64) -> PairInertia {
+        let h = &self.h;
+        let (t2, tt) = (t * t, 2.0 * t);
+        let (mxy, mxz, myy, myz, mzz) = (self.xy.hi(), self.xz.hi(), self.yy.hi(), self.yz.hi(), self.zz.hi());
+        PairInertia {
+            xx: self.xx,
+            xy: self.xy.add_lo(-t * h[0][2]),
+            xz: self.xz.add_lo(t * h[0][1]),
+            yy: self.yy.add_lo(t2 * mzz - tt * h[1][2]),
+            zz: self.zz.add_lo(tt * h[2][1] + t2 * myy),
+            yz: self.yz.add_lo(t * (h[1][1] - h[2][2]) - t2 * myz),
+            h: [
+                h[0],
+                [h[1][0] - t * mxz, h[1][1] - t * myz, h[1][2] - t * mzz],
+                [h[2][0] + t * mxy, h[2][1] + t * myy, h[2][2] + t * myz],
+            ],
+        }
+    }
+}
+
+/// A link's rigid inertia as [`PairInertia::add_rigid`] adds it: `(A_jk, M_jk)` with
+/// `A = I_c + m (|c|^2 1 - c c^T)`, `M = m 1` (Featherstone Eq. 2.63), and `m c` (kg m).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RigidPairs {
+    am: [Pair; 6],
+    mc: Vec3,
+}
+
+impl RigidPairs {
+    pub fn new(l: &LinkInertia) -> RigidPairs {
+        let r = RigidTerms::new(l);
+        let (a, m) = (&r.a, r.m);
+        RigidPairs {
+            am: [
+                Pair::new(a.xx, m),
+                Pair::new(a.yy, m),
+                Pair::new(a.zz, m),
+                Pair::new(a.xy, 0.0),
+                Pair::new(a.xz, 0.0),
+                Pair::new(a.yz, 0.0),
+            ],
+            mc: r.mc,
+        }
+    }
+}
+
+/// [`PairInertia`] projected across a revolute-z joint, `I - U U^T / D`: A's angular-z row and
+/// column and H's row 2 vanish; `xz`, `yz`, `zz` hold M's entries only (angular lanes 0).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PairProjected {
+    pub xx: Pair,
+    pub yy: Pair,
+    pub xy: Pair,
+    pub xz: Pair,
+    pub yz: Pair,
+    pub zz: Pair,
+    /// Rows 0 and 1 of H.
+    pub h0: [f64; 3],
+    pub h1: [f64; 3],
+}
+
+impl PairProjected {
+    /// `(I - U U^T / D) c` for a `c` with zero z components (the `c_i` of a revolute-z joint):
+    /// `(A w + H v, H^T w + M v)`, the A and M products lane by lane.
     #[inline(always)]
     pub fn mul_xy(&self, c: &Spatial) -> Spatial {
-        // Column by column: (w_x, v_x, w_y, v_y) times the columns of I^a as lane pairs.
-        let (wx, vx, wy, vy) = (c.x.dup_lo(), c.x.dup_hi(), c.y.dup_lo(), c.y.dup_hi());
-        let (h0, h1, m) = (&self.h0, &self.h1, &self.m);
+        let (h0, h1) = (&self.h0, &self.h1);
+        let (sx, sy) = (c.x.swap(), c.y.swap());
         let p = Pair::new;
         Spatial {
-            x: p(self.axx, h0.x) * wx + p(self.axy, h1.x) * wy + p(h0.x, m.xx) * vx + p(h0.y, m.xy) * vy,
-            y: p(self.axy, h0.y) * wx + p(self.ayy, h1.y) * wy + p(h1.x, m.xy) * vx + p(h1.y, m.yy) * vy,
-            z: p(0.0, h0.z) * wx + p(0.0, h1.z) * wy + p(0.0, m.xz) * vx + p(0.0, m.yz) * vy,
+            x: self.xx * c.x + self.xy * c.y + p(h0[0], h0[0]) * sx + p(h0[1], h1[0]) * sy,
+            y: self.xy * c.x + self.yy * c.y + p(h1[0], h0[1]) * sx + p(h1[1], h1[1]) * sy,
+            z: self.xz * c.x + self.yz * c.y + p(0.0, h0[2]) * c.x.dup_lo() + p(0.0, h1[2]) * c.y.dup_lo(),
         }
     }
 
-    /// `R I R^T` for R = RotZ(r) (the z row and column stay zero).
+    /// `R I R^T` for R = RotZ(r): the 2x2 blocks of A and M by the double angle, lane by
+    /// lane; M's z column as a vector; H's 2x2 block by its symmetric part (double angle) and
+    /// its antisymmetric part (invariant), its z column as a vector.
     #[inline(always)]
-    fn rot_z(&self, r: &Rot) -> Projected {
-        let (axx, axy, ayy) = rot_sym2(self.axx, self.axy, self.ayy, r);
-        // The 2x2 block of H: symmetric part rotated, antisymmetric part invariant.
+    fn rot_z(&self, r: &Rot) -> PairProjected {
+        let (m, h) = ((self.xx + self.yy) * 0.5, (self.xx - self.yy) * 0.5);
+        let (p, q) = (h * r.c2 - self.xy * r.s2, h * r.s2 + self.xy * r.c2);
         let (h0, h1) = (&self.h0, &self.h1);
-        let anti = 0.5 * (h1.x - h0.y);
-        let (hxx, hxy, hyy) = rot_sym2(h0.x, 0.5 * (h0.y + h1.x), h1.y, r);
+        let anti = 0.5 * (h1[0] - h0[1]);
+        let (hxx, hxy, hyy) = rot_sym2(h0[0], 0.5 * (h0[1] + h1[0]), h1[1], r);
         let (c, s) = (r.c, r.s);
-        Projected {
-            axx,
-            axy,
-            ayy,
-            h0: Vec3::new(hxx, hxy - anti, c * h0.z - s * h1.z),
-            h1: Vec3::new(hxy + anti, hyy, s * h0.z + c * h1.z),
-            m: self.m.rot_z(r),
+        PairProjected {
+            xx: m + p,
+            yy: m - p,
+            xy: q,
+            xz: self.xz * c - self.yz * s,
+            yz: self.xz * s + self.yz * c,
+            zz: self.zz,
+            h0: [hxx, hxy - anti, c * h0[2] - s * h1[2]],
+            h1: [hxy + anti, hyy, s * h0[2] + c * h1[2]],
         }
     }
 
-    /// Reference point moved along z by `t` (this frame's origin at `(0, 0, t)`), as
-    /// [`Inertia::add_translated_x`]; the z row and column of A stay zero since H's row 2 is.
+    /// Reference point moved along z by `t` (this frame's origin at `(0, 0, t)`), Featherstone
+    /// Eq. 2.66 written out as [`PairInertia::translated_x`]; A's z row and column stay zero since
+    /// H's row 2 is.
     #[inline(always)]
-    fn trans_z(&self, t: f64) -> Projected {
-        let (h0, h1, m) = (&self.h0, &self.h1, &self.m);
+    fn trans_z(&self, t: f64) -> PairProjected {
+        let (h0, h1) = (&self.h0, &self.h1);
         let (t2, tt) = (t * t, 2.0 * t);
-        Projected {
-            axx: self.axx - tt * h0.y + t2 * m.yy,
-            ayy: self.ayy + tt * h1.x + t2 * m.xx,
-            axy: self.axy + t * (h0.x - h1.y) - t2 * m.xy,
-            h0: h0 - Vec3::new(m.xy, m.yy, m.yz) * t,
-            h1: h1 + Vec3::new(m.xx, m.xy, m.xz) * t,
-            m: *m,
+        let (mxx, mxy, myy, mxz, myz) = (self.xx.hi(), self.xy.hi(), self.yy.hi(), self.xz.hi(), self.yz.hi());
+        PairProjected {
+            xx: self.xx.add_lo(t2 * myy - tt * h0[1]),
+            yy: self.yy.add_lo(tt * h1[0] + t2 * mxx),
+            xy: self.xy.add_lo(t * (h0[0] - h1[1]) - t2 * mxy),
+            h0: [h0[0] - t * mxy, h0[1] - t * myy, h0[2] - t * myz],
+            h1: [h1[0] + t * mxx, h1[1] + t * mxy, h1[2] + t * mxz],
+            ..*self
         }
     }
 
     /// The full inertia, rotated by RotX(+-90 deg) (`s` = sin alpha = +-1): coordinates
-    /// (x, y, z) -> (x, -s z, s y), no products.
+    /// (x, y, z) -> (x, -s z, s y), a signed permutation of the pairs and of H.
     #[inline(always)]
-    fn rot_x_half(&self, s: f64) -> Inertia {
-        let (h0, h1, m) = (&self.h0, &self.h1, &self.m);
-        // A' = R A R^T: yy' = zz = 0, zz' = yy, xz' = s xy.
-        // H' = R H R^T: rows (h0, -s h2, s h1), then columns (c0, -s c2, s c1); h2 = 0.
-        Inertia {
-            a: Sym3 {
-                xx: self.axx,
-                yy: 0.0,
-                zz: self.ayy,
-                xy: 0.0,
-                xz: s * self.axy,
-                yz: 0.0,
-            },
-            h: Mat3::new(h0.x, -s * h0.z, s * h0.y, 0.0, 0.0, 0.0, s * h1.x, -h1.z, h1.y),
-            m: Sym3 {
-                xx: m.xx,
-                yy: m.zz,
-                zz: m.yy,
-                xy: -s * m.xz,
-                xz: s * m.xy,
-                yz: -m.yz,
-            },
+    fn rot_x_half(&self, s: f64) -> PairInertia {
+        let (h0, h1) = (&self.h0, &self.h1);
+        PairInertia {
+            xx: self.xx,
+            yy: self.zz,
+            zz: self.yy,
+            xy: self.xz * -s,
+            xz: self.xy * s,
+            yz: -self.yz,
+            h: [[h0[0], -s * h0[2], s * h0[1]], [0.0; 3], [s * h1[0], -h1[2], h1[1]]],
         }
     }
 
     #[inline(always)]
-    fn to_full(&self) -> Inertia {
-        Inertia {
-            a: Sym3 {
-                xx: self.axx,
-                yy: self.ayy,
-                xy: self.axy,
-                ..Sym3::default()
-            },
-            h: Mat3::new(
-                self.h0.x, self.h0.y, self.h0.z, self.h1.x, self.h1.y, self.h1.z, 0.0, 0.0, 0.0,
-            ),
-            m: self.m,
+    fn to_full(&self) -> PairInertia {
+        PairInertia {
+            xx: self.xx,
+            yy: self.yy,
+            zz: self.zz,
+            xy: self.xy,
+            xz: self.xz,
+            yz: self.yz,
+            h: [self.h0, self.h1, [0.0; 3]],
         }
     }
 }
@@ -632,7 +688,7 @@ impl LinkTransform {
     /// `X_i^T I X_i`: a projected inertia about o_i in frame {i}, about o_{i-1} in frame
     /// {i-1}.
     #[inline(always)]
-    pub fn inertia_to_parent(&self, i: &Projected) -> Inertia {
+    pub fn inertia_to_parent(&self, i: &PairProjected) -> PairInertia {
         // (Many D-H rows have d = 0 or a = 0: skipping those translations, ~25 flops each,
         // pays for the branch.)
         let mut o = i.rot_z(&self.q);
@@ -642,14 +698,7 @@ impl LinkTransform {
         let full = match self.twist {
             Twist::Zero => o.to_full(),
             Twist::Half(s) => o.rot_x_half(s),
-            Twist::Any(r) => {
-                let f = o.to_full();
-                Inertia {
-                    a: f.a.rot_x(&r),
-                    h: mat_rot_x(&f.h, &r),
-                    m: f.m.rot_x(&r),
-                }
-            }
+            Twist::Any(r) => rot_x_any(&o, &r),
         };
         if self.a != 0.0 {
             full.translated_x(self.a)
@@ -657,6 +706,19 @@ impl LinkTransform {
             full
         }
     }
+}
+
+/// The full inertia of `o`, rotated by RotX(r) for a general twist (out of line: no arm in this
+/// repository's arms, and it would crowd the registers of the others).
+#[cold]
+#[inline(never)]
+fn rot_x_any(o: &PairProjected, r: &Rot) -> PairInertia {
+    let f = o.to_full().to_inertia();
+    PairInertia::from_inertia(&Inertia {
+        a: f.a.rot_x(r),
+        h: mat_rot_x(&f.h, r),
+        m: f.m.rot_x(r),
+    })
 }
 
 #[cfg(test)]
@@ -739,17 +801,21 @@ mod tests {
                 assert!(e < 1e-14, "force alpha {alpha} a {a} d {d}: {e:e}");
                 let i = random_inertia(&mut r);
                 // Projection: I - U U^T / D has a zero angular-z row and column.
-                let u = i.column_z();
-                let p = i.project_z(&u, 1.0 / u.z.lo());
+                let pi = PairInertia::from_inertia(&i);
+                assert_eq!(pi.to_inertia(), i);
+                let u = pi.column_z();
+                assert_eq!(v6(&u), m6(&i).column(2));
+                let p = pi.project_z(&u, 1.0 / u.z.lo());
+                let full = p.to_full().to_inertia();
                 let want = m6(&i) - v6(&u) * v6(&u).transpose() / u.z.lo();
-                assert!((m6(&p.to_full()) - want).abs().max() < 1e-13 * want.abs().max());
-                // Its transform to the parent, added to an inertia there.
-                let want = x.transpose() * m6(&p.to_full()) * x;
-                let e = (m6(&t.inertia_to_parent(&p)) - want).abs().max() / want.abs().max();
+                assert!((m6(&full) - want).abs().max() < 1e-13 * want.abs().max());
+                // Its transform to the parent.
+                let want = x.transpose() * m6(&full) * x;
+                let e = (m6(&t.inertia_to_parent(&p).to_inertia()) - want).abs().max() / want.abs().max();
                 assert!(e < 1e-14, "inertia alpha {alpha} a {a} d {d}: {e:e}");
                 // (I - U U^T / D) c for c without z components.
                 let c = Spatial { z: Pair::ZERO, ..m };
-                assert!((v6(&p.mul_xy(&c)) - want_mul(&p.to_full(), &c)).abs().max() < 1e-13 * want.abs().max());
+                assert!((v6(&p.mul_xy(&c)) - want_mul(&full, &c)).abs().max() < 1e-13 * want.abs().max());
                 // Momentum.
                 assert!((v6(&i.mul(&m)) - m6(&i) * v6(&m)).abs().max() < 1e-13);
             }
@@ -783,8 +849,8 @@ mod tests {
     fn precomputed_rigid_terms_add_bit_for_bit() {
         let mut r = rand::rngs::SmallRng::seed_from_u64(11);
         for l in crate::params::paper_links() {
-            let mut got = random_inertia(&mut r);
-            let mut want = got;
+            let start = random_inertia(&mut r);
+            let (mut got, mut want) = (start, start);
             got.add_rigid_terms(&RigidTerms::new(&l));
             let (m, c) = (l.mass, l.com);
             let mc = c * m;
@@ -808,6 +874,10 @@ mod tests {
             want.m.zz += m;
             let bits = |i: &Inertia| m6(i).map(f64::to_bits);
             assert_eq!(bits(&got), bits(&want));
+            // The lane-pair layout's add does the same operations.
+            let mut pairs = PairInertia::from_inertia(&start);
+            pairs.add_rigid(&RigidPairs::new(&l));
+            assert_eq!(bits(&pairs.to_inertia()), bits(&want));
         }
     }
 
