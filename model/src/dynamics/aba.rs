@@ -91,8 +91,8 @@ pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &
     // have passed to it. The tool link's are its rigid ones (precomputed).
     let mut big_u = [Spatial::ZERO; N];
     let mut inv_d = [0.0; N];
-    // I^a_i c_i, all that pass 2b needs of the projected inertia I^a_i.
-    let mut ia_c = [Spatial::ZERO; N];
+    // Pass 2b needs I^a_i c_i of the projected inertia I^a_i, added to p_i here (its angular z
+    // component is zero, as I^a_i's angular z row, so u_i below is unchanged by it).
     let c_of = |i: usize| Spatial {
         x: c[i][0],
         y: c[i][1],
@@ -100,7 +100,7 @@ pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &
     };
     big_u[L] = rigid.last_u;
     inv_d[L] = rigid.last_inv_d;
-    ia_c[L] = rigid.last_proj.mul_xy(&c_of(L));
+    p[L] += rigid.last_proj.mul_xy(&c_of(L));
     let mut positive = rigid.last_d > 0.0;
     let mut ia = x(L).inertia_to_parent(&rigid.last_proj);
     for i in (1..L).rev() {
@@ -112,7 +112,7 @@ pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &
         big_u[i] = ui_col;
         inv_d[i] = inv;
         let proj = ia.project_z(&ui_col, inv);
-        ia_c[i] = proj.mul_xy(&c_of(i));
+        p[i] += proj.mul_xy(&c_of(i));
         ia = x(i).inertia_to_parent(&proj);
     }
     ia.add_rigid(&rigid.terms[0]);
@@ -131,7 +131,7 @@ pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &
         pa += p[i];
         let ui = tau[i] - pa.z.lo();
         u[i] = ui;
-        let f = pa + ia_c[i] + big_u[i] * (ui * inv_d[i]);
+        let f = pa + big_u[i] * (ui * inv_d[i]);
         pa = x(i).force_to_parent(&f);
     }
     u[0] = tau[0] - pa.z.lo();
