@@ -71,6 +71,18 @@ mod portable {
         pub fn add_lo(self, x: f64) -> Pair {
             Pair([self.0[0] + x, self.0[1]])
         }
+
+        /// `[a.lo, b.lo]`.
+        #[inline(always)]
+        pub fn lo_of(a: Pair, b: Pair) -> Pair {
+            Pair([a.0[0], b.0[0]])
+        }
+
+        /// `[a.hi, b.hi]`.
+        #[inline(always)]
+        pub fn hi_of(a: Pair, b: Pair) -> Pair {
+            Pair([a.0[1], b.0[1]])
+        }
     }
 
     impl Add for Pair {
@@ -212,6 +224,18 @@ mod sse2 {
         pub fn add_lo(self, x: f64) -> Pair {
             Pair(unsafe { _mm_add_sd(self.0, _mm_set_sd(x)) })
         }
+
+        /// `[a.lo, b.lo]`.
+        #[inline(always)]
+        pub fn lo_of(a: Pair, b: Pair) -> Pair {
+            Pair(unsafe { _mm_unpacklo_pd(a.0, b.0) })
+        }
+
+        /// `[a.hi, b.hi]`.
+        #[inline(always)]
+        pub fn hi_of(a: Pair, b: Pair) -> Pair {
+            Pair(unsafe { _mm_unpackhi_pd(a.0, b.0) })
+        }
     }
 
     impl Add for Pair {
@@ -293,6 +317,8 @@ mod tests {
                     assert_eq!(bits(s.swap()), pbits(p.swap()));
                     assert_eq!(bits(s.add_lo(k)), pbits(p.add_lo(k)));
                     assert_eq!(s.sum().to_bits(), p.sum().to_bits());
+                    assert_eq!(bits(S::lo_of(s, t)), pbits(P::lo_of(p, q)));
+                    assert_eq!(bits(S::hi_of(s, t)), pbits(P::hi_of(p, q)));
                 }
             }
         }

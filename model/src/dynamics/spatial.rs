@@ -323,17 +323,10 @@ impl BiasTerms {
     }
 }
 
-/// The 2x2 symmetric `[[xx, xy], [xy, yy]]` rotated, `R S R^T`, by the double angle of `r`.
-#[inline(always)]
-fn rot_sym2(xx: f64, xy: f64, yy: f64, r: &Rot) -> (f64, f64, f64) {
-    let (m, h) = (0.5 * (xx + yy), 0.5 * (xx - yy));
-    let (p, q) = (r.c2 * h - r.s2 * xy, r.s2 * h + r.c2 * xy);
-    (m + p, q, m - p)
-}
-
-/// A spatial inertia `[[A, H], [H^T, M]]` with A and M entry by entry in lane pairs
-/// `(A_jk, M_jk)` (they rotate alike), H as plain entries: the layout of the articulated
-/// inertias of the algorithm's pass 2.
+/// A spatial inertia `[[A, H], [H^T, M]]` in lane pairs, the layout of the articulated
+/// inertias of the algorithm's pass 2: A and M entry by entry, `(A_jk, M_jk)` (they rotate
+/// alike); H's rows 0 and 1 column by column, `(H_0k, H_1k)` (a rotation about z mixes them
+/// within a pair), its row 2 as plain entries.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PairInertia {
     pub xx: Pair,
@@ -342,8 +335,10 @@ pub struct PairInertia {
     pub xy: Pair,
     pub xz: Pair,
     pub yz: Pair,
-    /// H by rows.
-    pub h: [[f64; 3]; 3],
+    /// `(H_0k, H_1k)`.
+    pub hc: [Pair; 3],
+    /// `H_2k`.
+    pub h2: [f64; 3],
 }
 
 impl PairInertia {
@@ -356,7 +351,8 @@ impl PairInertia {
             xy: Pair::new(a.xy, m.xy),
             xz: Pair::new(a.xz, m.xz),
             yz: Pair::new(a.yz, m.yz),
-            h: [[h[(0, 0)], h[(0, 1)], h[(0, 2)]], [h[(1, 0)], h[(1, 1)], h[(1, 2)]], [h[(2, 0)], h[(2, 1)], h[(2, 2)]]],
+            hc: core::array::from_fn(|k| Pair::new(h[(0, k)], h[(1, k)])),
+            h2: [h[(2, 0)], h[(2, 1)], h[(2, 2)]],
         }
     }
 
@@ -369,10 +365,10 @@ impl PairInertia {
             xz: f(self.xz),
             yz: f(self.yz),
         };
-        let h = &self.h;
+        let (c, h2) = (&self.hc, &self.h2);
         Inertia {
             a: sym(Pair::lo),
-            h: Mat3::new(h[0][0], h[0][1], h[0][2], h[1][0], h[1][1], h[1][2], h[2][0], h[2][1], h[2][2]),
+            h: Mat3::new(c[0].lo(), c[1].lo(), c[2].lo(), c[0].hi(), c[1].hi(), c[2].hi(), h2[0], h2[1], h2[2]),
             m: sym(Pair::hi),
         }
     }
@@ -386,23 +382,19 @@ impl PairInertia {
         self.xy += r.am[3];
         self.xz += r.am[4];
         self.yz += r.am[5];
-        // H = m [c]x.
-        let (mc, h) = (&r.mc, &mut self.h);
-        h[0][1] -= mc.z;
-        h[0][2] += mc.y;
-        h[1][0] += mc.z;
-        h[1][2] -= mc.x;
-        h[2][0] -= mc.y;
-        h[2][1] += mc.x;
+        for k in 0..3 {
+            self.hc[k] += r.hc[k];
+            self.h2[k] += r.h2[k];
+        }
     }
 
     /// Column of angular z (`I e_z`, the joint's motion subspace in its own frame).
     #[inline(always)]
     pub fn column_z(&self) -> Spatial {
         Spatial {
-            x: Pair::new(self.xz.lo(), self.h[2][0]),
-            y: Pair::new(self.yz.lo(), self.h[2][1]),
-            z: Pair::new(self.zz.lo(), self.h[2][2]),
+            x: Pair::new(self.xz.lo(), self.h2[0]),
+            y: Pair::new(self.yz.lo(), self.h2[1]),
+            z: Pair::new(self.zz.lo(), self.h2[2]),
         }
     }
 
@@ -412,8 +404,8 @@ impl PairInertia {
     pub fn project_z(&self, u: &Spatial, inv_d: f64) -> PairProjected {
         let (wx, wy, wz) = (u.x * inv_d, u.y * inv_d, u.z * inv_d);
         let hi = |p: Pair| Pair::new(0.0, p.hi());
-        let (ux, uy, uz) = (u.x.hi(), u.y.hi(), u.z.hi());
-        let (h, w0, w1) = (&self.h, wx.lo(), wy.lo());
+        // (U_ang,0 / D, U_ang,1 / D)
+        let w01 = Pair::lo_of(wx, wy);
         PairProjected {
             xx: self.xx - wx * u.x,
             yy: self.yy - wy * u.y,
@@ -421,8 +413,11 @@ impl PairInertia {
             xz: hi(self.xz - wx * u.z),
             yz: hi(self.yz - wy * u.z),
             zz: hi(self.zz - wz * u.z),
-            h0: [h[0][0] - ux * w0, h[0][1] - uy * w0, h[0][2] - uz * w0],
-            h1: [h[1][0] - ux * w1, h[1][1] - uy * w1, h[1][2] - uz * w1],
+            hc: [
+                self.hc[0] - w01 * u.x.dup_hi(),
+                self.hc[1] - w01 * u.y.dup_hi(),
+                self.hc[2] - w01 * u.z.dup_hi(),
+            ],
         }
     }
 
@@ -432,47 +427,43 @@ impl PairInertia {
     /// the angular lanes, M is unchanged.
     #[inline(always)]
     fn translated_x(&self, t: f64) -> PairInertia {
-        let h = &self.h;
+        let (c, h2) = (&self.hc, &self.h2);
         let (t2, tt) = (t * t, 2.0 * t);
-        let (mxy, mxz, myy, myz, mzz) = (self.xy.hi(), self.xz.hi(), self.yy.hi(), self.yz.hi(), self.zz.hi());
+        let (mxy, myy, myz, mzz) = (self.xy.hi(), self.yy.hi(), self.yz.hi(), self.zz.hi());
+        // H's row 1 -= t (M_xz, M_yz, M_zz): the M lanes, times (0, -t).
+        let nt = Pair::new(0.0, -t);
         PairInertia {
             xx: self.xx,
-            xy: self.xy.add_lo(-t * h[0][2]),
-            xz: self.xz.add_lo(t * h[0][1]),
-            yy: self.yy.add_lo(t2 * mzz - tt * h[1][2]),
-            zz: self.zz.add_lo(tt * h[2][1] + t2 * myy),
-            yz: self.yz.add_lo(t * (h[1][1] - h[2][2]) - t2 * myz),
-            h: [
-                h[0],
-                [h[1][0] - t * mxz, h[1][1] - t * myz, h[1][2] - t * mzz],
-                [h[2][0] + t * mxy, h[2][1] + t * myy, h[2][2] + t * myz],
-            ],
+            xy: self.xy.add_lo(-t * c[2].lo()),
+            xz: self.xz.add_lo(t * c[1].lo()),
+            yy: self.yy.add_lo(t2 * mzz - tt * c[2].hi()),
+            zz: self.zz.add_lo(tt * h2[1] + t2 * myy),
+            yz: self.yz.add_lo(t * (c[1].hi() - h2[2]) - t2 * myz),
+            hc: [c[0] + self.xz * nt, c[1] + self.yz * nt, c[2] + self.zz * nt],
+            h2: [h2[0] + t * mxy, h2[1] + t * myy, h2[2] + t * myz],
         }
     }
 }
 
 /// A link's rigid inertia as [`PairInertia::add_rigid`] adds it: `(A_jk, M_jk)` with
-/// `A = I_c + m (|c|^2 1 - c c^T)`, `M = m 1` (Featherstone Eq. 2.63), and `m c` (kg m).
+/// `A = I_c + m (|c|^2 1 - c c^T)`, `M = m 1` (Featherstone Eq. 2.63), and `H = [m c]x` in
+/// the layout of [`PairInertia`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RigidPairs {
     am: [Pair; 6],
-    mc: Vec3,
+    hc: [Pair; 3],
+    h2: [f64; 3],
 }
 
 impl RigidPairs {
     pub fn new(l: &LinkInertia) -> RigidPairs {
         let r = RigidTerms::new(l);
-        let (a, m) = (&r.a, r.m);
+        let (a, m, mc) = (&r.a, r.m, &r.mc);
+        let p = Pair::new;
         RigidPairs {
-            am: [
-                Pair::new(a.xx, m),
-                Pair::new(a.yy, m),
-                Pair::new(a.zz, m),
-                Pair::new(a.xy, 0.0),
-                Pair::new(a.xz, 0.0),
-                Pair::new(a.yz, 0.0),
-            ],
-            mc: r.mc,
+            am: [p(a.xx, m), p(a.yy, m), p(a.zz, m), p(a.xy, 0.0), p(a.xz, 0.0), p(a.yz, 0.0)],
+            hc: [p(0.0, mc.z), p(-mc.z, 0.0), p(mc.y, -mc.x)],
+            h2: [-mc.y, mc.x, 0.0],
         }
     }
 }
@@ -487,9 +478,8 @@ pub struct PairProjected {
     pub xz: Pair,
     pub yz: Pair,
     pub zz: Pair,
-    /// Rows 0 and 1 of H.
-    pub h0: [f64; 3],
-    pub h1: [f64; 3],
+    /// `(H_0k, H_1k)`.
+    pub hc: [Pair; 3],
 }
 
 impl PairProjected {
@@ -497,27 +487,30 @@ impl PairProjected {
     /// `(A w + H v, H^T w + M v)`, the A and M products lane by lane.
     #[inline(always)]
     pub fn mul_xy(&self, c: &Spatial) -> Spatial {
-        let (h0, h1) = (&self.h0, &self.h1);
-        let (sx, sy) = (c.x.swap(), c.y.swap());
-        let p = Pair::new;
+        let h = &self.hc;
+        // (H v)_0, (H v)_1.
+        let hv = h[0] * c.x.dup_hi() + h[1] * c.y.dup_hi();
+        // (H_0k w_x, H_1k w_y), summed: (H^T w)_k.
+        let w = Pair::lo_of(c.x, c.y);
+        let (t0, t1, t2) = (h[0] * w, h[1] * w, h[2] * w);
+        let htw01 = Pair::lo_of(t0, t1) + Pair::hi_of(t0, t1);
         Spatial {
-            x: self.xx * c.x + self.xy * c.y + p(h0[0], h0[0]) * sx + p(h0[1], h1[0]) * sy,
-            y: self.xy * c.x + self.yy * c.y + p(h1[0], h0[1]) * sx + p(h1[1], h1[1]) * sy,
-            z: self.xz * c.x + self.yz * c.y + p(0.0, h0[2]) * c.x.dup_lo() + p(0.0, h1[2]) * c.y.dup_lo(),
+            x: self.xx * c.x + self.xy * c.y + Pair::lo_of(hv, htw01),
+            y: self.xy * c.x + self.yy * c.y + Pair::hi_of(hv, htw01),
+            z: self.xz * c.x + self.yz * c.y + Pair::new(0.0, t2.sum()),
         }
     }
 
     /// `R I R^T` for R = RotZ(r): the 2x2 blocks of A and M by the double angle, lane by
-    /// lane; M's z column as a vector; H's 2x2 block by its symmetric part (double angle) and
-    /// its antisymmetric part (invariant), its z column as a vector.
+    /// lane; M's z column as a vector; H rows (within each pair), then columns.
     #[inline(always)]
     fn rot_z(&self, r: &Rot) -> PairProjected {
         let (m, h) = ((self.xx + self.yy) * 0.5, (self.xx - self.yy) * 0.5);
         let (p, q) = (h * r.c2 - self.xy * r.s2, h * r.s2 + self.xy * r.c2);
-        let (h0, h1) = (&self.h0, &self.h1);
-        let anti = 0.5 * (h1[0] - h0[1]);
-        let (hxx, hxy, hyy) = rot_sym2(h0[0], 0.5 * (h0[1] + h1[0]), h1[1], r);
         let (c, s) = (r.c, r.s);
+        let sn = Pair::new(-s, s);
+        let rows = |p: Pair| p * c + p.swap() * sn;
+        let (q0, q1, q2) = (rows(self.hc[0]), rows(self.hc[1]), rows(self.hc[2]));
         PairProjected {
             xx: m + p,
             yy: m - p,
@@ -525,25 +518,29 @@ impl PairProjected {
             xz: self.xz * c - self.yz * s,
             yz: self.xz * s + self.yz * c,
             zz: self.zz,
-            h0: [hxx, hxy - anti, c * h0[2] - s * h1[2]],
-            h1: [hxy + anti, hyy, s * h0[2] + c * h1[2]],
+            hc: [q0 * c - q1 * s, q0 * s + q1 * c, q2],
         }
     }
 
     /// Reference point moved along z by `t` (this frame's origin at `(0, 0, t)`), Featherstone
-    /// Eq. 2.66 written out as [`PairInertia::translated_x`]; A's z row and column stay zero since
-    /// H's row 2 is.
+    /// Eq. 2.66 written out as [`PairInertia::translated_x`]; A's z row and column stay zero
+    /// since H's row 2 is.
     #[inline(always)]
     fn trans_z(&self, t: f64) -> PairProjected {
-        let (h0, h1) = (&self.h0, &self.h1);
+        let h = &self.hc;
         let (t2, tt) = (t * t, 2.0 * t);
-        let (mxx, mxy, myy, mxz, myz) = (self.xx.hi(), self.xy.hi(), self.yy.hi(), self.xz.hi(), self.yz.hi());
+        let (mxx, mxy, myy) = (self.xx.hi(), self.xy.hi(), self.yy.hi());
+        // H's row 0 -= t (M_xy, M_yy, M_yz), row 1 += t (M_xx, M_xy, M_xz).
+        let nt = Pair::new(-t, t);
         PairProjected {
-            xx: self.xx.add_lo(t2 * myy - tt * h0[1]),
-            yy: self.yy.add_lo(tt * h1[0] + t2 * mxx),
-            xy: self.xy.add_lo(t * (h0[0] - h1[1]) - t2 * mxy),
-            h0: [h0[0] - t * mxy, h0[1] - t * myy, h0[2] - t * myz],
-            h1: [h1[0] + t * mxx, h1[1] + t * mxy, h1[2] + t * mxz],
+            xx: self.xx.add_lo(t2 * myy - tt * h[1].lo()),
+            yy: self.yy.add_lo(tt * h[0].hi() + t2 * mxx),
+            xy: self.xy.add_lo(t * (h[0].lo() - h[1].hi()) - t2 * mxy),
+            hc: [
+                h[0] + Pair::hi_of(self.xy, self.xx) * nt,
+                h[1] + Pair::hi_of(self.yy, self.xy) * nt,
+                h[2] + Pair::hi_of(self.yz, self.xz) * nt,
+            ],
             ..*self
         }
     }
@@ -552,7 +549,7 @@ impl PairProjected {
     /// (x, y, z) -> (x, -s z, s y), a signed permutation of the pairs and of H.
     #[inline(always)]
     fn rot_x_half(&self, s: f64) -> PairInertia {
-        let (h0, h1) = (&self.h0, &self.h1);
+        let h = &self.hc;
         PairInertia {
             xx: self.xx,
             yy: self.zz,
@@ -560,7 +557,9 @@ impl PairProjected {
             xy: self.xz * -s,
             xz: self.xy * s,
             yz: -self.yz,
-            h: [[h0[0], -s * h0[2], s * h0[1]], [0.0; 3], [s * h1[0], -h1[2], h1[1]]],
+            // H's new row 0 is (H_00, -s H_02, s H_01), row 1 zero, row 2 (s H_10, -H_12, H_11).
+            hc: [h[0] * Pair::new(1.0, 0.0), h[2] * Pair::new(-s, 0.0), h[1] * Pair::new(s, 0.0)],
+            h2: [s * h[0].hi(), -h[2].hi(), h[1].hi()],
         }
     }
 
@@ -573,7 +572,8 @@ impl PairProjected {
             xy: self.xy,
             xz: self.xz,
             yz: self.yz,
-            h: [self.h0, self.h1, [0.0; 3]],
+            hc: self.hc,
+            h2: [0.0; 3],
         }
     }
 }
