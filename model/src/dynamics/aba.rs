@@ -4,14 +4,22 @@
 //! (angular) and `U_i`, `D_i`, `u_i` are a column, an entry and a component. O(n), no
 //! placements in world axes, no mass matrix.
 //!
-//! 1. outward: `v_i = X_i v_{i-1} + e_z dq_i`, `c_i = v_i x e_z dq_i`, `p_i = v_i x* I_i v_i`;
-//! 2. inward: `U_i = I^A_i e_z`, `D_i = U_i,z`, and to the parent
-//!    `I^A_{i-1} += X_i^T I^a_i X_i` with `I^a_i = I^A_i - U_i U_i^T / D_i`; then (a second
-//!    loop, so that each carries less state) `u_i = tau_i - p^A_i,z` and
-//!    `p^A_{i-1} += X_i^T (p^A_i + I^a_i c_i + U_i u_i / D_i)`;
+//! 1. outward: `v_i = X_i v_{i-1} + e_z dq_i`, `c_i = v_i x e_z dq_i`, `p_i = v_i x* I_i v_i`
+//!    (Eq. 2.32; from `v_0 = e_z dq_0`: `c_0 = 0`, and `p_0`'s only used component, the
+//!    angular z, is zero, so the loop starts at link 1);
+//! 2. inward, in two loops (so that each carries less state):
+//!    - (2a) `U_i = I^A_i e_z`, `D_i = U_i,z`, and to the parent
+//!      `I^A_{i-1} += X_i^T I^a_i X_i` with `I^a_i = I^A_i - U_i U_i^T / D_i` (Eq. 7.43),
+//!      and `p_i += I^a_i c_i` while `I^a_i` is at hand (its angular z row is zero, so the
+//!      `u_i` below are unchanged by it); the tool link's `I^A` is its rigid inertia, so its
+//!      `U`, `D` and `I^a` are precomputed ([`RigidLinks`]);
+//!    - (2b) `u_i = tau_i - p^A_i,z` and `p^A_{i-1} += X_i^T (p^A_i + U_i u_i / D_i)`;
 //! 3. outward: `a'_i = X_i a_{i-1} + c_i`, `ddq_i = (u_i - U_i . a'_i) / D_i`,
 //!    `a_i = a'_i + e_z ddq_i`, from `a_0 = (0, 0, 0; 0, 0, g)` (gravity as an upward
 //!    acceleration of the base, as in the RNEA).
+//!
+//! The arithmetic is in two-lane pairs ([`super::pair`], [`super::spatial`]): the angular
+//! and linear parts of a spatial vector, and the A and M blocks of an inertia, rotate alike.
 //!
 //! `D_i > 0` for all i exactly when D(q) is positive definite (the D_i are the pivots of a
 //! factorisation of D), so a non-positive or NaN D_i gives the same error as the Cholesky
@@ -23,8 +31,9 @@ use super::spatial::{BiasTerms, Inertia, LinkTransform, PairInertia, PairProject
 use crate::{Model, ModelError, Vec7, N};
 
 /// What the algorithm needs of the links' inertial data, constant for a model: computed once
-/// by [`RigidLinks::new`] for [`forward_dynamics_rigid`]. A function of `model.links` only;
-/// build it again after changing them (payload, mass scale).
+/// by [`RigidLinks::new`] for [`forward_dynamics_rigid`] (rigid inertias, bias-force
+/// coefficients, the tool link's projection). A function of `model.links` only; build it
+/// again after changing them (payload, mass scale).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidLinks {
     /// Rigid spatial inertias in the links' own frames ([`RigidPairs`]).

@@ -8,12 +8,21 @@
 //! `(A w + H v, H^T w + M v)`; for a rigid body of mass m, CoM c and CoM inertia I_c
 //! (Featherstone Eq. 2.63): `A = I_c + m (|c|^2 1 - c c^T)`, `H = m [c]x`, `M = m 1`.
 //!
+//! Layout, in two-lane [`Pair`]s: a spatial vector ([`Spatial`]) as `(w_x, v_x)`,
+//! `(w_y, v_y)`, `(w_z, v_z)`, since a rotation transforms both parts alike; an articulated
+//! inertia ([`PairInertia`], projected [`PairProjected`]) as `(A_jk, M_jk)` for the same
+//! reason, H's rows 0 and 1 as column pairs `(H_0k, H_1k)` (a rotation about z mixes them
+//! within the pair), its row 2 as plain entries. Rotations are then lane by lane; the
+//! translations, which carry angular into linear parts (or M into A), are the only lane
+//! crossings. [`Inertia`] is the plain layout (rigid inertias, tests, the general twist).
+//!
 //! The D-H transform `T(i-1,i) = RotX(alpha) TransX(a) RotZ(q) TransZ(d)` is applied as the
 //! chain TransX(a), RotX(alpha), TransZ(d), RotZ(q) (RotX and TransX commute, RotZ and TransZ
 //! too), each factor written out: a rotation about a coordinate axis mixes two coordinates, a
-//! translation along one axis touches a few entries; alpha = 0 skips its factor and +-90 deg
-//! (the paper's arm has alpha in {0, +-90 deg}) is a signed permutation. The translations are
-//! applied also for a = 0 or d = 0 (a branch per link costs more than their products).
+//! translation along one axis touches a few entries (Eq. 2.66 for an inertia); alpha = 0 skips
+//! its factor and +-90 deg (the paper's arm has alpha in {0, +-90 deg}) is a signed
+//! permutation. A vector's translations are applied also for a = 0 or d = 0 (a branch costs
+//! more than their products); an inertia's are skipped there (about 25 flops each).
 
 use super::pair::Pair;
 use crate::params::{DhRow, LinkInertia};
@@ -564,7 +573,7 @@ impl PairProjected {
     }
 
     #[inline(always)]
-    fn to_full(&self) -> PairInertia {
+    fn to_full(self) -> PairInertia {
         PairInertia {
             xx: self.xx,
             yy: self.yy,
