@@ -152,7 +152,12 @@ pub fn bases_with(basis: &[FuzzyBasis; N], dq: &Vec7) -> FuzzyWeights {
     for x in e.iter_mut() {
         *x = crate::vexp::exp(*x);
     }
-    core::array::from_fn(|i| basis[i].normalised(m[i], e[i]))
+    // A plain loop, not array::from_fn: its closure is not always inlined.
+    let mut xi = [[0.0; NSETS]; N];
+    for i in 0..N {
+        xi[i] = basis[i].normalised(m[i], e[i]);
+    }
+    xi
 }
 
 /// Gaussian membership of one set (Eq. 39), in [0, 1].

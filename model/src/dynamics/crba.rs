@@ -12,6 +12,7 @@ use super::spatial::Sym3;
 use crate::{Mat7, Model, Vec3, N};
 
 /// Inertia matrix D(q) (kg m^2) from the placements of q.
+#[inline]
 pub fn crba(model: &Model, p: &Placements) -> Mat7 {
     let mut d = Mat7::zeros();
     // v_j = o_j x z_j: with a = L + o_k x p (angular momentum about the world origin),
