@@ -53,6 +53,14 @@ pub struct Instance<M: FmuModel> {
     enum_types: Vec<crate::model::EnumType>,
     /// Strings returned by fmi2GetString, valid until the next call on the instance.
     pub(crate) strings: Vec<CString>,
+    /// The value references of the last fmi2GetReal that took the fast path (all plain
+    /// Reals, [`VrTable::is_plain`]): the table never changes, so the same list (what a
+    /// co-simulation master passes every step) is known valid by one comparison.
+    plain_reals: Vec<u32>,
+    /// The last fmi2SetReal of inputs only (every vr a Real input settable in `.0`), with
+    /// each value's [min, max]: the same list in the same state is checked per value only
+    /// for finiteness and bounds, and written without the per-value slot lookups.
+    real_inputs: (Option<MachineState>, Vec<u32>, Vec<(f64, f64)>),
 }
 
 /// A result whose error has already been logged: the call returns fmi2Error.
@@ -120,6 +128,8 @@ impl<M: FmuModel> Instance<M> {
             variable_step: info.can_handle_variable_step,
             enum_types: info.enum_types.clone(),
             strings: Vec::new(),
+            plain_reals: Vec::new(),
+            real_inputs: (None, Vec::new(), Vec::new()),
         }
     }
 
@@ -212,7 +222,7 @@ impl<M: FmuModel> Instance<M> {
     /// Both end with the finiteness check of every value.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
         let call = Call::GetReal;
-        if vrs.iter().all(|&vr| self.table.is_plain(vr, BaseType::Real)) {
+        if vrs == self.plain_reals.as_slice() || self.all_plain_reals(vrs) {
             self.refresh(call)?;
             if let Err(e) = read_reals(&self.model, vrs, out) {
                 return self.model_err(call, e);
@@ -226,6 +236,17 @@ impl<M: FmuModel> Instance<M> {
             return self.err(call, format!("value reference {} is not finite ({})", vrs[k], out[k]));
         }
         Ok(())
+    }
+    /// Whether every vr is a plain Real; if so the list is kept in `plain_reals` (its
+    /// allocation reused: none once the master's longest list has been seen).
+    #[inline(never)]
+    fn all_plain_reals(&mut self, vrs: &[u32]) -> bool {
+        let plain = vrs.iter().all(|&vr| self.table.is_plain(vr, BaseType::Real));
+        if plain {
+            self.plain_reals.clear();
+            self.plain_reals.extend_from_slice(vrs);
+        }
+        plain
     }
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Res {
         self.get(Call::GetInteger, BaseType::Integer, vrs, out, |m, vr| m.get_integer(vr), |_| 0)
@@ -341,8 +362,49 @@ impl<M: FmuModel> Instance<M> {
             }
             Ok(())
         };
+        let (state, known, bounds) = &self.real_inputs;
+        if *state == Some(self.state) && vrs == known.as_slice() && vals.len() == vrs.len() {
+            // Branch-free over all values; a value out of range takes `set`, which says which.
+            let ok = vals
+                .iter()
+                .zip(bounds)
+                .fold(true, |ok, (&x, &(lo, hi))| ok & x.is_finite() & (x >= lo) & (x <= hi));
+            if ok {
+                // Inputs: written without a rollback copy, as by `set`.
+                for (&vr, &x) in vrs.iter().zip(vals) {
+                    if let Err(e) = self.model.set_real(vr, x) {
+                        return self.model_err(Call::SetReal, e);
+                    }
+                }
+                self.dirty |= !vrs.is_empty();
+                return Ok(());
+            }
+        }
         let ok = |_: &Self, s: &Slot, x: f64| s.real_ok(x);
-        self.set(Call::SetReal, BaseType::Real, vrs, vals, ok, check, |m, vr, x| m.set_real(vr, x))
+        self.set(Call::SetReal, BaseType::Real, vrs, vals, ok, check, |m, vr, x| m.set_real(vr, x))?;
+        self.remember_real_inputs(vrs);
+        Ok(())
+    }
+
+    /// After a successful fmi2SetReal: keep `vrs` in `real_inputs` if every one is a Real
+    /// input settable in the current state (allocations reused).
+    #[inline(never)]
+    fn remember_real_inputs(&mut self, vrs: &[u32]) {
+        let state = self.state;
+        let inputs = vrs.iter().all(|&vr| {
+            self.table
+                .get(vr)
+                .is_some_and(|s| s.input && s.ty == BaseType::Real && s.settable_in(state))
+        });
+        let (st, known, bounds) = &mut self.real_inputs;
+        *st = None;
+        if inputs {
+            known.clear();
+            known.extend_from_slice(vrs);
+            bounds.clear();
+            bounds.extend(vrs.iter().filter_map(|&vr| self.table.get(vr).map(|s| (s.lo, s.hi))));
+            *st = Some(state);
+        }
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Res {
@@ -641,5 +703,145 @@ impl<M: FmuModel> Instance<M> {
             terminated_by_model,
             dirty,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelInfo;
+
+    /// Two bounded Real inputs `u[0..2]` (vr 1, 2, in [-1, 1]), their sum as an output (vr 3),
+    /// a tunable parameter (vr 4).
+    #[derive(Clone, Default)]
+    struct Sum {
+        u: [f64; 2],
+        k: f64,
+    }
+
+    impl FmuModel for Sum {
+        fn info() -> ModelInfo {
+            ModelInfo {
+                model_identifier: "sum",
+                model_name: "sum",
+                description: "",
+                author: "",
+                version: "1",
+                start_time: 0.0,
+                stop_time: 1.0,
+                tolerance: 1e-6,
+                step_size: 1e-3,
+                can_handle_variable_step: true,
+                enum_types: vec![],
+            }
+        }
+        fn variables() -> Vec<Variable> {
+            vec![
+                Variable::time(0),
+                Variable::real(1, "u1", "").input(0.0).min(-1.0).max(1.0),
+                Variable::real(2, "u2", "").input(0.0).min(-1.0).max(1.0),
+                Variable::real(3, "y", "").output().depends_on(&[1, 2]),
+                Variable::real(4, "k", "").tunable(1.0),
+            ]
+        }
+        fn new() -> Self {
+            Sum { u: [0.0; 2], k: 1.0 }
+        }
+        fn get_real(&self, vr: u32) -> Result<f64, FmuError> {
+            match vr {
+                1 | 2 => Ok(self.u[vr as usize - 1]),
+                3 => Ok(self.k * (self.u[0] + self.u[1])),
+                4 => Ok(self.k),
+                _ => Err(FmuError::new("no such vr")),
+            }
+        }
+        fn set_real(&mut self, vr: u32, x: f64) -> Result<(), FmuError> {
+            match vr {
+                1 | 2 => self.u[vr as usize - 1] = x,
+                4 => self.k = x,
+                _ => return Err(FmuError::new("not settable")),
+            }
+            Ok(())
+        }
+        fn do_step(&mut self, _: &Context, _: f64, _: f64) -> Result<StepOutcome, FmuError> {
+            Ok(StepOutcome::Ok)
+        }
+        fn serialize(&self, _: &mut ByteWriter) {}
+        fn deserialize(&mut self, _: &mut ByteReader) -> Result<(), FmuError> {
+            Ok(())
+        }
+    }
+
+    fn ready() -> Instance<Sum> {
+        let mut i = Instance::<Sum>::new(Logger::new(None, std::ptr::null_mut(), "t", false), String::new());
+        i.enter_initialization().unwrap();
+        i.exit_initialization().unwrap();
+        i
+    }
+
+    fn y(i: &mut Instance<Sum>) -> f64 {
+        let mut y = [f64::NAN];
+        i.get_real(&[3], &mut y).unwrap();
+        y[0]
+    }
+
+    /// A list of inputs set again and again (kept by `real_inputs`) is checked every time:
+    /// a non-finite or out-of-range value is rejected and nothing of the call is written,
+    /// also after the list was accepted before; another list or state takes the full checks.
+    #[test]
+    fn repeated_input_sets_are_checked_every_time() {
+        let mut i = ready();
+        for k in 0..5 {
+            let x = 0.1 * k as f64;
+            i.set_real(&[1, 2], &[x, -x]).unwrap();
+            i.set_real(&[2, 1], &[0.5, x]).unwrap();
+            assert_eq!(y(&mut i), x + 0.5);
+        }
+        assert_eq!(i.real_inputs.1, vec![2, 1]);
+        for bad in [f64::NAN, f64::INFINITY, 1.5, -1.0000001] {
+            assert!(i.set_real(&[2, 1], &[0.25, bad]).is_err(), "{bad} accepted");
+            assert_eq!((i.model.u, y(&mut i)), ([0.4, 0.5], 0.9), "{bad} changed something");
+        }
+        // Bounds are inclusive, on the fast path as on the full one.
+        i.set_real(&[2, 1], &[1.0, -1.0]).unwrap();
+        assert_eq!(i.model.u, [-1.0, 1.0]);
+        // Other lists take the full checks (an output cannot be set, a tunable parameter
+        // can); the kept list is then the last accepted list of inputs.
+        assert!(i.set_real(&[1, 3], &[0.0, 0.0]).is_err());
+        i.set_real(&[4], &[2.0]).unwrap();
+        assert_eq!(y(&mut i), 0.0);
+        assert_eq!(i.real_inputs.0, None, "a parameter's list is not kept");
+        i.set_real(&[2, 1], &[0.25, 0.5]).unwrap();
+        assert_eq!(y(&mut i), 1.5);
+        assert_eq!(i.real_inputs.0, Some(MachineState::StepComplete));
+        // The state is part of the key: a list kept in initialization mode is checked again
+        // after it.
+        let mut i = Instance::<Sum>::new(Logger::new(None, std::ptr::null_mut(), "t", false), String::new());
+        i.enter_initialization().unwrap();
+        i.set_real(&[1, 2], &[0.5, 0.5]).unwrap();
+        assert_eq!(i.real_inputs.0, Some(MachineState::InitializationMode));
+        i.exit_initialization().unwrap();
+        i.set_real(&[1, 2], &[0.25, 0.5]).unwrap();
+        assert_eq!(i.real_inputs.0, Some(MachineState::StepComplete));
+        assert_eq!(y(&mut i), 0.75);
+    }
+
+    /// The fast path of fmi2GetReal (a list known to be plain Reals) answers as the full one,
+    /// and a list with an unknown vr is still an error after a valid list was kept.
+    #[test]
+    fn kept_get_list_is_exact() {
+        let mut i = ready();
+        i.set_real(&[1, 2], &[0.25, 0.5]).unwrap();
+        let mut out = [0.0; 4];
+        for _ in 0..3 {
+            i.get_real(&[3, 1, 2, 4], &mut out).unwrap();
+            assert_eq!(out, [0.75, 0.25, 0.5, 1.0]);
+        }
+        assert_eq!(i.plain_reals, vec![3, 1, 2, 4]);
+        assert!(i.get_real(&[3, 1, 2, 9], &mut out).is_err());
+        let mut t = [f64::NAN; 2];
+        i.get_real(&[0, 3], &mut t).unwrap();
+        assert_eq!(t, [0.0, 0.75]);
+        assert_eq!(i.plain_reals, vec![3, 1, 2, 4], "a list with the time is not kept");
     }
 }
