@@ -27,7 +27,7 @@
 //! there (the plant checks it).
 
 use super::pair::Pair;
-use super::spatial::{BiasTerms, Inertia, LinkTransform, PairInertia, PairProjected, RigidPairs, Spatial};
+use super::spatial::{BiasTerms, LinkTransform, PairInertia, PairProjected, RigidPairs, Spatial};
 use crate::{Model, ModelError, Vec7, N};
 
 /// What the algorithm needs of the links' inertial data, constant for a model: computed once
@@ -50,13 +50,20 @@ pub struct RigidLinks {
 
 impl RigidLinks {
     pub fn new(model: &Model) -> Self {
-        let last = PairInertia::from_inertia(&Inertia::rigid(&model.links[N - 1]));
+        let mut terms = [RigidPairs::default(); N];
+        let mut bias = [BiasTerms::default(); N];
+        for (i, l) in model.links.iter().enumerate() {
+            terms[i] = RigidPairs::new(l);
+            bias[i] = BiasTerms::new(l);
+        }
+        let mut last = PairInertia::default();
+        last.add_rigid(&terms[N - 1]);
         let last_u = last.column_z();
         let last_d = last_u.z.lo();
         let last_inv_d = 1.0 / last_d;
         RigidLinks {
-            terms: core::array::from_fn(|i| RigidPairs::new(&model.links[i])),
-            bias: core::array::from_fn(|i| BiasTerms::new(&model.links[i])),
+            terms,
+            bias,
             last_u,
             last_d,
             last_inv_d,
