@@ -255,6 +255,7 @@ pub fn coriolis_product(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &
 }
 
 /// `(D(q) a + H(q, dq) x + G(q), H(q, dq) dq + G(q))` (N m) in one pass.
+#[inline]
 pub fn with_bias(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
     pass_pair(model, p, dq, x, a)
 }

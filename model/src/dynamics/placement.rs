@@ -51,6 +51,7 @@ pub fn rotate_symmetric(r: &Mat3, s: &Mat3) -> Mat3 {
 
 impl Placements {
     /// Forward kinematics `T(i-1,i) = RotX(alpha) TransX(a) RotZ(q) TransZ(d)` (Sec. 2.1).
+    #[inline]
     pub fn new(model: &Model, q: &Vec7) -> Self {
         let (sin_q, cos_q) = super::trig::sin_cos(&(*q).into());
         // Written in place (the return value), not assembled from local arrays and copied.
