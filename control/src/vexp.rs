@@ -13,8 +13,10 @@
 #[inline(always)]
 pub fn exp(x: f64) -> f64 {
     const INV_LN2: f64 = core::f64::consts::LOG2_E;
-    // ln2 in two parts (fdlibm): k * LN2_HI is exact for |k| < 2^20.
+    // ln2 in two parts (fdlibm): k * LN2_HI is exact for |k| < 2^20. Printed as fdlibm has them.
+    #[allow(clippy::excessive_precision)]
     const LN2_HI: f64 = 6.93147180369123816490e-01;
+    #[allow(clippy::excessive_precision)]
     const LN2_LO: f64 = 1.90821492927058770002e-10;
     // 1.5 * 2^52: adding it rounds to an integer, which then sits in the low mantissa bits.
     const ROUND: f64 = 6755399441055744.0;
