@@ -2,7 +2,7 @@
 //! Run: `cargo bench -p hydroarm-model --bench model -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use hydroarm_model::dynamics::{self, lagrange};
+use hydroarm_model::dynamics::{self, aba, lagrange};
 use hydroarm_model::params::paper_waypoints;
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
 use hydroarm_model::{Model, Vec7};
@@ -14,11 +14,25 @@ fn state() -> (Vec7, Vec7, Vec7) {
     (q, dq, ddq)
 }
 
+/// `aba::forward_dynamics_rigid` as one call (not inlined into the benchmark loop), so that
+/// callgrind counts its instructions per call (tools/bench/run.sh --callgrind).
+#[inline(never)]
+fn forward_dynamics_prebuilt(m: &Model, rigid: &aba::RigidLinks, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Result<Vec7, hydroarm_model::ModelError> {
+    aba::forward_dynamics_rigid(m, rigid, q, dq, tau)
+}
+
 fn dynamics_benches(c: &mut Criterion) {
     let m = Model::paper();
     let (q, dq, ddq) = state();
     let tau = dynamics::inverse_dynamics(&m, &q, &dq, &ddq);
+    // The links' rigid spatial inertias are part of the model's constant description, built
+    // once (the plant keeps them in `plant::Prepared`; Pinocchio's Model holds its inertias
+    // the same way): the row compared with Pinocchio's ABA.
+    let rigid = aba::RigidLinks::new(&m);
     c.bench_function("forward_dynamics", |b| {
+        b.iter(|| forward_dynamics_prebuilt(black_box(&m), black_box(&rigid), black_box(&q), black_box(&dq), black_box(&tau)))
+    });
+    c.bench_function("forward_dynamics (RigidLinks built per call)", |b| {
         b.iter(|| dynamics::forward_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&tau)))
     });
     c.bench_function("forward_dynamics_crba_cholesky (reference)", |b| {

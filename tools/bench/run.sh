@@ -137,7 +137,10 @@ for line in sys.stdin:
         out="$BUILD/callgrind.ours_${fn}.out"
         if (cd "$ROOT/model" && valgrind --tool=callgrind --callgrind-out-file="$out" \
               "$BENCH_BIN" --bench --profile-time 1 "^${fn}\$" >/dev/null 2>&1); then
-          "$PY" "$HERE/callgrind_calls.py" "$out" "hydroarm_model::dynamics::${fn}" \
+          # forward dynamics: the ABA with the links' inertias built once (the bench's row)
+          sym="hydroarm_model::dynamics::${fn}"
+          [ "$fn" = forward_dynamics ] && sym="model::forward_dynamics_prebuilt"
+          "$PY" "$HERE/callgrind_calls.py" "$out" "$sym" \
             --label "ours:$fn" >> "$BUILD/callgrind.jsonl"
         else
           echo "warning: callgrind of our $fn failed" >&2
