@@ -80,7 +80,7 @@ impl FuzzyBasis {
     #[inline]
     pub fn eval(&self, x: f64) -> [f64; NSETS] {
         match self.nearest(x) {
-            Some((m, a)) => self.normalised(m, crate::vexp::exp(a)),
+            Some((m, a)) => self.normalised(m, hydroarm_model::vmath::exp(a)),
             None => basis(&self.sets, x),
         }
     }
@@ -132,7 +132,7 @@ impl FuzzyBasis {
 
 /// The memberships of every joint with [`FuzzyBasis`] (what [`bases`] computes, see there):
 /// the nearest centres and exponents of all joints first, then their seven `exp` in one loop
-/// that the compiler vectorises ([`crate::vexp::exp`]), then the normalised powers per joint.
+/// that the compiler vectorises ([`hydroarm_model::vmath::exp`]), then the normalised powers per joint.
 #[inline]
 pub fn bases_with(basis: &[FuzzyBasis; N], dq: &Vec7) -> FuzzyWeights {
     let mut m = [0usize; N];
@@ -150,7 +150,7 @@ pub fn bases_with(basis: &[FuzzyBasis; N], dq: &Vec7) -> FuzzyWeights {
         return core::array::from_fn(|i| basis[i].eval(dq[i]));
     }
     for x in e.iter_mut() {
-        *x = crate::vexp::exp(*x);
+        *x = hydroarm_model::vmath::exp(*x);
     }
     // A plain loop, not array::from_fn: its closure is not always inlined.
     let mut xi = [[0.0; NSETS]; N];

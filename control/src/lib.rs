@@ -17,7 +17,6 @@ pub mod params;
 pub mod reaching_law;
 pub mod sliding;
 pub mod tsmc_leso;
-pub mod vexp;
 
 pub use controller::{ControlOutputs, Controller, Evaluation, STATE_LEN};
 pub use method::Method;

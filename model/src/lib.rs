@@ -11,6 +11,7 @@ pub mod kinematics;
 pub mod ik;
 pub mod dynamics;
 pub mod friction;
+pub mod vmath;
 pub mod cylinders;
 pub mod integrator;
 pub mod plant;
