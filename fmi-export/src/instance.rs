@@ -53,15 +53,23 @@ pub struct Instance<M: FmuModel> {
     enum_types: Vec<crate::model::EnumType>,
     /// Strings returned by fmi2GetString, valid until the next call on the instance.
     pub(crate) strings: Vec<CString>,
-    /// The value references of the last fmi2GetReal that took the fast path (all plain
-    /// Reals, [`VrTable::is_plain`]): the table never changes, so the same list (what a
-    /// co-simulation master passes every step) is known valid by one comparison.
+    /// The value references of the last fmi2GetReal of at least [`KEPT_LIST_MIN`] values that
+    /// took the fast path (all plain Reals, [`VrTable::is_plain`]): the table never changes,
+    /// so the same list (what a co-simulation master passes every step) is known valid by one
+    /// comparison.
     plain_reals: Vec<u32>,
-    /// The last fmi2SetReal of inputs only (every vr a Real input settable in `.0`), with
-    /// each value's [min, max]: the same list in the same state is checked per value only
-    /// for finiteness and bounds, and written without the per-value slot lookups.
+    /// The last fmi2SetReal of at least [`KEPT_LIST_MIN`] inputs only (every vr a Real input
+    /// settable in `.0`), with each value's [min, max]: the same list in the same state is
+    /// checked per value only for finiteness and bounds, and written without the per-value
+    /// slot lookups.
     real_inputs: (Option<MachineState>, Vec<u32>, Vec<(f64, f64)>),
 }
+
+/// Lists of value references this long or longer are kept by fmi2GetReal / fmi2SetReal
+/// (`plain_reals`, `real_inputs`); a shorter one is checked per value, which costs less than
+/// comparing it with the kept one (one or two values: the single-value set + get of a master
+/// probing a variable).
+pub const KEPT_LIST_MIN: usize = 8;
 
 /// A result whose error has already been logged: the call returns fmi2Error.
 pub type Res<T = ()> = Result<T, Logged>;
@@ -222,7 +230,12 @@ impl<M: FmuModel> Instance<M> {
     /// Both end with the finiteness check of every value.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
         let call = Call::GetReal;
-        if vrs == self.plain_reals.as_slice() || self.all_plain_reals(vrs) {
+        let plain = if vrs.len() >= KEPT_LIST_MIN {
+            vrs == self.plain_reals.as_slice() || self.all_plain_reals(vrs)
+        } else {
+            vrs.iter().all(|&vr| self.table.is_plain(vr, BaseType::Real))
+        };
+        if plain {
             self.refresh(call)?;
             if let Err(e) = read_reals(&self.model, vrs, out) {
                 return self.model_err(call, e);
@@ -237,8 +250,8 @@ impl<M: FmuModel> Instance<M> {
         }
         Ok(())
     }
-    /// Whether every vr is a plain Real; if so the list is kept in `plain_reals` (its
-    /// allocation reused: none once the master's longest list has been seen).
+    /// Whether every vr of a long list is a plain Real; if so the list is kept in
+    /// `plain_reals` (its allocation reused: none once the master's longest list was seen).
     #[inline(never)]
     fn all_plain_reals(&mut self, vrs: &[u32]) -> bool {
         let plain = vrs.iter().all(|&vr| self.table.is_plain(vr, BaseType::Real));
@@ -346,7 +359,19 @@ impl<M: FmuModel> Instance<M> {
         Ok(only_inputs)
     }
 
+    /// fmi2SetReal: a list of at least [`KEPT_LIST_MIN`] values through `real_inputs`
+    /// ([`Instance::set_real_list`]), a shorter one checked per value.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Res {
+        if vrs.len() >= KEPT_LIST_MIN {
+            return self.set_real_list(vrs, vals);
+        }
+        self.set_real_checked(vrs, vals)
+    }
+
+    /// The per-value checks of fmi2SetReal (`set`), with the messages of a rejected value.
+    #[inline(always)]
+    fn set_real_checked(&mut self, vrs: &[u32], vals: &[f64]) -> Res {
         let check = |_: &Self, v: &Variable, x: f64| {
             if !x.is_finite() {
                 return Err(format!("value {x} is not finite"));
@@ -362,6 +387,15 @@ impl<M: FmuModel> Instance<M> {
             }
             Ok(())
         };
+        let ok = |_: &Self, s: &Slot, x: f64| s.real_ok(x);
+        self.set(Call::SetReal, BaseType::Real, vrs, vals, ok, check, |m, vr, x| m.set_real(vr, x))
+    }
+
+    /// fmi2SetReal of a long list: the kept list of inputs again in the same state is checked
+    /// only for finiteness and bounds per value; anything else (or a value that fails) takes
+    /// the per-value checks, and a list of inputs that passes them is kept.
+    #[inline(never)]
+    fn set_real_list(&mut self, vrs: &[u32], vals: &[f64]) -> Res {
         let (state, known, bounds) = &self.real_inputs;
         if *state == Some(self.state) && vrs == known.as_slice() && vals.len() == vrs.len() {
             // Branch-free over all values; a value out of range takes `set`, which says which.
@@ -380,14 +414,13 @@ impl<M: FmuModel> Instance<M> {
                 return Ok(());
             }
         }
-        let ok = |_: &Self, s: &Slot, x: f64| s.real_ok(x);
-        self.set(Call::SetReal, BaseType::Real, vrs, vals, ok, check, |m, vr, x| m.set_real(vr, x))?;
+        self.set_real_checked(vrs, vals)?;
         self.remember_real_inputs(vrs);
         Ok(())
     }
 
-    /// After a successful fmi2SetReal: keep `vrs` in `real_inputs` if every one is a Real
-    /// input settable in the current state (allocations reused).
+    /// After a successful fmi2SetReal of a long list: keep `vrs` in `real_inputs` if every one
+    /// is a Real input settable in the current state (allocations reused).
     #[inline(never)]
     fn remember_real_inputs(&mut self, vrs: &[u32]) {
         let state = self.state;
@@ -711,11 +744,15 @@ mod tests {
     use super::*;
     use crate::model::ModelInfo;
 
-    /// Two bounded Real inputs `u[0..2]` (vr 1, 2, in [-1, 1]), their sum as an output (vr 3),
-    /// a tunable parameter (vr 4).
+    const NU: usize = KEPT_LIST_MIN;
+    const Y: u32 = NU as u32 + 1;
+    const K: u32 = NU as u32 + 2;
+
+    /// `NU` bounded Real inputs `u[i]` (vr 1..=NU, in [-1, 1]), `y = k sum(u)` an output (vr Y),
+    /// `k` a tunable parameter (vr K).
     #[derive(Clone, Default)]
     struct Sum {
-        u: [f64; 2],
+        u: [f64; NU],
         k: f64,
     }
 
@@ -736,29 +773,30 @@ mod tests {
             }
         }
         fn variables() -> Vec<Variable> {
-            vec![
-                Variable::time(0),
-                Variable::real(1, "u1", "").input(0.0).min(-1.0).max(1.0),
-                Variable::real(2, "u2", "").input(0.0).min(-1.0).max(1.0),
-                Variable::real(3, "y", "").output().depends_on(&[1, 2]),
-                Variable::real(4, "k", "").tunable(1.0),
-            ]
+            let mut v = vec![Variable::time(0)];
+            for i in 1..=NU as u32 {
+                v.push(Variable::real(i, &format!("u{i}"), "").input(0.0).min(-1.0).max(1.0));
+            }
+            let u: Vec<u32> = (1..=NU as u32).collect();
+            v.push(Variable::real(Y, "y", "").output().depends_on(&u));
+            v.push(Variable::real(K, "k", "").tunable(1.0));
+            v
         }
         fn new() -> Self {
-            Sum { u: [0.0; 2], k: 1.0 }
+            Sum { u: [0.0; NU], k: 1.0 }
         }
         fn get_real(&self, vr: u32) -> Result<f64, FmuError> {
             match vr {
-                1 | 2 => Ok(self.u[vr as usize - 1]),
-                3 => Ok(self.k * (self.u[0] + self.u[1])),
-                4 => Ok(self.k),
+                Y => Ok(self.k * self.u.iter().sum::<f64>()),
+                K => Ok(self.k),
+                v if (1..=NU as u32).contains(&v) => Ok(self.u[v as usize - 1]),
                 _ => Err(FmuError::new("no such vr")),
             }
         }
         fn set_real(&mut self, vr: u32, x: f64) -> Result<(), FmuError> {
             match vr {
-                1 | 2 => self.u[vr as usize - 1] = x,
-                4 => self.k = x,
+                K => self.k = x,
+                v if (1..=NU as u32).contains(&v) => self.u[v as usize - 1] = x,
                 _ => return Err(FmuError::new("not settable")),
             }
             Ok(())
@@ -772,8 +810,12 @@ mod tests {
         }
     }
 
+    fn instance() -> Instance<Sum> {
+        Instance::<Sum>::new(Logger::new(None, std::ptr::null_mut(), "t", false), String::new())
+    }
+
     fn ready() -> Instance<Sum> {
-        let mut i = Instance::<Sum>::new(Logger::new(None, std::ptr::null_mut(), "t", false), String::new());
+        let mut i = instance();
         i.enter_initialization().unwrap();
         i.exit_initialization().unwrap();
         i
@@ -781,49 +823,67 @@ mod tests {
 
     fn y(i: &mut Instance<Sum>) -> f64 {
         let mut y = [f64::NAN];
-        i.get_real(&[3], &mut y).unwrap();
+        i.get_real(&[Y], &mut y).unwrap();
         y[0]
+    }
+
+    /// All inputs, in the order u[NU], u[1], u[2], ..., u[NU - 1].
+    fn rotated() -> Vec<u32> {
+        let mut v: Vec<u32> = (1..=NU as u32).collect();
+        v.rotate_right(1);
+        v
     }
 
     /// A list of inputs set again and again (kept by `real_inputs`) is checked every time:
     /// a non-finite or out-of-range value is rejected and nothing of the call is written,
-    /// also after the list was accepted before; another list or state takes the full checks.
+    /// also after the list was accepted before; other lists and states take the full checks.
     #[test]
     fn repeated_input_sets_are_checked_every_time() {
+        assert_eq!(Sum::variables().len(), NU + 3);
         let mut i = ready();
+        let list = rotated();
+        let vals = |x: f64| -> Vec<f64> { (0..NU).map(|j| if j == 0 { x } else { 0.125 }).collect() };
         for k in 0..5 {
             let x = 0.1 * k as f64;
-            i.set_real(&[1, 2], &[x, -x]).unwrap();
-            i.set_real(&[2, 1], &[0.5, x]).unwrap();
-            assert_eq!(y(&mut i), x + 0.5);
+            i.set_real(&list, &vals(x)).unwrap();
+            assert_eq!(i.model.u[NU - 1], x);
+            assert_eq!(y(&mut i), x + 0.125 * (NU - 1) as f64);
         }
-        assert_eq!(i.real_inputs.1, vec![2, 1]);
+        assert_eq!(i.real_inputs.1, list);
+        let before = i.model.u;
         for bad in [f64::NAN, f64::INFINITY, 1.5, -1.0000001] {
-            assert!(i.set_real(&[2, 1], &[0.25, bad]).is_err(), "{bad} accepted");
-            assert_eq!((i.model.u, y(&mut i)), ([0.4, 0.5], 0.9), "{bad} changed something");
+            let mut v = vals(0.25);
+            v[NU / 2] = bad;
+            assert!(i.set_real(&list, &v).is_err(), "{bad} accepted");
+            assert_eq!(i.model.u, before, "{bad} changed something");
         }
         // Bounds are inclusive, on the fast path as on the full one.
-        i.set_real(&[2, 1], &[1.0, -1.0]).unwrap();
-        assert_eq!(i.model.u, [-1.0, 1.0]);
+        i.set_real(&list, &vals(-1.0)).unwrap();
+        assert_eq!(i.model.u[NU - 1], -1.0);
         // Other lists take the full checks (an output cannot be set, a tunable parameter
         // can); the kept list is then the last accepted list of inputs.
-        assert!(i.set_real(&[1, 3], &[0.0, 0.0]).is_err());
-        i.set_real(&[4], &[2.0]).unwrap();
-        assert_eq!(y(&mut i), 0.0);
-        assert_eq!(i.real_inputs.0, None, "a parameter's list is not kept");
-        i.set_real(&[2, 1], &[0.25, 0.5]).unwrap();
-        assert_eq!(y(&mut i), 1.5);
+        let mut with_output = list.clone();
+        with_output[3] = Y;
+        assert!(i.set_real(&with_output, &vals(0.0)).is_err());
+        let mut with_parameter = list.clone();
+        with_parameter[3] = K;
+        i.set_real(&with_parameter, &vals(0.5)).unwrap();
+        assert_eq!(i.real_inputs.0, None, "a list with a parameter is not kept");
+        i.set_real(&list, &vals(0.5)).unwrap();
         assert_eq!(i.real_inputs.0, Some(MachineState::StepComplete));
         // The state is part of the key: a list kept in initialization mode is checked again
         // after it.
-        let mut i = Instance::<Sum>::new(Logger::new(None, std::ptr::null_mut(), "t", false), String::new());
+        let mut i = instance();
         i.enter_initialization().unwrap();
-        i.set_real(&[1, 2], &[0.5, 0.5]).unwrap();
+        i.set_real(&list, &vals(0.5)).unwrap();
         assert_eq!(i.real_inputs.0, Some(MachineState::InitializationMode));
         i.exit_initialization().unwrap();
-        i.set_real(&[1, 2], &[0.25, 0.5]).unwrap();
+        i.set_real(&list, &vals(0.25)).unwrap();
         assert_eq!(i.real_inputs.0, Some(MachineState::StepComplete));
-        assert_eq!(y(&mut i), 0.75);
+        assert_eq!(y(&mut i), 0.25 + 0.125 * (NU - 1) as f64);
+        // Short lists are not kept.
+        i.set_real(&[1, 2], &[0.0, 0.0]).unwrap();
+        assert_eq!(i.real_inputs.1, list);
     }
 
     /// The fast path of fmi2GetReal (a list known to be plain Reals) answers as the full one,
@@ -831,17 +891,28 @@ mod tests {
     #[test]
     fn kept_get_list_is_exact() {
         let mut i = ready();
-        i.set_real(&[1, 2], &[0.25, 0.5]).unwrap();
-        let mut out = [0.0; 4];
+        let vals: Vec<f64> = (0..NU).map(|j| 0.125 * j as f64).collect();
+        let inputs: Vec<u32> = (1..=NU as u32).collect();
+        i.set_real(&inputs, &vals).unwrap();
+        let mut list = rotated();
+        list.push(Y);
+        let mut want = vals.clone();
+        want.rotate_right(1);
+        want.push(vals.iter().sum());
+        let mut out = vec![0.0; list.len()];
         for _ in 0..3 {
-            i.get_real(&[3, 1, 2, 4], &mut out).unwrap();
-            assert_eq!(out, [0.75, 0.25, 0.5, 1.0]);
+            i.get_real(&list, &mut out).unwrap();
+            assert_eq!(out, want);
         }
-        assert_eq!(i.plain_reals, vec![3, 1, 2, 4]);
-        assert!(i.get_real(&[3, 1, 2, 9], &mut out).is_err());
-        let mut t = [f64::NAN; 2];
-        i.get_real(&[0, 3], &mut t).unwrap();
-        assert_eq!(t, [0.0, 0.75]);
-        assert_eq!(i.plain_reals, vec![3, 1, 2, 4], "a list with the time is not kept");
+        assert_eq!(i.plain_reals, list);
+        let mut bad = list.clone();
+        bad[2] = 99;
+        assert!(i.get_real(&bad, &mut out).is_err());
+        let mut with_time = list.clone();
+        with_time[0] = 0;
+        i.get_real(&with_time, &mut out).unwrap();
+        assert_eq!(out[0], 0.0);
+        assert_eq!(out[1..], want[1..]);
+        assert_eq!(i.plain_reals, list, "a list with the time is not kept");
     }
 }
