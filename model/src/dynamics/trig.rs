@@ -7,6 +7,9 @@
 //! polynomials of fdlibm's `__kernel_sin` / `__kernel_cos` (as in musl), then the quadrant
 //! k mod 4 swaps and negates.
 
+// fdlibm's constants and kernel coefficients as fdlibm prints them (more digits than an f64 holds).
+#![allow(clippy::excessive_precision)]
+
 use crate::N;
 
 /// Largest |x| (rad) for the fast path.
