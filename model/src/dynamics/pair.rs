@@ -14,6 +14,25 @@ pub use sse2::Pair;
 #[cfg(not(target_arch = "x86_64"))]
 pub use portable::Pair;
 
+/// `+=` and `-=` from `+` and `-`, the same for both lane types.
+macro_rules! assign_ops {
+    () => {
+        impl AddAssign for Pair {
+            #[inline(always)]
+            fn add_assign(&mut self, o: Pair) {
+                *self = *self + o;
+            }
+        }
+
+        impl SubAssign for Pair {
+            #[inline(always)]
+            fn sub_assign(&mut self, o: Pair) {
+                *self = *self - o;
+            }
+        }
+    };
+}
+
 /// Lanes `[lo, hi]` as a plain array (every target; on x86-64 for the tests only).
 #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 mod portable {
@@ -125,19 +144,7 @@ mod portable {
         }
     }
 
-    impl AddAssign for Pair {
-        #[inline(always)]
-        fn add_assign(&mut self, o: Pair) {
-            *self = *self + o;
-        }
-    }
-
-    impl SubAssign for Pair {
-        #[inline(always)]
-        fn sub_assign(&mut self, o: Pair) {
-            *self = *self - o;
-        }
-    }
+    assign_ops!();
 }
 
 /// The same API on an SSE2 register.
@@ -278,19 +285,7 @@ mod sse2 {
         }
     }
 
-    impl AddAssign for Pair {
-        #[inline(always)]
-        fn add_assign(&mut self, o: Pair) {
-            *self = *self + o;
-        }
-    }
-
-    impl SubAssign for Pair {
-        #[inline(always)]
-        fn sub_assign(&mut self, o: Pair) {
-            *self = *self - o;
-        }
-    }
+    assign_ops!();
 }
 
 #[cfg(test)]
