@@ -1,5 +1,6 @@
 //! The plant as an ODE: dynamics + friction + cylinder forces + external torque + end stops,
-//! and its integration over a communication step with RK4 sub-steps (step-size rule below).
+//! and its integration over a communication step with sub-steps of the fourth-order
+//! Runge-Kutta-Nystrom method ([`crate::integrator::rkn4_step`], "RKN4"; step-size rule below).
 //! The plant FMU and every in-process simulation call exactly this.
 //!
 //! `D(q) ddq + H(q, dq) dq + G(q) = tau + tau_cyl + tau_ext - Ff(dq) + tau_stop(q, dq)` with
@@ -19,30 +20,39 @@
 //! # Step-size rule
 //!
 //! A communication step h is cut into `n = ceil(h / h_max - 1e-9)` equal slots of `h / n`
-//! (`h_max` default 1 ms). A slot is one RK4 step if none of its four stage evaluations and
+//! (`h_max` default 1 ms). A slot is one RKN4 step if none of its four stage evaluations and
 //! not its end state has a joint beyond a stop: then `tau_stop` is exactly zero in every
-//! evaluation, the step is an RK4 step of the smooth stop-free ODE, whose 1 ms accuracy on
+//! evaluation, the step is an RKN4 step of the smooth stop-free ODE, whose 1 ms accuracy on
 //! the paper scenario equals 0.5 ms's (README, Performance). Otherwise (a stage or the end
 //! beyond a stop, checked before each forward dynamics so an abort costs nothing further, or
 //! a non-finite value) the slot is thrown away and redone from its start as
-//! `ceil(slot / h_contact - 1e-9)` equal RK4 sub-steps (`h_contact` default 0.5 ms): every
-//! slot in which a stop acts is integrated exactly as the fixed 0.5 ms integrator did, with
-//! `w h = 0.05`, far inside RK4's stability region (|lambda h| < 2.8) even when the
-//! effective inertia of a joint is ten times smaller than D_ii; at 1 ms the contact is
-//! under-resolved (a boom resting on its stops keeps creeping at 1e-2 rad/s). The decision
+//! `ceil(slot / h_contact - 1e-9)` equal RKN4 sub-steps (`h_contact` default 0.5 ms): every
+//! slot in which a stop acts is integrated exactly as the fixed 0.5 ms integrator does, with
+//! `w h = 0.05`, inside RKN4's stability region (for this critically damped contact
+//! `w h < 1.33`; RK4's bound is 2.79) by a factor 27, and still by 2.7 where the effective
+//! inertia of a joint is ten times smaller than D_ii (w then sqrt(10) times larger, damping
+//! ratio 3.2, bound `w h < 0.44`); at 1 ms the contact is under-resolved (a boom resting on its stops keeps creeping at 1e-2 rad/s). The decision
 //! is per slot from the slot's own start state, so the result is deterministic and does not
 //! depend on the communication step as long as the slots coincide (1, 5, 20 ms steps with
 //! the defaults give bit-identical results, contacts included). A grazing contact that starts and ends
 //! between two stage points of a slot (0.5 ms apart) is not seen; fixed 0.5 ms steps had the
 //! same blind spot, 0.25 ms wide.
 //!
-//! `h_contact >= h_max` (or end stops off) makes every slot a single RK4 step without any
-//! check: the fixed-step integrator with step <= h_max, as before this rule (so
-//! `h_max = h_contact = 5e-4` reproduces the former default bit for bit, and `h_max` alone
-//! below 5e-4 still gives a fine reference).
+//! `h_contact >= h_max` (or end stops off) makes every slot a single RKN4 step without any
+//! check: the fixed-step integrator with step <= h_max (so `h_max = h_contact = 5e-4` is
+//! fixed 0.5 ms steps, and `h_max` alone below 5e-4 gives a fine reference).
+//!
+//! # Why RKN4
+//!
+//! Runge-Kutta-Nystrom of order 4 has RK4's order, velocity stages and weights, but evaluates
+//! stages 2 and 3 at one position, so the forward dynamics' q-only half (pass 2a of the ABA:
+//! transforms and articulated inertias, [`aba::Articulated`]) is computed 3 times per step, not
+//! 4. On the paper scenario at 1 ms it changes CE and EC by less than their printed digits
+//! against RK4 (README, Performance); its stability bound for stiff critically damped contact
+//! is about half RK4's, which the end stops' `h_contact` leaves a wide margin to.
 
 use crate::dynamics::{self, aba};
-use crate::integrator::{rk4_step, substeps};
+use crate::integrator::{rkn4_step, substeps, Position};
 use crate::{cylinders, friction, Model, ModelError, Vec7, N};
 
 /// Natural frequency (rad/s) and damping ratio of the default end stops.
@@ -62,10 +72,10 @@ pub struct PlantConfig {
     /// End-stop stiffness (N m/rad) and damping (N m s/rad) per joint.
     pub stop_stiffness: Vec7,
     pub stop_damping: Vec7,
-    /// Largest internal RK4 step (s): a communication step is cut into slots of at most
-    /// this, each one RK4 step while no stop acts (module docs, step-size rule).
+    /// Largest internal RKN4 step (s): a communication step is cut into slots of at most
+    /// this, each one RKN4 step while no stop acts (module docs, step-size rule).
     pub h_max: f64,
-    /// Largest RK4 sub-step (s) of a slot in which a joint is beyond an end stop at a stage
+    /// Largest RKN4 sub-step (s) of a slot in which a joint is beyond an end stop at a stage
     /// or at the end; `>= h_max` switches the refinement off.
     pub h_contact: f64,
 }
@@ -296,8 +306,8 @@ pub struct AdvanceStats {
     pub slots: usize,
     /// Slots redone with `h_contact` sub-steps because a stop acted.
     pub contact_slots: usize,
-    /// Accepted RK4 steps.
-    pub rk4_steps: usize,
+    /// Accepted RKN4 steps.
+    pub steps: usize,
     /// Forward-dynamics evaluations, including those of rejected single-step attempts.
     pub stages: usize,
 }
@@ -328,7 +338,7 @@ pub fn advance(model: &Model, cfg: &PlantConfig, state: &mut PlantState, inputs:
     advance_observed(model, cfg, state, inputs, h, |_, _| {}).map(|_| ())
 }
 
-/// [`advance`], calling `observe(t, state)` after every accepted RK4 step with the time `t` (s)
+/// [`advance`], calling `observe(t, state)` after every accepted RKN4 step with the time `t` (s)
 /// since the start of the communication step (the FMU logs stop entries from it). A slot
 /// taken as one step never ends beyond a stop.
 pub fn advance_observed(
@@ -384,7 +394,7 @@ pub fn advance_prepared(
     };
     let n = substeps(h, cfg.h_max);
     let dt = h / n as f64;
-    // Sub-steps of a slot in which a stop acts; 1: every slot is one unchecked RK4 step.
+    // Sub-steps of a slot in which a stop acts; 1: every slot is one unchecked RKN4 step.
     let k = if cfg.end_stops_on { substeps(dt, cfg.h_contact) } else { 1 };
     let ds = dt / k as f64;
     let mut st = AdvanceStats {
@@ -398,7 +408,7 @@ pub fn advance_prepared(
         if k > 1 {
             if let Some(next) = free_step(&held, &s, dt, start, &mut st.stages) {
                 s = next;
-                st.rk4_steps += 1;
+                st.steps += 1;
                 observe((j + 1) as f64 * dt, &s);
                 continue;
             }
@@ -406,15 +416,16 @@ pub fn advance_prepared(
         }
         for i in 0..k {
             let mut first = if i == 0 { start } else { None };
-            let (q, dq) = rk4_step(&s.q, &s.dq, ds, |q, dq| {
+            let mut kept = aba::Articulated::default();
+            let (q, dq) = rkn4_step(&s.q, &s.dq, ds, |at, q, dq| {
                 st.stages += 1;
-                held.acceleration(q, dq, true, first.take())
+                held.acceleration(at, &mut kept, q, dq, true, first.take())
             })?;
             s = PlantState { q, dq };
             if !s.is_finite() {
                 return Err(ModelError::NonFinite { what: "plant state" });
             }
-            st.rk4_steps += 1;
+            st.steps += 1;
             observe((j * k + i + 1) as f64 * ds, &s);
         }
     }
@@ -438,9 +449,20 @@ impl Held<'_> {
     /// [`acceleration`] at (q, dq), bit for bit: the same net torque `applied + cylinder -
     /// friction + stop` summed in the same order. `stops` false where no joint is beyond a
     /// stop (then `stop_torque` is exactly zero, and zero is added); `friction` is
-    /// `friction_torque(model, cfg, dq)` where the caller has it.
+    /// `friction_torque(model, cfg, dq)` where the caller has it. `at` is the integrator's
+    /// [`Position`]: the q-only half of the forward dynamics is computed into `kept`, except
+    /// again at the position before, where it is taken from `kept` (bit for bit the same).
     #[inline(always)]
-    fn acceleration(&self, q: &Vec7, dq: &Vec7, stops: bool, friction: Option<&Vec7>) -> Result<Vec7, ModelError> {
+    #[allow(clippy::too_many_arguments)]
+    fn acceleration(
+        &self,
+        at: Position,
+        kept: &mut aba::Articulated,
+        q: &Vec7,
+        dq: &Vec7,
+        stops: bool,
+        friction: Option<&Vec7>,
+    ) -> Result<Vec7, ModelError> {
         let (model, cfg) = (self.model, self.cfg);
         let cylinder = if self.cylinders {
             cylinders::torques_from_forces(model, q, &self.inputs.cylinder_force)
@@ -453,7 +475,11 @@ impl Held<'_> {
             None => friction_torque(model, cfg, dq),
         };
         let total = self.applied + cylinder - friction + stop;
-        finite_acceleration(aba::forward_dynamics_rigid(model, &self.prep.rigid, q, dq, &total)?)
+        let rigid = &self.prep.rigid;
+        if at != Position::Again {
+            kept.compute(model, rigid, q)?;
+        }
+        finite_acceleration(aba::forward_dynamics_articulated(model, rigid, kept, dq, &total))
     }
 }
 
@@ -463,19 +489,21 @@ fn beyond_any_stop(model: &Model, q: &Vec7) -> bool {
     (0..N).any(|i| q[i] > model.limits.q_max[i] || q[i] < model.limits.q_min[i])
 }
 
-/// One RK4 step of `dt` from `s` if no stage and not the end has a joint beyond a stop and
+/// One RKN4 step of `dt` from `s` if no stage and not the end has a joint beyond a stop and
 /// everything stays finite; `None` (at the first stage beyond a stop, before its forward
 /// dynamics) otherwise.
 #[inline]
 fn free_step(held: &Held, s: &PlantState, dt: f64, start_friction: Option<&Vec7>, stages: &mut usize) -> Option<PlantState> {
     let model = held.model;
     let mut first = start_friction;
-    let (q, dq) = rk4_step(&s.q, &s.dq, dt, |q, dq| {
-        if beyond_any_stop(model, q) {
+    let mut kept = aba::Articulated::default();
+    let (q, dq) = rkn4_step(&s.q, &s.dq, dt, |at, q, dq| {
+        // (Stage 3 is at stage 2's position, already checked.)
+        if at != Position::Again && beyond_any_stop(model, q) {
             return Err(());
         }
         *stages += 1;
-        held.acceleration(q, dq, false, first.take()).map_err(|_| ())
+        held.acceleration(at, &mut kept, q, dq, false, first.take()).map_err(|_| ())
     })
     .ok()?;
     let next = PlantState { q, dq };
@@ -488,8 +516,8 @@ mod tests {
     use rand::{Rng, SeedableRng};
 
     /// The stage evaluation of `advance` (inputs summed once, zero cylinder forces skipped,
-    /// rigid inertias kept, no stop torque where no joint is beyond a stop) equals
-    /// `acceleration` bit for bit: inside and beyond the stops, with zero (also -0.0) and
+    /// rigid inertias kept, no stop torque where no joint is beyond a stop, the q-only half of
+    /// the forward dynamics kept and used again at the same q) equals `acceleration` bit for bit: inside and beyond the stops, with zero (also -0.0) and
     /// nonzero cylinder forces, for the paper's arm and one with payload and mass scale.
     #[test]
     fn stage_equals_acceleration_bit_for_bit() {
@@ -521,15 +549,24 @@ mod tests {
                 let q = Vec7::from_fn(|i, _| r.gen_range(lim.q_min[i] - over..lim.q_max[i] + over));
                 let dq = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
                 let want = acceleration(&model, &cfg, &PlantState { q, dq }, &inputs).unwrap();
-                let got = held.acceleration(&q, &dq, true, None).unwrap();
-                assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}");
+                let mut kept = aba::Articulated::default();
                 let f = friction_torque(&model, &cfg, &dq);
-                let got = held.acceleration(&q, &dq, true, Some(&f)).unwrap();
-                assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, friction given");
-                if !beyond_any_stop(&model, &q) {
-                    let got = held.acceleration(&q, &dq, false, None).unwrap();
-                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, no stop");
+                let free = !beyond_any_stop(&model, &q);
+                for at in [Position::Once, Position::Shared] {
+                    let got = held.acceleration(at, &mut kept, &q, &dq, true, None).unwrap();
+                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, {at:?}");
+                    let got = held.acceleration(at, &mut kept, &q, &dq, true, Some(&f)).unwrap();
+                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, {at:?}, friction given");
+                    if free {
+                        let got = held.acceleration(at, &mut kept, &q, &dq, false, None).unwrap();
+                        assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, {at:?}, no stop");
+                    }
                 }
+                // Again at the kept q, with other rates: as evaluated afresh.
+                let dq2 = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
+                let want2 = acceleration(&model, &cfg, &PlantState { q, dq: dq2 }, &inputs).unwrap();
+                let got = held.acceleration(Position::Again, &mut kept, &q, &dq2, true, None).unwrap();
+                assert_eq!(got.map(f64::to_bits), want2.map(f64::to_bits), "state {k}, again");
             }
         }
     }

@@ -1,8 +1,8 @@
-//! The plant ODE and its RK4 advance: energy conservation and dissipation, gravity hold,
+//! The plant ODE and its RKN4 advance: energy conservation and dissipation, gravity hold,
 //! end stops, input paths, error handling.
 
 use hydroarm_model::dynamics;
-use hydroarm_model::integrator::rk4_step;
+use hydroarm_model::integrator::{rk4_step, rkn4_step};
 use hydroarm_model::params::paper_waypoints;
 use hydroarm_model::plant::{self, AdvanceStats, PlantConfig, PlantInputs, PlantState};
 use hydroarm_model::{cylinders, Model, ModelError, Vec7, N};
@@ -19,7 +19,7 @@ fn q0() -> Vec7 {
     paper_waypoints()[0]
 }
 
-/// Free motion without friction, stops off, zero torque, from waypoint 1 at rest, RK4 at
+/// Free motion without friction, stops off, zero torque, from waypoint 1 at rest, RKN4 at
 /// 5e-4 s: total energy drifts by less than 1e-6 (relative) over 2 s.
 #[test]
 fn free_motion_conserves_energy() {
@@ -90,10 +90,10 @@ fn gravity_torque_holds_the_arm() {
     assert!((f.q - q).abs().max() > 1e-3);
 }
 
-/// Away from the stops advance(h) = n RK4 steps of h/n with n = ceil(h / h_max - 1e-9),
+/// Away from the stops advance(h) = n RKN4 steps of h/n with n = ceil(h / h_max - 1e-9),
 /// inputs held; the result depends on the communication step only through the held input.
 #[test]
-fn advance_is_substepped_rk4() {
+fn advance_is_substepped_rkn4() {
     let m = Model::paper();
     let cfg = PlantConfig::default();
     let inputs = PlantInputs {
@@ -112,13 +112,13 @@ fn advance_is_substepped_rk4() {
         AdvanceStats {
             slots: 2,
             contact_slots: 0,
-            rk4_steps: 2,
+            steps: 2,
             stages: 8
         }
     );
     let mut b = s0;
     for _ in 0..2 {
-        b = rk4(&m, &cfg, &b, &inputs, 1.2e-3 / 2.0);
+        b = rkn4(&m, &cfg, &b, &inputs, 1.2e-3 / 2.0);
     }
     assert_eq!(a, b);
     // 20 ms in one call vs 20 calls of 1 ms: the same 1 ms steps, the same result.
@@ -131,7 +131,17 @@ fn advance_is_substepped_rk4() {
     assert!((c.q - d.q).abs().max() < 1e-12 && (c.dq - d.dq).abs().max() < 1e-10);
 }
 
-/// One explicit RK4 step of the plant ODE (the reference the step-size rule is compared with).
+/// One explicit RKN4 step of the plant ODE, every stage by `plant::acceleration` (the reference
+/// the step-size rule and the plant's shared stage work are compared with).
+fn rkn4(m: &Model, cfg: &PlantConfig, s: &PlantState, inputs: &PlantInputs, h: f64) -> PlantState {
+    let (q, dq) = rkn4_step(&s.q, &s.dq, h, |_, q, dq| {
+        plant::acceleration(m, cfg, &PlantState { q: *q, dq: *dq }, inputs)
+    })
+    .unwrap();
+    PlantState { q, dq }
+}
+
+/// One classical RK4 step of the plant ODE.
 fn rk4(m: &Model, cfg: &PlantConfig, s: &PlantState, inputs: &PlantInputs, h: f64) -> PlantState {
     let (q, dq) = rk4_step(&s.q, &s.dq, h, |q, dq| {
         plant::acceleration(m, cfg, &PlantState { q: *q, dq: *dq }, inputs)
@@ -140,7 +150,41 @@ fn rk4(m: &Model, cfg: &PlantConfig, s: &PlantState, inputs: &PlantInputs, h: f6
     PlantState { q, dq }
 }
 
-/// The plant's integration before the step-size rule: fixed RK4 steps of at most 0.5 ms.
+/// RKN4 and RK4 on the plant: 0.5 s of the arm falling with friction from waypoint 1 (no stop
+/// reached), at 1 ms against RK4 at 0.0625 ms: both converge at about fourth order (errors at
+/// 2 ms / 1 ms >= 10), and RKN4's error at 1 ms is within a factor 4 of RK4's.
+#[test]
+fn rkn4_converges_like_rk4_on_the_plant() {
+    let m = Model::paper();
+    let cfg = PlantConfig {
+        end_stops_on: false,
+        ..PlantConfig::default()
+    };
+    let inputs = PlantInputs {
+        tau: Vec7::from_fn(|i, _| 0.2 * m.limits.tau_max[i] * if i % 2 == 0 { 1.0 } else { -1.0 }),
+        ..Default::default()
+    };
+    let run = |f: fn(&Model, &PlantConfig, &PlantState, &PlantInputs, f64) -> PlantState, h: f64| {
+        let mut s = PlantState {
+            q: q0(),
+            dq: Vec7::repeat(0.2),
+        };
+        for _ in 0..(0.5 / h).round() as usize {
+            s = f(&m, &cfg, &s, &inputs, h);
+        }
+        s
+    };
+    let fine = run(rk4, 1e-3 / 16.0);
+    let err = |s: PlantState| (s.q - fine.q).abs().max() + 1e-3 * (s.dq - fine.dq).abs().max();
+    let (n2, n1, k1) = (err(run(rkn4, 2e-3)), err(run(rkn4, 1e-3)), err(run(rk4, 1e-3)));
+    let k2 = err(run(rk4, 2e-3));
+    println!("error vs RK4 at 1/16 ms: RKN4 {n2:.2e} (2 ms) {n1:.2e} (1 ms), RK4 {k2:.2e} (2 ms) {k1:.2e} (1 ms)");
+    assert!(n2 / n1 >= 10.0 && k2 / k1 >= 10.0, "orders: RKN4 {}, RK4 {}", (n2 / n1).log2(), (k2 / k1).log2());
+    assert!(n1 < 4.0 * k1 && k1 < 4.0 * n1, "RKN4 {n1:e} vs RK4 {k1:e}");
+    assert!(n1 < 1e-9, "{n1:e}");
+}
+
+/// The plant's integration before the step-size rule: fixed RKN4 steps of at most 0.5 ms.
 fn fixed_half_ms() -> PlantConfig {
     PlantConfig {
         h_max: 5e-4,
@@ -150,11 +194,11 @@ fn fixed_half_ms() -> PlantConfig {
 }
 
 /// The falling arm (zero input, defaults) at 1 ms communication steps over 1 s; joint 2 meets
-/// its upper stop at 0.45 s. Every step is either one RK4 step of 1 ms (4 forward dynamics,
-/// bit for bit an explicit `rk4_step`) when no stage is beyond a stop, or else exactly the
+/// its upper stop at 0.45 s. Every step is either one RKN4 step of 1 ms (4 forward dynamics,
+/// bit for bit an explicit `rkn4_step`) when no stage is beyond a stop, or else exactly the
 /// former fixed integration (two 0.5 ms steps, bit for bit), and both kinds occur.
 #[test]
-fn one_rk4_step_per_millisecond_away_from_the_stops_two_in_contact() {
+fn one_rkn4_step_per_millisecond_away_from_the_stops_two_in_contact() {
     let m = Model::paper();
     let cfg = PlantConfig::default();
     let inputs = PlantInputs::default();
@@ -164,11 +208,11 @@ fn one_rk4_step_per_millisecond_away_from_the_stops_two_in_contact() {
         let s0 = s;
         let mut seen = Vec::new();
         let st = plant::advance_observed(&m, &cfg, &mut s, &inputs, 1e-3, |t, x| seen.push((t, *x))).unwrap();
-        assert_eq!((st.slots, st.rk4_steps), (1, 1 + st.contact_slots), "step {k}");
+        assert_eq!((st.slots, st.steps), (1, 1 + st.contact_slots), "step {k}");
         if st.contact_slots == 0 {
             free += 1;
             assert_eq!(st.stages, 4, "step {k}");
-            assert_eq!(s, rk4(&m, &cfg, &s0, &inputs, 1e-3), "step {k}");
+            assert_eq!(s, rkn4(&m, &cfg, &s0, &inputs, 1e-3), "step {k}");
             assert_eq!(seen, vec![(1e-3, s)]);
         } else {
             contact += 1;
@@ -177,8 +221,8 @@ fn one_rk4_step_per_millisecond_away_from_the_stops_two_in_contact() {
             let mut old = s0;
             plant::advance(&m, &fixed_half_ms(), &mut old, &inputs, 1e-3).unwrap();
             assert_eq!(s, old, "step {k}");
-            let half = rk4(&m, &cfg, &s0, &inputs, 5e-4);
-            assert_eq!(seen, vec![(5e-4, half), (1e-3, rk4(&m, &cfg, &half, &inputs, 5e-4))]);
+            let half = rkn4(&m, &cfg, &s0, &inputs, 5e-4);
+            assert_eq!(seen, vec![(5e-4, half), (1e-3, rkn4(&m, &cfg, &half, &inputs, 5e-4))]);
             assert!(
                 plant::joints_beyond_stops(&m, &old.q).iter().any(|&b| b)
                     || plant::joints_beyond_stops(&m, &s0.q).iter().any(|&b| b)
@@ -201,27 +245,27 @@ fn one_rk4_step_per_millisecond_away_from_the_stops_two_in_contact() {
         AdvanceStats {
             slots: 1,
             contact_slots: 1,
-            rk4_steps: 2,
+            steps: 2,
             stages: 8
         }
     );
     let mut old = probe;
     plant::advance(&m, &fixed_half_ms(), &mut old, &inputs, 1e-3).unwrap();
     assert_eq!(a, old);
-    assert_ne!(a, rk4(&m, &cfg, &probe, &inputs, 1e-3));
+    assert_ne!(a, rkn4(&m, &cfg, &probe, &inputs, 1e-3));
     // Entering within the step: the single attempt stops at the first stage beyond the stop.
     probe.q[1] = m.limits.q_max[1] - 2e-5;
     let mut b = probe;
     let st = plant::advance_observed(&m, &cfg, &mut b, &inputs, 1e-3, |_, _| {}).unwrap();
-    assert_eq!((st.contact_slots, st.rk4_steps, st.stages), (1, 2, 9), "{st:?}");
+    assert_eq!((st.contact_slots, st.steps, st.stages), (1, 2, 9), "{st:?}");
     let mut old = probe;
     plant::advance(&m, &fixed_half_ms(), &mut old, &inputs, 1e-3).unwrap();
     assert_eq!(b, old);
 }
 
-/// With the stops off, or h_contact >= h_max, every slot is one RK4 step, beyond a stop or not.
+/// With the stops off, or h_contact >= h_max, every slot is one RKN4 step, beyond a stop or not.
 #[test]
-fn without_stops_or_refinement_it_is_fixed_step_rk4() {
+fn without_stops_or_refinement_it_is_fixed_step_rkn4() {
     let m = Model::paper();
     let inputs = PlantInputs::default();
     let mut s0 = PlantState::at_rest(q0());
@@ -230,22 +274,22 @@ fn without_stops_or_refinement_it_is_fixed_step_rk4() {
     let off = free_config(true, false);
     let mut a = s0;
     let st = plant::advance_observed(&m, &off, &mut a, &inputs, 1e-3, |_, _| {}).unwrap();
-    assert_eq!((st.contact_slots, st.rk4_steps, st.stages), (0, 1, 4));
-    assert_eq!(a, rk4(&m, &off, &s0, &inputs, 1e-3));
+    assert_eq!((st.contact_slots, st.steps, st.stages), (0, 1, 4));
+    assert_eq!(a, rkn4(&m, &off, &s0, &inputs, 1e-3));
     let same = PlantConfig {
         h_contact: 1e-3,
         ..PlantConfig::default()
     };
     let mut b = s0;
     let st = plant::advance_observed(&m, &same, &mut b, &inputs, 1e-3, |_, _| {}).unwrap();
-    assert_eq!((st.contact_slots, st.rk4_steps, st.stages), (0, 1, 4));
-    assert_eq!(b, rk4(&m, &same, &s0, &inputs, 1e-3));
+    assert_eq!((st.contact_slots, st.steps, st.stages), (0, 1, 4));
+    assert_eq!(b, rkn4(&m, &same, &s0, &inputs, 1e-3));
     // h_max = h_contact = 0.5 ms: two unchecked 0.5 ms steps, in the stop as well.
     let mut c = s0;
     let st = plant::advance_observed(&m, &fixed_half_ms(), &mut c, &inputs, 1e-3, |_, _| {}).unwrap();
-    assert_eq!((st.slots, st.contact_slots, st.rk4_steps, st.stages), (2, 0, 2, 8));
-    let half = rk4(&m, &same, &s0, &inputs, 5e-4);
-    assert_eq!(c, rk4(&m, &same, &half, &inputs, 5e-4));
+    assert_eq!((st.slots, st.contact_slots, st.steps, st.stages), (2, 0, 2, 8));
+    let half = rkn4(&m, &same, &s0, &inputs, 5e-4);
+    assert_eq!(c, rkn4(&m, &same, &half, &inputs, 5e-4));
 }
 
 /// A torque through cylinder 3's force equals the same torque through tau[3].

@@ -5,7 +5,7 @@ divided by N2 - N1 removes instantiation and initialisation.
     python3 cosim_callgrind.py A.out B.out N1 N2 [--jsonl FILE] [--top N]
 
 Besides the total, the inclusive cost of the functions below (names unique to one FMU, so the
-two libraries' identical fmi2* symbols do not mix) per step; with --top N also the N functions
+two libraries' identical fmi2* symbols do not mix) per step, summed where a row names several; with --top N also the N functions
 with the largest exclusive cost per step (what tools/bench/profile_step.sh prints).
 """
 from __future__ import annotations
@@ -17,7 +17,11 @@ import subprocess
 
 FUNCTIONS = {
     "plant doStep (model part)": "<hydroarm_plant::Plant as hydroarm_fmi_export::model::FmuModel>::do_step",
-    "plant forward dynamics (ABA, all RK4 stages)": "hydroarm_model::dynamics::aba::forward_dynamics_rigid",
+    # pass 2a at the 3 positions of an RKN4 step + passes 1, 2b, 3 at its 4 stages
+    "plant forward dynamics (ABA, all RKN4 stages)": (
+        "hydroarm_model::dynamics::aba::Articulated::compute",
+        "hydroarm_model::dynamics::aba::forward_dynamics_articulated",
+    ),
     "plant friction of Eq. 47 (all stages + tau_f output)": "hydroarm_model::friction::friction_torque",
     "controller outputs (ControllerFmu::update_outputs)": "<hydroarm_controller::ControllerFmu as hydroarm_fmi_export::model::FmuModel>::update_outputs",
     "controller doStep (model part)": "<hydroarm_controller::ControllerFmu as hydroarm_fmi_export::model::FmuModel>::do_step",
@@ -49,12 +53,19 @@ def annotate(path: str, inclusive: bool) -> tuple[int, list[tuple[int, str]]]:
 
 def totals(path: str) -> tuple[int, dict]:
     total, rows = annotate(path, inclusive=True)
-    per = {}
+    best = {}
     for n, rest in rows:
         # "file:function [object]": keep the largest inclusive figure per function name
-        for label, fn in FUNCTIONS.items():
-            if rest.split(" [")[0].endswith(":" + fn) or rest.split(" [")[0] == fn:
-                per[label] = max(per.get(label, 0), n)
+        name = rest.split(" [")[0]
+        for fns in FUNCTIONS.values():
+            for fn in (fns,) if isinstance(fns, str) else fns:
+                if name.endswith(":" + fn) or name == fn:
+                    best[fn] = max(best.get(fn, 0), n)
+    per = {}
+    for label, fns in FUNCTIONS.items():
+        fns = (fns,) if isinstance(fns, str) else fns
+        if all(fn in best for fn in fns):
+            per[label] = sum(best[fn] for fn in fns)
     return total, per
 
 
