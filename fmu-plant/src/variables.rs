@@ -275,7 +275,7 @@ pub fn variables() -> Vec<Variable> {
         Variable::real(
             H_MAX,
             "h_max",
-            "largest internal RK4 step: each doStep of size h is cut into ceil(h / h_max) equal slots, each one RK4 step while no joint is beyond an end stop",
+            "largest internal step of the RKN4 integrator (Runge-Kutta-Nystrom, 4th order): each doStep of size h is cut into ceil(h / h_max) equal slots, each one RKN4 step while no joint is beyond an end stop",
         )
         .tunable(cfg.h_max)
         .unit("s")
@@ -286,7 +286,7 @@ pub fn variables() -> Vec<Variable> {
         Variable::real(
             H_CONTACT,
             "h_contact",
-            "largest internal RK4 step where an end stop acts: a slot in which a joint is beyond a stop (at an RK4 stage or its end) is redone with ceil(slot / h_contact) equal sub-steps; >= h_max: no refinement",
+            "largest internal RKN4 step where an end stop acts: a slot in which a joint is beyond a stop (at an RKN4 stage or its end) is redone with ceil(slot / h_contact) equal sub-steps; >= h_max: no refinement",
         )
         .tunable(cfg.h_contact)
         .unit("s")

@@ -43,7 +43,7 @@ fn free_fall_equals_the_library_and_loses_energy() {
     println!("max |q - q0| after 0.3 s: {fall:.4} rad; energy {e0:.6} -> {e_prev:.6} J; largest one-step rise {rise_max:e} J");
     assert!(fall > 0.05, "the arm must fall under gravity ({fall} rad)");
     assert!(e_prev < e0 - 1e-3, "friction must remove energy: {e0} -> {e_prev}");
-    // One RK4 step of 1 ms (no stop in 0.3 s) conserves energy to ~1e-8 J per step on this arm;
+    // One RKN4 step of 1 ms (no stop in 0.3 s) conserves energy to ~1e-8 J per step on this arm;
     // friction only removes.
     assert!(rise_max < 1e-7, "energy rose by {rise_max} J in one step");
 }
@@ -193,12 +193,12 @@ fn run_at(h: f64, h_max: Option<f64>) -> (Vec7, Vec7) {
 
 /// 1, 5 and 20 ms communication steps agree to the integrator's accuracy (h_max fixed), over
 /// a run that includes a stop contact. With the defaults (slots of h_max = 1 ms, a divisor
-/// of all three, each one RK4 step or two of h_contact = 0.5 ms in contact, decided per slot)
-/// and with h_max = 0.5 ms (= h_contact: plain 0.5 ms steps) every run takes the same RK4
+/// of all three, each one RKN4 step or two of h_contact = 0.5 ms in contact, decided per slot)
+/// and with h_max = 0.5 ms (= h_contact: plain 0.5 ms steps) every run takes the same RKN4
 /// steps: identical results, equal to the library's. With h_max = 0.3 ms the sub-steps differ
 /// (0.25, 0.294, 0.2985 ms): each run equals the library's own fixed-step run at its sub-step,
 /// and the runs differ from each other only as much as those library runs differ from a fine
-/// (0.01 ms) one, i.e. by RK4's error at that step.
+/// (0.01 ms) one, i.e. by RKN4's error at that step.
 #[test]
 fn communication_step_size_does_not_matter() {
     let hs = [1e-3, 5e-3, 20e-3];
@@ -249,7 +249,7 @@ fn communication_step_size_does_not_matter() {
             assert!(d <= 2.0 * err, "{} vs {} ms: {d} > 2 x {err}", hs[a] * 1e3, hs[b] * 1e3);
         }
     }
-    assert!(err < 5e-3, "RK4 error at 0.3 ms: {err}");
+    assert!(err < 5e-3, "RKN4 error at 0.3 ms: {err}");
 }
 
 /// A torque applied as cyl3.F = T / arm3 gives the same ddq as T on tau[3].

@@ -89,7 +89,7 @@ def test_communication_steps_agree(plant):
     for h in (5e-3, 20e-3):
         d = np.abs(finals[h] - finals[1e-3]).max()
         print(f"{h * 1e3:g} ms vs 1 ms after 0.6 s: {d:.3e}")
-        assert d <= 1e-12  # h_max = 1 ms (h_contact = 0.5 ms at a stop) divides every step: the same RK4 sub-steps
+        assert d <= 1e-12  # h_max = 1 ms (h_contact = 0.5 ms at a stop) divides every step: the same RKN4 sub-steps
 
 
 def test_cylinder_force_input_moves_the_arm_like_the_joint_torque(plant):
