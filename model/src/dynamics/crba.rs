@@ -7,6 +7,7 @@
 //! `L = I z_k`, so `D_jk = z_j . (L + (o_k - o_j) x p)` for j <= k, evaluated as
 //! `z_j . (L + o_k x p) + (o_j x z_j) . p`.
 
+use super::pair::Pair;
 use super::placement::Placements;
 use super::spatial::Sym3;
 use crate::{Mat7, Model, Vec3, N};
@@ -17,7 +18,17 @@ pub fn crba(model: &Model, p: &Placements) -> Mat7 {
     let mut d = Mat7::zeros();
     // v_j = o_j x z_j: with a = L + o_k x p (angular momentum about the world origin),
     // D_jk = z_j . (a - o_j x p) = z_j . a + v_j . p.
-    let v: [Vec3; N] = core::array::from_fn(|j| p.origin[j].cross(&p.axis[j]));
+    // z_j and v_j by component (rows of [x, y, z]), so that the column loop below takes two
+    // rows j, j+1 at a time as one pair of lanes.
+    let mut zs = [[0.0; N]; 3];
+    let mut vs = [[0.0; N]; 3];
+    for j in 0..N {
+        let v = p.origin[j].cross(&p.axis[j]);
+        for c in 0..3 {
+            zs[c][j] = p.axis[j][c];
+            vs[c][j] = v[c];
+        }
+    }
     let mut m = 0.0;
     let mut h = Vec3::zeros();
     // Second moment I, symmetric: its six entries.
@@ -58,11 +69,96 @@ pub fn crba(model: &Model, p: &Placements) -> Mat7 {
         let pk = z.cross(&h);
         d[(k, k)] = z.dot(&lk);
         let a = lk + p.origin[k].cross(&pk);
-        for j in 0..k {
-            let x = p.axis[j].dot(&a) + v[j].dot(&pk);
-            d[(j, k)] = x;
-            d[(k, j)] = x;
+        // Rows j, j+1 in the two lanes, each summed as `z_j.dot(&a) + v_j.dot(&pk)` (nalgebra's
+        // order: (x + y) + z); for odd k the last pair's second lane (j + 1 = k) is not stored.
+        let mut j = 0;
+        while j < k {
+            let ld = |r: &[f64; N]| Pair::new(r[j], r[j + 1]);
+            let za = ld(&zs[0]) * a.x + ld(&zs[1]) * a.y + ld(&zs[2]) * a.z;
+            let vp = ld(&vs[0]) * pk.x + ld(&vs[1]) * pk.y + ld(&vs[2]) * pk.z;
+            let x = za + vp;
+            d[(j, k)] = x.lo();
+            d[(k, j)] = x.lo();
+            if j + 1 < k {
+                d[(j + 1, k)] = x.hi();
+                d[(k, j + 1)] = x.hi();
+            }
+            j += 2;
         }
     }
     d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The column loop of [`crba`] with one row at a time, as it was written before the rows
+    /// were paired: the reference for the bit-for-bit test.
+    fn crba_rows_one_by_one(model: &Model, p: &Placements) -> Mat7 {
+        let mut d = Mat7::zeros();
+        let v: [Vec3; N] = core::array::from_fn(|j| p.origin[j].cross(&p.axis[j]));
+        let mut m = 0.0;
+        let mut h = Vec3::zeros();
+        let mut big_i = Sym3::default();
+        for k in (0..N).rev() {
+            if k + 1 < N {
+                let s = p.origin[k + 1] - p.origin[k];
+                let diag = m * s.dot(&s) + 2.0 * h.dot(&s);
+                let g = s * m + h;
+                let e = |a: usize, b: usize| g[a] * s[b] + s[a] * h[b];
+                let t = &mut big_i;
+                t.xx += diag - e(0, 0);
+                t.yy += diag - e(1, 1);
+                t.zz += diag - e(2, 2);
+                t.xy -= e(0, 1);
+                t.xz -= e(0, 2);
+                t.yz -= e(1, 2);
+                h += s * m;
+            }
+            let l = &model.links[k];
+            let rc = p.com[k] - p.origin[k];
+            let mrc = rc * l.mass;
+            let ic = &p.inertia[k];
+            let t = &mut big_i;
+            t.xx += ic[(0, 0)] + mrc.y * rc.y + mrc.z * rc.z;
+            t.yy += ic[(1, 1)] + mrc.x * rc.x + mrc.z * rc.z;
+            t.zz += ic[(2, 2)] + mrc.x * rc.x + mrc.y * rc.y;
+            t.xy += ic[(0, 1)] - mrc.x * rc.y;
+            t.xz += ic[(0, 2)] - mrc.x * rc.z;
+            t.yz += ic[(1, 2)] - mrc.y * rc.z;
+            h += mrc;
+            m += l.mass;
+            let z = p.axis[k];
+            let lk = big_i.mul_vec(&z);
+            let pk = z.cross(&h);
+            d[(k, k)] = z.dot(&lk);
+            let a = lk + p.origin[k].cross(&pk);
+            for j in 0..k {
+                let x = p.axis[j].dot(&a) + v[j].dot(&pk);
+                d[(j, k)] = x;
+                d[(k, j)] = x;
+            }
+        }
+        d
+    }
+
+    /// Rows paired in two lanes: the same D bit for bit, on random states.
+    #[test]
+    fn paired_rows_are_bit_identical() {
+        let model = Model::paper();
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        };
+        for _ in 0..5000 {
+            let q = crate::Vec7::from_fn(|_, _| 4.0 * next());
+            let p = Placements::new(&model, &q);
+            let (got, want) = (crba(&model, &p), crba_rows_one_by_one(&model, &p));
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "q = {q}");
+        }
+    }
 }
