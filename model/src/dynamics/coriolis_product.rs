@@ -24,93 +24,80 @@
 //! `D ddq_r + H dq_r + G` (its control law) and `H dq + G` (its nominal acceleration). The two
 //! chains do the same operations on different vectors (the bias chain is the chain of x = dq,
 //! a = 0, where wr = w, alpha = dw and c = w x w = 0 exactly), so [`with_bias`] runs them as the
-//! two lanes of one [`V2`] (a 3-vector of lane pairs, which the compiler emits as packed SSE2
-//! operations), with what they share (w, w x r, w x z, w x rc, I w) computed once.
+//! two lanes of one [`V2`] (a 3-vector of [`Pair`]s, packed SSE2 operations on x86-64), with
+//! what they share (w, w x r, w x z, w x rc, I w) computed once.
 
+use super::pair::Pair;
 use super::placement::Placements;
 use crate::{Mat3, Model, Vec3, Vec7, N};
 
-/// A 3-vector per lane: `x[k]` is the x component of lane k (lane 0: the chain of x and a,
-/// lane 1: the chain of dq, the RNEA's).
+/// A 3-vector per lane: `x.lo()` is the x component of lane 0, `x.hi()` of lane 1 (lane 0:
+/// the chain of x and a, lane 1: the chain of dq, the RNEA's). Each component is a [`Pair`]
+/// (one SSE2 register on x86-64, as in the ABA), each operation lane by lane.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct V2 {
-    x: [f64; 2],
-    y: [f64; 2],
-    z: [f64; 2],
-}
-
-#[inline(always)]
-fn lanes(f: impl Fn(usize) -> f64) -> [f64; 2] {
-    [f(0), f(1)]
+    x: Pair,
+    y: Pair,
+    z: Pair,
 }
 
 impl V2 {
-    /// The same vector in both lanes.
-    #[inline(always)]
-    fn splat(v: &Vec3) -> V2 {
-        V2 {
-            x: [v.x; 2],
-            y: [v.y; 2],
-            z: [v.z; 2],
-        }
-    }
     #[inline(always)]
     fn add(&self, o: &V2) -> V2 {
         V2 {
-            x: lanes(|k| self.x[k] + o.x[k]),
-            y: lanes(|k| self.y[k] + o.y[k]),
-            z: lanes(|k| self.z[k] + o.z[k]),
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
         }
     }
     #[inline(always)]
     fn sub(&self, o: &V2) -> V2 {
         V2 {
-            x: lanes(|k| self.x[k] - o.x[k]),
-            y: lanes(|k| self.y[k] - o.y[k]),
-            z: lanes(|k| self.z[k] - o.z[k]),
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
         }
     }
     /// Both lanes times one scalar.
     #[inline(always)]
     fn scale(&self, m: f64) -> V2 {
         V2 {
-            x: lanes(|k| self.x[k] * m),
-            y: lanes(|k| self.y[k] * m),
-            z: lanes(|k| self.z[k] * m),
+            x: self.x * m,
+            y: self.y * m,
+            z: self.z * m,
         }
     }
     /// `v s_k` in lane k.
     #[inline(always)]
-    fn outer(v: &Vec3, s: &[f64; 2]) -> V2 {
+    fn outer(v: &Vec3, s: Pair) -> V2 {
         V2 {
-            x: lanes(|k| v.x * s[k]),
-            y: lanes(|k| v.y * s[k]),
-            z: lanes(|k| v.z * s[k]),
-        }
-    }
-    /// Lane by lane `self x o` (nalgebra's formula).
-    #[inline(always)]
-    fn cross(&self, o: &V2) -> V2 {
-        V2 {
-            x: lanes(|k| self.y[k] * o.z[k] - self.z[k] * o.y[k]),
-            y: lanes(|k| self.z[k] * o.x[k] - self.x[k] * o.z[k]),
-            z: lanes(|k| self.x[k] * o.y[k] - self.y[k] * o.x[k]),
+            x: s * v.x,
+            y: s * v.y,
+            z: s * v.z,
         }
     }
     /// `self x v` for one vector v in both lanes.
     #[inline(always)]
     fn cross_v(&self, v: &Vec3) -> V2 {
-        self.cross(&V2::splat(v))
+        V2 {
+            x: self.y * v.z - self.z * v.y,
+            y: self.z * v.x - self.x * v.z,
+            z: self.x * v.y - self.y * v.x,
+        }
     }
     /// `v x self` for one vector v in both lanes.
     #[inline(always)]
     fn v_cross(v: &Vec3, o: &V2) -> V2 {
-        V2::splat(v).cross(o)
+        V2 {
+            x: o.z * v.y - o.y * v.z,
+            y: o.x * v.z - o.z * v.x,
+            z: o.y * v.x - o.x * v.y,
+        }
     }
     /// `M self` lane by lane (nalgebra's order: columns 0, 1, 2).
     #[inline(always)]
     fn mat_mul(m: &Mat3, v: &V2) -> V2 {
-        let row = |i: usize| lanes(|k| m[(i, 0)] * v.x[k] + m[(i, 1)] * v.y[k] + m[(i, 2)] * v.z[k]);
+        let row = |i: usize| v.x * m[(i, 0)] + v.y * m[(i, 1)] + v.z * m[(i, 2)];
         V2 {
             x: row(0),
             y: row(1),
@@ -119,8 +106,8 @@ impl V2 {
     }
     /// `v . self` lane by lane.
     #[inline(always)]
-    fn dot_v(&self, v: &Vec3) -> [f64; 2] {
-        lanes(|k| v.x * self.x[k] + v.y * self.y[k] + v.z * self.z[k])
+    fn dot_v(&self, v: &Vec3) -> Pair {
+        self.x * v.x + self.y * v.y + self.z * v.z
     }
 }
 
@@ -137,7 +124,7 @@ fn pass_pair(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (V
     let mut wr = V2::default();
     let mut al = V2::default();
     let mut ao = V2 {
-        z: [model.gravity; 2],
+        z: Pair::new(model.gravity, model.gravity),
         ..V2::default()
     };
     let mut o_prev = Vec3::zeros();
@@ -148,10 +135,10 @@ fn pass_pair(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (V
         let wxr = w.cross(&r);
         let dz = w.cross(&z);
         ao = ao.add(&al.cross_v(&r).add(&wr.cross_v(&wxr)));
-        let xi = [x[i], dq[i]];
+        let xi = Pair::new(x[i], dq[i]);
         w += z * dq[i];
-        al = al.add(&V2::outer(&dz, &xi).add(&V2::outer(&z, &[a[i], 0.0])));
-        wr = wr.add(&V2::outer(&z, &xi));
+        al = al.add(&V2::outer(&dz, xi).add(&V2::outer(&z, Pair::new(a[i], 0.0))));
+        wr = wr.add(&V2::outer(&z, xi));
         let rc = p.com[i] - p.origin[i];
         let wxrc = w.cross(&rc);
         let ii = &p.inertia[i];
@@ -173,8 +160,8 @@ fn pass_pair(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (V
         nt = nt.add(&n[i].add(&V2::v_cross(&arm_child, &ft)));
         ft = ft.add(&f[i]);
         let ti = nt.dot_v(&p.axis[i]);
-        t[i] = ti[0];
-        tb[i] = ti[1];
+        t[i] = ti.lo();
+        tb[i] = ti.hi();
     }
     (t, tb)
 }
