@@ -3,6 +3,7 @@
 //! shared by the recursive algorithms (RNEA, CRBA, Coriolis matrix, energies), computed with
 //! rotation matrices directly from the modified D-H rows (no quaternions), on the stack.
 
+use super::pair::Pair;
 use crate::{Mat3, Model, Vec3, Vec7, N};
 
 /// Link placements in frame {0}.
@@ -37,15 +38,21 @@ pub fn twist_sin_cos(alpha: f64) -> (f64, f64) {
     }
 }
 
-/// `R S R^T` for a symmetric S, exploiting the symmetry (45 multiplications).
+/// `R S R^T` for a symmetric S, exploiting the symmetry (45 multiplications), rows 0 and 1
+/// of each product as one [`Pair`] (each entry summed as nalgebra's product does, bit for bit,
+/// tested).
 #[inline(always)]
 pub fn rotate_symmetric(r: &Mat3, s: &Mat3) -> Mat3 {
-    // a = r s, each entry summed as nalgebra's product does (bit for bit, tested).
-    let ra: [[f64; 3]; 3] = core::array::from_fn(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]);
-    let m = |i: usize, j: usize| ra[i][0] * s[(0, j)] + ra[i][1] * s[(1, j)] + ra[i][2] * s[(2, j)];
-    let a: [[f64; 3]; 3] = core::array::from_fn(|i| [m(i, 0), m(i, 1), m(i, 2)]);
-    let e = |i: usize, j: usize| a[i][0] * ra[j][0] + a[i][1] * ra[j][1] + a[i][2] * ra[j][2];
-    let (xx, xy, xz, yy, yz, zz) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+    // Rows 0, 1 of column k of R, and its row 2.
+    let rc: [Pair; 3] = core::array::from_fn(|k| Pair::new(r[(0, k)], r[(1, k)]));
+    // a = r s: rows 0, 1 of column j paired, row 2 alone.
+    let a01: [Pair; 3] = core::array::from_fn(|j| rc[0] * s[(0, j)] + rc[1] * s[(1, j)] + rc[2] * s[(2, j)]);
+    let a2: [f64; 3] = core::array::from_fn(|j| r[(2, 0)] * s[(0, j)] + r[(2, 1)] * s[(1, j)] + r[(2, 2)] * s[(2, j)]);
+    // e = a r^T: (e_0j, e_1j) paired for each column j, e_22 alone.
+    let e01 = |j: usize| a01[0] * r[(j, 0)] + a01[1] * r[(j, 1)] + a01[2] * r[(j, 2)];
+    let (c0, c1, c2) = (e01(0), e01(1), e01(2));
+    let zz = a2[0] * r[(2, 0)] + a2[1] * r[(2, 1)] + a2[2] * r[(2, 2)];
+    let (xx, xy, xz, yy, yz) = (c0.lo(), c1.lo(), c2.lo(), c1.hi(), c2.hi());
     Mat3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
 }
 
