@@ -2,6 +2,7 @@
 //! behind every FMI call. Everything here is safe Rust on slices; `abi` turns C pointers into
 //! slices and calls these.
 use crate::bytes::{ByteReader, ByteWriter};
+use crate::kept::{read_reals, KeptList};
 use crate::logging::{Category, Logger};
 use crate::model::{Context, FmuError, FmuModel, StepOutcome};
 use crate::state::{Call, MachineState};
@@ -56,13 +57,37 @@ pub struct Instance<M: FmuModel> {
     /// The value references of the last fmi2GetReal of at least [`KEPT_LIST_MIN`] values that
     /// took the fast path (all plain Reals, [`VrTable::is_plain`]): the table never changes,
     /// so the same list (what a co-simulation master passes every step) is known valid by one
-    /// comparison.
-    plain_reals: Vec<u32>,
-    /// The last fmi2SetReal of at least [`KEPT_LIST_MIN`] inputs only (every vr a Real input
-    /// settable in `.0`), with each value's [min, max]: the same list in the same state is
-    /// checked per value only for finiteness and bounds, and written without the per-value
-    /// slot lookups.
-    real_inputs: (Option<MachineState>, Vec<u32>, Vec<(f64, f64)>),
+    /// comparison, and is read run by run ([`KeptList::read`]).
+    plain_reals: KeptList,
+    /// The last fmi2SetReal of at least [`KEPT_LIST_MIN`] inputs only.
+    real_inputs: KeptInputs,
+}
+
+/// The list of the last fmi2SetReal of at least [`KEPT_LIST_MIN`] inputs only (every vr a Real
+/// input settable in `state`), with each value's [min, max]: the same list in the same state is
+/// checked per value only for finiteness and bounds, and written run by run
+/// ([`KeptList::write`]) without the per-value slot lookups.
+#[derive(Debug, Default)]
+struct KeptInputs {
+    /// The state the list was checked in; `None`: no list kept.
+    state: Option<MachineState>,
+    list: KeptList,
+    /// min and max of each value of the list, clamped to the finite range
+    /// ([`KeptInputs::finite_bounds`]), apart so that the check of a call's values vectorises.
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl KeptInputs {
+    /// [min, max] (-inf / +inf where absent) as [max(min, -f64::MAX), min(max, f64::MAX)]:
+    /// `lo <= x <= hi` then holds exactly when x is finite and within [min, max] (NaN fails
+    /// both comparisons, -inf the first, +inf the second), the check of `Slot::real_ok` in
+    /// two comparisons. A NaN bound stays NaN (nothing passes, as in `real_ok`).
+    fn finite_bounds(min: f64, max: f64) -> (f64, f64) {
+        let lo = if min.is_nan() { min } else { min.max(-f64::MAX) };
+        let hi = if max.is_nan() { max } else { max.min(f64::MAX) };
+        (lo, hi)
+    }
 }
 
 /// Lists of value references this long or longer are kept by fmi2GetReal / fmi2SetReal
@@ -78,37 +103,6 @@ pub struct Logged;
 
 fn tol(t: f64) -> f64 {
     TIME_TOL * t.abs().max(1.0)
-}
-
-/// The Reals of `vrs` into `out` (same length), every vr a known Real of the model other than
-/// the independent variable: run by run from [`FmuModel::real_run`] where the value references
-/// are consecutive, else one [`FmuModel::get_real`] per value.
-#[inline]
-fn read_reals<M: FmuModel>(model: &M, vrs: &[u32], out: &mut [f64]) -> Result<(), FmuError> {
-    let n = vrs.len().min(out.len());
-    let mut k = 0;
-    while k < n {
-        let vr = vrs[k];
-        match model.real_run(vr) {
-            Some(run) if !run.is_empty() => {
-                // run[j] is the value of vr + j: the call's vrs continue the run for j
-                // values, which are then copied at once.
-                let m = run.len().min(n - k);
-                let want = &vrs[k..k + m];
-                let mut j = 1;
-                while j < m && want[j] == vr.wrapping_add(j as u32) {
-                    j += 1;
-                }
-                out[k..k + j].copy_from_slice(&run[..j]);
-                k += j;
-            }
-            _ => {
-                out[k] = model.get_real(vr)?;
-                k += 1;
-            }
-        }
-    }
-    Ok(())
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -136,8 +130,8 @@ impl<M: FmuModel> Instance<M> {
             variable_step: info.can_handle_variable_step,
             enum_types: info.enum_types.clone(),
             strings: Vec::new(),
-            plain_reals: Vec::new(),
-            real_inputs: (None, Vec::new(), Vec::new()),
+            plain_reals: KeptList::default(),
+            real_inputs: KeptInputs::default(),
         }
     }
 
@@ -223,25 +217,33 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2GetReal. Fast path, for a call of known Reals other than the independent variable
-    /// (every call of a co-simulation master): per value one slot load and compare; then the
-    /// values, copied run by run where the model stores consecutive value references
-    /// contiguously ([`FmuModel::real_run`]), else one [`FmuModel::get_real`] each. Any other
-    /// call takes `get`, which checks and reads the same way per value, with the messages.
-    /// Both end with the finiteness check of every value.
+    /// (every call of a co-simulation master): the kept list again (one comparison; read run
+    /// by run, [`KeptList::read`]), or per value one slot load and compare; then the values,
+    /// copied run by run where the model stores consecutive value references contiguously
+    /// ([`FmuModel::real_run`]), else one [`FmuModel::get_real`] each. Any other call takes
+    /// `get`, which checks and reads the same way per value, with the messages. All end with
+    /// the finiteness check of every value.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Res {
         let call = Call::GetReal;
-        let plain = if vrs.len() >= KEPT_LIST_MIN {
-            vrs == self.plain_reals.as_slice() || self.all_plain_reals(vrs)
-        } else {
-            vrs.iter().all(|&vr| self.table.is_plain(vr, BaseType::Real))
-        };
-        if plain {
+        if vrs.len() >= KEPT_LIST_MIN && out.len() == vrs.len() && self.plain_reals.is(vrs) {
             self.refresh(call)?;
-            if let Err(e) = read_reals(&self.model, vrs, out) {
+            if let Err(e) = self.plain_reals.read(&self.model, out) {
                 return self.model_err(call, e);
             }
         } else {
-            self.get(call, BaseType::Real, vrs, out, |m, vr| m.get_real(vr), |t| t)?;
+            let plain = if vrs.len() >= KEPT_LIST_MIN {
+                self.all_plain_reals(vrs)
+            } else {
+                vrs.iter().all(|&vr| self.table.is_plain(vr, BaseType::Real))
+            };
+            if plain {
+                self.refresh(call)?;
+                if let Err(e) = read_reals(&self.model, vrs, out) {
+                    return self.model_err(call, e);
+                }
+            } else {
+                self.get(call, BaseType::Real, vrs, out, |m, vr| m.get_real(vr), |t| t)?;
+            }
         }
         // Branch-free over all values (vectorised); the position only on failure.
         if out.iter().fold(false, |bad, x| bad | !x.is_finite()) {
@@ -251,13 +253,12 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
     /// Whether every vr of a long list is a plain Real; if so the list is kept in
-    /// `plain_reals` (its allocation reused: none once the master's longest list was seen).
+    /// `plain_reals` (its allocations reused: none once the master's longest list was seen).
     #[inline(never)]
     fn all_plain_reals(&mut self, vrs: &[u32]) -> bool {
         let plain = vrs.iter().all(|&vr| self.table.is_plain(vr, BaseType::Real));
         if plain {
-            self.plain_reals.clear();
-            self.plain_reals.extend_from_slice(vrs);
+            self.plain_reals.keep(vrs);
         }
         plain
     }
@@ -392,28 +393,36 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2SetReal of a long list: the kept list of inputs again in the same state is checked
-    /// only for finiteness and bounds per value; anything else (or a value that fails) takes
-    /// the per-value checks, and a list of inputs that passes them is kept.
+    /// only for finiteness and bounds per value, then written run by run ([`KeptList::write`]);
+    /// anything else (or a value that fails) takes the per-value checks
+    /// ([`Instance::set_real_list_checked`]).
     #[inline(never)]
     fn set_real_list(&mut self, vrs: &[u32], vals: &[f64]) -> Res {
-        let (state, known, bounds) = &self.real_inputs;
-        if *state == Some(self.state) && vrs == known.as_slice() && vals.len() == vrs.len() {
-            // Branch-free over all values; a value out of range takes `set`, which says which.
+        let k = &self.real_inputs;
+        if k.state == Some(self.state) && vals.len() == vrs.len() && k.list.is(vrs) {
+            // Branch-free over all values: within [lo, hi] clamped to the finite range is
+            // finite and within [min, max] (see `KeptInputs::lo`). A value out of range takes
+            // `set`, which says which.
             let ok = vals
                 .iter()
-                .zip(bounds)
-                .fold(true, |ok, (&x, &(lo, hi))| ok & x.is_finite() & (x >= lo) & (x <= hi));
+                .zip(k.lo.iter().zip(&k.hi))
+                .fold(true, |ok, (&x, (&lo, &hi))| ok & (x >= lo) & (x <= hi));
             if ok {
                 // Inputs: written without a rollback copy, as by `set`.
-                for (&vr, &x) in vrs.iter().zip(vals) {
-                    if let Err(e) = self.model.set_real(vr, x) {
-                        return self.model_err(Call::SetReal, e);
-                    }
+                if let Err(e) = self.real_inputs.list.write(&mut self.model, vals) {
+                    return self.model_err(Call::SetReal, e);
                 }
                 self.dirty |= !vrs.is_empty();
                 return Ok(());
             }
         }
+        self.set_real_list_checked(vrs, vals)
+    }
+
+    /// The per-value checks of a long list, out of line (the messages and the rollback copy
+    /// stay out of the fast path's frame); a list of inputs that passes them is kept.
+    #[inline(never)]
+    fn set_real_list_checked(&mut self, vrs: &[u32], vals: &[f64]) -> Res {
         self.set_real_checked(vrs, vals)?;
         self.remember_real_inputs(vrs);
         Ok(())
@@ -429,14 +438,18 @@ impl<M: FmuModel> Instance<M> {
                 .get(vr)
                 .is_some_and(|s| s.input && s.ty == BaseType::Real && s.settable_in(state))
         });
-        let (st, known, bounds) = &mut self.real_inputs;
-        *st = None;
+        let k = &mut self.real_inputs;
+        k.state = None;
         if inputs {
-            known.clear();
-            known.extend_from_slice(vrs);
-            bounds.clear();
-            bounds.extend(vrs.iter().filter_map(|&vr| self.table.get(vr).map(|s| (s.lo, s.hi))));
-            *st = Some(state);
+            k.list.keep(vrs);
+            k.lo.clear();
+            k.hi.clear();
+            for s in vrs.iter().filter_map(|&vr| self.table.get(vr)) {
+                let (lo, hi) = KeptInputs::finite_bounds(s.lo, s.hi);
+                k.lo.push(lo);
+                k.hi.push(hi);
+            }
+            k.state = Some(state);
         }
     }
 
@@ -748,15 +761,18 @@ mod tests {
     const Y: u32 = NU as u32 + 1;
     const K: u32 = NU as u32 + 2;
 
-    /// `NU` bounded Real inputs `u[i]` (vr 1..=NU, in [-1, 1]), `y = k sum(u)` an output (vr Y),
-    /// `k` a tunable parameter (vr K).
+    /// `NU` Real inputs `u[i]` (vr 1..=NU, in [-1, 1] but the last), `y = k sum(u)` an output (vr Y),
+    /// `k` a tunable parameter (vr K). With `RUNS` the inputs are also handed out as runs
+    /// ([`FmuModel::real_run`], [`FmuModel::real_input_run_mut`]); `sets` counts the
+    /// `set_real` calls.
     #[derive(Clone, Default)]
-    struct Sum {
+    struct Sum<const RUNS: bool = true> {
         u: [f64; NU],
         k: f64,
+        sets: std::cell::Cell<usize>,
     }
 
-    impl FmuModel for Sum {
+    impl<const RUNS: bool> FmuModel for Sum<RUNS> {
         fn info() -> ModelInfo {
             ModelInfo {
                 model_identifier: "sum",
@@ -775,7 +791,9 @@ mod tests {
         fn variables() -> Vec<Variable> {
             let mut v = vec![Variable::time(0)];
             for i in 1..=NU as u32 {
-                v.push(Variable::real(i, &format!("u{i}"), "").input(0.0).min(-1.0).max(1.0));
+                let u = Variable::real(i, &format!("u{i}"), "").input(0.0);
+                // The last input without bounds (only finite).
+                v.push(if i < NU as u32 { u.min(-1.0).max(1.0) } else { u });
             }
             let u: Vec<u32> = (1..=NU as u32).collect();
             v.push(Variable::real(Y, "y", "").output().depends_on(&u));
@@ -783,7 +801,7 @@ mod tests {
             v
         }
         fn new() -> Self {
-            Sum { u: [0.0; NU], k: 1.0 }
+            Sum { u: [0.0; NU], k: 1.0, sets: Default::default() }
         }
         fn get_real(&self, vr: u32) -> Result<f64, FmuError> {
             match vr {
@@ -793,7 +811,11 @@ mod tests {
                 _ => Err(FmuError::new("no such vr")),
             }
         }
+        fn real_run(&self, vr: u32) -> Option<&[f64]> {
+            (RUNS && (1..=NU as u32).contains(&vr)).then(|| &self.u[vr as usize - 1..])
+        }
         fn set_real(&mut self, vr: u32, x: f64) -> Result<(), FmuError> {
+            self.sets.set(self.sets.get() + 1);
             match vr {
                 K => self.k = x,
                 v if (1..=NU as u32).contains(&v) => self.u[v as usize - 1] = x,
@@ -801,10 +823,16 @@ mod tests {
             }
             Ok(())
         }
+        fn real_input_run_mut(&mut self, vr: u32) -> Option<&mut [f64]> {
+            (RUNS && (1..=NU as u32).contains(&vr)).then(|| &mut self.u[vr as usize - 1..])
+        }
         fn do_step(&mut self, _: &Context, _: f64, _: f64) -> Result<StepOutcome, FmuError> {
             Ok(StepOutcome::Ok)
         }
-        fn serialize(&self, _: &mut ByteWriter) {}
+        fn serialize(&self, w: &mut ByteWriter) {
+            w.f64s(&self.u);
+            w.f64(self.k);
+        }
         fn deserialize(&mut self, _: &mut ByteReader) -> Result<(), FmuError> {
             Ok(())
         }
@@ -821,7 +849,17 @@ mod tests {
         i
     }
 
-    fn y(i: &mut Instance<Sum>) -> f64 {
+    /// An initialised instance whose errors go to `log`.
+    fn ready_logged<const RUNS: bool>(log: &crate::testing::Log) -> Instance<Sum<RUNS>> {
+        let env = log as *const crate::testing::Log as *mut std::ffi::c_void;
+        let logger = Logger::new(crate::testing::logger(), env, "t", false);
+        let mut i = Instance::<Sum<RUNS>>::new(logger, String::new());
+        i.enter_initialization().unwrap();
+        i.exit_initialization().unwrap();
+        i
+    }
+
+    fn y<const RUNS: bool>(i: &mut Instance<Sum<RUNS>>) -> f64 {
         let mut y = [f64::NAN];
         i.get_real(&[Y], &mut y).unwrap();
         y[0]
@@ -839,7 +877,7 @@ mod tests {
     /// also after the list was accepted before; other lists and states take the full checks.
     #[test]
     fn repeated_input_sets_are_checked_every_time() {
-        assert_eq!(Sum::variables().len(), NU + 3);
+        assert_eq!(Sum::<true>::variables().len(), NU + 3);
         let mut i = ready();
         let list = rotated();
         let vals = |x: f64| -> Vec<f64> { (0..NU).map(|j| if j == 0 { x } else { 0.125 }).collect() };
@@ -849,7 +887,7 @@ mod tests {
             assert_eq!(i.model.u[NU - 1], x);
             assert_eq!(y(&mut i), x + 0.125 * (NU - 1) as f64);
         }
-        assert_eq!(i.real_inputs.1, list);
+        assert_eq!(i.real_inputs.list.vrs(), list);
         let before = i.model.u;
         for bad in [f64::NAN, f64::INFINITY, 1.5, -1.0000001] {
             let mut v = vals(0.25);
@@ -868,22 +906,22 @@ mod tests {
         let mut with_parameter = list.clone();
         with_parameter[3] = K;
         i.set_real(&with_parameter, &vals(0.5)).unwrap();
-        assert_eq!(i.real_inputs.0, None, "a list with a parameter is not kept");
+        assert_eq!(i.real_inputs.state, None, "a list with a parameter is not kept");
         i.set_real(&list, &vals(0.5)).unwrap();
-        assert_eq!(i.real_inputs.0, Some(MachineState::StepComplete));
+        assert_eq!(i.real_inputs.state, Some(MachineState::StepComplete));
         // The state is part of the key: a list kept in initialization mode is checked again
         // after it.
         let mut i = instance();
         i.enter_initialization().unwrap();
         i.set_real(&list, &vals(0.5)).unwrap();
-        assert_eq!(i.real_inputs.0, Some(MachineState::InitializationMode));
+        assert_eq!(i.real_inputs.state, Some(MachineState::InitializationMode));
         i.exit_initialization().unwrap();
         i.set_real(&list, &vals(0.25)).unwrap();
-        assert_eq!(i.real_inputs.0, Some(MachineState::StepComplete));
+        assert_eq!(i.real_inputs.state, Some(MachineState::StepComplete));
         assert_eq!(y(&mut i), 0.25 + 0.125 * (NU - 1) as f64);
         // Short lists are not kept.
         i.set_real(&[1, 2], &[0.0, 0.0]).unwrap();
-        assert_eq!(i.real_inputs.1, list);
+        assert_eq!(i.real_inputs.list.vrs(), list);
     }
 
     /// The fast path of fmi2GetReal (a list known to be plain Reals) answers as the full one,
@@ -904,7 +942,7 @@ mod tests {
             i.get_real(&list, &mut out).unwrap();
             assert_eq!(out, want);
         }
-        assert_eq!(i.plain_reals, list);
+        assert_eq!(i.plain_reals.vrs(), list);
         let mut bad = list.clone();
         bad[2] = 99;
         assert!(i.get_real(&bad, &mut out).is_err());
@@ -913,6 +951,146 @@ mod tests {
         i.get_real(&with_time, &mut out).unwrap();
         assert_eq!(out[0], 0.0);
         assert_eq!(out[1..], want[1..]);
-        assert_eq!(i.plain_reals, list, "a list with the time is not kept");
+        assert_eq!(i.plain_reals.vrs(), list, "a list with the time is not kept");
+    }
+
+    /// The kept lists go through the model's runs (no `set_real` per value once kept), and
+    /// every call gives bit for bit what the model without runs (one `set_real` / `get_real`
+    /// per value) gives: lists whose runs are longer or shorter than the model's, with
+    /// repeated value references (the last value wins, as per value), outputs and parameters.
+    #[test]
+    fn block_path_equals_per_value() {
+        let log = crate::testing::Log::default();
+        let (mut a, mut b) = (ready_logged::<true>(&log), ready_logged::<false>(&log));
+        let mut lists: Vec<Vec<u32>> = vec![(1..=NU as u32).collect(), rotated()];
+        lists.push([3, 4, 5, 6, 7, 8, 1, 2, 3].to_vec()); // u3 twice: the second value wins
+        lists.push([8, 7, 6, 5, 4, 3, 2, 1].to_vec()); // runs of one
+        let mut x = 0.0;
+        for round in 0..8 {
+            // Each list twice in a row (new values): the second call is the kept one.
+            let list = &lists[round / 2 % lists.len()];
+            for _ in 0..2 {
+                let vals: Vec<f64> = list
+                    .iter()
+                    .map(|_| {
+                        x += 1.0;
+                        0.99 * f64::sin(x)
+                    })
+                    .collect();
+                let (kept, before) = (a.real_inputs.list.vrs() == list.as_slice(), a.model.sets.get());
+                a.set_real(list, &vals).unwrap();
+                b.set_real(list, &vals).unwrap();
+                assert_eq!(a.model.u.map(f64::to_bits), b.model.u.map(f64::to_bits), "{list:?} {vals:?}");
+                if kept {
+                    assert_eq!(a.model.sets.get(), before, "kept {list:?}: written through the runs");
+                }
+                let mut gets = list.clone();
+                gets.extend([Y, K]);
+                for _ in 0..2 {
+                    let (mut ya, mut yb) = (vec![0.0; gets.len()], vec![1.0; gets.len()]);
+                    a.get_real(&gets, &mut ya).unwrap();
+                    b.get_real(&gets, &mut yb).unwrap();
+                    let bits = |y: &[f64]| y.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&ya), bits(&yb), "{gets:?}");
+                    assert_eq!(a.plain_reals.vrs(), gets.as_slice());
+                }
+            }
+            assert_eq!(a.real_inputs.list.vrs(), list.as_slice());
+        }
+        // The same list twice in a row: the second call is the kept one and writes through
+        // the runs only (one run of NU values: no set_real at all).
+        let list: Vec<u32> = (1..=NU as u32).collect();
+        let vals: Vec<f64> = (0..NU).map(|j| 0.1 * j as f64 - 0.3).collect();
+        a.set_real(&list, &vals).unwrap();
+        let before = a.model.sets.get();
+        a.set_real(&list, &vals).unwrap();
+        assert_eq!(a.model.sets.get(), before, "the kept list is written through the run");
+        b.set_real(&list, &vals).unwrap();
+        assert_eq!(a.model.u, b.model.u);
+        // A parameter in the list: per value, with the rollback copy, in both.
+        let mut with_k = list.clone();
+        with_k[4] = K;
+        a.set_real(&with_k, &vals).unwrap();
+        b.set_real(&with_k, &vals).unwrap();
+        assert_eq!((a.model.u, a.model.k), (b.model.u, b.model.k));
+        assert!(log.lock().unwrap().is_empty());
+    }
+
+    /// A bad value in a kept block (non-finite, out of bounds, at the first, a middle and the
+    /// last position) is rejected with the message the per-value path gives, and nothing of
+    /// the call is written; the next good call is accepted again.
+    #[test]
+    fn bad_value_in_a_block_is_rejected_and_nothing_written() {
+        let (log_a, log_b) = (crate::testing::Log::default(), crate::testing::Log::default());
+        let mut a = ready_logged::<true>(&log_a);
+        let mut b = ready_logged::<false>(&log_b);
+        let list = rotated();
+        let good: Vec<f64> = (0..NU).map(|j| 0.05 * j as f64).collect();
+        for i in [&mut a] {
+            i.set_real(&list, &good).unwrap();
+            i.set_real(&list, &good).unwrap();
+            assert!(i.real_inputs.state.is_some(), "the list is kept");
+        }
+        b.set_real(&list, &good).unwrap();
+        let kept = a.model.u;
+        // list[0] is u[NU], the input without bounds: only non-finite values are bad there.
+        for at in [0, NU / 2, NU - 1] {
+            let out_of_range: &[f64] = if at == 0 { &[] } else { &[1.0000000000000002, -1.5, f64::MAX] };
+            for &bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY].iter().chain(out_of_range) {
+                let mut v = good.clone();
+                v[at] = bad;
+                assert!(a.set_real(&list, &v).is_err(), "{bad} at {at} accepted");
+                let bits = |u: [f64; NU]| u.map(f64::to_bits);
+                assert_eq!(bits(a.model.u), bits(kept), "{bad} at {at} wrote something");
+                // A fresh instance without runs, same list: the message of the per-value path.
+                let mut fresh = ready_logged::<false>(&log_b);
+                assert!(fresh.set_real(&list, &v).is_err());
+                let (la, lb) = (log_a.lock().unwrap().pop(), log_b.lock().unwrap().pop());
+                assert_eq!(la, lb, "{bad} at {at}");
+                let (status, cat, msg) = la.unwrap();
+                assert_eq!((status, cat.as_str()), (fmi2Error, "logStatusError"));
+                let head = format!("fmi2SetReal: u{} (vr {}): value ", list[at], list[at]);
+                assert!(msg.starts_with(&head), "{msg}");
+                // The instance of the ABI would now be in the Error state; here the instance
+                // takes the next good list as before.
+                a.set_real(&list, &good).unwrap();
+            }
+        }
+        assert_eq!(a.model.u, b.model.u);
+        // The largest finite values pass where there are no bounds, on the kept path too.
+        for big in [f64::MAX, -f64::MAX] {
+            let mut v = good.clone();
+            v[0] = big;
+            a.set_real(&list, &v).unwrap();
+            b.set_real(&list, &v).unwrap();
+            assert_eq!((a.model.u[NU - 1], b.model.u[NU - 1]), (big, big));
+        }
+        assert!(log_a.lock().unwrap().is_empty() && log_b.lock().unwrap().is_empty());
+    }
+
+    /// The inputs' runs of the test model pass the checker of `testing`.
+    #[test]
+    fn test_model_input_runs_check() {
+        assert_eq!(crate::testing::check_real_input_runs(&Sum::<true>::new()), NU);
+        assert_eq!(crate::testing::check_real_input_runs(&Sum::<false>::new()), 0);
+        assert_eq!(crate::testing::check_real_runs(&Sum::<true>::new()), NU);
+    }
+
+    /// The kept list's two comparisons accept exactly what `Slot::real_ok` accepts, for
+    /// bounds absent, finite, infinite or NaN and values at and around them.
+    #[test]
+    fn finite_bounds_check_is_real_ok() {
+        let inf = f64::INFINITY;
+        let bounds = [-inf, -f64::MAX, -1.0, -0.0, 0.0, 1e-300, 2.5, f64::MAX, inf, f64::NAN];
+        let xs = [f64::NAN, -inf, inf, -f64::MAX, f64::MAX, -1.0, -0.0, 0.0, 1e-300, 2.5, 3.0, -2.0];
+        for &min in &bounds {
+            for &max in &bounds {
+                let (lo, hi) = KeptInputs::finite_bounds(min, max);
+                for &x in &xs {
+                    let real_ok = x.is_finite() && x >= min && x <= max;
+                    assert_eq!((x >= lo) & (x <= hi), real_ok, "x {x} in [{min}, {max}]");
+                }
+            }
+        }
     }
 }

@@ -126,6 +126,17 @@ pub trait FmuModel: Clone + Send + 'static {
     fn set_real(&mut self, _vr: u32, _value: f64) -> Result<(), FmuError> {
         Err(FmuError::new("model has no settable Real variables"))
     }
+    /// Optional fast path of fmi2SetReal, the mirror of [`FmuModel::real_run`]: the stored
+    /// values of the inputs (causality input) `vr, vr + 1, ...` as one mutable slice, so that
+    /// the machinery copies a run of consecutive value references at once instead of calling
+    /// `set_real` per value. Writing `x` into element `j` must be exactly what
+    /// `set_real(vr + j, x)` does (nothing else changes), for every `j` in the slice, and
+    /// every `vr + j` must be a Real input. `None` (the default): `set_real` for this `vr`.
+    /// The machinery uses it only for a list of inputs it has checked, after every value of
+    /// the call passed the finiteness, bounds and state checks.
+    fn real_input_run_mut(&mut self, _vr: u32) -> Option<&mut [f64]> {
+        None
+    }
     /// Integers and enumerations.
     fn get_integer(&self, _vr: u32) -> Result<i32, FmuError> {
         Err(FmuError::new("model has no Integer variables"))

@@ -69,3 +69,44 @@ pub fn check_real_runs<M: crate::FmuModel>(model: &M) -> usize {
     }
     with_run
 }
+
+/// Checks a model's [`crate::FmuModel::real_input_run_mut`] against its `set_real`: for every
+/// Real value reference of the table that begins a run and every element j of it, `vr + j` is
+/// a Real input of the table, and writing a value into element j leaves the model exactly as
+/// `set_real(vr + j, value)` does (compared through `serialize`, bit for bit). Returns how many
+/// value references have a run.
+pub fn check_real_input_runs<M: crate::FmuModel>(model: &M) -> usize {
+    use crate::variable::{BaseType, Causality};
+    let vars = M::variables();
+    let is_input = |vr: u32| {
+        vars.iter()
+            .any(|v| v.vr == vr && v.kind.base_type() == BaseType::Real && v.causality == Causality::Input)
+    };
+    let bytes = |m: &M| {
+        let mut w = crate::bytes::ByteWriter::default();
+        m.serialize(&mut w);
+        w.buf
+    };
+    let mut with_run = 0;
+    for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
+        let mut probe = model.clone();
+        let Some(n) = probe.real_input_run_mut(v.vr).map(|run| run.len()) else { continue };
+        with_run += 1;
+        for j in 0..n {
+            let r = v.vr + j as u32;
+            assert!(is_input(r), "real_input_run_mut({}) element {j}: vr {r} is not a Real input", v.vr);
+            // A value no variable starts at, distinct per element.
+            let x = 0.375 + r as f64 * 1e-3;
+            let (mut by_run, mut by_set) = (model.clone(), model.clone());
+            by_run.real_input_run_mut(v.vr).expect("the same run")[j] = x;
+            by_set.set_real(r, x).unwrap_or_else(|e| panic!("set_real({r}): {e}"));
+            assert!(
+                bytes(&by_run) == bytes(&by_set),
+                "real_input_run_mut({})[{j}] = {x} differs from set_real({r})",
+                v.vr
+            );
+            assert_eq!(by_run.get_real(r).map(f64::to_bits), Ok(x.to_bits()), "vr {r} after the write");
+        }
+    }
+    with_run
+}

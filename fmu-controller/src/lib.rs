@@ -147,7 +147,7 @@ impl ControllerFmu {
     /// blocks 100 ..= 206, disjoint from the stored variables'): element j is the output at
     /// `r + j`. The fast path of fmi2GetReal, which a master calls for dozens of outputs per
     /// step ([`FmuModel::real_run`]).
-    #[inline]
+    #[inline(always)]
     fn output_run(&self, r: u32) -> Option<&[f64]> {
         let o = self.outputs();
         let block: &[f64] = match r - r % 10 {
@@ -198,12 +198,20 @@ impl ControllerFmu {
     }
 
     /// Rebuild the controller (fresh internal state) if a parameter changed.
+    #[inline]
     fn rebuild(&mut self) -> Result<(), FmuError> {
         if self.stale {
-            self.ctrl = self.build()?;
-            self.ev_at = None;
-            self.stale = false;
+            self.rebuild_now()?;
         }
+        Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn rebuild_now(&mut self) -> Result<(), FmuError> {
+        self.ctrl = self.build()?;
+        self.ev_at = None;
+        self.stale = false;
         Ok(())
     }
 
@@ -309,9 +317,20 @@ impl FmuModel for ControllerFmu {
 
     /// The output blocks (tau, cylinder forces, references, errors, ...): a master reads them
     /// in runs of 7.
-    #[inline]
+    #[inline(always)]
     fn real_run(&self, r: u32) -> Option<&[f64]> {
         self.output_run(r)
+    }
+
+    /// The inputs q, dq as runs: a master writes them in blocks of 7 every step.
+    #[inline]
+    fn real_input_run_mut(&mut self, r: u32) -> Option<&mut [f64]> {
+        let block: &mut [f64] = match r - r % 10 {
+            vr::Q => self.q.as_mut_slice(),
+            vr::DQ => self.dq.as_mut_slice(),
+            _ => return None,
+        };
+        block.get_mut((r % 10) as usize..).filter(|run| !run.is_empty())
     }
 
     /// The inputs q, dq first (inlined into the machinery's loop), then the parameters.

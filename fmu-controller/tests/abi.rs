@@ -647,4 +647,14 @@ fn real_runs_agree_with_get_real() {
     assert_eq!(hydroarm_fmi_export::testing::check_real_runs(&m), outputs);
     // The stored variables have none (get_real per value).
     assert!(m.real_run(vr::Q).is_none() && m.real_run(vr::PAYLOAD_MASS).is_none());
+    // The inputs q, dq are written as runs (fmi2SetReal of the kept list), each exactly a
+    // set_real; the parameters are not.
+    assert_eq!(hydroarm_fmi_export::testing::check_real_input_runs(&m), 2 * N);
+    for base in [vr::Q, vr::DQ] {
+        for j in 0..N as u32 {
+            let len = m.real_input_run_mut(base + j).map(|r| r.len());
+            assert_eq!(len, Some(N - j as usize), "vr {}", base + j);
+        }
+    }
+    assert!(m.real_input_run_mut(vr::PAYLOAD_MASS).is_none() && m.real_input_run_mut(vr::TAU).is_none());
 }

@@ -116,7 +116,7 @@ impl Plant {
     /// q, dq or tau_f from value reference `r` to the end of its block (element j is the value
     /// of `r + j`), if `r` is one of them: the values a master reads every step, handed out as
     /// runs ([`FmuModel::real_run`]). Their blocks are disjoint from the stored variables'.
-    #[inline]
+    #[inline(always)]
     fn state_run(&self, r: u32) -> Option<&[f64]> {
         let block: &[f64] = match r - r % 10 {
             vr::Q => self.state.q.as_slice(),
@@ -198,10 +198,17 @@ impl Plant {
     }
 
     /// Rebuild `model.links` from the payload and mass scale after a parameter changed.
+    #[inline]
     fn rebuild(&mut self) -> Result<(), FmuError> {
         if !self.stale {
             return Ok(());
         }
+        self.rebuild_now()
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn rebuild_now(&mut self) -> Result<(), FmuError> {
         if let Some(i) = (0..N).find(|&i| !(self.model.limits.q_min[i] < self.model.limits.q_max[i])) {
             return Err(FmuError::new(format!(
                 "stop.q_min[{0}] = {1} rad must be below stop.q_max[{0}] = {2} rad",
@@ -223,16 +230,29 @@ impl Plant {
 }
 
 /// Log a warning for each joint that is beyond a stop at `q` (time `t`, s) and was not in
-/// `in_stop`; update `in_stop`. True if a joint entered.
+/// `in_stop`; update `in_stop`. True if a joint entered. Called after every accepted RK4 step:
+/// the test for an entry is branch-free, the messages are out of line.
+#[inline]
 fn note_stops(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &Context, q: &Vec7, t: f64) -> bool {
     let now = if cfg.end_stops_on {
         plant::joints_beyond_stops(model, q)
     } else {
         [false; N]
     };
-    let mut entered = false;
+    let entered = (0..N).fold(false, |e, i| e | (now[i] & !in_stop[i]));
+    if entered {
+        log_stop_entries(model, in_stop, &now, ctx, q, t);
+    }
+    *in_stop = now;
+    entered
+}
+
+/// The warnings of [`note_stops`]: one per joint in `now` and not in `before`, in joint order.
+#[cold]
+#[inline(never)]
+fn log_stop_entries(model: &Model, before: &[bool; N], now: &[bool; N], ctx: &Context, q: &Vec7, t: f64) {
     for i in 0..N {
-        if now[i] && !in_stop[i] {
+        if now[i] && !before[i] {
             let (lo, hi) = (model.limits.q_min[i], model.limits.q_max[i]);
             let (side, lim) = if q[i] > hi { ("upper", hi) } else { ("lower", lo) };
             ctx.warning(&format!(
@@ -240,11 +260,8 @@ fn note_stops(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &C
                 i + 1,
                 q[i]
             ));
-            entered = true;
         }
     }
-    *in_stop = now;
-    entered
 }
 
 impl FmuModel for Plant {
@@ -302,9 +319,23 @@ impl FmuModel for Plant {
     }
 
     /// The blocks q, dq, tau_f: a master reads them in runs of 7 after every step.
-    #[inline]
+    #[inline(always)]
     fn real_run(&self, r: u32) -> Option<&[f64]> {
         self.state_run(r)
+    }
+
+    /// The inputs tau, the cylinder forces and tau_ext as runs: a master writes tau and
+    /// tau_ext in blocks of 7 every step. Writing an input changes nothing else (as
+    /// `set_real`: no rebuild, `stale` untouched).
+    #[inline]
+    fn real_input_run_mut(&mut self, r: u32) -> Option<&mut [f64]> {
+        let block: &mut [f64] = match r - r % 10 {
+            vr::TAU => self.inputs.tau.as_mut_slice(),
+            vr::CYL_F => &mut self.inputs.cylinder_force,
+            vr::TAU_EXT => self.inputs.tau_ext.as_mut_slice(),
+            _ => return None,
+        };
+        block.get_mut((r % 10) as usize..).filter(|run| !run.is_empty())
     }
 
     /// The inputs tau, tau_ext first (what a master writes every step, inlined into the

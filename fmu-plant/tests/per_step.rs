@@ -9,7 +9,7 @@ use hydroarm_fmi_export::{Context, FmuModel};
 use hydroarm_model::plant::{self, PlantConfig};
 use hydroarm_model::{Vec7, N};
 use hydroarm_plant::fmi2_abi::*;
-use hydroarm_plant::{vr, Plant};
+use hydroarm_plant::{vr, Plant, NCYL};
 use std::ptr::null_mut;
 
 /// The runs fmi2GetReal copies (`FmuModel::real_run`) are exactly `get_real` per value, at a
@@ -32,6 +32,15 @@ fn real_runs_agree_with_get_real() {
     let tau_f = Vec7::from_fn(|i, _| m.get_real(vr::TAU_F + i as u32).unwrap());
     assert!(m.state().dq.iter().all(|x| *x != 0.0) && tau_f.iter().all(|x| *x != 0.0), "{tau_f:?}");
     assert_eq!(hydroarm_fmi_export::testing::check_real_runs(&m), 3 * N);
+    // The inputs tau, cylinder forces, tau_ext are written as runs, each exactly a set_real.
+    assert_eq!(hydroarm_fmi_export::testing::check_real_input_runs(&m), 2 * N + NCYL);
+    for (base, n) in [(vr::TAU, N), (vr::CYL_F, NCYL), (vr::TAU_EXT, N)] {
+        for j in 0..n as u32 {
+            let len = m.real_input_run_mut(base + j).map(|r| r.len());
+            assert_eq!(len, Some(n - j as usize), "vr {}", base + j);
+        }
+    }
+    assert!(m.real_input_run_mut(vr::Q0).is_none() && m.real_input_run_mut(vr::Q).is_none());
     for base in [vr::Q, vr::DQ, vr::TAU_F] {
         for j in 0..N as u32 {
             assert_eq!(m.real_run(base + j).map(<[f64]>::len), Some(N - j as usize), "vr {}", base + j);
