@@ -216,8 +216,13 @@ impl Inst<'_> {
     #[inline(always)]
     fn ok(&self, s: fmi2Status, what: &str) {
         if s > fmi2Warning {
-            panic!("{}: {what} returned status {s}", self.fmu.id);
+            self.failed(s, what);
         }
+    }
+    #[cold]
+    #[inline(never)]
+    fn failed(&self, s: fmi2Status, what: &str) -> ! {
+        panic!("{}: {what} returned status {s}", self.fmu.id);
     }
     fn exit_init(&self) {
         self.ok(
@@ -312,7 +317,7 @@ fn coupled(plant: &Fmu, ctrl: &Fmu, h_max: PlantSteps, timed: bool, max_steps: u
     let mut p_in = vec![0.0; p_in_vr.len()];
     let n = ((T_STOP / H).round() as usize).min(max_steps);
     let mut sp = Split::default();
-    let mut e_max: f64 = 0.0;
+    let mut e_lane = [0.0f64; N];
     let e_at = 4 * N; // e = q - q_d block of c_out
     let t0 = Instant::now();
     macro_rules! timed {
@@ -331,8 +336,11 @@ fn coupled(plant: &Fmu, ctrl: &Fmu, h_max: PlantSteps, timed: bool, max_steps: u
         timed!(sp.plant_get, p.get(&p_out_vr, &mut p_out));
         timed!(sp.ctrl_set, c.set(&c_in_vr, &p_out[..2 * N]));
         timed!(sp.ctrl_get, c.get(&c_out_vr, &mut c_out));
-        for i in 0..N {
-            e_max = e_max.max(c_out[e_at + i].abs());
+        // Per joint (vectorised), the maximum over the joints after the loop; a NaN is
+        // skipped, as by f64::max (the lanes start at 0 and never become NaN).
+        for (m, e) in e_lane.iter_mut().zip(&c_out[e_at..e_at + N]) {
+            let a = e.abs();
+            *m = if a > *m { a } else { *m };
         }
         if k == n {
             break;
@@ -344,6 +352,7 @@ fn coupled(plant: &Fmu, ctrl: &Fmu, h_max: PlantSteps, timed: bool, max_steps: u
         sp.steps += 1;
     }
     let wall = t0.elapsed();
+    let e_max = e_lane.iter().fold(0.0f64, |a, &b| a.max(b));
     (wall, sp, e_max)
 }
 
