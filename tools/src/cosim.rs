@@ -464,11 +464,12 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     for (g, name) in CTRL_OUT.iter().enumerate() {
         ctrl_out_vr[g * N..(g + 1) * N].copy_from_slice(&ctrl.vrs7(name)?);
     }
-    let mut yp = [0.0f64; 3 * N];
+    // The outputs by block of 7 (the order of the value references), read through the
+    // flattened view: a block is recorded by one copy, without per-element indexing.
+    let mut yp = [[0.0f64; N]; 3];
     let mut up = [0.0f64; 2 * N];
     let mut uc = [0.0f64; 2 * N];
-    let mut yc = [0.0f64; 8 * N];
-    let blk = |y: &[f64], g: usize| -> [f64; N] { core::array::from_fn(|i| y[g * N + i]) };
+    let mut yc = [[0.0f64; N]; 8];
 
     let h = cfg.h;
     let n = (t_stop / h).round() as usize;
@@ -486,27 +487,23 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         let c0 = timed.then(Instant::now);
         plant
             .inst
-            .get_real(&plant_out_vr, &mut yp)
+            .get_real(&plant_out_vr, yp.as_flattened_mut())
             .map_err(|e| anyhow!("{pl}: fmi2GetReal at t = {t}: {e}"))?;
         let c1 = timed.then(Instant::now);
-        uc.copy_from_slice(&yp[..2 * N]);
+        uc.copy_from_slice(yp[..2].as_flattened());
         ctrl.inst
             .set_real(&ctrl_in_vr, &uc)
             .map_err(|e| anyhow!("{cl}: fmi2SetReal at t = {t}: {e}"))?;
         ctrl.inst
-            .get_real(&ctrl_out_vr, &mut yc)
+            .get_real(&ctrl_out_vr, yc.as_flattened_mut())
             .map_err(|e| anyhow!("{cl}: fmi2GetReal at t = {t}: {e}"))?;
         if let (Some(c0), Some(c1)) = (c0, c1) {
             plant_get.add(c1 - c0);
             ctrl_get.add(c1.elapsed());
         }
         let tau_ext = disturbance.at(t);
-        let (tau, e, f_obs) = (
-            Vec7::from(blk(&yc, 0)),
-            Vec7::from(blk(&yc, 4)),
-            Vec7::from(blk(&yc, 6)),
-        );
-        let f_true = Vec7::from(blk(&yp, 2)) - tau_ext;
+        let (tau, e, f_obs) = (Vec7::from(yc[0]), Vec7::from(yc[4]), Vec7::from(yc[6]));
+        let f_true = Vec7::from(yp[2]) - tau_ext;
         // Metrics, as closed_loop::simulate computes them.
         if is_sample_instant(k, h) && t <= t_traj + 1e-9 {
             m.paper.add(&e, &tau);
@@ -523,22 +520,22 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
             m.peak_tau[i] = m.peak_tau[i].max(tau[i].abs());
         }
         rec.t.push(t);
-        rec.q.push(blk(&yp, 0));
-        rec.dq.push(blk(&yp, 1));
-        rec.tau_f.push(blk(&yp, 2));
-        rec.tau.push(blk(&yc, 0));
-        rec.q_d.push(blk(&yc, 1));
-        rec.dq_d.push(blk(&yc, 2));
-        rec.ddq_d.push(blk(&yc, 3));
-        rec.e.push(blk(&yc, 4));
-        rec.s.push(blk(&yc, 5));
-        rec.f_obs.push(blk(&yc, 6));
-        rec.f_fuzzy.push(blk(&yc, 7));
+        rec.q.push(yp[0]);
+        rec.dq.push(yp[1]);
+        rec.tau_f.push(yp[2]);
+        rec.tau.push(yc[0]);
+        rec.q_d.push(yc[1]);
+        rec.dq_d.push(yc[2]);
+        rec.ddq_d.push(yc[3]);
+        rec.e.push(yc[4]);
+        rec.s.push(yc[5]);
+        rec.f_obs.push(yc[6]);
+        rec.f_fuzzy.push(yc[7]);
         rec.tau_ext.push(tau_ext.into());
         if k == n {
             break;
         }
-        up[..N].copy_from_slice(&yc[..N]);
+        up[..N].copy_from_slice(&yc[0]);
         up[N..].copy_from_slice(tau_ext.as_slice());
         let c2 = timed.then(Instant::now);
         plant
