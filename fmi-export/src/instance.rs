@@ -1026,11 +1026,9 @@ mod tests {
         let mut b = ready_logged::<false>(&log_b);
         let list = rotated();
         let good: Vec<f64> = (0..NU).map(|j| 0.05 * j as f64).collect();
-        for i in [&mut a] {
-            i.set_real(&list, &good).unwrap();
-            i.set_real(&list, &good).unwrap();
-            assert!(i.real_inputs.state.is_some(), "the list is kept");
-        }
+        a.set_real(&list, &good).unwrap();
+        a.set_real(&list, &good).unwrap();
+        assert!(a.real_inputs.state.is_some(), "the list is kept");
         b.set_real(&list, &good).unwrap();
         let kept = a.model.u;
         // list[0] is u[NU], the input without bounds: only non-finite values are bad there.
