@@ -245,8 +245,9 @@ impl<M: FmuModel> Instance<M> {
                 self.get(call, BaseType::Real, vrs, out, |m, vr| m.get_real(vr), |t| t)?;
             }
         }
-        // Branch-free over all values (vectorised); the position only on failure.
-        if out.iter().fold(false, |bad, x| bad | !x.is_finite()) {
+        // Branch-free over all values (vectorised; x - x is 0 exactly when x is finite, NaN
+        // for NaN and +-inf); the position only on failure.
+        if !out.iter().fold(true, |ok, &x| ok & (x - x == 0.0)) {
             let k = out.iter().position(|x| !x.is_finite()).unwrap_or(0);
             return self.err(call, format!("value reference {} is not finite ({})", vrs[k], out[k]));
         }
@@ -1090,5 +1091,34 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A non-finite output is an error of fmi2GetReal with its value reference, on the kept
+    /// list as on a short list and the first time; finite extremes pass.
+    #[test]
+    fn non_finite_outputs_are_rejected() {
+        let log = crate::testing::Log::default();
+        let mut i = ready_logged::<true>(&log);
+        let inputs: Vec<u32> = (1..=NU as u32).collect();
+        let mut list = rotated();
+        list.push(Y);
+        let mut out = vec![0.0; list.len()];
+        // y = k (u[NU] + ...): u[NU] = MAX is finite, k = +-2 makes y overflow.
+        let mut u = vec![0.0; NU];
+        u[NU - 1] = f64::MAX;
+        i.set_real(&inputs, &u).unwrap();
+        for _ in 0..2 {
+            i.get_real(&list, &mut out).unwrap();
+            assert_eq!(out[NU], f64::MAX);
+        }
+        for (k, want) in [(2.0, f64::INFINITY), (-2.0, f64::NEG_INFINITY)] {
+            i.set_real(&[K], &[k]).unwrap();
+            for l in [&list[..], &list[NU..], &list[..]] {
+                assert!(i.get_real(l, &mut out[..l.len()]).is_err());
+                let (_, _, msg) = log.lock().unwrap().pop().unwrap();
+                assert_eq!(msg, format!("fmi2GetReal: value reference {Y} is not finite ({want})"));
+            }
+        }
+        assert_eq!(i.plain_reals.vrs(), list.as_slice());
     }
 }
