@@ -7,8 +7,8 @@
 //! to an in-process simulation that calls `plant::advance` with the same steps.
 //!
 //! Each doStep of size h is one `plant::advance_observed(h)` call (the library's step-size rule:
-//! slots of at most `h_max`, one RK4 step each away from the end stops, `h_contact` sub-steps
-//! where a stop acts); the state after every accepted RK4 step is checked for entry into an
+//! slots of at most `h_max`, one RKN4 step each away from the end stops, `h_contact` sub-steps
+//! where a stop acts); the state after every accepted RKN4 step is checked for entry into an
 //! end stop: it is logged once per entry (category logStatusWarning) and that doStep returns
 //! fmi2Warning.
 use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome, Variable};
@@ -230,7 +230,7 @@ impl Plant {
 }
 
 /// Log a warning for each joint that is beyond a stop at `q` (time `t`, s) and was not in
-/// `in_stop`; update `in_stop`. True if a joint entered. Called after every accepted RK4 step:
+/// `in_stop`; update `in_stop`. True if a joint entered. Called after every accepted RKN4 step:
 /// the test for an entry is branch-free, the messages are out of line.
 #[inline]
 fn note_stops(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &Context, q: &Vec7, t: f64) -> bool {
@@ -272,7 +272,7 @@ impl FmuModel for Plant {
         ModelInfo {
             model_identifier: "hydroarm_plant",
             model_name: "hydroarm_plant",
-            description: "7-DOF redundant hydraulic manipulator (Wang, Su & Li 2026): rigid-body dynamics with joint friction (Eq. 47), cylinder forces on joints 2..6, end stops; RK4 sub-steps <= h_max, <= h_contact where an end stop acts",
+            description: "7-DOF redundant hydraulic manipulator (Wang, Su & Li 2026): rigid-body dynamics with joint friction (Eq. 47), cylinder forces on joints 2..6, end stops; Runge-Kutta-Nystrom (RKN4) sub-steps <= h_max, <= h_contact where an end stop acts",
             author: "hydroarm",
             version: env!("CARGO_PKG_VERSION"),
             start_time: 0.0,
@@ -433,7 +433,7 @@ impl FmuModel for Plant {
             self.in_stop = in_stop;
             return Err(model_err(
                 &format!(
-                    "plant step from t = {time} s (h = {step} s), RK4 sub-step {} (from t = {} s)",
+                    "plant step from t = {time} s (h = {step} s), RKN4 sub-step {} (from t = {} s)",
                     done + 1,
                     time + t_done
                 ),
