@@ -101,7 +101,8 @@ pub struct Articulated {
     xs: [LinkTransform; N],
     big_u: [Spatial; N],
     inv_d: [f64; N],
-    /// `I^a_i` for links 1..N-1 (index 0 unused: the base passes nothing on).
+    /// `I^a_i` for links 1..N-2 (index 0 unused: the base passes nothing on; the tool link's
+    /// is [`RigidLinks`]'s).
     proj: [PairProjected; N],
 }
 
@@ -119,8 +120,8 @@ impl Default for Articulated {
 impl Articulated {
     /// The transform of link i.
     #[inline(always)]
-    fn x(&self, _model: &Model, i: usize) -> LinkTransform {
-        self.xs[i]
+    fn x(&self, _model: &Model, i: usize) -> &LinkTransform {
+        &self.xs[i]
     }
 
     /// Pass 2a at joint angles `q` (rad), written over `self`; a non-positive (or NaN) pivot
@@ -137,7 +138,6 @@ impl Articulated {
         // passed to it. The tool link's are its rigid ones (precomputed).
         self.big_u[L] = rigid.last_u;
         self.inv_d[L] = rigid.last_inv_d;
-        self.proj[L] = rigid.last_proj;
         let mut positive = rigid.last_d > 0.0;
         let mut ia = self.x(model, L).inertia_to_parent(&rigid.last_proj);
         for i in (1..L).rev() {
@@ -191,7 +191,9 @@ pub fn forward_dynamics_articulated(model: &Model, rigid: &RigidLinks, art: &Art
             y: c[i][1],
             z: Pair::ZERO,
         };
-        p[i] = rigid.bias[i].bias(&v) + art.proj[i].mul_xy(&ci);
+        // (The tool link's projection is the precomputed one.)
+        let proj = if i == N - 1 { &rigid.last_proj } else { &art.proj[i] };
+        p[i] = rigid.bias[i].bias(&v) + proj.mul_xy(&ci);
     }
     // Pass 2b: bias forces, tool to base.
     let mut u = [0.0; N];
