@@ -8,6 +8,7 @@
 //! `d eta_i / dt = -(1/rho_i) s_i xi(dq_i)` (Eq. 37; the minus sign follows from the Lyapunov
 //! derivative Eq. 45 with our sign convention `D ds/dt = ... + F_fuzzy - (F - F_hat)`).
 
+use hydroarm_model::dynamics::pair::Pair;
 use hydroarm_model::{Vec7, N};
 
 /// Number of fuzzy sets per joint.
@@ -112,19 +113,22 @@ impl FuzzyBasis {
             Some((_, q)) => q,
             None => return [f64::NAN; NSETS],
         };
-        // The powers E^k and E^-k for every k (branch-free), then each set takes its own.
-        let mut up = [1.0; NSETS];
-        let mut down = [1.0; NSETS];
-        let e_inv = 1.0 / e;
+        // mu_(m+k) = E^k Q_k and mu_(m-k) = E^-k Q_k as the two lanes of one Pair, the powers
+        // by repeated products (E^k = E^(k-1) E) as before, into a row indexed by l - m; then
+        // each set takes its own (branch-free, bit for bit the former per-set selection).
+        let mut row = [0.0; 2 * NSETS - 1];
+        // mu_m = 1 Q_0 = 1 exactly.
+        row[NSETS - 1] = q[0];
+        let step = Pair::new(e, 1.0 / e);
+        let mut pw = step;
         for k in 1..NSETS {
-            up[k] = up[k - 1] * e;
-            down[k] = down[k - 1] * e_inv;
+            let mu = pw * q[k];
+            row[NSETS - 1 + k] = mu.lo();
+            row[NSETS - 1 - k] = mu.hi();
+            pw = pw * step;
         }
-        let mut mu = [0.0; NSETS];
-        for l in 0..NSETS {
-            // mu_m = 1 Q_0 = 1 exactly.
-            mu[l] = if l >= m { up[l - m] * q[l - m] } else { down[m - l] * q[m - l] };
-        }
+        // mu_l = row[NSETS - 1 + l - m] (m < NSETS): one bounds check for the six.
+        let mu: [f64; NSETS] = row[NSETS - 1 - m..][..NSETS].try_into().unwrap_or([f64::NAN; NSETS]);
         let sum: f64 = mu.iter().sum();
         core::array::from_fn(|l| mu[l] / sum)
     }
@@ -322,6 +326,51 @@ mod tests {
         for k in -1000..=1000 {
             let x = k as f64 * 1e-3;
             assert_eq!(fb.eval(x).map(f64::to_bits), basis(&uneven, x).map(f64::to_bits));
+        }
+    }
+
+    /// The former per-set selection of the normalised powers (the reference of the test below).
+    fn normalised_former(q: &[f64; NSETS], m: usize, e: f64) -> [f64; NSETS] {
+        let mut up = [1.0; NSETS];
+        let mut down = [1.0; NSETS];
+        let e_inv = 1.0 / e;
+        for k in 1..NSETS {
+            up[k] = up[k - 1] * e;
+            down[k] = down[k - 1] * e_inv;
+        }
+        let mut mu = [0.0; NSETS];
+        for l in 0..NSETS {
+            mu[l] = if l >= m { up[l - m] * q[l - m] } else { down[m - l] * q[m - l] };
+        }
+        let sum: f64 = mu.iter().sum();
+        core::array::from_fn(|l| mu[l] / sum)
+    }
+
+    /// `normalised` (paired powers, one row indexed by l - m) is the former per-set selection
+    /// bit for bit: along x for three set shapes, and for every m with arbitrary E.
+    #[test]
+    fn normalised_is_the_former_selection_bit_for_bit() {
+        let bits = |v: [f64; NSETS]| v.map(f64::to_bits);
+        for sets in [
+            FuzzySets::evenly_spaced(-0.5, 0.5, 0.2),
+            FuzzySets::evenly_spaced(-2.0, 3.0, 0.35),
+            FuzzySets::evenly_spaced(0.1, 0.2, 0.05),
+        ] {
+            let fb = FuzzyBasis::new(sets);
+            let q = fb.even.unwrap().1;
+            let (lo, span) = (sets.centres[0], sets.centres[5] - sets.centres[0]);
+            for k in 0..=30_000 {
+                let x = lo - span + 3.0 * span * k as f64 / 30_000.0;
+                let (m, a) = fb.nearest(x).unwrap();
+                let e = hydroarm_model::vmath::exp(a);
+                assert_eq!(bits(fb.normalised(m, e)), bits(normalised_former(&q, m, e)), "x = {x}");
+            }
+            for m in 0..NSETS {
+                for k in -2000..=2000 {
+                    let e = (k as f64 * 1e-3).exp();
+                    assert_eq!(bits(fb.normalised(m, e)), bits(normalised_former(&q, m, e)), "m = {m}, E = {e}");
+                }
+            }
         }
     }
 
