@@ -76,7 +76,19 @@ pub fn fast_reaching_exact(g: &FastReachingGains, s: f64) -> f64 {
     } else {
         (g.lambda2, g.mu2)
     };
-    -(g.k1 * a.powf(l) + g.k2 * a.powf(m)) * sign(s) - g.k3 * s // Eq. 40
+    -(g.k1 * pow(a, l) + g.k2 * pow(a, m)) * sign(s) - g.k3 * s // Eq. 40
+}
+
+/// `a^p` for `a >= 0`: `sqrt(a)` for p = 0.5 (the paper's lambda2; correctly rounded, where
+/// libm's `pow` is within 1 ulp of it and differs in ~0.1 % of arguments, at a third of the
+/// cost), else `powf`.
+#[inline(always)]
+fn pow(a: f64, p: f64) -> f64 {
+    if p == 0.5 {
+        a.sqrt()
+    } else {
+        a.powf(p)
+    }
 }
 
 /// Exponential reaching law with saturation (rad/s^2): `rl = -k_sw sat(s / phi) - k s`, where
@@ -125,6 +137,26 @@ mod tests {
             mu2: 0.8,
             layer: 0.0,
         }
+    }
+
+    /// pow: sqrt for p = 0.5, within 1 ulp of libm's pow there (and equal to it in all but a
+    /// few arguments); libm's pow itself for every other exponent.
+    #[test]
+    fn pow_is_sqrt_for_one_half_and_powf_otherwise() {
+        let mut differ = 0;
+        for k in 0..100_000 {
+            let a = 1e-6 + 3.0 * k as f64 / 100_000.0;
+            let (got, libm) = (pow(a, 0.5), a.powf(0.5));
+            assert_eq!(got.to_bits(), a.sqrt().to_bits());
+            assert!((got.to_bits() as i64 - libm.to_bits() as i64).abs() <= 1, "a = {a}");
+            differ += (got != libm) as usize;
+            for p in [1.5, 1.2, 0.8, 0.49999999999999994] {
+                assert_eq!(pow(a, p).to_bits(), a.powf(p).to_bits());
+            }
+        }
+        assert!(differ < 1000, "{differ} of 100000 differ from libm");
+        assert_eq!(pow(0.0, 0.5).to_bits(), 0.0f64.to_bits());
+        assert_eq!(pow(f64::INFINITY, 0.5), f64::INFINITY);
     }
 
     #[test]
