@@ -216,7 +216,9 @@ impl Controller {
         // `H dq + G` come from one recursive pass (coriolis_product::with_bias), `H dq + G`
         // alone from the RNEA.
         let pl = Placements::new(&self.model, q);
-        let d: Mat7 = crba::crba(&self.model, &pl);
+        // Written in place: a returned D was copied (0.4 kB).
+        let mut d = Mat7::zeros();
+        crba::crba_into(&self.model, &pl, &mut d);
         let sliding_law = p.method != Method::TsmcLeso;
         let (law, h_dq_g) = if sliding_law {
             coriolis_product::with_bias(&self.model, &pl, dq, &sl.dq_r, &sl.ddq_r)
@@ -265,10 +267,14 @@ impl Controller {
             });
         }
         let tau = Vec7::from_fn(|i, _| tau_unsat[i].clamp(-p.tau_max[i], p.tau_max[i]));
-        let a_nom = d
-            .cholesky()
-            .ok_or(ModelError::NotPositiveDefinite)?
-            .solve(&(tau - h_dq_g));
+        // The factor borrowed in its Option, not moved out of it (a 0.4 kB copy), and the
+        // solution written over the right-hand side (`solve` is a copy of it and `solve_mut`).
+        let chol = d.cholesky();
+        let Some(chol) = &chol else {
+            return Err(ModelError::NotPositiveDefinite);
+        };
+        let mut a_nom = tau - h_dq_g;
+        chol.solve_mut(&mut a_nom);
         // The arms from the sin and cos of q that the placements computed (as forces_from_torques).
         let cylinder_force = self.arms.forces_from_sin_cos(&pl.sin_q, &pl.cos_q, &tau)?;
         let o = &mut ev.out;

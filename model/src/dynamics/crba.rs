@@ -16,6 +16,13 @@ use crate::{Mat7, Model, Vec3, N};
 #[inline]
 pub fn crba(model: &Model, p: &Placements) -> Mat7 {
     let mut d = Mat7::zeros();
+    crba_into(model, p, &mut d);
+    d
+}
+
+/// [`crba`] written into `d` (every entry; a caller that keeps D avoids a copy of it).
+#[inline]
+pub fn crba_into(model: &Model, p: &Placements, d: &mut Mat7) {
     // v_j = o_j x z_j: with a = L + o_k x p (angular momentum about the world origin),
     // D_jk = z_j . (a - o_j x p) = z_j . a + v_j . p.
     // z_j and v_j by component (rows of [x, y, z]), so that the column loop below takes two
@@ -86,7 +93,6 @@ pub fn crba(model: &Model, p: &Placements) -> Mat7 {
             j += 2;
         }
     }
-    d
 }
 
 #[cfg(test)]
