@@ -94,14 +94,13 @@ impl FuzzyBasis {
         let c = &self.sets.centres;
         // Nearest centre (any m is exact in exact arithmetic; the nearest keeps E^k bounded).
         let u = (x - c[0]) / (s * self.sets.width);
-        let m = if u >= (NSETS - 1) as f64 {
-            NSETS - 1
-        } else if u > 0.0 {
-            // 0.5 < u + 0.5 < NSETS - 0.5: the i32 conversion is exact and cheaper than usize's.
-            (u + 0.5) as i32 as usize
-        } else {
-            0
-        };
+        // m = trunc(u + 0.5) clamped to 0..NSETS-1 (0 for NaN): the count of k = 1..NSETS-1
+        // with u + 0.5 >= k, branch-free.
+        let v = u + 0.5;
+        let mut m = 0;
+        for k in 1..NSETS {
+            m += (v >= k as f64) as usize;
+        }
         Some((m, s * ((x - c[m]) / self.sets.width)))
     }
 
@@ -326,6 +325,39 @@ mod tests {
         for k in -1000..=1000 {
             let x = k as f64 * 1e-3;
             assert_eq!(fb.eval(x).map(f64::to_bits), basis(&uneven, x).map(f64::to_bits));
+        }
+    }
+
+    /// The nearest centre by counting is the former clamped `(u + 0.5) as i32`, for x swept
+    /// over and beyond the sets, at the midpoints between centres (and one ulp either side),
+    /// and for infinities and NaN.
+    #[test]
+    fn nearest_is_the_former_rounding() {
+        for sets in [FuzzySets::evenly_spaced(-0.5, 0.5, 0.2), FuzzySets::evenly_spaced(-2.0, 3.0, 0.35)] {
+            let fb = FuzzyBasis::new(sets);
+            let (s, _) = fb.even.unwrap();
+            let c = &sets.centres;
+            let former = |x: f64| {
+                let u = (x - c[0]) / (s * sets.width);
+                let m = if u >= (NSETS - 1) as f64 {
+                    NSETS - 1
+                } else if u > 0.0 {
+                    (u + 0.5) as i32 as usize
+                } else {
+                    0
+                };
+                (m, s * ((x - c[m]) / sets.width))
+            };
+            let mut xs: Vec<f64> = (0..=40_000).map(|k| c[0] - 2.0 + (c[5] - c[0] + 4.0) * k as f64 / 40_000.0).collect();
+            for l in 0..NSETS - 1 {
+                let mid = 0.5 * (c[l] + c[l + 1]);
+                xs.extend([mid, mid.next_up(), mid.next_down(), c[l], c[l].next_up(), c[l].next_down()]);
+            }
+            xs.extend([c[5], c[5].next_up(), c[5].next_down(), f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1e300, -1e300]);
+            for x in xs {
+                let (got, want) = (fb.nearest(x).unwrap(), former(x));
+                assert_eq!((got.0, got.1.to_bits()), (want.0, want.1.to_bits()), "x = {x}");
+            }
         }
     }
 
