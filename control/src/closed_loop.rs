@@ -93,7 +93,7 @@ pub struct ClosedLoopConfig {
 
 /// Plant switches used by every scenario: the plant's defaults for its model
 /// (`PlantConfig::for_model`: friction on, end stops on and tuned to the model's inertia,
-/// internal RK4 steps of at most 1 ms, 0.5 ms where a stop acts). The reference stays inside the joint ranges, so the stops
+/// internal RKN4 steps of at most 1 ms, 0.5 ms where a stop acts). The reference stays inside the joint ranges, so the stops
 /// exert exactly zero torque.
 pub fn default_plant_config(plant_model: &Model) -> PlantConfig {
     PlantConfig::for_model(plant_model)
