@@ -246,8 +246,11 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         // Branch-free over all values (vectorised; x - x is 0 exactly when x is finite, NaN
-        // for NaN and +-inf); the position only on failure.
-        if !out.iter().fold(true, |ok, &x| ok & (x - x == 0.0)) {
+        // for NaN and +-inf: clippy's eq_op does not know that use); the position only on
+        // failure.
+        #[allow(clippy::eq_op)]
+        let finite = out.iter().fold(true, |ok, &x| ok & (x - x == 0.0));
+        if !finite {
             let k = out.iter().position(|x| !x.is_finite()).unwrap_or(0);
             return self.err(call, format!("value reference {} is not finite ({})", vrs[k], out[k]));
         }

@@ -93,6 +93,8 @@ mod tests {
 
     /// Against libm over [1e-30, 30] (log-spaced) and [0, 6] (evenly, where friction lives).
     #[test]
+    // 0.6931 is a test point just below ln 2 (the reduction's boundary), not meant as ln 2.
+    #[allow(clippy::approx_constant)]
     fn tanh_is_libm_tanh_to_4_ulp() {
         let mut worst = (0, 0.0);
         let mut xs: Vec<f64> = (0..200_000).map(|k| 10f64.powf(-30.0 + 31.5 * k as f64 / 200_000.0)).collect();

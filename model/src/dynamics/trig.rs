@@ -102,6 +102,8 @@ mod tests {
     }
 
     #[test]
+    // 1.5708 and 3.14 are test points near pi/2 and pi, not meant as the constants.
+    #[allow(clippy::approx_constant)]
     fn sin_cos_is_libm_to_1_ulp() {
         let mut xs: Vec<f64> = (0..400_000).map(|k| -7.0 + 14.0 * k as f64 / 400_000.0).collect();
         xs.extend((0..100_000).map(|k| 10f64.powf(-20.0 + 25.0 * k as f64 / 100_000.0)));
