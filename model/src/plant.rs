@@ -31,12 +31,13 @@
 //! `w h = 0.05`, inside RKN4's stability region (for this critically damped contact
 //! `w h < 1.33`; RK4's bound is 2.79) by a factor 27, and still by 2.7 where the effective
 //! inertia of a joint is ten times smaller than D_ii (w then sqrt(10) times larger, damping
-//! ratio 3.2, bound `w h < 0.44`); at 1 ms the contact is under-resolved (a boom resting on its stops keeps creeping at 1e-2 rad/s). The decision
-//! is per slot from the slot's own start state, so the result is deterministic and does not
-//! depend on the communication step as long as the slots coincide (1, 5, 20 ms steps with
-//! the defaults give bit-identical results, contacts included). A grazing contact that starts and ends
-//! between two stage points of a slot (0.5 ms apart) is not seen; fixed 0.5 ms steps had the
-//! same blind spot, 0.25 ms wide.
+//! ratio 3.2, bound `w h < 0.44`); at 1 ms the contact is under-resolved (a boom resting on
+//! its stops keeps creeping at 1e-2 rad/s). The decision is per slot from the slot's own
+//! start state, so the result is deterministic and does not depend on the communication step
+//! as long as the slots coincide (1, 5, 20 ms steps with the defaults give bit-identical
+//! results, contacts included). A grazing contact that starts and ends between two stage
+//! points of a slot (0.5 ms apart) is not seen; fixed 0.5 ms steps had the same blind spot,
+//! 0.25 ms wide.
 //!
 //! `h_contact >= h_max` (or end stops off) makes every slot a single RKN4 step without any
 //! check: the fixed-step integrator with step <= h_max (so `h_max = h_contact = 5e-4` is
@@ -48,8 +49,9 @@
 //! stages 2 and 3 at one position, so the forward dynamics' q-only half (pass 2a of the ABA:
 //! transforms and articulated inertias, [`aba::Articulated`]) is computed 3 times per step, not
 //! 4. On the paper scenario at 1 ms it changes CE and EC by less than their printed digits
-//! against RK4 (README, Performance); its stability bound for stiff critically damped contact
-//! is about half RK4's, which the end stops' `h_contact` leaves a wide margin to.
+//! against RK4, except tsmc_leso's nominal EC, which RK4 at 1 ms had 9e-5 off the converged
+//! value and RKN4 matches to 5e-9 (README, The plant FMU); its stability bound for stiff
+//! critically damped contact is about half RK4's, which `h_contact` leaves a wide margin to.
 
 use crate::dynamics::{self, aba};
 use crate::integrator::{rkn4_step, substeps, Position};
