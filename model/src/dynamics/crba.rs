@@ -36,6 +36,33 @@ pub fn crba_into(model: &Model, p: &Placements, d: &mut Mat7) {
             vs[c][j] = v[c];
         }
     }
+    composites(model, p, |k, d_kk, a, pk| {
+        d[(k, k)] = d_kk;
+        // Rows j, j+1 in the two lanes, each summed as `z_j.dot(&a) + v_j.dot(&pk)` (nalgebra's
+        // order: (x + y) + z); for odd k the last pair's second lane (j + 1 = k) is not stored.
+        let mut j = 0;
+        while j < k {
+            let ld = |r: &[f64; N]| Pair::new(r[j], r[j + 1]);
+            let za = ld(&zs[0]) * a.x + ld(&zs[1]) * a.y + ld(&zs[2]) * a.z;
+            let vp = ld(&vs[0]) * pk.x + ld(&vs[1]) * pk.y + ld(&vs[2]) * pk.z;
+            let x = za + vp;
+            d[(j, k)] = x.lo();
+            d[(k, j)] = x.lo();
+            if j + 1 < k {
+                d[(j + 1, k)] = x.hi();
+                d[(k, j + 1)] = x.hi();
+            }
+            j += 2;
+        }
+    });
+}
+
+/// The composite recursion, tool to base: for each joint k, `column(k, D_kk, a, p)` with the
+/// composite's angular momentum about the world origin `a = L + o_k x p` and its momentum `p`
+/// for a unit rate of joint k (module docs); the column's entries above the diagonal are
+/// `D_jk = z_j . a + (o_j x z_j) . p`.
+#[inline(always)]
+fn composites(model: &Model, p: &Placements, mut column: impl FnMut(usize, f64, Vec3, Vec3)) {
     let mut m = 0.0;
     let mut h = Vec3::zeros();
     // Second moment I, symmetric: its six entries.
@@ -74,24 +101,7 @@ pub fn crba_into(model: &Model, p: &Placements, d: &mut Mat7) {
         let z = p.axis[k];
         let lk = big_i.mul_vec(&z);
         let pk = z.cross(&h);
-        d[(k, k)] = z.dot(&lk);
-        let a = lk + p.origin[k].cross(&pk);
-        // Rows j, j+1 in the two lanes, each summed as `z_j.dot(&a) + v_j.dot(&pk)` (nalgebra's
-        // order: (x + y) + z); for odd k the last pair's second lane (j + 1 = k) is not stored.
-        let mut j = 0;
-        while j < k {
-            let ld = |r: &[f64; N]| Pair::new(r[j], r[j + 1]);
-            let za = ld(&zs[0]) * a.x + ld(&zs[1]) * a.y + ld(&zs[2]) * a.z;
-            let vp = ld(&vs[0]) * pk.x + ld(&vs[1]) * pk.y + ld(&vs[2]) * pk.z;
-            let x = za + vp;
-            d[(j, k)] = x.lo();
-            d[(k, j)] = x.lo();
-            if j + 1 < k {
-                d[(j + 1, k)] = x.hi();
-                d[(k, j + 1)] = x.hi();
-            }
-            j += 2;
-        }
+        column(k, z.dot(&lk), lk + p.origin[k].cross(&pk), pk);
     }
 }
 
@@ -104,48 +114,14 @@ mod tests {
     fn crba_rows_one_by_one(model: &Model, p: &Placements) -> Mat7 {
         let mut d = Mat7::zeros();
         let v: [Vec3; N] = core::array::from_fn(|j| p.origin[j].cross(&p.axis[j]));
-        let mut m = 0.0;
-        let mut h = Vec3::zeros();
-        let mut big_i = Sym3::default();
-        for k in (0..N).rev() {
-            if k + 1 < N {
-                let s = p.origin[k + 1] - p.origin[k];
-                let diag = m * s.dot(&s) + 2.0 * h.dot(&s);
-                let g = s * m + h;
-                let e = |a: usize, b: usize| g[a] * s[b] + s[a] * h[b];
-                let t = &mut big_i;
-                t.xx += diag - e(0, 0);
-                t.yy += diag - e(1, 1);
-                t.zz += diag - e(2, 2);
-                t.xy -= e(0, 1);
-                t.xz -= e(0, 2);
-                t.yz -= e(1, 2);
-                h += s * m;
-            }
-            let l = &model.links[k];
-            let rc = p.com[k] - p.origin[k];
-            let mrc = rc * l.mass;
-            let ic = &p.inertia[k];
-            let t = &mut big_i;
-            t.xx += ic[(0, 0)] + mrc.y * rc.y + mrc.z * rc.z;
-            t.yy += ic[(1, 1)] + mrc.x * rc.x + mrc.z * rc.z;
-            t.zz += ic[(2, 2)] + mrc.x * rc.x + mrc.y * rc.y;
-            t.xy += ic[(0, 1)] - mrc.x * rc.y;
-            t.xz += ic[(0, 2)] - mrc.x * rc.z;
-            t.yz += ic[(1, 2)] - mrc.y * rc.z;
-            h += mrc;
-            m += l.mass;
-            let z = p.axis[k];
-            let lk = big_i.mul_vec(&z);
-            let pk = z.cross(&h);
-            d[(k, k)] = z.dot(&lk);
-            let a = lk + p.origin[k].cross(&pk);
+        composites(model, p, |k, d_kk, a, pk| {
+            d[(k, k)] = d_kk;
             for j in 0..k {
                 let x = p.axis[j].dot(&a) + v[j].dot(&pk);
                 d[(j, k)] = x;
                 d[(k, j)] = x;
             }
-        }
+        });
         d
     }
 
