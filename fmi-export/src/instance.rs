@@ -2,6 +2,7 @@
 //! behind every FMI call. Everything here is safe Rust on slices; `abi` turns C pointers into
 //! slices and calls these.
 use crate::bytes::{ByteReader, ByteWriter};
+use crate::finite::all_finite_fast;
 use crate::kept::{read_reals, KeptList};
 use crate::logging::{Category, Logger};
 use crate::model::{Context, FmuError, FmuModel, StepOutcome};
@@ -76,6 +77,10 @@ struct KeptInputs {
     /// ([`KeptInputs::finite_bounds`]), apart so that the check of a call's values vectorises.
     lo: Vec<f64>,
     hi: Vec<f64>,
+    /// No value of the list has a finite bound (every `lo` is -f64::MAX, every `hi`
+    /// f64::MAX): the check of `lo <= x <= hi` is then exactly "finite"
+    /// ([`all_finite_fast`]).
+    unbounded: bool,
 }
 
 impl KeptInputs {
@@ -100,35 +105,6 @@ pub const KEPT_LIST_MIN: usize = 8;
 pub type Res<T = ()> = Result<T, Logged>;
 #[derive(Debug)]
 pub struct Logged;
-
-/// A sufficient test that every value is finite: their sum (in four lanes) is. A sum with a
-/// non-finite term is never finite (inf + finite = inf, inf + -inf = NaN, NaN stays), so
-/// `true` means all finite; `false` means some value is not, or the finite ones overflowed,
-/// which [`all_finite`] then decides. One add per value, vectorised.
-#[inline(always)]
-fn sum_is_finite(x: &[f64]) -> bool {
-    let mut lanes = [0.0f64; 4];
-    let mut blocks = x.chunks_exact(4);
-    for b in &mut blocks {
-        for (l, v) in lanes.iter_mut().zip(b) {
-            *l += v;
-        }
-    }
-    for (l, v) in lanes.iter_mut().zip(blocks.remainder()) {
-        *l += v;
-    }
-    let s = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
-    s.is_finite()
-}
-
-/// Whether every value is finite, branch-free (x - x is 0 exactly when x is finite, NaN for
-/// NaN and +-inf: clippy's eq_op does not know that use): the exact test behind
-/// [`sum_is_finite`].
-#[inline(never)]
-#[allow(clippy::eq_op)]
-fn all_finite(x: &[f64]) -> bool {
-    x.iter().fold(true, |ok, &x| ok & (x - x == 0.0))
-}
 
 fn tol(t: f64) -> f64 {
     TIME_TOL * t.abs().max(1.0)
@@ -274,7 +250,7 @@ impl<M: FmuModel> Instance<M> {
                 self.get(call, BaseType::Real, vrs, out, |m, vr| m.get_real(vr), |t| t)?;
             }
         }
-        if !sum_is_finite(out) && !all_finite(out) {
+        if !all_finite_fast(out) {
             let k = out.iter().position(|x| !x.is_finite()).unwrap_or(0);
             return self.err(call, format!("value reference {} is not finite ({})", vrs[k], out[k]));
         }
@@ -429,12 +405,15 @@ impl<M: FmuModel> Instance<M> {
         let k = &self.real_inputs;
         if k.state == Some(self.state) && vals.len() == vrs.len() && k.list.is(vrs) {
             // Branch-free over all values: within [lo, hi] clamped to the finite range is
-            // finite and within [min, max] (see `KeptInputs::lo`). A value out of range takes
-            // `set`, which says which.
-            let ok = vals
-                .iter()
-                .zip(k.lo.iter().zip(&k.hi))
-                .fold(true, |ok, (&x, (&lo, &hi))| ok & (x >= lo) & (x <= hi));
+            // finite and within [min, max] (see `KeptInputs::lo`); without any bound that is
+            // "finite", tested as such. A value out of range takes `set`, which says which.
+            let ok = if k.unbounded {
+                all_finite_fast(vals)
+            } else {
+                vals.iter()
+                    .zip(k.lo.iter().zip(&k.hi))
+                    .fold(true, |ok, (&x, (&lo, &hi))| ok & (x >= lo) & (x <= hi))
+            };
             if ok {
                 // Inputs: written without a rollback copy, as by `set`.
                 if let Err(e) = self.real_inputs.list.write(&mut self.model, vals) {
@@ -477,6 +456,7 @@ impl<M: FmuModel> Instance<M> {
                 k.lo.push(lo);
                 k.hi.push(hi);
             }
+            k.unbounded = k.lo.iter().all(|&lo| lo == -f64::MAX) && k.hi.iter().all(|&hi| hi == f64::MAX);
             k.state = Some(state);
         }
     }
@@ -950,6 +930,32 @@ mod tests {
         // Short lists are not kept.
         i.set_real(&[1, 2], &[0.0, 0.0]).unwrap();
         assert_eq!(i.real_inputs.list.vrs(), list);
+        // A list of inputs without bounds (u[NU], NU times) is checked for finiteness only,
+        // every time: the largest values pass, a non-finite one anywhere changes nothing.
+        let free = vec![NU as u32; NU];
+        for _ in 0..2 {
+            i.set_real(&free, &vec![0.5; NU]).unwrap();
+        }
+        assert!(i.real_inputs.unbounded && i.real_inputs.list.vrs() == free);
+        for (at, big) in [(0, f64::MAX), (NU - 1, -f64::MAX)] {
+            let mut v = vec![f64::MAX; NU];
+            v[at] = big;
+            i.set_real(&free, &v).unwrap();
+            assert_eq!(i.model.u[NU - 1], v[NU - 1]);
+        }
+        let before = i.model.u;
+        for at in [0, NU / 2, NU - 1] {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut v = vec![0.25; NU];
+                v[at] = bad;
+                assert!(i.set_real(&free, &v).is_err(), "{bad} at {at} accepted");
+                assert_eq!(i.model.u.map(f64::to_bits), before.map(f64::to_bits), "{bad} at {at} wrote");
+            }
+        }
+        assert!(i.real_inputs.unbounded);
+        i.set_real(&list, &vals(0.5)).unwrap();
+        i.set_real(&list, &vals(0.5)).unwrap();
+        assert!(!i.real_inputs.unbounded, "bounded inputs are kept with their bounds");
     }
 
     /// The fast path of fmi2GetReal (a list known to be plain Reals) answers as the full one,
@@ -1115,31 +1121,6 @@ mod tests {
                 for &x in &xs {
                     let real_ok = x.is_finite() && x >= min && x <= max;
                     assert_eq!((x >= lo) & (x <= hi), real_ok, "x {x} in [{min}, {max}]");
-                }
-            }
-        }
-    }
-
-    /// The two-stage finiteness test of fmi2GetReal (the lanes' sum, then the exact fold)
-    /// says "all finite" exactly when every value is: a non-finite value at any position of
-    /// lists of every length up to 19, among finite values whose sum overflows or not.
-    #[test]
-    fn finiteness_test_is_exact() {
-        let check = |x: &[f64]| sum_is_finite(x) || all_finite(x);
-        for n in 0..20 {
-            for fill in [0.5, -3.0, f64::MAX, -f64::MAX, 1e-310] {
-                let mut x: Vec<f64> = (0..n).map(|j| if j % 3 == 1 { -fill } else { fill }).collect();
-                assert!(check(&x), "n {n} fill {fill}");
-                if fill.abs() == f64::MAX && n >= 2 {
-                    x.iter_mut().for_each(|v| *v = fill);
-                    assert!(!sum_is_finite(&x) && check(&x), "n {n}: overflowing sum of finite values");
-                }
-                for at in 0..n {
-                    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-                        let mut y = x.clone();
-                        y[at] = bad;
-                        assert!(!sum_is_finite(&y) && !all_finite(&y), "n {n} fill {fill}: {bad} at {at}");
-                    }
                 }
             }
         }

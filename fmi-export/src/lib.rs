@@ -10,6 +10,7 @@ pub mod abi;
 pub mod bytes;
 pub mod description;
 pub mod instance;
+mod finite;
 mod kept;
 pub mod logging;
 pub mod model;
