@@ -1153,5 +1153,17 @@ mod tests {
             }
         }
         assert_eq!(i.plain_reals.vrs(), list.as_slice());
+        // A non-finite value the model hands out through a run of the kept list, in a run of
+        // one and in a run of NU - 1: named as well.
+        i.set_real(&[K], &[1.0]).unwrap();
+        for (at, bad) in [(NU - 1, f64::NAN), (2, f64::INFINITY), (NU - 2, f64::NEG_INFINITY)] {
+            i.model.u = [0.0; NU];
+            i.get_real(&list, &mut out).unwrap();
+            i.model.u[at] = bad;
+            assert!(i.get_real(&list, &mut out).is_err(), "{bad} in u[{at}] passed");
+            let (_, _, msg) = log.lock().unwrap().pop().unwrap();
+            assert_eq!(msg, format!("fmi2GetReal: value reference {} is not finite ({bad})", at + 1));
+        }
+        assert_eq!(i.plain_reals.vrs(), list.as_slice());
     }
 }
