@@ -582,7 +582,8 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2DoStep; Ok(status) is fmi2OK, fmi2Warning or fmi2Discard.
     pub fn do_step(&mut self, t: f64, h: f64) -> Res<fmi2Status> {
         let call = Call::DoStep;
-        if !(h.is_finite() && h > 0.0) {
+        // h finite and > 0, as two comparisons (NaN fails both, +inf the second).
+        if !(h > 0.0 && h <= f64::MAX) {
             return self.err(call, format!("communicationStepSize {h} must be finite and > 0"));
         }
         if !t.is_finite() || (t - self.time).abs() > tol(self.time) {

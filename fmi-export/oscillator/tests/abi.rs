@@ -333,6 +333,12 @@ fn do_step_argument_checks() {
         (0.0, 0.0, "communicationStepSize 0 must be finite and > 0"),
         (0.0, -0.1, "must be finite and > 0"),
         (0.0, f64::NAN, "must be finite and > 0"),
+        (0.0, f64::INFINITY, "communicationStepSize inf must be finite and > 0"),
+        (0.0, f64::NEG_INFINITY, "must be finite and > 0"),
+        (0.0, -0.0, "must be finite and > 0"),
+        (0.0, -f64::MIN_POSITIVE, "must be finite and > 0"),
+        (f64::NAN, 0.1, "currentCommunicationPoint NaN does not match"),
+        (f64::INFINITY, 0.1, "currentCommunicationPoint inf does not match"),
         (0.5, 0.1, "currentCommunicationPoint 0.5 does not match the instance time 0"),
         (0.0, 10.5, "goes past the stop time 10"),
     ] {
