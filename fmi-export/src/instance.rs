@@ -935,7 +935,7 @@ mod tests {
         // every time: the largest values pass, a non-finite one anywhere changes nothing.
         let free = vec![NU as u32; NU];
         for _ in 0..2 {
-            i.set_real(&free, &vec![0.5; NU]).unwrap();
+            i.set_real(&free, &[0.5; NU]).unwrap();
         }
         assert!(i.real_inputs.unbounded && i.real_inputs.list.vrs() == free);
         for (at, big) in [(0, f64::MAX), (NU - 1, -f64::MAX)] {
