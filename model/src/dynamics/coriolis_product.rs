@@ -111,6 +111,16 @@ impl V2 {
     }
 }
 
+/// `M v` as nalgebra's `M * v` (columns 0, 1, 2 summed in order, bit for bit), rows 0 and 1
+/// as one [`Pair`]: nalgebra's generic product took ~50 instructions here.
+#[inline(always)]
+fn mat_vec(m: &Mat3, v: &Vec3) -> Vec3 {
+    let col01 = |j: usize| Pair::new(m[(0, j)], m[(1, j)]);
+    let r01 = col01(0) * v.x + col01(1) * v.y + col01(2) * v.z;
+    let r2 = m[(2, 0)] * v.x + m[(2, 1)] * v.y + m[(2, 2)] * v.z;
+    Vec3::new(r01.lo(), r01.hi(), r2)
+}
+
 /// [`with_bias`]: the chain of (x, a) in lane 0, the chain of (dq, 0) in lane 1.
 #[inline(always)]
 fn pass_pair(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
@@ -142,7 +152,7 @@ fn pass_pair(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (V
         let rc = p.com[i] - p.origin[i];
         let wxrc = w.cross(&rc);
         let ii = &p.inertia[i];
-        let iw = ii * w;
+        let iw = mat_vec(ii, &w);
         let m = model.links[i].mass;
         let fi = ao.add(&al.cross_v(&rc)).add(&wr.cross_v(&wxrc)).scale(m);
         // c = w x wr: zero in lane 1 (w x w, exactly).
@@ -313,6 +323,17 @@ mod tests {
             let (want, want_b) = pass::<true>(&model, &p, &dq, &x, &a, 1.0);
             assert_eq!(t.map(f64::to_bits), want.map(f64::to_bits));
             assert_eq!(tb.map(f64::to_bits), want_b.map(f64::to_bits));
+        }
+    }
+
+    /// mat_vec is nalgebra's `M * v` bit for bit.
+    #[test]
+    fn mat_vec_is_nalgebra_bit_for_bit() {
+        let mut rng = Rng(0x1234_5678_9ABC_DEF1);
+        for _ in 0..20_000 {
+            let m = Mat3::from_fn(|_, _| 10.0 * rng.next());
+            let v = Vec3::new(rng.next(), 3.0 * rng.next(), -7.0 * rng.next());
+            assert_eq!(mat_vec(&m, &v).map(f64::to_bits), (m * v).map(f64::to_bits));
         }
     }
 
