@@ -94,10 +94,12 @@ impl V2 {
             z: o.y * v.x - o.x * v.y,
         }
     }
-    /// `M self` lane by lane (nalgebra's order: columns 0, 1, 2).
+    /// `M self` lane by lane (nalgebra's order: columns 0, 1, 2) for a symmetric M, read from
+    /// its upper triangle (six broadcasts, not nine).
     #[inline(always)]
     fn mat_mul(m: &Mat3, v: &V2) -> V2 {
-        let row = |i: usize| v.x * m[(i, 0)] + v.y * m[(i, 1)] + v.z * m[(i, 2)];
+        let m = |i: usize, j: usize| if i <= j { m[(i, j)] } else { m[(j, i)] };
+        let row = |i: usize| v.x * m(i, 0) + v.y * m(i, 1) + v.z * m(i, 2);
         V2 {
             x: row(0),
             y: row(1),

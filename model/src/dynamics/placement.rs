@@ -45,9 +45,11 @@ pub fn twist_sin_cos(alpha: f64) -> (f64, f64) {
 pub fn rotate_symmetric(r: &Mat3, s: &Mat3) -> Mat3 {
     // Rows 0, 1 of column k of R, and its row 2.
     let rc: [Pair; 3] = core::array::from_fn(|k| Pair::new(r[(0, k)], r[(1, k)]));
+    // S's upper triangle only (S symmetric: the same numbers; six loads and broadcasts, not nine).
+    let s = |i: usize, j: usize| if i <= j { s[(i, j)] } else { s[(j, i)] };
     // a = r s: rows 0, 1 of column j paired, row 2 alone.
-    let a01: [Pair; 3] = core::array::from_fn(|j| rc[0] * s[(0, j)] + rc[1] * s[(1, j)] + rc[2] * s[(2, j)]);
-    let a2: [f64; 3] = core::array::from_fn(|j| r[(2, 0)] * s[(0, j)] + r[(2, 1)] * s[(1, j)] + r[(2, 2)] * s[(2, j)]);
+    let a01: [Pair; 3] = core::array::from_fn(|j| rc[0] * s(0, j) + rc[1] * s(1, j) + rc[2] * s(2, j));
+    let a2: [f64; 3] = core::array::from_fn(|j| r[(2, 0)] * s(0, j) + r[(2, 1)] * s(1, j) + r[(2, 2)] * s(2, j));
     // e = a r^T: (e_0j, e_1j) paired for each column j, e_22 alone.
     let e01 = |j: usize| a01[0] * r[(j, 0)] + a01[1] * r[(j, 1)] + a01[2] * r[(j, 2)];
     let (c0, c1, c2) = (e01(0), e01(1), e01(2));
