@@ -95,14 +95,16 @@ pub struct Controller {
     leso: LesoState,
 }
 
-/// All entries finite (a plain loop: the iterator adapters are not inlined in every caller).
+/// All entries finite: `x - x` is +0 exactly for a finite x and NaN for an infinite or NaN
+/// one, so the sum of the seven is 0 if and only if every entry is finite (a plain loop: the
+/// iterator adapters are not inlined in every caller).
 #[inline(always)]
 fn all_finite(v: &Vec7) -> bool {
-    let mut ok = true;
+    let mut acc = 0.0;
     for i in 0..N {
-        ok &= v[i].is_finite();
+        acc += v[i] - v[i];
     }
-    ok
+    acc == 0.0
 }
 
 /// `(D a, D b)` in one pass over D, each summed as nalgebra's `D * v` (column by column): the
@@ -404,5 +406,27 @@ impl Controller {
         self.leso.x2 = take2(1);
         self.leso.x3 = take2(2);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// all_finite is "every entry is_finite" for every mix of special values in any position.
+    #[test]
+    fn all_finite_is_every_entry_finite() {
+        let specials = [0.0, -0.0, 1.0, -3.5e300, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        for (k, &a) in specials.iter().enumerate() {
+            for &b in &specials[k..] {
+                for pos in 0..N {
+                    let mut v = Vec7::from_fn(|i, _| 0.25 * i as f64 - 1.0);
+                    v[pos] = a;
+                    v[(pos + 3) % N] = b;
+                    assert_eq!(all_finite(&v), v.iter().all(|x| x.is_finite()), "{v}");
+                }
+            }
+        }
+        assert!(all_finite(&Vec7::repeat(f64::MAX)));
     }
 }
