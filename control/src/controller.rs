@@ -90,7 +90,8 @@ pub struct Controller {
     obs: ObserverState,
     /// Step size h (s) and observer filter gain `1 - exp(-h/gamma)` of the last step (h = NaN
     /// before the first): a function of the constant gains and h only, kept across steps.
-    obs_gain: (f64, Vec7),
+    /// With it the effective boundary layer of the observer over h (`observer::effective_layer`).
+    obs_gain: (f64, Vec7, Vec7),
     eta: FuzzyWeights,
     leso: LesoState,
 }
@@ -153,7 +154,7 @@ impl Controller {
             reaching,
             arms,
             obs: ObserverState::default(),
-            obs_gain: (f64::NAN, Vec7::zeros()),
+            obs_gain: (f64::NAN, Vec7::zeros(), Vec7::zeros()),
             eta: [[0.0; NSETS]; N],
             leso: LesoState::default(),
         };
@@ -329,12 +330,12 @@ impl Controller {
         match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
                 if self.obs_gain.0 != h {
-                    self.obs_gain = (h, observer::filter_gain(&p.gamma, h));
+                    self.obs_gain = (h, observer::filter_gain(&p.gamma, h), observer::effective_layer(&p.eps, &p.eps_layer, h));
                 }
-                observer::step_with_gain(
+                observer::step_with_layer(
                     &mut self.obs,
                     &p.eps,
-                    &p.eps_layer,
+                    &self.obs_gain.2,
                     &self.obs_gain.1,
                     &ev.sl.s,
                     &ev.a_nom,

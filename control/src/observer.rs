@@ -96,10 +96,31 @@ pub fn step_with_gain(
     ddq_r: &Vec7,
     h: f64,
 ) {
-    // Keep the sampled loop inside its stability region whatever h is: layer >= eps h
-    // (h eps / layer <= 1); a zero layer stays the pure sign of Eq. 34.
-    let layer = Vec7::from_fn(|i, _| if layer[i] > 0.0 { layer[i].max(eps[i] * h) } else { 0.0 });
-    let u = injection(eps, &layer, &sigma(s, st));
+    step_with_layer(st, eps, &effective_layer(eps, layer, h), alpha, s, a_nom, ddq_r, h);
+}
+
+/// The boundary layer used over a step of `h` seconds: `layer >= eps h` keeps the sampled loop
+/// inside its stability region whatever h is (h eps / layer <= 1); a zero layer stays the pure
+/// sign of Eq. 34. A function of the gains and h only.
+#[inline]
+pub fn effective_layer(eps: &Vec7, layer: &Vec7, h: f64) -> Vec7 {
+    Vec7::from_fn(|i, _| if layer[i] > 0.0 { layer[i].max(eps[i] * h) } else { 0.0 })
+}
+
+/// [`step_with_gain`] with `layer = effective_layer(eps, layer, h)` computed by the caller
+/// (once per step size, with alpha).
+#[inline]
+pub fn step_with_layer(
+    st: &mut ObserverState,
+    eps: &Vec7,
+    layer: &Vec7,
+    alpha: &Vec7,
+    s: &Vec7,
+    a_nom: &Vec7,
+    ddq_r: &Vec7,
+    h: f64,
+) {
+    let u = injection(eps, layer, &sigma(s, st));
     st.z += (u - (a_nom - ddq_r)) * h; // Eq. 33
     for i in 0..N {
         st.u_eq[i] += alpha[i] * (u[i] - st.u_eq[i]); // Eq. 35
