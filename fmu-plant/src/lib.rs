@@ -425,7 +425,7 @@ impl FmuModel for Plant {
         let (mut warned, mut done, mut t_done) = (false, 0usize, 0.0);
         let in_stop = self.in_stop;
         let (model, cfg, now) = (&self.model, &self.cfg, &mut self.in_stop);
-        let r = plant::advance_prepared(model, cfg, &self.prep, &mut s, &self.inputs, step, start_friction, |t, s| {
+        let r = plant::advance_prepared(model, cfg, &mut self.prep, &mut s, &self.inputs, step, start_friction, |t, s| {
             warned |= note_stops(model, cfg, now, ctx, &s.q, time + t);
             (done, t_done) = (done + 1, t);
         });

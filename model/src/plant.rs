@@ -319,10 +319,21 @@ pub struct AdvanceStats {
 /// the links' rigid spatial inertias for the forward dynamics ([`aba::RigidLinks`]). It is a
 /// function of `model.links` and of `cfg`'s h_max, h_contact, stop stiffness and damping only:
 /// build it again after changing any of them (the plant FMU does when a parameter is set).
-#[derive(Debug, Clone, PartialEq)]
+/// It also lends the steps the storage of the q-only half of the forward dynamics
+/// (`kept`, written at a stage before it is read, so no value passes from one call to the
+/// next): kept here, it is not built (2 kB zero-filled) for every step.
+#[derive(Debug, Clone)]
 pub struct Prepared {
     cfg: Result<(), ModelError>,
     rigid: aba::RigidLinks,
+    kept: aba::Articulated,
+}
+
+impl PartialEq for Prepared {
+    /// Equal what they were built from (`kept` is scratch storage).
+    fn eq(&self, o: &Prepared) -> bool {
+        self.cfg == o.cfg && self.rigid == o.rigid
+    }
 }
 
 impl Prepared {
@@ -330,6 +341,7 @@ impl Prepared {
         Prepared {
             cfg: cfg.validate(),
             rigid: aba::RigidLinks::new(model),
+            kept: aba::Articulated::default(),
         }
     }
 }
@@ -351,7 +363,7 @@ pub fn advance_observed(
     h: f64,
     observe: impl FnMut(f64, &PlantState),
 ) -> Result<AdvanceStats, ModelError> {
-    advance_prepared(model, cfg, &Prepared::new(model, cfg), state, inputs, h, None, observe)
+    advance_prepared(model, cfg, &mut Prepared::new(model, cfg), state, inputs, h, None, observe)
 }
 
 /// [`advance_observed`] with `prep` = `Prepared::new(model, cfg)` kept by the caller (the same
@@ -365,7 +377,7 @@ pub fn advance_observed(
 pub fn advance_prepared(
     model: &Model,
     cfg: &PlantConfig,
-    prep: &Prepared,
+    prep: &mut Prepared,
     state: &mut PlantState,
     inputs: &PlantInputs,
     h: f64,
@@ -386,10 +398,11 @@ pub fn advance_prepared(
     if !inputs_finite {
         return Err(ModelError::NonFinite { what: "plant inputs" });
     }
+    let (rigid, kept) = (&prep.rigid, &mut prep.kept);
     let held = Held {
         model,
         cfg,
-        prep,
+        rigid,
         inputs,
         applied: inputs.tau + inputs.tau_ext,
         cylinders: inputs.cylinder_force.iter().any(|&f| f != 0.0),
@@ -408,7 +421,7 @@ pub fn advance_prepared(
         // Friction at this slot's start state if known (only at the step's start).
         let start = if j == 0 { start_friction } else { None };
         if k > 1 {
-            if let Some(next) = free_step(&held, &s, dt, start, &mut st.stages) {
+            if let Some(next) = free_step(&held, kept, &s, dt, start, &mut st.stages) {
                 s = next;
                 st.steps += 1;
                 observe((j + 1) as f64 * dt, &s);
@@ -418,10 +431,9 @@ pub fn advance_prepared(
         }
         for i in 0..k {
             let mut first = if i == 0 { start } else { None };
-            let mut kept = aba::Articulated::default();
             let (q, dq) = rkn4_step(&s.q, &s.dq, ds, |at, q, dq| {
                 st.stages += 1;
-                held.acceleration(at, &mut kept, q, dq, true, first.take())
+                held.acceleration(at, kept, q, dq, true, first.take())
             })?;
             s = PlantState { q, dq };
             if !s.is_finite() {
@@ -441,7 +453,7 @@ pub fn advance_prepared(
 struct Held<'a> {
     model: &'a Model,
     cfg: &'a PlantConfig,
-    prep: &'a Prepared,
+    rigid: &'a aba::RigidLinks,
     inputs: &'a PlantInputs,
     applied: Vec7,
     cylinders: bool,
@@ -477,7 +489,7 @@ impl Held<'_> {
             None => friction_torque(model, cfg, dq),
         };
         let total = self.applied + cylinder - friction + stop;
-        let rigid = &self.prep.rigid;
+        let rigid = self.rigid;
         if at != Position::Again {
             kept.compute(model, rigid, q)?;
         }
@@ -495,17 +507,16 @@ fn beyond_any_stop(model: &Model, q: &Vec7) -> bool {
 /// everything stays finite; `None` (at the first stage beyond a stop, before its forward
 /// dynamics) otherwise.
 #[inline]
-fn free_step(held: &Held, s: &PlantState, dt: f64, start_friction: Option<&Vec7>, stages: &mut usize) -> Option<PlantState> {
+fn free_step(held: &Held, kept: &mut aba::Articulated, s: &PlantState, dt: f64, start_friction: Option<&Vec7>, stages: &mut usize) -> Option<PlantState> {
     let model = held.model;
     let mut first = start_friction;
-    let mut kept = aba::Articulated::default();
     let (q, dq) = rkn4_step(&s.q, &s.dq, dt, |at, q, dq| {
         // (Stage 3 is at stage 2's position, already checked.)
         if at != Position::Again && beyond_any_stop(model, q) {
             return Err(());
         }
         *stages += 1;
-        held.acceleration(at, &mut kept, q, dq, false, first.take()).map_err(|_| ())
+        held.acceleration(at, kept, q, dq, false, first.take()).map_err(|_| ())
     })
     .ok()?;
     let next = PlantState { q, dq };
@@ -541,7 +552,7 @@ mod tests {
                 let held = Held {
                     model: &model,
                     cfg: &cfg,
-                    prep: &prep,
+                    rigid: &prep.rigid,
                     inputs: &inputs,
                     applied: inputs.tau + inputs.tau_ext,
                     cylinders: inputs.cylinder_force.iter().any(|&f| f != 0.0),
@@ -580,7 +591,7 @@ mod tests {
     fn start_friction_gives_the_same_step() {
         let model = Model::paper();
         let cfg = PlantConfig::default();
-        let prep = Prepared::new(&model, &cfg);
+        let mut prep = Prepared::new(&model, &cfg);
         let lim = model.limits;
         let mut r = rand::rngs::SmallRng::seed_from_u64(0xf51c);
         let mut contact_seen = false;
@@ -599,14 +610,14 @@ mod tests {
             let h = [1e-3, 5e-3, 2.5e-3][k % 3];
             let s0 = PlantState { q, dq };
             let (mut want, mut got, mut wrong) = (s0, s0, s0);
-            let st = advance_prepared(&model, &cfg, &prep, &mut want, &inputs, h, None, |_, _| {}).unwrap();
+            let st = advance_prepared(&model, &cfg, &mut prep, &mut want, &inputs, h, None, |_, _| {}).unwrap();
             contact_seen |= st.contact_slots > 0;
             let f = friction_torque(&model, &cfg, &dq);
-            advance_prepared(&model, &cfg, &prep, &mut got, &inputs, h, Some(&f), |_, _| {}).unwrap();
+            advance_prepared(&model, &cfg, &mut prep, &mut got, &inputs, h, Some(&f), |_, _| {}).unwrap();
             assert_eq!(got.q.map(f64::to_bits), want.q.map(f64::to_bits), "state {k}");
             assert_eq!(got.dq.map(f64::to_bits), want.dq.map(f64::to_bits), "state {k}");
             let off = f + Vec7::repeat(1.0);
-            advance_prepared(&model, &cfg, &prep, &mut wrong, &inputs, h, Some(&off), |_, _| {}).unwrap();
+            advance_prepared(&model, &cfg, &mut prep, &mut wrong, &inputs, h, Some(&off), |_, _| {}).unwrap();
             assert_ne!(wrong.dq, want.dq, "state {k}: the given friction is not used");
         }
         assert!(contact_seen, "no slot was redone for a stop");
@@ -619,12 +630,12 @@ mod tests {
             h_contact: f64::NAN,
             ..PlantConfig::default()
         };
-        let prep = Prepared::new(&m, &bad);
+        let mut prep = Prepared::new(&m, &bad);
         let mut s = PlantState::at_rest(crate::params::paper_waypoints()[0]);
-        let e = advance_prepared(&m, &bad, &prep, &mut s, &PlantInputs::default(), 1e-3, None, |_, _| {});
+        let e = advance_prepared(&m, &bad, &mut prep, &mut s, &PlantInputs::default(), 1e-3, None, |_, _| {});
         assert_eq!(e.unwrap_err(), bad.validate().unwrap_err());
         // The step size is checked first, as by `advance`.
-        let e = advance_prepared(&m, &bad, &prep, &mut s, &PlantInputs::default(), -1.0, None, |_, _| {});
+        let e = advance_prepared(&m, &bad, &mut prep, &mut s, &PlantInputs::default(), -1.0, None, |_, _| {});
         assert_eq!(e, advance_observed(&m, &bad, &mut s, &PlantInputs::default(), -1.0, |_, _| {}));
         let stiff = PlantConfig {
             stop_damping: Vec7::from_fn(|i, _| if i == 3 { -1.0 } else { 0.0 }),
