@@ -29,15 +29,18 @@
 //! there (the plant checks it).
 
 use super::pair::Pair;
-use super::spatial::{BiasTerms, LinkTransform, PairInertia, PairProjected, RigidPairs, Spatial};
+use super::spatial::{BiasTerms, LinkTransform, PairInertia, PairProjected, RigidPairs, Spatial, Twist};
 use crate::{Model, ModelError, Vec7, N};
 
 /// What the algorithm needs of the links' inertial data, constant for a model: computed once
 /// by [`RigidLinks::new`] for [`forward_dynamics_rigid`] (rigid inertias, bias-force
-/// coefficients, the tool link's projection). A function of `model.links` only; build it
-/// again after changing them (payload, mass scale).
+/// coefficients, the tool link's projection, and the D-H twists classified). A function of
+/// `model.links` and the twists of `model.dh` only; build it again after changing them
+/// (payload, mass scale).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidLinks {
+    /// `Twist::new(model.dh[i].alpha_prev)`.
+    twists: [Twist; N],
     /// Rigid spatial inertias in the links' own frames ([`RigidPairs`]).
     terms: [RigidPairs; N],
     /// For the bias forces of pass 1 ([`BiasTerms`]).
@@ -64,6 +67,7 @@ impl RigidLinks {
         let last_d = last_u.z.lo();
         let last_inv_d = 1.0 / last_d;
         RigidLinks {
+            twists: core::array::from_fn(|i| Twist::new(model.dh[i].alpha_prev)),
             terms,
             bias,
             last_u,
@@ -104,6 +108,10 @@ pub struct Articulated {
     /// `I^a_i` for links 1..N-2 (index 0 unused: the base passes nothing on; the tool link's
     /// is [`RigidLinks`]'s).
     proj: [PairProjected; N],
+    /// Pass 3's start, which depends on q only: `a'_0 = X_0 a_0` with `a_0` the base's
+    /// gravity acceleration (rad/s^2, m/s^2), and `U_0 . a'_0`.
+    a0: Spatial,
+    u0_a0: f64,
 }
 
 impl Default for Articulated {
@@ -113,6 +121,8 @@ impl Default for Articulated {
             big_u: [Spatial::ZERO; N],
             inv_d: [0.0; N],
             proj: [PairProjected::default(); N],
+            a0: Spatial::ZERO,
+            u0_a0: 0.0,
         }
     }
 }
@@ -132,7 +142,7 @@ impl Articulated {
         const L: usize = N - 1;
         let (sq, cq) = super::trig::sin_cos(&q.data.0[0]);
         for i in 0..N {
-            self.xs[i] = LinkTransform::new(&model.dh[i], sq[i], cq[i]);
+            self.xs[i] = LinkTransform::with_twist(&model.dh[i], rigid.twists[i], sq[i], cq[i]);
         }
         // Articulated inertias, tool to base; `ia` holds what the children of link i have
         // passed to it. The tool link's are its rigid ones (precomputed).
@@ -157,6 +167,11 @@ impl Articulated {
         let d = self.big_u[0].z.lo();
         positive &= d > 0.0;
         self.inv_d[0] = 1.0 / d;
+        self.a0 = self.x(model, 0).motion_to_child(&Spatial {
+            z: Pair::new(0.0, model.gravity),
+            ..Spatial::ZERO
+        });
+        self.u0_a0 = self.big_u[0].dot(&self.a0);
         if !positive {
             return Err(ModelError::NotPositiveDefinite);
         }
@@ -206,19 +221,19 @@ pub fn forward_dynamics_articulated(model: &Model, rigid: &RigidLinks, art: &Art
         pa = art.x(model, i).force_to_parent(&f);
     }
     u[0] = tau[0] - pa.z.lo();
-    // Pass 3: accelerations, base to tool.
-    let mut a = art.x(model, 0).motion_to_child(&Spatial {
-        z: Pair::new(0.0, model.gravity),
-        ..Spatial::ZERO
-    });
+    // Pass 3: accelerations, base to tool (link 0's a'_0 and U_0 . a'_0 from pass 2a).
+    let mut a = art.a0;
     let mut ddq = Vec7::zeros();
     for i in 0..N {
-        if i > 0 {
+        let ua = if i > 0 {
             a = art.x(model, i).motion_to_child(&a);
             a.x += c[i][0];
             a.y += c[i][1];
-        }
-        let qdd = (u[i] - big_u[i].dot(&a)) * inv_d[i];
+            big_u[i].dot(&a)
+        } else {
+            art.u0_a0
+        };
+        let qdd = (u[i] - ua) * inv_d[i];
         a.z = a.z.add_lo(qdd);
         ddq[i] = qdd;
     }
