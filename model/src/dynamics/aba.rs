@@ -90,7 +90,7 @@ pub fn forward_dynamics(model: &Model, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Resul
 pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Result<Vec7, ModelError> {
     let mut art = Articulated::default();
     art.compute(model, rigid, q)?;
-    Ok(forward_dynamics_articulated(model, rigid, &art, dq, tau))
+    Ok(forward_dynamics_articulated(model, rigid, &mut art, dq, tau))
 }
 
 /// The half of the algorithm that depends on the joint angles only (pass 2a): the link
@@ -112,6 +112,11 @@ pub struct Articulated {
     /// gravity acceleration (rad/s^2, m/s^2), and `U_0 . a'_0`.
     a0: Spatial,
     u0_a0: f64,
+    /// Storage of the rate passes (pass 1's `c_i` and `p_i`, links 1..N-1, written before
+    /// they are read), lent to every [`forward_dynamics_articulated`] at this q, so that it
+    /// is not zero-filled per call.
+    c: [[Pair; 2]; N],
+    p: [Spatial; N],
 }
 
 impl Default for Articulated {
@@ -123,6 +128,8 @@ impl Default for Articulated {
             proj: [PairProjected::default(); N],
             a0: Spatial::ZERO,
             u0_a0: 0.0,
+            c: [[Pair::ZERO; 2]; N],
+            p: [Spatial::ZERO; N],
         }
     }
 }
@@ -182,8 +189,8 @@ impl Articulated {
 /// ddq (rad/s^2) at the joint angles `art` was computed for, rates dq (rad/s) and torques tau
 /// (N m): passes 1, 2b and 3 ([`forward_dynamics_rigid`] is pass 2a and this).
 #[inline]
-pub fn forward_dynamics_articulated(model: &Model, rigid: &RigidLinks, art: &Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
-    let (big_u, inv_d) = (&art.big_u, &art.inv_d);
+pub fn forward_dynamics_articulated(_model: &Model, rigid: &RigidLinks, art: &mut Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
+    let Articulated { xs, big_u, inv_d, proj, a0, u0_a0, c, p } = art;
     // Pass 1: link velocities, velocity-product accelerations c_i (x and y pairs; the z
     // components are zero) and bias forces p_i, to which the projected inertia's I^a_i c_i is
     // added (for pass 2b; its angular z component is zero, as I^a_i's angular z row, so u_i
@@ -193,10 +200,8 @@ pub fn forward_dynamics_articulated(model: &Model, rigid: &RigidLinks, art: &Art
         z: Pair::new(dq[0], 0.0),
         ..Spatial::ZERO
     };
-    let mut c = [[Pair::ZERO; 2]; N];
-    let mut p = [Spatial::ZERO; N];
     for i in 1..N {
-        v = art.x(model, i).motion_to_child(&v);
+        v = xs[i].motion_to_child(&v);
         let r = dq[i];
         // v x (e_z dq); the joint's own rate does not contribute.
         c[i] = [v.y * r, v.x * -r];
@@ -207,7 +212,7 @@ pub fn forward_dynamics_articulated(model: &Model, rigid: &RigidLinks, art: &Art
             z: Pair::ZERO,
         };
         // (The tool link's projection is the precomputed one.)
-        let proj = if i == N - 1 { &rigid.last_proj } else { &art.proj[i] };
+        let proj = if i == N - 1 { &rigid.last_proj } else { &proj[i] };
         p[i] = rigid.bias[i].bias(&v) + proj.mul_xy(&ci);
     }
     // Pass 2b: bias forces, tool to base.
@@ -218,20 +223,20 @@ pub fn forward_dynamics_articulated(model: &Model, rigid: &RigidLinks, art: &Art
         let ui = tau[i] - pa.z.lo();
         u[i] = ui;
         let f = pa + big_u[i] * (ui * inv_d[i]);
-        pa = art.x(model, i).force_to_parent(&f);
+        pa = xs[i].force_to_parent(&f);
     }
     u[0] = tau[0] - pa.z.lo();
     // Pass 3: accelerations, base to tool (link 0's a'_0 and U_0 . a'_0 from pass 2a).
-    let mut a = art.a0;
+    let mut a = *a0;
     let mut ddq = Vec7::zeros();
     for i in 0..N {
         let ua = if i > 0 {
-            a = art.x(model, i).motion_to_child(&a);
+            a = xs[i].motion_to_child(&a);
             a.x += c[i][0];
             a.y += c[i][1];
             big_u[i].dot(&a)
         } else {
-            art.u0_a0
+            *u0_a0
         };
         let qdd = (u[i] - ua) * inv_d[i];
         a.z = a.z.add_lo(qdd);
@@ -311,7 +316,7 @@ mod tests {
                 let dq = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
                 let tau = Vec7::from_fn(|i, _| r.gen_range(-lim.tau_max[i]..lim.tau_max[i]));
                 let want = forward_dynamics_rigid(&model, &rigid, &q, &dq, &tau).unwrap();
-                let got = forward_dynamics_articulated(&model, &rigid, &art, &dq, &tau);
+                let got = forward_dynamics_articulated(&model, &rigid, &mut art, &dq, &tau);
                 assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
             }
         }
