@@ -18,18 +18,19 @@ pub fn joint_friction(a: &[f64; 3], b: &[f64; 3], dq: f64) -> f64 {
 /// `D ddq + H dq + G + Ff = tau`. The same values as [`joint_friction`] per joint.
 #[inline]
 pub fn friction_torque(p: &FrictionParams, dq: &Vec7) -> Vec7 {
-    // The 21 tanh in one loop (vectorised), then Eq. 47 per joint.
-    let mut t = [0.0; 3 * N];
-    for i in 0..N {
-        for k in 0..3 {
-            t[3 * i + k] = p.b[i][k] * dq[i];
+    // The 21 tanh in one loop (vectorised), then Eq. 47 per joint. Term by term (t[k][i] is
+    // the k-th tanh of joint i), so that the joints are lanes in both loops.
+    let mut t = [[0.0; N]; 3];
+    for k in 0..3 {
+        for i in 0..N {
+            t[k][i] = p.b[i][k] * dq[i];
         }
     }
-    for t in t.iter_mut() {
+    for t in t.as_flattened_mut() {
         *t = tanh(*t);
     }
     let a = &p.a;
-    Vec7::from_fn(|i, _| a[i][0] * (t[3 * i] - t[3 * i + 1]) + a[i][1] * t[3 * i + 2] + a[i][2] * dq[i])
+    Vec7::from_fn(|i, _| a[i][0] * (t[0][i] - t[1][i]) + a[i][1] * t[2][i] + a[i][2] * dq[i])
 }
 
 /// Friction power dq . Ff (W); non-negative for the paper's coefficients.
