@@ -41,6 +41,25 @@ fn expm1_reduced(r: f64) -> f64 {
     r + r * r * p
 }
 
+/// expm1(r) for |r| <= ln2 / 2 as [`tanh`] takes it: `r + r^2 P(r)` with P of degree 9, the
+/// Chebyshev interpolant of `(expm1(r) - r) / r^2` on that interval (mpmath `chebyfit`,
+/// 50 digits; |error in P| <= 1.05e-16, so <= 0.35e-16 relative in expm1), two terms shorter
+/// than [`expm1_reduced`]'s Taylor series.
+#[inline(always)]
+fn expm1_short(r: f64) -> f64 {
+    let mut p = 2.5100375832561234e-08;
+    p = p * r + 2.7620075879983367e-07;
+    p = p * r + 2.7557268480310024e-06;
+    p = p * r + 2.4801521322368692e-05;
+    p = p * r + 0.00019841269863040545;
+    p = p * r + 0.0013888888917196719;
+    p = p * r + 0.008333333333330065;
+    p = p * r + 0.041666666666624164;
+    p = p * r + 0.16666666666666669;
+    p = p * r + 0.5000000000000001;
+    r + r * r * p
+}
+
 /// 2^k for the k held by `kr` (from [`reduce`]), -1022 <= k <= 1023.
 #[inline(always)]
 fn two_to(kr: f64) -> f64 {
@@ -70,7 +89,8 @@ pub fn exp(x: f64) -> f64 {
 
 /// tanh(x) to 2.3 ulp (libm: 2.0 ulp; the two differ by at most 4), exactly odd, NaN for NaN:
 /// `tanh x = sign(x) t / (t + 2)` with `t = expm1(2|x|) = 2^k expm1(r) + (2^k - 1)`; `2|x|`
-/// is capped at 40, where tanh rounds to 1.
+/// is capped at 40, where tanh rounds to 1. expm1(r) by [`expm1_short`] (against 40-digit
+/// mpmath on 6e4 points in [1e-8, 20]: worst 2.29 ulp, as with the Taylor kernel of `exp`).
 #[inline(always)]
 pub fn tanh(x: f64) -> f64 {
     let u = 2.0 * x.abs();
@@ -78,7 +98,7 @@ pub fn tanh(x: f64) -> f64 {
     let u = if u > 40.0 { 40.0 } else { u };
     let (kr, r) = reduce(u);
     let s = two_to(kr);
-    let t = s * expm1_reduced(r) + (s - 1.0);
+    let t = s * expm1_short(r) + (s - 1.0);
     (t / (t + 2.0)).copysign(x)
 }
 
