@@ -167,12 +167,15 @@ impl PlantState {
     }
 }
 
-/// Every entry finite (a plain loop without early exit, vectorised).
+/// Every entry finite (a plain loop without early exit, vectorised). `x - x == 0` is exactly
+/// `x.is_finite()` (inf - inf and NaN - NaN are NaN), a subtraction and a comparison per two
+/// values on SSE2 where `is_finite` takes four integer operations.
 #[inline(always)]
+#[allow(clippy::eq_op)]
 fn all_finite(v: &[f64]) -> bool {
     let mut ok = true;
-    for x in v {
-        ok &= x.is_finite();
+    for &x in v {
+        ok &= x - x == 0.0;
     }
     ok
 }
