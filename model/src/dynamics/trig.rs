@@ -78,12 +78,26 @@ pub fn sin_cos(x: &[f64; N]) -> ([f64; N], [f64; N]) {
     let mut c = [0.0; N];
     s.copy_from_slice(&sp[..N]);
     c.copy_from_slice(&cp[..N]);
+    // One test for all angles (branch-free), then libm for those outside the fast path.
+    let mut fast = true;
+    for &xi in x {
+        fast &= xi.abs() <= FAST_MAX;
+    }
+    if !fast {
+        libm_where_slow(x, &mut s, &mut c);
+    }
+    (s, c)
+}
+
+/// libm's sin and cos for the angles beyond the fast path (|x| > FAST_MAX or not finite).
+#[cold]
+#[inline(never)]
+fn libm_where_slow(x: &[f64; N], s: &mut [f64; N], c: &mut [f64; N]) {
     for i in 0..N {
         if !(x[i].abs() <= FAST_MAX) {
             (s[i], c[i]) = x[i].sin_cos();
         }
     }
-    (s, c)
 }
 
 #[cfg(test)]
