@@ -21,9 +21,9 @@ pub fn friction_torque(p: &FrictionParams, dq: &Vec7) -> Vec7 {
     // The 21 tanh in one loop (vectorised), then Eq. 47 per joint. Term by term (t[k][i] is
     // the k-th tanh of joint i), so that the joints are lanes in both loops.
     let mut t = [[0.0; N]; 3];
-    for k in 0..3 {
-        for i in 0..N {
-            t[k][i] = p.b[i][k] * dq[i];
+    for (k, tk) in t.iter_mut().enumerate() {
+        for (i, x) in tk.iter_mut().enumerate() {
+            *x = p.b[i][k] * dq[i];
         }
     }
     for t in t.as_flattened_mut() {
