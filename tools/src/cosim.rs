@@ -250,10 +250,12 @@ pub struct Series {
 }
 
 impl Series {
+    /// Room for `n` instants in every series, its memory already written once (see
+    /// [`touched_capacity`]).
     fn with_capacity(n: usize) -> Self {
-        let v = || Vec::with_capacity(n);
+        let v = || touched_capacity(n, [0.0; N]);
         Series {
-            t: Vec::with_capacity(n),
+            t: touched_capacity(n, 0.0),
             q: v(),
             dq: v(),
             tau_f: v(),
@@ -290,6 +292,19 @@ impl Series {
     pub fn len(&self) -> usize {
         self.t.len()
     }
+}
+
+/// An empty vector with room for `n` items whose memory has been written once, so that the
+/// operating system maps its pages here, before the timed loop, not at the first push inside
+/// it (12 series of 7 values at 13,871 instants are 9 MB: ~2,300 page faults, ~3 ms of the
+/// ~80 ms loop). A real-time master sizes and touches its buffers up front the same way.
+fn touched_capacity<T: Copy>(n: usize, fill: T) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    v.resize(n, fill);
+    // The writes must happen: the vector is observed before it is emptied.
+    std::hint::black_box(v.as_slice());
+    v.clear();
+    v
 }
 
 /// The split of the loop's wall time between the FMUs is measured on every `SPLIT_EVERY`-th
