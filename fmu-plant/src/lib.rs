@@ -421,11 +421,11 @@ impl FmuModel for Plant {
         let friction_known = self.tau_f_current && !self.stale;
         self.rebuild()?;
         let start_friction = friction_known.then_some(&self.tau_f);
-        let mut s = self.state;
         let (mut warned, mut done, mut t_done) = (false, 0usize, 0.0);
         let in_stop = self.in_stop;
         let (model, cfg, now) = (&self.model, &self.cfg, &mut self.in_stop);
-        let r = plant::advance_prepared(model, cfg, &mut self.prep, &mut s, &self.inputs, step, start_friction, |t, s| {
+        // In place: on error `advance_prepared` leaves the state unchanged.
+        let r = plant::advance_prepared(model, cfg, &mut self.prep, &mut self.state, &self.inputs, step, start_friction, |t, s| {
             warned |= note_stops(model, cfg, now, ctx, &s.q, time + t);
             (done, t_done) = (done + 1, t);
         });
@@ -440,7 +440,6 @@ impl FmuModel for Plant {
                 e,
             ));
         }
-        self.state = s;
         self.tau_f_current = false;
         Ok(if warned { StepOutcome::Warning } else { StepOutcome::Ok })
     }

@@ -162,6 +162,7 @@ impl PlantState {
     pub fn at_rest(q: Vec7) -> Self {
         PlantState { q, dq: Vec7::zeros() }
     }
+    #[inline(always)]
     fn is_finite(&self) -> bool {
         all_finite(self.q.as_slice()) & all_finite(self.dq.as_slice())
     }
@@ -261,8 +262,10 @@ fn finite_acceleration(a: Vec7) -> Result<Vec7, ModelError> {
 }
 
 /// Which joints are beyond an end stop (outside the Table 2 range), for the FMU's warning.
+#[inline]
 pub fn joints_beyond_stops(model: &Model, q: &Vec7) -> [bool; N] {
-    core::array::from_fn(|i| q[i] > model.limits.q_max[i] || q[i] < model.limits.q_min[i])
+    // `|`, not `||`: both comparisons of every joint, branch-free (packed compares).
+    core::array::from_fn(|i| (q[i] > model.limits.q_max[i]) | (q[i] < model.limits.q_min[i]))
 }
 
 /// What the plant reports at one instant (the FMU's outputs besides q, dq and the pose).
@@ -500,10 +503,16 @@ impl Held<'_> {
     }
 }
 
-/// Whether any joint is beyond its stop: exactly where `stop_torque` can be nonzero.
-#[inline]
+/// Whether any joint is beyond its stop: exactly where `stop_torque` can be nonzero. Every
+/// joint is compared (no early exit, no branch per joint: packed compares and one test).
+#[inline(always)]
 fn beyond_any_stop(model: &Model, q: &Vec7) -> bool {
-    (0..N).any(|i| q[i] > model.limits.q_max[i] || q[i] < model.limits.q_min[i])
+    let (lo, hi) = (&model.limits.q_min, &model.limits.q_max);
+    let mut any = false;
+    for i in 0..N {
+        any |= (q[i] > hi[i]) | (q[i] < lo[i]);
+    }
+    any
 }
 
 /// One RKN4 step of `dt` from `s` if no stage and not the end has a joint beyond a stop and
