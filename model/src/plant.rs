@@ -333,6 +333,54 @@ pub struct Prepared {
     cfg: Result<(), ModelError>,
     rigid: aba::RigidLinks,
     kept: aba::Articulated,
+    /// The slots of the last communication step, for the next of the same size.
+    slots: Slots,
+}
+
+/// How a communication step of `h` is cut (module docs, step-size rule): `n` slots of `dt`,
+/// a slot in which a stop acts into `k` sub-steps of `ds` (s). A function of the four keys
+/// only, so kept for the next step with the same keys (the same integers and sizes, bit for
+/// bit, without the two `ceil`s).
+#[derive(Debug, Clone, Copy)]
+struct Slots {
+    /// Bits of h, h_max, h_contact (NaN before the first step: never a valid h) and end stops on.
+    key: ([u64; 3], bool),
+    n: usize,
+    dt: f64,
+    k: usize,
+    ds: f64,
+}
+
+impl Slots {
+    const NONE: Slots = Slots {
+        key: ([u64::MAX; 3], false),
+        n: 0,
+        dt: 0.0,
+        k: 0,
+        ds: 0.0,
+    };
+
+    /// For a step of `h` (s) under `cfg`.
+    #[cold]
+    #[inline(never)]
+    fn new(cfg: &PlantConfig, h: f64) -> Slots {
+        let n = substeps(h, cfg.h_max);
+        let dt = h / n as f64;
+        // Sub-steps of a slot in which a stop acts; 1: every slot is one unchecked RKN4 step.
+        let k = if cfg.end_stops_on { substeps(dt, cfg.h_contact) } else { 1 };
+        Slots {
+            key: Slots::key(cfg, h),
+            n,
+            dt,
+            k,
+            ds: dt / k as f64,
+        }
+    }
+
+    #[inline(always)]
+    fn key(cfg: &PlantConfig, h: f64) -> ([u64; 3], bool) {
+        ([h.to_bits(), cfg.h_max.to_bits(), cfg.h_contact.to_bits()], cfg.end_stops_on)
+    }
 }
 
 impl PartialEq for Prepared {
@@ -348,6 +396,7 @@ impl Prepared {
             cfg: cfg.validate(),
             rigid: aba::RigidLinks::new(model),
             kept: aba::Articulated::default(),
+            slots: Slots::NONE,
         }
     }
 }
@@ -404,6 +453,10 @@ pub fn advance_prepared(
     if !inputs_finite {
         return Err(ModelError::NonFinite { what: "plant inputs" });
     }
+    if prep.slots.key != Slots::key(cfg, h) {
+        prep.slots = Slots::new(cfg, h);
+    }
+    let Slots { n, dt, k, ds, .. } = prep.slots;
     let (rigid, kept) = (&prep.rigid, &mut prep.kept);
     let held = Held {
         model,
@@ -413,11 +466,6 @@ pub fn advance_prepared(
         applied: inputs.tau + inputs.tau_ext,
         cylinders: inputs.cylinder_force.iter().any(|&f| f != 0.0),
     };
-    let n = substeps(h, cfg.h_max);
-    let dt = h / n as f64;
-    // Sub-steps of a slot in which a stop acts; 1: every slot is one unchecked RKN4 step.
-    let k = if cfg.end_stops_on { substeps(dt, cfg.h_contact) } else { 1 };
-    let ds = dt / k as f64;
     let mut st = AdvanceStats {
         slots: n,
         ..Default::default()
