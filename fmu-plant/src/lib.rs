@@ -232,8 +232,19 @@ impl Plant {
 /// Log a warning for each joint that is beyond a stop at `q` (time `t`, s) and was not in
 /// `in_stop`; update `in_stop`. True if a joint entered. Called after every accepted RKN4 step:
 /// the test for an entry is branch-free, the messages are out of line.
-#[inline]
+#[inline(always)]
 fn note_stops(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &Context, q: &Vec7, t: f64) -> bool {
+    // The usual case first: no joint beyond a stop (one packed test), so none entered.
+    if !(cfg.end_stops_on && plant::beyond_any_stop(model, q)) {
+        *in_stop = [false; N];
+        return false;
+    }
+    note_stops_beyond(model, cfg, in_stop, ctx, q, t)
+}
+
+/// [`note_stops`] with a joint beyond a stop.
+#[inline(never)]
+fn note_stops_beyond(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &Context, q: &Vec7, t: f64) -> bool {
     let now = if cfg.end_stops_on {
         plant::joints_beyond_stops(model, q)
     } else {
@@ -265,7 +276,8 @@ fn log_stop_entries(model: &Model, before: &[bool; N], now: &[bool; N], ctx: &Co
 }
 
 impl FmuModel for Plant {
-    /// `do_step` integrates a copy of the state and restores `in_stop` on error.
+    /// `do_step` leaves the state unchanged on error (`advance_prepared` does) and restores
+    /// `in_stop`.
     const ATOMIC_STEP: bool = true;
 
     fn info() -> ModelInfo {

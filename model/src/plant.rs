@@ -458,14 +458,7 @@ pub fn advance_prepared(
     }
     let Slots { n, dt, k, ds, .. } = prep.slots;
     let (rigid, kept) = (&prep.rigid, &mut prep.kept);
-    let held = Held {
-        model,
-        cfg,
-        rigid,
-        inputs,
-        applied: inputs.tau + inputs.tau_ext,
-        cylinders: inputs.cylinder_force.iter().any(|&f| f != 0.0),
-    };
+    let held = Held::new(model, cfg, rigid, inputs);
     let mut st = AdvanceStats {
         slots: n,
         ..Default::default()
@@ -511,9 +504,26 @@ struct Held<'a> {
     inputs: &'a PlantInputs,
     applied: Vec7,
     cylinders: bool,
+    /// `applied + 0` (the zero cylinder torques added, as in [`acceleration`]), used where
+    /// `cylinders` is false.
+    applied_no_cylinders: Vec7,
 }
 
-impl Held<'_> {
+impl<'a> Held<'a> {
+    #[inline(always)]
+    fn new(model: &'a Model, cfg: &'a PlantConfig, rigid: &'a aba::RigidLinks, inputs: &'a PlantInputs) -> Self {
+        let applied = inputs.tau + inputs.tau_ext;
+        Held {
+            model,
+            cfg,
+            rigid,
+            inputs,
+            applied,
+            cylinders: inputs.cylinder_force.iter().any(|&f| f != 0.0),
+            applied_no_cylinders: applied + Vec7::zeros(),
+        }
+    }
+
     /// [`acceleration`] at (q, dq), bit for bit: the same net torque `applied + cylinder -
     /// friction + stop` summed in the same order. `stops` false where no joint is beyond a
     /// stop (then `stop_torque` is exactly zero, and zero is added); `friction` is
@@ -532,17 +542,18 @@ impl Held<'_> {
         friction: Option<&Vec7>,
     ) -> Result<Vec7, ModelError> {
         let (model, cfg) = (self.model, self.cfg);
-        let cylinder = if self.cylinders {
-            cylinders::torques_from_forces(model, q, &self.inputs.cylinder_force)
+        // applied + cylinder, in this order.
+        let applied = if self.cylinders {
+            self.applied + cylinders::torques_from_forces(model, q, &self.inputs.cylinder_force)
         } else {
-            Vec7::zeros()
+            self.applied_no_cylinders
         };
         let stop = if stops { stop_torque(model, cfg, q, dq) } else { Vec7::zeros() };
         let friction = match friction {
             Some(f) => *f,
             None => friction_torque(model, cfg, dq),
         };
-        let total = self.applied + cylinder - friction + stop;
+        let total = applied - friction + stop;
         let rigid = self.rigid;
         if at != Position::Again {
             kept.compute(model, rigid, q)?;
@@ -554,7 +565,7 @@ impl Held<'_> {
 /// Whether any joint is beyond its stop: exactly where `stop_torque` can be nonzero. Every
 /// joint is compared (no early exit, no branch per joint: packed compares and one test).
 #[inline(always)]
-fn beyond_any_stop(model: &Model, q: &Vec7) -> bool {
+pub fn beyond_any_stop(model: &Model, q: &Vec7) -> bool {
     let (lo, hi) = (&model.limits.q_min, &model.limits.q_max);
     let mut any = false;
     for i in 0..N {
@@ -609,14 +620,7 @@ mod tests {
                     },
                     tau_ext: Vec7::from_fn(|_, _| r.gen_range(-50.0..50.0)),
                 };
-                let held = Held {
-                    model: &model,
-                    cfg: &cfg,
-                    rigid: &prep.rigid,
-                    inputs: &inputs,
-                    applied: inputs.tau + inputs.tau_ext,
-                    cylinders: inputs.cylinder_force.iter().any(|&f| f != 0.0),
-                };
+                let held = Held::new(&model, &cfg, &prep.rigid, &inputs);
                 // Half of the states a little beyond the range (stops acting).
                 let over = if k % 2 == 0 { 0.0 } else { 0.05 };
                 let q = Vec7::from_fn(|i, _| r.gen_range(lim.q_min[i] - over..lim.q_max[i] + over));
