@@ -221,6 +221,7 @@ pub fn stop_torque(model: &Model, cfg: &PlantConfig, q: &Vec7, dq: &Vec7) -> Vec
 }
 
 /// Friction torque Ff(dq) (N m) as the plant applies it (zero if friction is off).
+#[inline]
 pub fn friction_torque(model: &Model, cfg: &PlantConfig, dq: &Vec7) -> Vec7 {
     if cfg.friction_on {
         friction::friction_torque(&model.friction, dq)
@@ -581,7 +582,7 @@ pub fn beyond_any_stop(model: &Model, q: &Vec7) -> bool {
 fn free_step(held: &Held, kept: &mut aba::Articulated, s: &PlantState, dt: f64, start_friction: Option<&Vec7>, stages: &mut usize) -> Option<PlantState> {
     let model = held.model;
     let mut first = start_friction;
-    let (q, dq) = rkn4_step(&s.q, &s.dq, dt, |at, q, dq| {
+    let (q, dq) = rkn4_step(&s.q, &s.dq, dt, #[inline(always)] |at, q, dq| {
         // (Stage 3 is at stage 2's position, already checked.)
         if at != Position::Again && beyond_any_stop(model, q) {
             return Err(());
