@@ -323,17 +323,17 @@ pub struct AdvanceStats {
 
 /// What [`advance_prepared`] needs of `(model, cfg)` that does not change from one
 /// communication step to the next: the config's validation ([`PlantConfig::validate`]) and
-/// the links' rigid spatial inertias for the forward dynamics ([`aba::RigidLinks`]). It is a
-/// function of `model.links` and of `cfg`'s h_max, h_contact, stop stiffness and damping only:
-/// build it again after changing any of them (the plant FMU does when a parameter is set).
-/// It also lends the steps the storage of the q-only half of the forward dynamics
-/// (`kept`, written at a stage before it is read, so no value passes from one call to the
-/// next): kept here, it is not built (2 kB zero-filled) for every step.
+/// the links' rigid spatial inertias and the constant part of the link transforms for the
+/// forward dynamics ([`aba::Linked`]). It is a function of `model.links`, `model.dh` and of
+/// `cfg`'s h_max, h_contact, stop stiffness and damping only: build it again after changing
+/// any of them (the plant FMU does when a parameter is set). It also lends the steps the
+/// storage of the q-only half of the forward dynamics (in `linked`, written at a stage before
+/// it is read, so no value passes from one call to the next): kept here, it is not built
+/// (2 kB zero-filled) for every step.
 #[derive(Debug, Clone)]
 pub struct Prepared {
     cfg: Result<(), ModelError>,
-    rigid: aba::RigidLinks,
-    kept: aba::Articulated,
+    linked: aba::Linked,
     /// The slots of the last communication step, for the next of the same size.
     slots: Slots,
 }
@@ -387,7 +387,7 @@ impl Slots {
 impl PartialEq for Prepared {
     /// Equal what they were built from (`kept` is scratch storage).
     fn eq(&self, o: &Prepared) -> bool {
-        self.cfg == o.cfg && self.rigid == o.rigid
+        self.cfg == o.cfg && self.linked == o.linked
     }
 }
 
@@ -395,8 +395,7 @@ impl Prepared {
     pub fn new(model: &Model, cfg: &PlantConfig) -> Self {
         Prepared {
             cfg: cfg.validate(),
-            rigid: aba::RigidLinks::new(model),
-            kept: aba::Articulated::default(),
+            linked: aba::Linked::new(model),
             slots: Slots::NONE,
         }
     }
@@ -458,8 +457,8 @@ pub fn advance_prepared(
         prep.slots = Slots::new(cfg, h);
     }
     let Slots { n, dt, k, ds, .. } = prep.slots;
-    let (rigid, kept) = (&prep.rigid, &mut prep.kept);
-    let held = Held::new(model, cfg, rigid, inputs);
+    let kept = &mut prep.linked;
+    let held = Held::new(model, cfg, inputs);
     let mut st = AdvanceStats {
         slots: n,
         ..Default::default()
@@ -501,7 +500,6 @@ pub fn advance_prepared(
 struct Held<'a> {
     model: &'a Model,
     cfg: &'a PlantConfig,
-    rigid: &'a aba::RigidLinks,
     inputs: &'a PlantInputs,
     applied: Vec7,
     cylinders: bool,
@@ -512,12 +510,11 @@ struct Held<'a> {
 
 impl<'a> Held<'a> {
     #[inline(always)]
-    fn new(model: &'a Model, cfg: &'a PlantConfig, rigid: &'a aba::RigidLinks, inputs: &'a PlantInputs) -> Self {
+    fn new(model: &'a Model, cfg: &'a PlantConfig, inputs: &'a PlantInputs) -> Self {
         let applied = inputs.tau + inputs.tau_ext;
         Held {
             model,
             cfg,
-            rigid,
             inputs,
             applied,
             cylinders: inputs.cylinder_force.iter().any(|&f| f != 0.0),
@@ -536,7 +533,7 @@ impl<'a> Held<'a> {
     fn acceleration(
         &self,
         at: Position,
-        kept: &mut aba::Articulated,
+        kept: &mut aba::Linked,
         q: &Vec7,
         dq: &Vec7,
         stops: bool,
@@ -555,11 +552,10 @@ impl<'a> Held<'a> {
             None => friction_torque(model, cfg, dq),
         };
         let total = applied - friction + stop;
-        let rigid = self.rigid;
         if at != Position::Again {
-            kept.compute(model, rigid, q)?;
+            kept.compute(model, q)?;
         }
-        finite_acceleration(aba::forward_dynamics_articulated(model, rigid, kept, dq, &total))
+        finite_acceleration(kept.forward_dynamics(model, dq, &total))
     }
 }
 
@@ -579,7 +575,7 @@ pub fn beyond_any_stop(model: &Model, q: &Vec7) -> bool {
 /// everything stays finite; `None` (at the first stage beyond a stop, before its forward
 /// dynamics) otherwise.
 #[inline]
-fn free_step(held: &Held, kept: &mut aba::Articulated, s: &PlantState, dt: f64, start_friction: Option<&Vec7>, stages: &mut usize) -> Option<PlantState> {
+fn free_step(held: &Held, kept: &mut aba::Linked, s: &PlantState, dt: f64, start_friction: Option<&Vec7>, stages: &mut usize) -> Option<PlantState> {
     let model = held.model;
     let mut first = start_friction;
     let (q, dq) = rkn4_step(&s.q, &s.dq, dt, #[inline(always)] |at, q, dq| {
@@ -609,7 +605,6 @@ mod tests {
         let mut r = rand::rngs::SmallRng::seed_from_u64(0x5a6e);
         for model in [Model::paper(), Model::paper().with_uncertainty(12.0, 1.15).unwrap()] {
             let cfg = PlantConfig::for_model(&model);
-            let prep = Prepared::new(&model, &cfg);
             let lim = model.limits;
             for k in 0..600 {
                 let inputs = PlantInputs {
@@ -621,13 +616,13 @@ mod tests {
                     },
                     tau_ext: Vec7::from_fn(|_, _| r.gen_range(-50.0..50.0)),
                 };
-                let held = Held::new(&model, &cfg, &prep.rigid, &inputs);
+                let held = Held::new(&model, &cfg, &inputs);
                 // Half of the states a little beyond the range (stops acting).
                 let over = if k % 2 == 0 { 0.0 } else { 0.05 };
                 let q = Vec7::from_fn(|i, _| r.gen_range(lim.q_min[i] - over..lim.q_max[i] + over));
                 let dq = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
                 let want = acceleration(&model, &cfg, &PlantState { q, dq }, &inputs).unwrap();
-                let mut kept = aba::Articulated::default();
+                let mut kept = aba::Linked::new(&model);
                 let f = friction_torque(&model, &cfg, &dq);
                 let free = !beyond_any_stop(&model, &q);
                 for at in [Position::Once, Position::Shared] {

@@ -29,7 +29,7 @@
 //! there (the plant checks it).
 
 use super::pair::Pair;
-use super::spatial::{BiasTerms, LinkTransform, PairInertia, PairProjected, RigidPairs, Spatial, Twist};
+use super::spatial::{BiasTerms, LinkTransform, PairInertia, PairProjected, RigidPairs, Rot, Spatial, Twist};
 use crate::{Model, ModelError, Vec7, N};
 
 /// What the algorithm needs of the links' inertial data, constant for a model: computed once
@@ -146,10 +146,22 @@ impl Articulated {
     /// [`ModelError::NotPositiveDefinite`] (then `self` is not to be used).
     #[inline]
     pub fn compute(&mut self, model: &Model, rigid: &RigidLinks, q: &Vec7) -> Result<(), ModelError> {
+        self.pass_2a::<true>(model, rigid, q)
+    }
+
+    /// [`Articulated::compute`]; `ALL` false: only the joint rotations of the link transforms
+    /// are written, their constant part (a, d, twist) being `model`'s and `rigid`'s already
+    /// ([`Linked`]).
+    #[inline(always)]
+    fn pass_2a<const ALL: bool>(&mut self, model: &Model, rigid: &RigidLinks, q: &Vec7) -> Result<(), ModelError> {
         const L: usize = N - 1;
         let (sq, cq) = super::trig::sin_cos(&q.data.0[0]);
         for i in 0..N {
-            self.xs[i] = LinkTransform::with_twist(&model.dh[i], rigid.twists[i], sq[i], cq[i]);
+            if ALL {
+                self.xs[i] = LinkTransform::with_twist(&model.dh[i], rigid.twists[i], sq[i], cq[i]);
+            } else {
+                self.xs[i].q = Rot::new(sq[i], cq[i]);
+            }
         }
         // Articulated inertias, tool to base; `ia` holds what the children of link i have
         // passed to it. The tool link's are its rigid ones (precomputed).
@@ -183,6 +195,53 @@ impl Articulated {
             return Err(ModelError::NotPositiveDefinite);
         }
         Ok(())
+    }
+}
+
+/// [`RigidLinks`] with an [`Articulated`] made for them (the plant's integrator keeps one): the
+/// constant part of the link transforms (a, d and twist of each D-H row) is written once, so
+/// that pass 2a ([`Linked::compute`]) writes only the joint rotations (bit for bit
+/// [`Articulated::compute`]'s result). A function of `model.links` and `model.dh`; build it
+/// again after changing them.
+#[derive(Debug, Clone)]
+pub struct Linked {
+    rigid: RigidLinks,
+    /// The link transforms at q = 0 (what `art`'s constant parts are).
+    rest: [LinkTransform; N],
+    art: Articulated,
+}
+
+impl PartialEq for Linked {
+    /// Equal what they were built from (the rotations and the rest of `art` are scratch).
+    fn eq(&self, o: &Linked) -> bool {
+        self.rigid == o.rigid && self.rest == o.rest
+    }
+}
+
+impl Linked {
+    pub fn new(model: &Model) -> Self {
+        let rigid = RigidLinks::new(model);
+        let rest = core::array::from_fn(|i| LinkTransform::with_twist(&model.dh[i], rigid.twists[i], 0.0, 1.0));
+        let mut art = Articulated::default();
+        art.xs = rest;
+        Linked { rigid, rest, art }
+    }
+
+    pub fn rigid(&self) -> &RigidLinks {
+        &self.rigid
+    }
+
+    /// Pass 2a at `q` (rad), as [`Articulated::compute`] (`model` the one this was built for).
+    /// (Out of line: inlined at its three stages it costs more than the calls.)
+    #[inline(never)]
+    pub fn compute(&mut self, model: &Model, q: &Vec7) -> Result<(), ModelError> {
+        self.art.pass_2a::<false>(model, &self.rigid, q)
+    }
+
+    /// [`forward_dynamics_articulated`] at the q of the last [`Linked::compute`].
+    #[inline(always)]
+    pub fn forward_dynamics(&mut self, model: &Model, dq: &Vec7, tau: &Vec7) -> Vec7 {
+        forward_dynamics_articulated(model, &self.rigid, &mut self.art, dq, tau)
     }
 }
 
@@ -320,6 +379,38 @@ mod tests {
                 assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
             }
         }
+    }
+
+    /// `Linked` (constant parts of the transforms written once, pass 2a writing the rotations
+    /// only) gives `forward_dynamics_rigid`'s ddq bit for bit, at q after q, also for a general
+    /// twist and offsets, and the same error for a non-positive inertia.
+    #[test]
+    fn linked_equals_articulated_bit_for_bit() {
+        let mut r = rand::rngs::SmallRng::seed_from_u64(0x11e4);
+        let pi = core::f64::consts::PI;
+        let mut twisted = Model::paper().with_uncertainty(5.0, 1.1).unwrap();
+        twisted.dh[2].alpha_prev = 0.4;
+        twisted.dh[4].alpha_prev = -2.5;
+        twisted.dh[3].d = 0.05;
+        for model in [Model::paper(), twisted] {
+            let rigid = RigidLinks::new(&model);
+            let mut linked = Linked::new(&model);
+            assert!(linked == Linked::new(&model) && linked.rigid() == &rigid);
+            for _ in 0..300 {
+                let q = Vec7::from_fn(|_, _| r.gen_range(-pi..pi));
+                linked.compute(&model, &q).unwrap();
+                for _ in 0..2 {
+                    let dq = Vec7::from_fn(|_, _| r.gen_range(-6.0..6.0));
+                    let tau = Vec7::from_fn(|_, _| r.gen_range(-5e3..5e3));
+                    let want = forward_dynamics_rigid(&model, &rigid, &q, &dq, &tau).unwrap();
+                    let got = linked.forward_dynamics(&model, &dq, &tau);
+                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
+                }
+            }
+        }
+        let mut model = Model::paper();
+        model.links[3].mass = f64::NAN;
+        assert_eq!(Linked::new(&model).compute(&model, &Vec7::zeros()), Err(ModelError::NotPositiveDefinite));
     }
 
     #[test]
