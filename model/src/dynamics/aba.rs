@@ -222,8 +222,10 @@ impl Linked {
     pub fn new(model: &Model) -> Self {
         let rigid = RigidLinks::new(model);
         let rest = core::array::from_fn(|i| LinkTransform::with_twist(&model.dh[i], rigid.twists[i], 0.0, 1.0));
-        let mut art = Articulated::default();
-        art.xs = rest;
+        let art = Articulated {
+            xs: rest,
+            ..Articulated::default()
+        };
         Linked { rigid, rest, art }
     }
 
