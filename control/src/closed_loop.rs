@@ -9,7 +9,7 @@
 //!    `F_true = Ff(dq) - tau_ext(t_k)` with Ff the plant's friction (0 if friction is off));
 //!    metrics: CE/EC on 10 ms instants (`is_sample_instant(k, h)`) with t_k <= t_metrics_end,
 //!    RMS/max |e| on every step with t_k >= t_stats_from, peak |tau| on every step;
-//! 4. if k == n stop; else plant inputs `tau = out.tau` (joint torques; cylinder force inputs
+//! 4. if k == n stop; else plant inputs `tau = out.tau()` (joint torques; cylinder force inputs
 //!    0, the cylinder force outputs are not fed back), `tau_ext = tau_ext(t_k)` held over the
 //!    step;
 //! 5. `plant::advance(plant_model, plant_cfg, state, inputs, h)`;
@@ -177,13 +177,13 @@ impl Record {
         self.t.push(t);
         self.q.push(st.q);
         self.dq.push(st.dq);
-        self.q_d.push(out.q_d);
-        self.dq_d.push(out.dq_d);
-        self.tau.push(out.tau);
-        self.e.push(out.e);
-        self.s.push(out.s);
-        self.f_obs.push(out.f_obs);
-        self.f_fuzzy.push(out.f_fuzzy);
+        self.q_d.push(out.q_d());
+        self.dq_d.push(out.dq_d());
+        self.tau.push(out.tau());
+        self.e.push(out.e());
+        self.s.push(out.s());
+        self.f_obs.push(out.f_obs());
+        self.f_fuzzy.push(out.f_fuzzy());
         self.tau_ext.push(tau_ext);
         self.f_true.push(f_true);
     }
@@ -243,25 +243,25 @@ pub fn simulate(controller: &mut Controller, cfg: &ClosedLoopConfig) -> Result<R
         let ff = plant::friction_torque(&cfg.plant_model, &cfg.plant_cfg, &dq);
         let f_true = ff - tau_ext;
         if is_sample_instant(k, cfg.h) && t <= cfg.t_metrics_end + 1e-9 {
-            m.paper.add(&out.e, &out.tau);
+            m.paper.add(&out.e(), &out.tau());
         }
         if t >= cfg.t_stats_from - 1e-12 {
-            m.error.add(&out.e);
+            m.error.add(&out.e());
         }
         if t >= cfg.t_observer_from - 1e-12 {
-            let d = out.f_obs - f_true;
+            let d = out.f_obs() - f_true;
             obs_sq += d.component_mul(&d);
             m.observer_count += 1;
         }
         for i in 0..N {
-            m.peak_tau[i] = m.peak_tau[i].max(out.tau[i].abs());
+            m.peak_tau[i] = m.peak_tau[i].max(out.tau()[i].abs());
         }
         rec.push(t, &state, &out, tau_ext, f_true);
         if k == n {
             break;
         }
         let inputs = PlantInputs {
-            tau: out.tau,
+            tau: out.tau(),
             cylinder_force: [0.0; 5],
             tau_ext,
         };

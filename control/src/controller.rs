@@ -28,33 +28,7 @@ use std::sync::Arc;
 /// x3 (3 x 7).
 pub const STATE_LEN: usize = 2 * N + N * NSETS + 3 * N;
 
-/// Everything the controller outputs at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControlOutputs {
-    /// Saturated joint torque command (N m).
-    pub tau: Vec7,
-    /// The same torque for joints 2..6 as cylinder forces through the current moment arm (N).
-    pub cylinder_force: [f64; 5],
-    /// Torque before saturation (N m).
-    pub tau_unsat: Vec7,
-    /// Reference position (rad), velocity (rad/s), acceleration (rad/s^2).
-    pub q_d: Vec7,
-    pub dq_d: Vec7,
-    pub ddq_d: Vec7,
-    /// Tracking error e = q - q_d (rad).
-    pub e: Vec7,
-    /// Sliding variable (rad/s): Eq. 31 for afsmc/afsmc_nofuzzy/smc_exp; for tsmc_leso the
-    /// terminal surface s_t (rad).
-    pub s: Vec7,
-    /// Disturbance estimate (N m): F_hat = D u_eq (Eq. 36), or F_leso = -D x3 for tsmc_leso.
-    /// Convention: estimates the lumped F of `D ddq + H dq + G + F = tau`, i.e. friction minus
-    /// external torque plus model error.
-    pub f_obs: Vec7,
-    /// Fuzzy compensation F_fuzzy (N m), zero unless afsmc. Eq. 37
-    pub f_fuzzy: Vec7,
-    /// Reaching-law torque F_RL = D rl(s) (N m). Eq. 40
-    pub f_rl: Vec7,
-}
+pub use crate::outputs::ControlOutputs;
 
 /// Everything the controller computes at one instant for given inputs: the outputs and the
 /// intermediate values the state advance needs ([`Controller::evaluate`]). A pure function of
@@ -281,17 +255,17 @@ impl Controller {
         // The arms from the sin and cos of q that the placements computed (as forces_from_torques).
         let cylinder_force = self.arms.forces_from_sin_cos(&pl.sin_q, &pl.cos_q, &tau)?;
         let o = &mut ev.out;
-        o.tau = tau;
-        o.cylinder_force = cylinder_force;
-        o.tau_unsat = tau_unsat;
-        o.q_d = r.q;
-        o.dq_d = r.dq;
-        o.ddq_d = r.ddq;
-        o.e = sl.e;
-        o.s = s_out;
-        o.f_obs = f_obs;
-        o.f_fuzzy = f_fuzzy;
-        o.f_rl = f_rl;
+        o.set_tau(&tau);
+        o.set_cylinder_force(&cylinder_force);
+        o.set_tau_unsat(&tau_unsat);
+        o.set_q_d(&r.q);
+        o.set_dq_d(&r.dq);
+        o.set_ddq_d(&r.ddq);
+        o.set_e(&sl.e);
+        o.set_s(&s_out);
+        o.set_f_obs(&f_obs);
+        o.set_f_fuzzy(&f_fuzzy);
+        o.set_f_rl(&f_rl);
         ev.sl = sl;
         ev.a_nom = a_nom;
         ev.xi = xi;
@@ -348,7 +322,7 @@ impl Controller {
                     for i in 0..N {
                         // Anti-windup: no adaptation while the joint's torque is saturated
                         // (the fuzzy term cannot act there, it would only wind up).
-                        if ev.out.tau_unsat[i].abs() > p.tau_max[i] {
+                        if ev.out.as_slice()[crate::outputs::range::TAU_UNSAT][i].abs() > p.tau_max[i] {
                             continue;
                         }
                         for l in 0..NSETS {

@@ -13,6 +13,7 @@ pub mod controller;
 pub mod fuzzy;
 pub mod method;
 pub mod observer;
+pub mod outputs;
 pub mod params;
 pub mod reaching_law;
 pub mod sliding;

@@ -121,17 +121,17 @@ fn torque_is_saturated_and_cylinder_forces_match_it() {
     let q = r.q + Vec7::repeat(0.2);
     let out = c.outputs(2.0, &q, &r.dq).unwrap();
     for i in 0..7 {
-        assert!(out.tau[i].abs() <= 10.0);
-        if out.tau_unsat[i].abs() > 10.0 {
-            assert_eq!(out.tau[i].abs(), 10.0);
+        assert!(out.tau()[i].abs() <= 10.0);
+        if out.tau_unsat()[i].abs() > 10.0 {
+            assert_eq!(out.tau()[i].abs(), 10.0);
         }
     }
-    assert!(out.tau_unsat.abs().max() > 10.0);
+    assert!(out.tau_unsat().abs().max() > 10.0);
     // Cylinder forces reproduce the (saturated) torques of joints 2..6 through the moment arms.
-    let back = cylinders::torques_from_forces(c.model(), &q, &out.cylinder_force);
+    let back = cylinders::torques_from_forces(c.model(), &q, &out.cylinder_force());
     for i in 1..6 {
         assert!(
-            (back[i] - out.tau[i]).abs() < 1e-9 * (1.0 + out.tau[i].abs()),
+            (back[i] - out.tau()[i]).abs() < 1e-9 * (1.0 + out.tau()[i].abs()),
             "joint {}",
             i + 1
         );
@@ -176,18 +176,18 @@ fn observer_sees_the_saturated_torque() {
     let mut c = Controller::new(Model::paper(), p.clone(), Trajectory::paper()).unwrap();
     let (q, dq) = off_reference(1.0, &c);
     let out = c.outputs(1.0, &q, &dq).unwrap();
-    assert!(out.tau_unsat.abs().max() > 20.0, "test needs saturation");
+    assert!(out.tau_unsat().abs().max() > 20.0, "test needs saturation");
     let m = Model::paper();
     let d = dynamics::mass_matrix(&m, &q);
-    let rhs = out.tau - dynamics::coriolis_matrix(&m, &q, &dq) * dq - dynamics::gravity(&m, &q);
+    let rhs = out.tau() - dynamics::coriolis_matrix(&m, &q, &dq) * dq - dynamics::gravity(&m, &q);
     let a_nom = d.cholesky().unwrap().solve(&rhs);
-    let de = dq - out.dq_d;
-    let ddq_r = out.ddq_d - p.c.component_mul(&de);
+    let de = dq - out.dq_d();
+    let ddq_r = out.ddq_d() - p.c.component_mul(&de);
     let h = 1e-3;
     c.advance(1.0, h, &q, &dq).unwrap();
     let z = &c.state_vector()[0..7];
     for i in 0..7 {
-        let u = -p.eps[i] * (out.s[i] / p.eps_layer[i]).clamp(-1.0, 1.0);
+        let u = -p.eps[i] * (out.s()[i] / p.eps_layer[i]).clamp(-1.0, 1.0);
         let expect = h * (u - (a_nom[i] - ddq_r[i]));
         assert!(
             (z[i] - expect).abs() < 1e-9 * (1.0 + expect.abs()),

@@ -262,7 +262,7 @@ impl<M: FmuModel> Instance<M> {
     fn all_plain_reals(&mut self, vrs: &[u32]) -> bool {
         let plain = vrs.iter().all(|&vr| self.table.is_plain(vr, BaseType::Real));
         if plain {
-            self.plain_reals.keep(vrs);
+            self.plain_reals.keep(vrs, M::real_block_offset);
         }
         plain
     }
@@ -448,7 +448,7 @@ impl<M: FmuModel> Instance<M> {
         let k = &mut self.real_inputs;
         k.state = None;
         if inputs {
-            k.list.keep(vrs);
+            k.list.keep(vrs, M::real_input_block_offset);
             k.lo.clear();
             k.hi.clear();
             for s in vrs.iter().filter_map(|&vr| self.table.get(vr)) {
@@ -772,16 +772,18 @@ mod tests {
 
     /// `NU` Real inputs `u[i]` (vr 1..=NU, in [-1, 1] but the last), `y = k sum(u)` an output (vr Y),
     /// `k` a tunable parameter (vr K). With `RUNS` the inputs are also handed out as runs
-    /// ([`FmuModel::real_run`], [`FmuModel::real_input_run_mut`]); `sets` counts the
-    /// `set_real` calls.
+    /// ([`FmuModel::real_run`], [`FmuModel::real_input_run_mut`]); with `BLOCK` as one flat
+    /// block ([`FmuModel::real_block`], [`FmuModel::real_input_block_mut`]); `sets` and
+    /// `gets` count the `set_real` and `get_real` calls.
     #[derive(Clone, Default)]
-    struct Sum<const RUNS: bool = true> {
+    struct Sum<const RUNS: bool = true, const BLOCK: bool = false> {
         u: [f64; NU],
         k: f64,
         sets: std::cell::Cell<usize>,
+        gets: std::cell::Cell<usize>,
     }
 
-    impl<const RUNS: bool> FmuModel for Sum<RUNS> {
+    impl<const RUNS: bool, const BLOCK: bool> FmuModel for Sum<RUNS, BLOCK> {
         fn info() -> ModelInfo {
             ModelInfo {
                 model_identifier: "sum",
@@ -810,9 +812,10 @@ mod tests {
             v
         }
         fn new() -> Self {
-            Sum { u: [0.0; NU], k: 1.0, sets: Default::default() }
+            Sum { u: [0.0; NU], k: 1.0, sets: Default::default(), gets: Default::default() }
         }
         fn get_real(&self, vr: u32) -> Result<f64, FmuError> {
+            self.gets.set(self.gets.get() + 1);
             match vr {
                 Y => Ok(self.k * self.u.iter().sum::<f64>()),
                 K => Ok(self.k),
@@ -834,6 +837,18 @@ mod tests {
         }
         fn real_input_run_mut(&mut self, vr: u32) -> Option<&mut [f64]> {
             (RUNS && (1..=NU as u32).contains(&vr)).then(|| &mut self.u[vr as usize - 1..])
+        }
+        fn real_block(&self) -> &[f64] {
+            if BLOCK { &self.u } else { &[] }
+        }
+        fn real_block_offset(vr: u32) -> Option<(usize, usize)> {
+            (BLOCK && (1..=NU as u32).contains(&vr)).then(|| (vr as usize - 1, NU + 1 - vr as usize))
+        }
+        fn real_input_block_mut(&mut self) -> &mut [f64] {
+            if BLOCK { &mut self.u } else { &mut [] }
+        }
+        fn real_input_block_offset(vr: u32) -> Option<(usize, usize)> {
+            Self::real_block_offset(vr)
         }
         fn do_step(&mut self, _: &Context, _: f64, _: f64) -> Result<StepOutcome, FmuError> {
             Ok(StepOutcome::Ok)
@@ -860,9 +875,14 @@ mod tests {
 
     /// An initialised instance whose errors go to `log`.
     fn ready_logged<const RUNS: bool>(log: &crate::testing::Log) -> Instance<Sum<RUNS>> {
+        ready_with(log)
+    }
+
+    /// An initialised instance of any model whose errors go to `log`.
+    fn ready_with<M: FmuModel>(log: &crate::testing::Log) -> Instance<M> {
         let env = log as *const crate::testing::Log as *mut std::ffi::c_void;
         let logger = Logger::new(crate::testing::logger(), env, "t", false);
-        let mut i = Instance::<Sum<RUNS>>::new(logger, String::new());
+        let mut i = Instance::<M>::new(logger, String::new());
         i.enter_initialization().unwrap();
         i.exit_initialization().unwrap();
         i
@@ -1166,5 +1186,81 @@ mod tests {
             assert_eq!(msg, format!("fmi2GetReal: value reference {} is not finite ({bad})", at + 1));
         }
         assert_eq!(i.plain_reals.vrs(), list.as_slice());
+    }
+    /// The kept lists through the model's flat block (offsets resolved when kept): bit for bit
+    /// what one `set_real` / `get_real` per value gives, with no `set_real` and no `get_real`
+    /// of the block's values once kept, for runs of the whole block, cut runs, repeats and
+    /// values outside the block (y, k: per value); and after the instance's state was
+    /// restored to an earlier snapshot and after a reset the same kept list still reads the
+    /// current values (the offsets are the model type's, never the instance's).
+    #[test]
+    fn flat_block_path_equals_per_value() {
+        let log = crate::testing::Log::default();
+        let mut a: Instance<Sum<false, true>> = ready_with(&log);
+        let mut b: Instance<Sum<false, false>> = ready_with(&log);
+        assert_eq!(crate::testing::check_real_block(&a.model), NU);
+        assert_eq!(crate::testing::check_real_input_block(&a.model), NU);
+        let lists: Vec<Vec<u32>> = vec![
+            (1..=NU as u32).collect(),
+            rotated(),
+            [3, 4, 5, 6, 7, 8, 1, 2, 3].to_vec(),
+            [8, 7, 6, 5, 4, 3, 2, 1].to_vec(),
+        ];
+        let bits = |y: &[f64]| y.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let mut x = 0.0;
+        for list in &lists {
+            for call in 0..2 {
+                let vals: Vec<f64> = list
+                    .iter()
+                    .map(|_| {
+                        x += 1.0;
+                        0.99 * f64::sin(x)
+                    })
+                    .collect();
+                let sets = a.model.sets.get();
+                a.set_real(list, &vals).unwrap();
+                b.set_real(list, &vals).unwrap();
+                assert_eq!(a.model.u.map(f64::to_bits), b.model.u.map(f64::to_bits), "{list:?}");
+                if call == 1 {
+                    assert_eq!(a.model.sets.get(), sets, "kept {list:?}: written through the block");
+                }
+                let mut gets = list.clone();
+                gets.extend([Y, K]);
+                for get in 0..2 {
+                    let (mut ya, mut yb) = (vec![0.0; gets.len()], vec![1.0; gets.len()]);
+                    let before = a.model.gets.get();
+                    a.get_real(&gets, &mut ya).unwrap();
+                    b.get_real(&gets, &mut yb).unwrap();
+                    assert_eq!(bits(&ya), bits(&yb), "{gets:?}");
+                    if get == 1 {
+                        assert_eq!(a.model.gets.get() - before, 2, "kept {gets:?}: only y and k per value");
+                    }
+                }
+            }
+        }
+        // A snapshot, new values, the snapshot restored, a reset: the kept lists stay kept
+        // and read and write the model's current values.
+        let list: Vec<u32> = (1..=NU as u32).collect();
+        let mut gets = list.clone();
+        gets.push(Y);
+        let snap = a.snapshot();
+        let vals: Vec<f64> = (0..NU).map(|j| 0.1 * j as f64 - 0.35).collect();
+        let mut out = vec![0.0; gets.len()];
+        for _ in 0..2 {
+            a.set_real(&list, &vals).unwrap();
+        }
+        a.get_real(&gets, &mut out).unwrap();
+        assert_eq!(&out[..NU], vals.as_slice());
+        a.restore(&snap);
+        let want = snap.model.u;
+        a.get_real(&gets, &mut out).unwrap();
+        assert_eq!(bits(&out[..NU]), bits(&want), "after the restore");
+        assert!(a.plain_reals.is(&gets));
+        a.reset();
+        a.enter_initialization().unwrap();
+        a.exit_initialization().unwrap();
+        a.get_real(&gets, &mut out).unwrap();
+        assert_eq!(&out[..NU], &[0.0; NU], "after the reset");
+        assert!(log.lock().unwrap().is_empty());
     }
 }

@@ -121,6 +121,37 @@ pub trait FmuModel: Clone + Send + 'static {
     fn real_run(&self, _vr: u32) -> Option<&[f64]> {
         None
     }
+    /// Optional fastest path of a kept list of fmi2GetReal (see [`FmuModel::real_block_offset`]):
+    /// the Reals a master reads every step (outputs, say) as one flat array. Empty (the
+    /// default): the kept lists take [`FmuModel::real_run`].
+    #[inline(always)]
+    fn real_block(&self) -> &[f64] {
+        &[]
+    }
+    /// Where value reference `vr` is in [`FmuModel::real_block`]: `Some((offset, len))` if
+    /// element `j < len` of `real_block()[offset..]` is, at any time, exactly what
+    /// `get_real(vr + j)` returns. A function of the model type alone (no `self`): the block's
+    /// layout is fixed, so the offsets of a list resolved once when the machinery keeps it
+    /// are never stale. The machinery checks `offset + len` against the block's length on
+    /// every copy (a shorter block takes [`FmuModel::real_run`]). `None` (the default): not in
+    /// the block.
+    fn real_block_offset(_vr: u32) -> Option<(usize, usize)> {
+        None
+    }
+    /// The mirror of [`FmuModel::real_block`] for fmi2SetReal: the stored Real inputs a master
+    /// writes every step as one flat mutable array. Empty (the default): the kept lists take
+    /// [`FmuModel::real_input_run_mut`].
+    #[inline(always)]
+    fn real_input_block_mut(&mut self) -> &mut [f64] {
+        &mut []
+    }
+    /// Where the Real input `vr` is in [`FmuModel::real_input_block_mut`]: `Some((offset,
+    /// len))` if writing `x` into element `j < len` of the block from `offset` is exactly what
+    /// `set_real(vr + j, x)` does (nothing else changes), every `vr + j` a Real input. A
+    /// function of the type alone, as [`FmuModel::real_block_offset`].
+    fn real_input_block_offset(_vr: u32) -> Option<(usize, usize)> {
+        None
+    }
     /// Writing an input (causality input) that passed the machinery's checks must not fail:
     /// inputs are written without a rollback copy of the model (they change every step).
     fn set_real(&mut self, _vr: u32, _value: f64) -> Result<(), FmuError> {

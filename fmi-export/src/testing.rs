@@ -110,3 +110,66 @@ pub fn check_real_input_runs<M: crate::FmuModel>(model: &M) -> usize {
     }
     with_run
 }
+
+/// Checks a model's flat block of Reals ([`crate::FmuModel::real_block`],
+/// [`crate::FmuModel::real_block_offset`]) against its `get_real`: for every Real value
+/// reference of the table with an offset, the block holds its `len` values from there and
+/// element j is bit for bit `get_real(vr + j)`, `vr + j` a Real of the table. Returns how many
+/// value references have an offset. The offsets are a function of the type (no `self`), so one
+/// check per model state the test visits covers every list kept in any state.
+pub fn check_real_block<M: crate::FmuModel>(model: &M) -> usize {
+    use crate::variable::BaseType;
+    let vars = M::variables();
+    let is_real = |vr: u32| vars.iter().any(|v| v.vr == vr && v.kind.base_type() == BaseType::Real);
+    let block = model.real_block();
+    let mut with_offset = 0;
+    for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
+        let Some((off, len)) = M::real_block_offset(v.vr) else { continue };
+        with_offset += 1;
+        assert!(len > 0 && off + len <= block.len(), "real_block_offset({}) = ({off}, {len}), block of {}", v.vr, block.len());
+        for j in 0..len {
+            let r = v.vr + j as u32;
+            assert!(is_real(r), "real_block_offset({}) element {j}: vr {r} is not a Real of the table", v.vr);
+            let (x, y) = (block[off + j], model.get_real(r).unwrap_or_else(|e| panic!("get_real({r}): {e}")));
+            assert_eq!(x.to_bits(), y.to_bits(), "real_block()[{}] = {x}, get_real({r}) = {y}", off + j);
+        }
+    }
+    with_offset
+}
+
+/// Checks a model's flat block of Real inputs ([`crate::FmuModel::real_input_block_mut`],
+/// [`crate::FmuModel::real_input_block_offset`]) against its `set_real`, as
+/// [`check_real_input_runs`] does for the runs: writing into element `off + j` of the block
+/// leaves the model exactly as `set_real(vr + j, value)` does (through `serialize`, bit for
+/// bit), `vr + j` a Real input. Returns how many value references have an offset.
+pub fn check_real_input_block<M: crate::FmuModel>(model: &M) -> usize {
+    use crate::variable::{BaseType, Causality};
+    let vars = M::variables();
+    let is_input = |vr: u32| {
+        vars.iter()
+            .any(|v| v.vr == vr && v.kind.base_type() == BaseType::Real && v.causality == Causality::Input)
+    };
+    let bytes = |m: &M| {
+        let mut w = crate::bytes::ByteWriter::default();
+        m.serialize(&mut w);
+        w.buf
+    };
+    let n_block = model.clone().real_input_block_mut().len();
+    let mut with_offset = 0;
+    for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
+        let Some((off, len)) = M::real_input_block_offset(v.vr) else { continue };
+        with_offset += 1;
+        assert!(len > 0 && off + len <= n_block, "real_input_block_offset({}) = ({off}, {len}), block of {n_block}", v.vr);
+        for j in 0..len {
+            let r = v.vr + j as u32;
+            assert!(is_input(r), "real_input_block_offset({}) element {j}: vr {r} is not a Real input", v.vr);
+            let x = 0.625 + r as f64 * 1e-3;
+            let (mut by_block, mut by_set) = (model.clone(), model.clone());
+            by_block.real_input_block_mut()[off + j] = x;
+            by_set.set_real(r, x).unwrap_or_else(|e| panic!("set_real({r}): {e}"));
+            assert!(bytes(&by_block) == bytes(&by_set), "real_input_block_mut()[{}] = {x} differs from set_real({r})", off + j);
+            assert_eq!(by_block.get_real(r).map(f64::to_bits), Ok(x.to_bits()), "vr {r} after the write");
+        }
+    }
+    with_offset
+}

@@ -143,28 +143,38 @@ impl ControllerFmu {
         }
     }
 
-    /// The outputs from value reference `r` to the end of its block, if `r` is an output (the
-    /// blocks 100 ..= 206, disjoint from the stored variables'): element j is the output at
-    /// `r + j`. The fast path of fmi2GetReal, which a master calls for dozens of outputs per
-    /// step ([`FmuModel::real_run`]).
+    /// Where output `r` is in the flat outputs ([`ControlOutputs::as_slice`]) and how many
+    /// outputs follow it in its block (itself included), if `r` is an output (the blocks
+    /// 100 ..= 206, disjoint from the stored variables'): element j of the outputs from there
+    /// is the output at `r + j`. A function of the value reference alone (the layout of
+    /// `ControlOutputs` is fixed).
     #[inline(always)]
-    fn output_run(&self, r: u32) -> Option<&[f64]> {
-        let o = self.outputs();
-        let block: &[f64] = match r - r % 10 {
-            vr::TAU => o.tau.as_slice(),
-            vr::CYL_F => &o.cylinder_force,
-            vr::Q_D => o.q_d.as_slice(),
-            vr::DQ_D => o.dq_d.as_slice(),
-            vr::DDQ_D => o.ddq_d.as_slice(),
-            vr::E => o.e.as_slice(),
-            vr::S => o.s.as_slice(),
-            vr::F_OBS => o.f_obs.as_slice(),
-            vr::F_FUZZY => o.f_fuzzy.as_slice(),
-            vr::TAU_UNSAT => o.tau_unsat.as_slice(),
-            vr::F_RL => o.f_rl.as_slice(),
+    fn output_offset(r: u32) -> Option<(usize, usize)> {
+        use hydroarm_control::outputs::range;
+        let block = match r.wrapping_sub(r % 10) {
+            vr::TAU => range::TAU,
+            vr::CYL_F => range::CYLINDER_FORCE,
+            vr::Q_D => range::Q_D,
+            vr::DQ_D => range::DQ_D,
+            vr::DDQ_D => range::DDQ_D,
+            vr::E => range::E,
+            vr::S => range::S,
+            vr::F_OBS => range::F_OBS,
+            vr::F_FUZZY => range::F_FUZZY,
+            vr::TAU_UNSAT => range::TAU_UNSAT,
+            vr::F_RL => range::F_RL,
             _ => return None,
         };
-        block.get((r % 10) as usize..).filter(|run| !run.is_empty())
+        let k = (r % 10) as usize;
+        (k < block.len()).then(|| (block.start + k, block.len() - k))
+    }
+
+    /// The outputs from value reference `r` to the end of its block, if `r` is an output:
+    /// element j is the output at `r + j` ([`FmuModel::real_run`]).
+    #[inline(always)]
+    fn output_run(&self, r: u32) -> Option<&[f64]> {
+        let (off, len) = Self::output_offset(r)?;
+        self.outputs().as_slice().get(off..off + len)
     }
 
     /// fmi2GetReal of a stored variable (parameter or input); the gain table is a linear search.
@@ -215,41 +225,37 @@ impl ControllerFmu {
         Ok(())
     }
 
+    /// The joint outputs in the serialized order (cylinder forces after them).
+    const SERIAL: [(fn(&ControlOutputs) -> Vec7, fn(&mut ControlOutputs, &Vec7)); 10] = [
+        (ControlOutputs::tau, ControlOutputs::set_tau),
+        (ControlOutputs::tau_unsat, ControlOutputs::set_tau_unsat),
+        (ControlOutputs::q_d, ControlOutputs::set_q_d),
+        (ControlOutputs::dq_d, ControlOutputs::set_dq_d),
+        (ControlOutputs::ddq_d, ControlOutputs::set_ddq_d),
+        (ControlOutputs::e, ControlOutputs::set_e),
+        (ControlOutputs::s, ControlOutputs::set_s),
+        (ControlOutputs::f_obs, ControlOutputs::set_f_obs),
+        (ControlOutputs::f_fuzzy, ControlOutputs::set_f_fuzzy),
+        (ControlOutputs::f_rl, ControlOutputs::set_f_rl),
+    ];
+
     fn write_outputs(o: &ControlOutputs, w: &mut ByteWriter) {
-        for v in [
-            &o.tau,
-            &o.tau_unsat,
-            &o.q_d,
-            &o.dq_d,
-            &o.ddq_d,
-            &o.e,
-            &o.s,
-            &o.f_obs,
-            &o.f_fuzzy,
-            &o.f_rl,
-        ] {
-            w.f64s(v.as_slice());
+        for (get, _) in Self::SERIAL {
+            w.f64s(get(o).as_slice());
         }
-        w.f64s(&o.cylinder_force);
+        w.f64s(&o.cylinder_force());
     }
 
     fn read_outputs(r: &mut ByteReader) -> Result<ControlOutputs, FmuError> {
         let mut o = ControlOutputs::default();
-        for v in [
-            &mut o.tau,
-            &mut o.tau_unsat,
-            &mut o.q_d,
-            &mut o.dq_d,
-            &mut o.ddq_d,
-            &mut o.e,
-            &mut o.s,
-            &mut o.f_obs,
-            &mut o.f_fuzzy,
-            &mut o.f_rl,
-        ] {
+        for (_, set) in Self::SERIAL {
+            let mut v = Vec7::zeros();
             r.f64s(v.as_mut_slice())?;
+            set(&mut o, &v);
         }
-        r.f64s(&mut o.cylinder_force)?;
+        let mut f = [0.0; NCYL];
+        r.f64s(&mut f)?;
+        o.set_cylinder_force(&f);
         Ok(o)
     }
 }
@@ -320,6 +326,17 @@ impl FmuModel for ControllerFmu {
     #[inline(always)]
     fn real_run(&self, r: u32) -> Option<&[f64]> {
         self.output_run(r)
+    }
+
+    /// All outputs as one array: a master's kept list of output runs is copied from it
+    /// without a lookup per call.
+    #[inline(always)]
+    fn real_block(&self) -> &[f64] {
+        self.outputs().as_slice()
+    }
+
+    fn real_block_offset(r: u32) -> Option<(usize, usize)> {
+        Self::output_offset(r)
     }
 
     /// The inputs q, dq as runs: a master writes them in blocks of 7 every step.

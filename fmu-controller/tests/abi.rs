@@ -366,13 +366,13 @@ fn outputs_depend_on_inputs_at_the_same_instant() {
         "tau did not follow q: {tau0} -> {tau1}"
     );
     let o = lib.outputs(0.0, &q, &dq).unwrap();
-    assert_eq!(bits(&[tau1]), bits(&[o.tau]));
-    assert_eq!(bits(&[f.get7(vr::E)]), bits(&[o.e]));
-    assert_eq!(bits(&[f.get7(vr::S)]), bits(&[o.s]));
-    assert_eq!(bits(&[f.get7(vr::TAU_UNSAT)]), bits(&[o.tau_unsat]));
+    assert_eq!(bits(&[tau1]), bits(&[o.tau()]));
+    assert_eq!(bits(&[f.get7(vr::E)]), bits(&[o.e()]));
+    assert_eq!(bits(&[f.get7(vr::S)]), bits(&[o.s()]));
+    assert_eq!(bits(&[f.get7(vr::TAU_UNSAT)]), bits(&[o.tau_unsat()]));
     assert_eq!(f.get7(vr::E)[0], q[0] - w[0][0]);
     let cyl: [f64; NCYL] = core::array::from_fn(|k| f.get(vr::CYL_F + k as u32));
-    assert_eq!(cyl, o.cylinder_force);
+    assert_eq!(cyl, o.cylinder_force());
     // cyl.F is tau through the moment arm at the measured q.
     let arms = cylinders::states(&Model::paper(), &q, &dq);
     for k in 0..NCYL {
@@ -639,12 +639,27 @@ fn real_runs_agree_with_get_real() {
     m.set_real(vr::Q + 1, q[1]).unwrap();
     m.set_real(vr::DQ + 4, 0.2).unwrap();
     m.update_outputs(&ctx, 0.0).unwrap();
-    assert!(m.outputs().tau.amax() > 0.0);
+    assert!(m.outputs().tau().amax() > 0.0);
     let outputs = ControllerFmu::variables()
         .iter()
         .filter(|v| v.causality == Causality::Output && matches!(v.kind, Kind::Real { .. }))
         .count();
     assert_eq!(hydroarm_fmi_export::testing::check_real_runs(&m), outputs);
+    // The flat block of the kept lists: every output, the same values, from the evaluation
+    // and (after fmi2SetFMUstate's deserialize, no evaluation) from the restored outputs; the
+    // offsets are the type's, the same in both.
+    assert_eq!(hydroarm_fmi_export::testing::check_real_block(&m), outputs);
+    let mut w = hydroarm_fmi_export::ByteWriter::default();
+    m.serialize(&mut w);
+    let mut restored = ControllerFmu::new();
+    restored.deserialize(&mut hydroarm_fmi_export::ByteReader::new(&w.buf)).unwrap();
+    assert_eq!(restored.outputs(), m.outputs());
+    assert_eq!(hydroarm_fmi_export::testing::check_real_block(&restored), outputs);
+    assert_eq!(ControllerFmu::real_block_offset(vr::TAU), Some((0, N)));
+    assert_eq!(ControllerFmu::real_block_offset(vr::CYL_F + 4), Some((N + 4, 1)));
+    assert_eq!(ControllerFmu::real_block_offset(vr::CYL_F + 5), None);
+    assert_eq!(ControllerFmu::real_block_offset(vr::F_RL + 6), Some((75 - 1, 1)));
+    assert_eq!(ControllerFmu::real_block_offset(vr::Q), None);
     // The stored variables have none (get_real per value).
     assert!(m.real_run(vr::Q).is_none() && m.real_run(vr::PAYLOAD_MASS).is_none());
     // The inputs q, dq are written as runs (fmi2SetReal of the kept list), each exactly a

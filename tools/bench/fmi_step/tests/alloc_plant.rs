@@ -61,7 +61,7 @@ fn plant_steps_without_allocating() {
         assert_eq!(s, fmi2OK);
         let q = Vec7::from_fn(|i, _| out[i]);
         let dq = Vec7::from_fn(|i, _| out[N + i]);
-        let tau = ctrl.outputs(t, &q, &dq).unwrap().tau;
+        let tau = ctrl.outputs(t, &q, &dq).unwrap().tau();
         let vals: [f64; 2 * N] = core::array::from_fn(|i| if i < N { tau[i] } else { 0.0 });
         let (b, s) = allocations(|| unsafe { fmi2SetReal(c, in_vr.as_ptr(), in_vr.len(), vals.as_ptr()) });
         assert_eq!(s, fmi2OK);
