@@ -318,7 +318,8 @@ impl Controller {
                 );
                 if p.method == Method::Afsmc {
                     // The memberships of dq of the evaluation: advance's dq is evaluate's.
-                    let rate = fuzzy::weight_rate_from(&ev.xi, &p.fuzzy_rho, &ev.sl.s); // Eq. 37
+                    // The rate of Eq. 37 entry by entry (fuzzy::weight_rate_from), only for
+                    // the joints that adapt: no 42-entry rate array.
                     for i in 0..N {
                         // Anti-windup: no adaptation while the joint's torque is saturated
                         // (the fuzzy term cannot act there, it would only wind up).
@@ -326,7 +327,7 @@ impl Controller {
                             continue;
                         }
                         for l in 0..NSETS {
-                            self.eta[i][l] += h * rate[i][l];
+                            self.eta[i][l] += h * fuzzy::weight_rate_of(ev.xi[i][l], p.fuzzy_rho[i], ev.sl.s[i]);
                         }
                     }
                 }

@@ -201,7 +201,14 @@ pub fn weight_rate(sets: &[FuzzySets; N], rho: &Vec7, s: &Vec7, dq: &Vec7) -> Fu
 /// [`weight_rate`] from the memberships `xi = bases(sets, dq)`. Eq. 37
 #[inline]
 pub fn weight_rate_from(xi: &FuzzyWeights, rho: &Vec7, s: &Vec7) -> FuzzyWeights {
-    core::array::from_fn(|i| core::array::from_fn(|l| -s[i] * xi[i][l] / rho[i]))
+    core::array::from_fn(|i| core::array::from_fn(|l| weight_rate_of(xi[i][l], rho[i], s[i])))
+}
+
+/// One entry of [`weight_rate_from`]: `-s_i xi_il / rho_i` for the membership `xi_il`, the
+/// gain `rho_i` and the sliding variable `s_i` (rad/s). Eq. 37
+#[inline(always)]
+pub fn weight_rate_of(xi_il: f64, rho_i: f64, s_i: f64) -> f64 {
+    -s_i * xi_il / rho_i
 }
 
 #[cfg(test)]
