@@ -591,12 +591,22 @@ impl PairProjected {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Twist {
     Zero,
-    /// +-90 deg, with sin alpha = +-1.
-    Half(f64),
+    /// +-90 deg, with sin alpha = +-1: `s`, and `(s, s)`, `(-s, -s)` for the vector
+    /// transforms' lanes.
+    Half { s: f64, sp: Pair, nsp: Pair },
     Any(Rot),
 }
 
 impl Twist {
+    #[inline(always)]
+    fn half(s: f64) -> Twist {
+        Twist::Half {
+            s,
+            sp: Pair::new(s, s),
+            nsp: Pair::new(-s, -s),
+        }
+    }
+
     /// Of the twist angle `alpha` (rad).
     #[inline(always)]
     pub fn new(alpha: f64) -> Twist {
@@ -604,9 +614,9 @@ impl Twist {
         if alpha == 0.0 {
             Twist::Zero
         } else if alpha == H {
-            Twist::Half(1.0)
+            Twist::half(1.0)
         } else if alpha == -H {
-            Twist::Half(-1.0)
+            Twist::half(-1.0)
         } else {
             let (sa, ca) = alpha.sin_cos();
             Twist::Any(Rot::new(sa, ca))
@@ -619,6 +629,11 @@ impl Twist {
 pub struct LinkTransform {
     a: f64,
     d: f64,
+    /// `(0, a)`, `(a, 0)`, `(0, d)`, `(d, 0)`: the translations' lane factors (m), built once.
+    a_lin: Pair,
+    a_ang: Pair,
+    d_lin: Pair,
+    d_ang: Pair,
     twist: Twist,
     /// cos q, sin q.
     pub q: Rot,
@@ -637,6 +652,10 @@ impl LinkTransform {
         LinkTransform {
             a: row.a_prev,
             d: row.d,
+            a_lin: Pair::new(0.0, row.a_prev),
+            a_ang: Pair::new(row.a_prev, 0.0),
+            d_lin: Pair::new(0.0, row.d),
+            d_ang: Pair::new(row.d, 0.0),
             twist,
             q: Rot::new(s, c),
         }
@@ -647,18 +666,18 @@ impl LinkTransform {
     pub fn motion_to_child(&self, m: &Spatial) -> Spatial {
         let (x, mut y, mut z) = (m.x, m.y, m.z);
         // v -= (a e_x) x w: v_y += a w_z, v_z -= a w_y (angular lane into linear).
-        let a = Pair::new(0.0, self.a);
+        let a = self.a_lin;
         let wy = y.dup_lo();
         y += z.dup_lo() * a;
         z -= wy * a;
         let (mut x, mut y, z) = match self.twist {
             Twist::Zero => (x, y, z),
             // RotX^T: (x, y, z) -> (x, s z, -s y).
-            Twist::Half(s) => (x, z * s, y * -s),
+            Twist::Half { sp, nsp, .. } => (x, z * sp, y * nsp),
             Twist::Any(r) => (x, y * r.c + z * r.s, z * r.c - y * r.s),
         };
         // v -= (d e_z) x w: v_x += d w_y, v_y -= d w_x.
-        let d = Pair::new(0.0, self.d);
+        let d = self.d_lin;
         let wx = x.dup_lo();
         x += y.dup_lo() * d;
         y -= wx * d;
@@ -676,18 +695,18 @@ impl LinkTransform {
         let r = &self.q;
         let (mut x, mut y) = (f.x * r.c - f.y * r.s, f.x * r.s + f.y * r.c);
         // n += (d e_z) x f: n_x -= d f_y, n_y += d f_x (linear lane into angular).
-        let d = Pair::new(self.d, 0.0);
+        let d = self.d_ang;
         let fx = x.dup_hi();
         x -= y.dup_hi() * d;
         y += fx * d;
         let (x, mut y, mut z) = match self.twist {
             Twist::Zero => (x, y, f.z),
             // RotX: (x, y, z) -> (x, -s z, s y).
-            Twist::Half(s) => (x, f.z * -s, y * s),
+            Twist::Half { sp, nsp, .. } => (x, f.z * nsp, y * sp),
             Twist::Any(r) => (x, y * r.c - f.z * r.s, y * r.s + f.z * r.c),
         };
         // n += (a e_x) x f: n_y -= a f_z, n_z += a f_y.
-        let a = Pair::new(self.a, 0.0);
+        let a = self.a_ang;
         let fy = y.dup_hi();
         y -= z.dup_hi() * a;
         z += fy * a;
@@ -706,7 +725,7 @@ impl LinkTransform {
         }
         let full = match self.twist {
             Twist::Zero => o.to_full(),
-            Twist::Half(s) => o.rot_x_half(s),
+            Twist::Half { s, .. } => o.rot_x_half(s),
             Twist::Any(r) => rot_x_any(&o, &r),
         };
         if self.a != 0.0 {
