@@ -105,8 +105,8 @@ pub struct Articulated {
     xs: [LinkTransform; N],
     big_u: [Spatial; N],
     inv_d: [f64; N],
-    /// `I^a_i` for links 1..N-2 (index 0 unused: the base passes nothing on; the tool link's
-    /// is [`RigidLinks`]'s).
+    /// `I^a_i` for links 1..N-1 (index 0 unused: the base passes nothing on; the tool link's
+    /// is [`RigidLinks`]'s, copied, so that pass 1 reads every link's from here).
     proj: [PairProjected; N],
     /// Pass 3's start, which depends on q only: `a'_0 = X_0 a_0` with `a_0` the base's
     /// gravity acceleration (rad/s^2, m/s^2), and `U_0 . a'_0`.
@@ -167,6 +167,9 @@ impl Articulated {
         // passed to it. The tool link's are its rigid ones (precomputed).
         self.big_u[L] = rigid.last_u;
         self.inv_d[L] = rigid.last_inv_d;
+        if ALL {
+            self.proj[L] = rigid.last_proj;
+        }
         let mut positive = rigid.last_d > 0.0;
         let mut ia = self.x(model, L).inertia_to_parent(&rigid.last_proj);
         for i in (1..L).rev() {
@@ -222,10 +225,12 @@ impl Linked {
     pub fn new(model: &Model) -> Self {
         let rigid = RigidLinks::new(model);
         let rest = core::array::from_fn(|i| LinkTransform::with_twist(&model.dh[i], rigid.twists[i], 0.0, 1.0));
-        let art = Articulated {
+        let mut art = Articulated {
             xs: rest,
             ..Articulated::default()
         };
+        // (Constant too: the tool link's projection.)
+        art.proj[N - 1] = rigid.last_proj;
         Linked { rigid, rest, art }
     }
 
@@ -272,9 +277,7 @@ pub fn forward_dynamics_articulated(_model: &Model, rigid: &RigidLinks, art: &mu
             y: c[i][1],
             z: Pair::ZERO,
         };
-        // (The tool link's projection is the precomputed one.)
-        let proj = if i == N - 1 { &rigid.last_proj } else { &proj[i] };
-        p[i] = rigid.bias[i].bias(&v) + proj.mul_xy(&ci);
+        p[i] = rigid.bias[i].bias(&v) + proj[i].mul_xy(&ci);
     }
     // Pass 2b: bias forces, tool to base.
     let mut u = [0.0; N];
