@@ -157,13 +157,17 @@ impl Sym3 {
     }
 }
 
-/// cos, sin of an angle and of twice the angle.
+/// cos, sin of an angle and of twice the angle; cos and sin also in both lanes of a
+/// [`Pair`] (the vector rotations' factors, built once per angle).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rot {
     pub c: f64,
     pub s: f64,
     pub c2: f64,
     pub s2: f64,
+    /// `(c, c)`, `(s, s)`.
+    pub cp: Pair,
+    pub sp: Pair,
 }
 
 impl Rot {
@@ -174,6 +178,8 @@ impl Rot {
             s,
             c2: c * c - s * s,
             s2: 2.0 * s * c,
+            cp: Pair::new(c, c),
+            sp: Pair::new(s, s),
         }
     }
 }
@@ -683,8 +689,8 @@ impl LinkTransform {
         y -= wx * d;
         let r = &self.q;
         Spatial {
-            x: x * r.c + y * r.s,
-            y: y * r.c - x * r.s,
+            x: x * r.cp + y * r.sp,
+            y: y * r.cp - x * r.sp,
             z,
         }
     }
@@ -693,7 +699,7 @@ impl LinkTransform {
     #[inline(always)]
     pub fn force_to_parent(&self, f: &Spatial) -> Spatial {
         let r = &self.q;
-        let (mut x, mut y) = (f.x * r.c - f.y * r.s, f.x * r.s + f.y * r.c);
+        let (mut x, mut y) = (f.x * r.cp - f.y * r.sp, f.x * r.sp + f.y * r.cp);
         // n += (d e_z) x f: n_x -= d f_y, n_y += d f_x (linear lane into angular).
         let d = self.d_ang;
         let fx = x.dup_hi();
