@@ -555,7 +555,7 @@ impl<'a> Held<'a> {
         if at != Position::Again {
             kept.compute(model, q)?;
         }
-        finite_acceleration(kept.forward_dynamics(model, dq, &total))
+        finite_acceleration(kept.forward_dynamics(dq, &total))
     }
 }
 

@@ -90,7 +90,7 @@ pub fn forward_dynamics(model: &Model, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Resul
 pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Result<Vec7, ModelError> {
     let mut art = Articulated::default();
     art.compute(model, rigid, q)?;
-    Ok(forward_dynamics_articulated(model, rigid, &mut art, dq, tau))
+    Ok(forward_dynamics_articulated(rigid, &mut art, dq, tau))
 }
 
 /// The half of the algorithm that depends on the joint angles only (pass 2a): the link
@@ -247,15 +247,15 @@ impl Linked {
 
     /// [`forward_dynamics_articulated`] at the q of the last [`Linked::compute`].
     #[inline(always)]
-    pub fn forward_dynamics(&mut self, model: &Model, dq: &Vec7, tau: &Vec7) -> Vec7 {
-        forward_dynamics_articulated(model, &self.rigid, &mut self.art, dq, tau)
+    pub fn forward_dynamics(&mut self, dq: &Vec7, tau: &Vec7) -> Vec7 {
+        forward_dynamics_articulated(&self.rigid, &mut self.art, dq, tau)
     }
 }
 
 /// ddq (rad/s^2) at the joint angles `art` was computed for, rates dq (rad/s) and torques tau
 /// (N m): passes 1, 2b and 3 ([`forward_dynamics_rigid`] is pass 2a and this).
 #[inline]
-pub fn forward_dynamics_articulated(_model: &Model, rigid: &RigidLinks, art: &mut Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
+pub fn forward_dynamics_articulated(rigid: &RigidLinks, art: &mut Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
     let Articulated { xs, big_u, inv_d, proj, a0, u0_a0, c, p } = art;
     // Pass 1: link velocities, velocity-product accelerations c_i (x and y pairs; the z
     // components are zero) and bias forces p_i, to which the projected inertia's I^a_i c_i is
@@ -380,7 +380,7 @@ mod tests {
                 let dq = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
                 let tau = Vec7::from_fn(|i, _| r.gen_range(-lim.tau_max[i]..lim.tau_max[i]));
                 let want = forward_dynamics_rigid(&model, &rigid, &q, &dq, &tau).unwrap();
-                let got = forward_dynamics_articulated(&model, &rigid, &mut art, &dq, &tau);
+                let got = forward_dynamics_articulated(&rigid, &mut art, &dq, &tau);
                 assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
             }
         }
@@ -408,7 +408,7 @@ mod tests {
                     let dq = Vec7::from_fn(|_, _| r.gen_range(-6.0..6.0));
                     let tau = Vec7::from_fn(|_, _| r.gen_range(-5e3..5e3));
                     let want = forward_dynamics_rigid(&model, &rigid, &q, &dq, &tau).unwrap();
-                    let got = linked.forward_dynamics(&model, &dq, &tau);
+                    let got = linked.forward_dynamics(&dq, &tau);
                     assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
                 }
             }
