@@ -48,6 +48,21 @@ pub fn callbacks(log: &Log) -> Box<fmi2CallbackFunctions> {
     })
 }
 
+/// Whether `vr` is a Real of the table `vars` (a Real input, if `input`): the checks below.
+fn is_real_of(vars: &[crate::variable::Variable], vr: u32, input: bool) -> bool {
+    use crate::variable::{BaseType, Causality};
+    vars.iter().any(|v| {
+        v.vr == vr && v.kind.base_type() == BaseType::Real && (!input || v.causality == Causality::Input)
+    })
+}
+
+/// The model's whole state as `serialize` writes it: two copies compared bit for bit.
+fn serialized<M: crate::FmuModel>(m: &M) -> Vec<u8> {
+    let mut w = crate::bytes::ByteWriter::default();
+    m.serialize(&mut w);
+    w.buf
+}
+
 /// Checks a model's [`crate::FmuModel::real_run`] against its `get_real`: for every Real value
 /// reference of the table that begins a run, element j of the run is bit for bit what
 /// `get_real(vr + j)` returns, and `vr + j` is a Real of the table. Returns how many value
@@ -55,7 +70,7 @@ pub fn callbacks(log: &Log) -> Box<fmi2CallbackFunctions> {
 pub fn check_real_runs<M: crate::FmuModel>(model: &M) -> usize {
     use crate::variable::BaseType;
     let vars = M::variables();
-    let is_real = |vr: u32| vars.iter().any(|v| v.vr == vr && v.kind.base_type() == BaseType::Real);
+    let is_real = |vr: u32| is_real_of(&vars, vr, false);
     let mut with_run = 0;
     for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
         let Some(run) = model.real_run(v.vr) else { continue };
@@ -76,17 +91,9 @@ pub fn check_real_runs<M: crate::FmuModel>(model: &M) -> usize {
 /// `set_real(vr + j, value)` does (compared through `serialize`, bit for bit). Returns how many
 /// value references have a run.
 pub fn check_real_input_runs<M: crate::FmuModel>(model: &M) -> usize {
-    use crate::variable::{BaseType, Causality};
+    use crate::variable::BaseType;
     let vars = M::variables();
-    let is_input = |vr: u32| {
-        vars.iter()
-            .any(|v| v.vr == vr && v.kind.base_type() == BaseType::Real && v.causality == Causality::Input)
-    };
-    let bytes = |m: &M| {
-        let mut w = crate::bytes::ByteWriter::default();
-        m.serialize(&mut w);
-        w.buf
-    };
+    let is_input = |vr: u32| is_real_of(&vars, vr, true);
     let mut with_run = 0;
     for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
         let mut probe = model.clone();
@@ -101,7 +108,7 @@ pub fn check_real_input_runs<M: crate::FmuModel>(model: &M) -> usize {
             by_run.real_input_run_mut(v.vr).expect("the same run")[j] = x;
             by_set.set_real(r, x).unwrap_or_else(|e| panic!("set_real({r}): {e}"));
             assert!(
-                bytes(&by_run) == bytes(&by_set),
+                serialized(&by_run) == serialized(&by_set),
                 "real_input_run_mut({})[{j}] = {x} differs from set_real({r})",
                 v.vr
             );
@@ -120,7 +127,7 @@ pub fn check_real_input_runs<M: crate::FmuModel>(model: &M) -> usize {
 pub fn check_real_block<M: crate::FmuModel>(model: &M) -> usize {
     use crate::variable::BaseType;
     let vars = M::variables();
-    let is_real = |vr: u32| vars.iter().any(|v| v.vr == vr && v.kind.base_type() == BaseType::Real);
+    let is_real = |vr: u32| is_real_of(&vars, vr, false);
     let block = model.real_block();
     let mut with_offset = 0;
     for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
@@ -143,17 +150,9 @@ pub fn check_real_block<M: crate::FmuModel>(model: &M) -> usize {
 /// leaves the model exactly as `set_real(vr + j, value)` does (through `serialize`, bit for
 /// bit), `vr + j` a Real input. Returns how many value references have an offset.
 pub fn check_real_input_block<M: crate::FmuModel>(model: &M) -> usize {
-    use crate::variable::{BaseType, Causality};
+    use crate::variable::BaseType;
     let vars = M::variables();
-    let is_input = |vr: u32| {
-        vars.iter()
-            .any(|v| v.vr == vr && v.kind.base_type() == BaseType::Real && v.causality == Causality::Input)
-    };
-    let bytes = |m: &M| {
-        let mut w = crate::bytes::ByteWriter::default();
-        m.serialize(&mut w);
-        w.buf
-    };
+    let is_input = |vr: u32| is_real_of(&vars, vr, true);
     let n_block = model.clone().real_input_block_mut().len();
     let mut with_offset = 0;
     for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
@@ -167,7 +166,7 @@ pub fn check_real_input_block<M: crate::FmuModel>(model: &M) -> usize {
             let (mut by_block, mut by_set) = (model.clone(), model.clone());
             by_block.real_input_block_mut()[off + j] = x;
             by_set.set_real(r, x).unwrap_or_else(|e| panic!("set_real({r}): {e}"));
-            assert!(bytes(&by_block) == bytes(&by_set), "real_input_block_mut()[{}] = {x} differs from set_real({r})", off + j);
+            assert!(serialized(&by_block) == serialized(&by_set), "real_input_block_mut()[{}] = {x} differs from set_real({r})", off + j);
             assert_eq!(by_block.get_real(r).map(f64::to_bits), Ok(x.to_bits()), "vr {r} after the write");
         }
     }
