@@ -75,28 +75,13 @@ pub fn step(
     ddq_r: &Vec7,
     h: f64,
 ) {
-    step_with_gain(st, eps, layer, &filter_gain(gamma, h), s, a_nom, ddq_r, h);
+    step_with_layer(st, eps, &effective_layer(eps, layer, h), &filter_gain(gamma, h), s, a_nom, ddq_r, h);
 }
 
 /// Gain `1 - exp(-h/gamma)` of the exact step of the filter of Eq. 35 over `h` seconds.
 #[inline]
 pub fn filter_gain(gamma: &Vec7, h: f64) -> Vec7 {
     Vec7::from_fn(|i, _| 1.0 - (-h / gamma[i]).exp())
-}
-
-/// [`step`] with `alpha = filter_gain(gamma, h)` computed by the caller (once per step size).
-#[inline]
-pub fn step_with_gain(
-    st: &mut ObserverState,
-    eps: &Vec7,
-    layer: &Vec7,
-    alpha: &Vec7,
-    s: &Vec7,
-    a_nom: &Vec7,
-    ddq_r: &Vec7,
-    h: f64,
-) {
-    step_with_layer(st, eps, &effective_layer(eps, layer, h), alpha, s, a_nom, ddq_r, h);
 }
 
 /// The boundary layer used over a step of `h` seconds: `layer >= eps h` keeps the sampled loop
@@ -107,8 +92,8 @@ pub fn effective_layer(eps: &Vec7, layer: &Vec7, h: f64) -> Vec7 {
     Vec7::from_fn(|i, _| if layer[i] > 0.0 { layer[i].max(eps[i] * h) } else { 0.0 })
 }
 
-/// [`step_with_gain`] with `layer = effective_layer(eps, layer, h)` computed by the caller
-/// (once per step size, with alpha).
+/// [`step`] with `layer = effective_layer(eps, layer, h)` and `alpha = filter_gain(gamma, h)`
+/// computed by the caller (once per step size).
 #[inline]
 pub fn step_with_layer(
     st: &mut ObserverState,
