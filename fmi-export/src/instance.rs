@@ -895,6 +895,16 @@ mod tests {
     }
 
     /// All inputs, in the order u[NU], u[1], u[2], ..., u[NU - 1].
+    /// `n` new values in (-1, 1) for a set call, `x` the running counter that keeps them fresh.
+    fn fresh_values(n: usize, x: &mut f64) -> Vec<f64> {
+        (0..n)
+            .map(|_| {
+                *x += 1.0;
+                0.99 * f64::sin(*x)
+            })
+            .collect()
+    }
+
     fn rotated() -> Vec<u32> {
         let mut v: Vec<u32> = (1..=NU as u32).collect();
         v.rotate_right(1);
@@ -1025,13 +1035,7 @@ mod tests {
             // Each list twice in a row (new values): the second call is the kept one.
             let list = &lists[round / 2 % lists.len()];
             for _ in 0..2 {
-                let vals: Vec<f64> = list
-                    .iter()
-                    .map(|_| {
-                        x += 1.0;
-                        0.99 * f64::sin(x)
-                    })
-                    .collect();
+                let vals = fresh_values(list.len(), &mut x);
                 let (kept, before) = (a.real_inputs.list.vrs() == list.as_slice(), a.model.sets.get());
                 a.set_real(list, &vals).unwrap();
                 b.set_real(list, &vals).unwrap();
@@ -1210,13 +1214,7 @@ mod tests {
         let mut x = 0.0;
         for list in &lists {
             for call in 0..2 {
-                let vals: Vec<f64> = list
-                    .iter()
-                    .map(|_| {
-                        x += 1.0;
-                        0.99 * f64::sin(x)
-                    })
-                    .collect();
+                let vals = fresh_values(list.len(), &mut x);
                 let sets = a.model.sets.get();
                 a.set_real(list, &vals).unwrap();
                 b.set_real(list, &vals).unwrap();
