@@ -21,6 +21,7 @@ use crate::sliding::{sliding_state, SlidingState};
 use crate::tsmc_leso::{self, LesoState};
 use hydroarm_model::dynamics::{coriolis_product, crba, placement::Placements, rnea};
 use hydroarm_model::trajectory::{ReferenceTable, Trajectory};
+use hydroarm_model::vmath::all_finite;
 use hydroarm_model::{cylinders, Mat7, Model, ModelError, Vec7, N};
 use std::sync::Arc;
 
@@ -70,18 +71,6 @@ pub struct Controller {
     leso: LesoState,
 }
 
-/// All entries finite: `x - x` is +0 exactly for a finite x and NaN for an infinite or NaN
-/// one, so the sum of the seven is 0 if and only if every entry is finite (a plain loop: the
-/// iterator adapters are not inlined in every caller).
-#[inline(always)]
-fn all_finite(v: &Vec7) -> bool {
-    let mut acc = 0.0;
-    for i in 0..N {
-        acc += v[i] - v[i];
-    }
-    acc == 0.0
-}
-
 /// `(D a, D b)` in one pass over D, each summed as nalgebra's `D * v` (column by column): the
 /// same numbers bit for bit.
 #[inline(always)]
@@ -101,7 +90,7 @@ fn mul_two(d: &Mat7, a: &Vec7, b: &Vec7) -> (Vec7, Vec7) {
 }
 
 fn check_finite(v: &Vec7, what: &'static str) -> Result<(), ModelError> {
-    if all_finite(v) {
+    if all_finite(v.as_slice()) {
         Ok(())
     } else {
         Err(ModelError::NonFinite { what })
@@ -238,7 +227,7 @@ impl Controller {
                 d * ddq_c + h_dq_g + f_obs
             }
         };
-        if !all_finite(&tau_unsat) {
+        if !all_finite(tau_unsat.as_slice()) {
             return Err(ModelError::NonFinite {
                 what: "controller torque",
             });
@@ -382,27 +371,5 @@ impl Controller {
         self.leso.x2 = take2(1);
         self.leso.x3 = take2(2);
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// all_finite is "every entry is_finite" for every mix of special values in any position.
-    #[test]
-    fn all_finite_is_every_entry_finite() {
-        let specials = [0.0, -0.0, 1.0, -3.5e300, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
-        for (k, &a) in specials.iter().enumerate() {
-            for &b in &specials[k..] {
-                for pos in 0..N {
-                    let mut v = Vec7::from_fn(|i, _| 0.25 * i as f64 - 1.0);
-                    v[pos] = a;
-                    v[(pos + 3) % N] = b;
-                    assert_eq!(all_finite(&v), v.iter().all(|x| x.is_finite()), "{v}");
-                }
-            }
-        }
-        assert!(all_finite(&Vec7::repeat(f64::MAX)));
     }
 }

@@ -55,6 +55,7 @@
 
 use crate::dynamics::{self, aba};
 use crate::integrator::{rkn4_step, substeps, Position};
+use crate::vmath::all_finite;
 use crate::{cylinders, friction, Model, ModelError, Vec7, N};
 
 /// Natural frequency (rad/s) and damping ratio of the default end stops.
@@ -166,19 +167,6 @@ impl PlantState {
     fn is_finite(&self) -> bool {
         all_finite(self.q.as_slice()) & all_finite(self.dq.as_slice())
     }
-}
-
-/// Every entry finite (a plain loop without early exit, vectorised). `x - x == 0` is exactly
-/// `x.is_finite()` (inf - inf and NaN - NaN are NaN), a subtraction and a comparison per two
-/// values on SSE2 where `is_finite` takes four integer operations.
-#[inline(always)]
-#[allow(clippy::eq_op)]
-fn all_finite(v: &[f64]) -> bool {
-    let mut ok = true;
-    for &x in v {
-        ok &= x - x == 0.0;
-    }
-    ok
 }
 
 /// The torques acting at one state (N m), each with its sign in the equation of motion:

@@ -102,9 +102,42 @@ pub fn tanh(x: f64) -> f64 {
     (t / (t + 2.0)).copysign(x)
 }
 
+/// Every entry finite, in a plain loop without early exit (vectorised): `x - x == 0` is exactly
+/// `x.is_finite()` (inf - inf and NaN - NaN are NaN), a subtraction and a comparison per two
+/// values on SSE2 where `is_finite` takes four integer operations. The plant's and the
+/// controller's finiteness checks of every step.
+#[inline(always)]
+#[allow(clippy::eq_op)]
+pub fn all_finite(v: &[f64]) -> bool {
+    let mut ok = true;
+    for &x in v {
+        ok &= x - x == 0.0;
+    }
+    ok
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// all_finite is "every entry is_finite" for every mix of special values in any position.
+    #[test]
+    fn all_finite_is_every_entry_finite() {
+        let specials = [0.0, -0.0, 1.0, -3.5e300, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        for n in [1, 2, 7, 14] {
+            for (k, &a) in specials.iter().enumerate() {
+                for &b in &specials[k..] {
+                    for pos in 0..n {
+                        let mut v: Vec<f64> = (0..n).map(|i| 0.25 * i as f64 - 1.0).collect();
+                        v[pos] = a;
+                        v[(pos + 3) % n] = b;
+                        assert_eq!(all_finite(&v), v.iter().all(|x| x.is_finite()), "{v:?}");
+                    }
+                }
+            }
+        }
+        assert!(all_finite(&[f64::MAX; 7]) && all_finite(&[]));
+    }
 
     fn ulps_same_sign(a: f64, b: f64) -> u64 {
         assert_eq!(a.is_sign_negative(), b.is_sign_negative(), "{a} {b}");
