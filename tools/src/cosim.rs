@@ -27,6 +27,7 @@ use hydroarm_model::metrics::is_sample_instant;
 use hydroarm_model::trajectory::Trajectory;
 use hydroarm_model::{Vec7, N};
 use hydroarm_planning::plan_file::PlanFile;
+use crate::series::{group, Group, Series};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -231,82 +232,6 @@ impl RunConfig {
     }
 }
 
-/// The recorded time series, one entry per communication instant t_k.
-#[derive(Debug, Clone, Default)]
-pub struct Series {
-    pub t: Vec<f64>,
-    pub q: Vec<[f64; N]>,
-    pub dq: Vec<[f64; N]>,
-    pub tau_f: Vec<[f64; N]>,
-    pub q_d: Vec<[f64; N]>,
-    pub dq_d: Vec<[f64; N]>,
-    pub ddq_d: Vec<[f64; N]>,
-    pub e: Vec<[f64; N]>,
-    pub tau: Vec<[f64; N]>,
-    pub s: Vec<[f64; N]>,
-    pub f_obs: Vec<[f64; N]>,
-    pub f_fuzzy: Vec<[f64; N]>,
-    pub tau_ext: Vec<[f64; N]>,
-}
-
-impl Series {
-    /// Room for `n` instants in every series, its memory already written once (see
-    /// [`touched_capacity`]).
-    fn with_capacity(n: usize) -> Self {
-        let v = || touched_capacity(n, [0.0; N]);
-        Series {
-            t: touched_capacity(n, 0.0),
-            q: v(),
-            dq: v(),
-            tau_f: v(),
-            q_d: v(),
-            dq_d: v(),
-            ddq_d: v(),
-            e: v(),
-            tau: v(),
-            s: v(),
-            f_obs: v(),
-            f_fuzzy: v(),
-            tau_ext: v(),
-        }
-    }
-
-    /// (column group name = the FMI variable name without index, series), in CSV order.
-    pub fn groups(&self) -> [(&'static str, &Vec<[f64; N]>); 12] {
-        [
-            ("q", &self.q),
-            ("dq", &self.dq),
-            ("q_d", &self.q_d),
-            ("dq_d", &self.dq_d),
-            ("ddq_d", &self.ddq_d),
-            ("e", &self.e),
-            ("tau", &self.tau),
-            ("s", &self.s),
-            ("F_obs", &self.f_obs),
-            ("F_fuzzy", &self.f_fuzzy),
-            ("tau_ext", &self.tau_ext),
-            ("tau_f", &self.tau_f),
-        ]
-    }
-
-    pub fn len(&self) -> usize {
-        self.t.len()
-    }
-}
-
-/// An empty vector with room for `n` items whose memory has been written once, so that the
-/// operating system maps its pages here, before the timed loop, not at the first push inside
-/// it (12 series of 7 values at 13,871 instants are 9 MB: ~2,300 page faults, ~3 ms of the
-/// ~80 ms loop). A real-time master sizes and touches its buffers up front the same way.
-fn touched_capacity<T: Copy>(n: usize, fill: T) -> Vec<T> {
-    let mut v = Vec::with_capacity(n);
-    v.resize(n, fill);
-    // The writes must happen: the vector is observed before it is emptied.
-    std::hint::black_box(v.as_slice());
-    v.clear();
-    v
-}
-
 /// The split of the loop's wall time between the FMUs is measured on every `SPLIT_EVERY`-th
 /// communication step (six clock reads there, none on the others).
 pub const SPLIT_EVERY: usize = 8;
@@ -464,31 +389,31 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     ctrl.start(0.0)?;
 
     // Value references and buffers, sized once.
-    let mut plant_out_vr = [0u32; 3 * N];
-    for (g, name) in ["q", "dq", "tau_f"].iter().enumerate() {
-        plant_out_vr[g * N..(g + 1) * N].copy_from_slice(&plant.vrs7(name)?);
-    }
     let mut plant_in_vr = [0u32; 2 * N];
     plant_in_vr[..N].copy_from_slice(&plant.vrs7("tau")?);
     plant_in_vr[N..].copy_from_slice(&plant.vrs7("tau_ext")?);
     let mut ctrl_in_vr = [0u32; 2 * N];
     ctrl_in_vr[..N].copy_from_slice(&ctrl.vrs7("q")?);
     ctrl_in_vr[N..].copy_from_slice(&ctrl.vrs7("dq")?);
-    const CTRL_OUT: [&str; 8] = ["tau", "q_d", "dq_d", "ddq_d", "e", "s", "F_obs", "F_fuzzy"];
-    let mut ctrl_out_vr = [0u32; 8 * N];
-    for (g, name) in CTRL_OUT.iter().enumerate() {
-        ctrl_out_vr[g * N..(g + 1) * N].copy_from_slice(&ctrl.vrs7(name)?);
-    }
-    // The outputs by block of 7 (the order of the value references), read through the
-    // flattened view: a block is recorded by one copy, without per-element indexing.
-    let mut yp = [[0.0f64; N]; 3];
+    // Each FMU's outputs are read straight into the row of the instant (see crate::series):
+    // the value references in the order of the row's groups.
+    let out_vr = |fmu: &Slave, groups: &[Group]| -> anyhow::Result<Vec<u32>> {
+        let mut vr = Vec::with_capacity(groups.len() * N);
+        for g in groups {
+            vr.extend_from_slice(&fmu.vrs7(g.name())?);
+        }
+        Ok(vr)
+    };
+    let plant_out_vr = out_vr(&plant, &Group::PLANT_OUT)?;
+    let ctrl_out_vr = out_vr(&ctrl, &Group::CONTROLLER_OUT)?;
+    let plant_out = Group::span(Group::PLANT_OUT[0], Group::PLANT_OUT[2]);
+    let ctrl_in = Group::span(Group::Q, Group::Dq);
+    let ctrl_out = Group::span(Group::CONTROLLER_OUT[0], Group::CONTROLLER_OUT[7]);
     let mut up = [0.0f64; 2 * N];
-    let mut uc = [0.0f64; 2 * N];
-    let mut yc = [[0.0f64; N]; 8];
 
     let h = cfg.h;
     let n = (t_stop / h).round() as usize;
-    let mut rec = Series::with_capacity(n + 1);
+    let mut rec = Series::zeroed(n + 1);
     let mut m = RunMetrics::default();
     let mut obs_sq = Vec7::zeros();
     let (pl, cl) = (plant.label.clone(), ctrl.label.clone());
@@ -499,26 +424,29 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     for k in 0..=n {
         let t = k as f64 * h;
         let timed = k % SPLIT_EVERY == 0;
+        let row = rec.row_mut(k);
+        row[0] = t;
         let c0 = timed.then(Instant::now);
         plant
             .inst
-            .get_real(&plant_out_vr, yp.as_flattened_mut())
+            .get_real(&plant_out_vr, &mut row[plant_out.clone()])
             .map_err(|e| anyhow!("{pl}: fmi2GetReal at t = {t}: {e}"))?;
         let c1 = timed.then(Instant::now);
-        uc.copy_from_slice(yp[..2].as_flattened());
         ctrl.inst
-            .set_real(&ctrl_in_vr, &uc)
+            .set_real(&ctrl_in_vr, &row[ctrl_in.clone()])
             .map_err(|e| anyhow!("{cl}: fmi2SetReal at t = {t}: {e}"))?;
         ctrl.inst
-            .get_real(&ctrl_out_vr, yc.as_flattened_mut())
+            .get_real(&ctrl_out_vr, &mut row[ctrl_out.clone()])
             .map_err(|e| anyhow!("{cl}: fmi2GetReal at t = {t}: {e}"))?;
         if let (Some(c0), Some(c1)) = (c0, c1) {
             plant_get.add(c1 - c0);
             ctrl_get.add(c1.elapsed());
         }
         let tau_ext = disturbance.at(t);
-        let (tau, e, f_obs) = (Vec7::from(yc[0]), Vec7::from(yc[4]), Vec7::from(yc[6]));
-        let f_true = Vec7::from(yp[2]) - tau_ext;
+        row[Group::TauExt.cols()].copy_from_slice(tau_ext.as_slice());
+        let v = |g| Vec7::from(*group(row, g));
+        let (tau, e, f_obs) = (v(Group::Tau), v(Group::E), v(Group::FObs));
+        let f_true = v(Group::TauF) - tau_ext;
         // Metrics, as closed_loop::simulate computes them.
         if is_sample_instant(k, h) && t <= t_traj + 1e-9 {
             m.paper.add(&e, &tau);
@@ -534,23 +462,10 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         for i in 0..N {
             m.peak_tau[i] = m.peak_tau[i].max(tau[i].abs());
         }
-        rec.t.push(t);
-        rec.q.push(yp[0]);
-        rec.dq.push(yp[1]);
-        rec.tau_f.push(yp[2]);
-        rec.tau.push(yc[0]);
-        rec.q_d.push(yc[1]);
-        rec.dq_d.push(yc[2]);
-        rec.ddq_d.push(yc[3]);
-        rec.e.push(yc[4]);
-        rec.s.push(yc[5]);
-        rec.f_obs.push(yc[6]);
-        rec.f_fuzzy.push(yc[7]);
-        rec.tau_ext.push(tau_ext.into());
         if k == n {
             break;
         }
-        up[..N].copy_from_slice(&yc[0]);
+        up[..N].copy_from_slice(tau.as_slice());
         up[N..].copy_from_slice(tau_ext.as_slice());
         let c2 = timed.then(Instant::now);
         plant
@@ -594,38 +509,6 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         total_wall: t0_wall.elapsed(),
     })
     .with_context(|| format!("run {tag}"))
-}
-
-/// Write the series as CSV: `t` then `<group>[i]` for every group of [`Series::groups`] and
-/// joint i = 1..7, every value in Rust's shortest round-trip scientific form (`{:e}`), so a
-/// reader gets the exact f64 back.
-pub fn write_csv(series: &Series, path: &Path) -> anyhow::Result<()> {
-    use std::fmt::Write as _;
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
-    let groups = series.groups();
-    w.write_field("t")?;
-    for (g, _) in &groups {
-        for i in 1..=N {
-            w.write_field(format!("{g}[{i}]"))?;
-        }
-    }
-    w.write_record(None::<&[u8]>)?;
-    let mut buf = String::with_capacity(32);
-    for k in 0..series.len() {
-        buf.clear();
-        write!(buf, "{:e}", series.t[k])?;
-        w.write_field(&buf)?;
-        for (_, s) in &groups {
-            for x in &s[k] {
-                buf.clear();
-                write!(buf, "{x:e}")?;
-                w.write_field(&buf)?;
-            }
-        }
-        w.write_record(None::<&[u8]>)?;
-    }
-    w.flush()?;
-    Ok(())
 }
 
 /// The run's figures of merit as JSON (full precision; read back by the tests).

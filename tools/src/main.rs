@@ -6,6 +6,7 @@ mod demo;
 mod package;
 mod plan;
 mod plots;
+mod series;
 mod simulate;
 mod ssp;
 mod table;

@@ -2,7 +2,8 @@
 //! the observer check and a method comparison. Drawn with plotters (bitmap backend); text with
 //! the DejaVu Sans Mono bundled in planning/assets (ab_glyph, no system font library).
 
-use crate::cosim::{RunResult, Series};
+use crate::cosim::RunResult;
+use crate::series::{Group, Series};
 use hydroarm_model::trajectory::Trajectory;
 use hydroarm_model::{Vec7, N};
 use plotters::prelude::*;
@@ -138,9 +139,9 @@ fn line(label: &str, c: RGBColor, dashed: bool, points: Vec<(f64, f64)>) -> Line
 }
 
 /// Points (t, f(sample)[i]) of a series, thinned to at most ~4000 points.
-fn pts(s: &Series, v: &[[f64; N]], i: usize, scale: f64) -> Vec<(f64, f64)> {
+fn pts(s: &Series, g: Group, i: usize, scale: f64) -> Vec<(f64, f64)> {
     let every = (s.len() / 4000).max(1);
-    (0..s.len()).step_by(every).map(|k| (s.t[k], scale * v[k][i])).collect()
+    (0..s.len()).step_by(every).map(|k| (s.t(k), scale * s.at(k, g)[i])).collect()
 }
 
 /// Fig. 9: planned position, velocity, acceleration and jerk of every joint.
@@ -195,14 +196,14 @@ pub fn tracking(r: &RunResult, path: &Path) -> anyhow::Result<()> {
             title: format!("joint {}: q and q_d", i + 1),
             y_desc: "rad".into(),
             lines: vec![
-                line("q (plant)", color(0), false, pts(s, &s.q, i, 1.0)),
-                line("q_d (reference)", color(3), true, pts(s, &s.q_d, i, 1.0)),
+                line("q (plant)", color(0), false, pts(s, Group::Q, i, 1.0)),
+                line("q_d (reference)", color(3), true, pts(s, Group::QD, i, 1.0)),
             ],
         });
         panels.push(Panel {
             title: format!("joint {}: tracking error e", i + 1),
             y_desc: "e (mrad)".into(),
-            lines: vec![line("e", color(0), false, pts(s, &s.e, i, 1e3))],
+            lines: vec![line("e", color(0), false, pts(s, Group::E, i, 1e3))],
         });
     }
     grid(
@@ -217,13 +218,13 @@ pub fn tracking(r: &RunResult, path: &Path) -> anyhow::Result<()> {
 /// Fig. 12: joint torque of every joint with its limit.
 pub fn torque(r: &RunResult, tau_max: &Vec7, path: &Path) -> anyhow::Result<()> {
     let s = &r.series;
-    let (t0, t1) = (s.t[0], *s.t.last().unwrap_or(&0.0));
+    let (t0, t1) = (s.t(0), s.t(s.len().saturating_sub(1)));
     let panels: Vec<Panel> = (0..N)
         .map(|i| Panel {
             title: format!("joint {}: torque (limit {} N m)", i + 1, tau_max[i]),
             y_desc: "tau (N m)".into(),
             lines: vec![
-                line("tau", color(0), false, pts(s, &s.tau, i, 1.0)),
+                line("tau", color(0), false, pts(s, Group::Tau, i, 1.0)),
                 line("+-tau_max", color(3), true, vec![(t0, tau_max[i]), (t1, tau_max[i])]),
                 line("", color(3), true, vec![(t0, -tau_max[i]), (t1, -tau_max[i])]),
             ]
@@ -252,13 +253,13 @@ pub fn fuzzy(with: &RunResult, without: &RunResult, path: &Path) -> anyhow::Resu
                     &format!("{} (CE {:.4})", with.method.name(), with.metrics.paper.ce),
                     color(0),
                     false,
-                    pts(&with.series, &with.series.e, i, 1e3),
+                    pts(&with.series, Group::E, i, 1e3),
                 ),
                 line(
                     &format!("{} (CE {:.4})", without.method.name(), without.metrics.paper.ce),
                     color(1),
                     true,
-                    pts(&without.series, &without.series.e, i, 1e3),
+                    pts(&without.series, Group::E, i, 1e3),
                 ),
             ],
         })
@@ -275,9 +276,14 @@ pub fn fuzzy(with: &RunResult, without: &RunResult, path: &Path) -> anyhow::Resu
 /// Observer check: F_obs against the true lumped disturbance Ff(dq) - tau_ext.
 pub fn observer(r: &RunResult, path: &Path) -> anyhow::Result<()> {
     let s = &r.series;
-    let truth: Vec<[f64; N]> = (0..s.len())
-        .map(|k| core::array::from_fn(|i| s.tau_f[k][i] - s.tau_ext[k][i]))
-        .collect();
+    // The true lumped disturbance Ff(dq) - tau_ext of joint i, thinned as pts does.
+    let truth = |i: usize| -> Vec<(f64, f64)> {
+        let every = (s.len() / 4000).max(1);
+        (0..s.len())
+            .step_by(every)
+            .map(|k| (s.t(k), s.at(k, Group::TauF)[i] - s.at(k, Group::TauExt)[i]))
+            .collect()
+    };
     let panels: Vec<Panel> = (0..N)
         .map(|i| Panel {
             title: format!(
@@ -287,8 +293,8 @@ pub fn observer(r: &RunResult, path: &Path) -> anyhow::Result<()> {
             ),
             y_desc: "N m".into(),
             lines: vec![
-                line("F_obs", color(0), false, pts(s, &s.f_obs, i, 1.0)),
-                line("Ff(dq) - tau_ext", color(3), true, pts(s, &truth, i, 1.0)),
+                line("F_obs", color(0), false, pts(s, Group::FObs, i, 1.0)),
+                line("Ff(dq) - tau_ext", color(3), true, truth(i)),
             ],
         })
         .collect();
@@ -316,7 +322,7 @@ pub fn methods(results: &[&RunResult], path: &Path) -> anyhow::Result<()> {
                     false,
                     (0..s.len())
                         .step_by(every)
-                        .map(|k| (s.t[k], 1e3 * f(&s.e[k])))
+                        .map(|k| (s.t(k), 1e3 * f(s.at(k, Group::E))))
                         .collect(),
                 )
             })

@@ -3,6 +3,7 @@
 //! run to the output folder and print the results table beside the paper's figures.
 
 use crate::cosim::{self, RunConfig, RunResult};
+use crate::series;
 use crate::table;
 use anyhow::{anyhow, bail, Context as _};
 use hydroarm_control::closed_loop::Scenario;
@@ -129,7 +130,7 @@ pub fn run_all(configs: &[RunConfig], jobs: usize, out: &Path, csv: bool) -> any
             .map(|c| {
                 let r = cosim::run(c)?;
                 if csv {
-                    cosim::write_csv(&r.series, &out.join(format!("{}.csv", r.tag())))?;
+                    series::write_csv(&r.series, &out.join(format!("{}.csv", r.tag())))?;
                 }
                 let js = serde_json::to_string_pretty(&cosim::metrics_json(&r))?;
                 std::fs::write(out.join(format!("{}.json", r.tag())), js)?;
