@@ -102,18 +102,26 @@ pub fn tanh(x: f64) -> f64 {
     (t / (t + 2.0)).copysign(x)
 }
 
-/// Every entry finite, in a plain loop without early exit (vectorised): `x - x == 0` is exactly
-/// `x.is_finite()` (inf - inf and NaN - NaN are NaN), a subtraction and a comparison per two
-/// values on SSE2 where `is_finite` takes four integer operations. The plant's and the
+/// Every entry finite: `x - x` is +0 for a finite x and NaN otherwise (inf - inf, NaN - NaN),
+/// so the sum of the `x - x` is 0 exactly when every entry is finite (a sum with a NaN term is
+/// NaN; +0 + +0 = +0). Summed in two lanes (pairs of entries, one SSE2 [`Pair`](crate::dynamics::pair::Pair)) and compared
+/// once, so that the caller's test is one branch, not one per lane pair. The plant's and the
 /// controller's finiteness checks of every step.
 #[inline(always)]
 #[allow(clippy::eq_op)]
 pub fn all_finite(v: &[f64]) -> bool {
-    let mut ok = true;
-    for &x in v {
-        ok &= x - x == 0.0;
+    use crate::dynamics::pair::Pair;
+    let (pairs, rest) = v.as_chunks::<2>();
+    let mut s = Pair::ZERO;
+    for p in pairs {
+        let p = Pair::new(p[0], p[1]);
+        s += p - p;
     }
-    ok
+    let mut r = 0.0;
+    for &x in rest {
+        r += x - x;
+    }
+    s.sum() + r == 0.0
 }
 
 #[cfg(test)]
