@@ -395,7 +395,7 @@ impl FmuModel for Plant {
             };
         }
         // The other outputs (`outputs`, friction included) follow when first read.
-        self.tau_f = plant::friction_torque(&self.model, &self.cfg, &self.state.dq);
+        self.tau_f = self.prep.friction_torque(&self.cfg, &self.state.dq);
         self.tau_f_current = true;
         self.complete.set(false);
         Ok(())

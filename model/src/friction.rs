@@ -18,19 +18,48 @@ pub fn joint_friction(a: &[f64; 3], b: &[f64; 3], dq: f64) -> f64 {
 /// `D ddq + H dq + G + Ff = tau`. The same values as [`joint_friction`] per joint.
 #[inline]
 pub fn friction_torque(p: &FrictionParams, dq: &Vec7) -> Vec7 {
+    friction_torque_terms(&FrictionTerms::new(p), dq)
+}
+
+/// Eq. 47's coefficients term by term (`b[k][i]` is joint i's `b_{k+1}`, `a` alike), the
+/// layout of [`friction_torque_terms`]'s lanes: built once per parameter set (the plant keeps
+/// it), so that an evaluation loads them as whole pairs instead of gathering them from the
+/// joint-by-joint rows of [`FrictionParams`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionTerms {
+    /// b (s/rad).
+    b: [[f64; N]; 3],
+    /// a1, a2 (N m), a3 (N m s/rad).
+    a: [[f64; N]; 3],
+}
+
+impl FrictionTerms {
+    #[inline(always)]
+    pub fn new(p: &FrictionParams) -> Self {
+        FrictionTerms {
+            b: core::array::from_fn(|k| core::array::from_fn(|i| p.b[i][k])),
+            a: core::array::from_fn(|k| core::array::from_fn(|i| p.a[i][k])),
+        }
+    }
+}
+
+/// [`friction_torque`] from the coefficients laid out by [`FrictionTerms::new`] (the same
+/// operations in the same order, bit for bit).
+#[inline]
+pub fn friction_torque_terms(f: &FrictionTerms, dq: &Vec7) -> Vec7 {
     // The 21 tanh in one loop (vectorised), then Eq. 47 per joint. Term by term (t[k][i] is
     // the k-th tanh of joint i), so that the joints are lanes in both loops.
     let mut t = [[0.0; N]; 3];
-    for (k, tk) in t.iter_mut().enumerate() {
-        for (i, x) in tk.iter_mut().enumerate() {
-            *x = p.b[i][k] * dq[i];
+    for (tk, bk) in t.iter_mut().zip(&f.b) {
+        for i in 0..N {
+            tk[i] = bk[i] * dq[i];
         }
     }
     for t in t.as_flattened_mut() {
         *t = tanh(*t);
     }
-    let a = &p.a;
-    Vec7::from_fn(|i, _| a[i][0] * (t[0][i] - t[1][i]) + a[i][1] * t[2][i] + a[i][2] * dq[i])
+    let a = &f.a;
+    Vec7::from_fn(|i, _| a[0][i] * (t[0][i] - t[1][i]) + a[1][i] * t[2][i] + a[2][i] * dq[i])
 }
 
 /// Friction power dq . Ff (W); non-negative for the paper's coefficients.

@@ -312,8 +312,9 @@ pub struct AdvanceStats {
 /// What [`advance_prepared`] needs of `(model, cfg)` that does not change from one
 /// communication step to the next: the config's validation ([`PlantConfig::validate`]) and
 /// the links' rigid spatial inertias and the constant part of the link transforms for the
-/// forward dynamics ([`aba::Linked`]). It is a function of `model.links`, `model.dh` and of
-/// `cfg`'s h_max, h_contact, stop stiffness and damping only: build it again after changing
+/// forward dynamics ([`aba::Linked`]), and the friction coefficients laid out for Eq. 47's
+/// evaluation ([`friction::FrictionTerms`]). It is a function of `model.links`, `model.dh`,
+/// `model.friction` and of `cfg`'s h_max, h_contact, stop stiffness and damping only: build it again after changing
 /// any of them (the plant FMU does when a parameter is set). It also lends the steps the
 /// storage of the q-only half of the forward dynamics (in `linked`, written at a stage before
 /// it is read, so no value passes from one call to the next): kept here, it is not built
@@ -322,6 +323,8 @@ pub struct AdvanceStats {
 pub struct Prepared {
     cfg: Result<(), ModelError>,
     linked: aba::Linked,
+    /// `model.friction` laid out for the evaluation ([`friction::FrictionTerms`]).
+    friction: friction::FrictionTerms,
     /// The slots of the last communication step, for the next of the same size.
     slots: Slots,
 }
@@ -375,7 +378,7 @@ impl Slots {
 impl PartialEq for Prepared {
     /// Equal what they were built from (`kept` is scratch storage).
     fn eq(&self, o: &Prepared) -> bool {
-        self.cfg == o.cfg && self.linked == o.linked
+        self.cfg == o.cfg && self.linked == o.linked && self.friction == o.friction
     }
 }
 
@@ -384,7 +387,19 @@ impl Prepared {
         Prepared {
             cfg: cfg.validate(),
             linked: aba::Linked::new(model),
+            friction: friction::FrictionTerms::new(&model.friction),
             slots: Slots::NONE,
+        }
+    }
+
+    /// [`friction_torque`]`(model, cfg, dq)` (N m) for the `model` this was built for, bit for
+    /// bit, from the kept coefficients.
+    #[inline]
+    pub fn friction_torque(&self, cfg: &PlantConfig, dq: &Vec7) -> Vec7 {
+        if cfg.friction_on {
+            friction::friction_torque_terms(&self.friction, dq)
+        } else {
+            Vec7::zeros()
         }
     }
 }
@@ -446,7 +461,7 @@ pub fn advance_prepared(
     }
     let Slots { n, dt, k, ds, .. } = prep.slots;
     let kept = &mut prep.linked;
-    let held = Held::new(model, cfg, inputs);
+    let held = Held::new(model, cfg, &prep.friction, inputs);
     let mut st = AdvanceStats {
         slots: n,
         ..Default::default()
@@ -488,6 +503,8 @@ pub fn advance_prepared(
 struct Held<'a> {
     model: &'a Model,
     cfg: &'a PlantConfig,
+    /// `model.friction` as [`Prepared`] keeps it.
+    friction: &'a friction::FrictionTerms,
     inputs: &'a PlantInputs,
     applied: Vec7,
     cylinders: bool,
@@ -498,11 +515,12 @@ struct Held<'a> {
 
 impl<'a> Held<'a> {
     #[inline(always)]
-    fn new(model: &'a Model, cfg: &'a PlantConfig, inputs: &'a PlantInputs) -> Self {
+    fn new(model: &'a Model, cfg: &'a PlantConfig, friction: &'a friction::FrictionTerms, inputs: &'a PlantInputs) -> Self {
         let applied = inputs.tau + inputs.tau_ext;
         Held {
             model,
             cfg,
+            friction,
             inputs,
             applied,
             cylinders: inputs.cylinder_force.iter().any(|&f| f != 0.0),
@@ -537,7 +555,8 @@ impl<'a> Held<'a> {
         let stop = if stops { stop_torque(model, cfg, q, dq) } else { Vec7::zeros() };
         let friction = match friction {
             Some(f) => *f,
-            None => friction_torque(model, cfg, dq),
+            None if cfg.friction_on => friction::friction_torque_terms(self.friction, dq),
+            None => Vec7::zeros(),
         };
         let total = applied - friction + stop;
         if at != Position::Again {
@@ -604,7 +623,8 @@ mod tests {
                     },
                     tau_ext: Vec7::from_fn(|_, _| r.gen_range(-50.0..50.0)),
                 };
-                let held = Held::new(&model, &cfg, &inputs);
+                let terms = friction::FrictionTerms::new(&model.friction);
+                let held = Held::new(&model, &cfg, &terms, &inputs);
                 // Half of the states a little beyond the range (stops acting).
                 let over = if k % 2 == 0 { 0.0 } else { 0.05 };
                 let q = Vec7::from_fn(|i, _| r.gen_range(lim.q_min[i] - over..lim.q_max[i] + over));
