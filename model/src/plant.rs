@@ -313,7 +313,7 @@ pub struct AdvanceStats {
 /// communication step to the next: the config's validation ([`PlantConfig::validate`]) and
 /// the links' rigid spatial inertias and the constant part of the link transforms for the
 /// forward dynamics ([`aba::Linked`]), and the friction coefficients laid out for Eq. 47's
-/// evaluation ([`friction::FrictionTerms`]). It is a function of `model.links`, `model.dh`,
+/// evaluation ([`friction::FrictionTerms`]). It is a function of `model.links`, `model.dh`, `model.gravity`,
 /// `model.friction` and of `cfg`'s h_max, h_contact, stop stiffness and damping only: build it again after changing
 /// any of them (the plant FMU does when a parameter is set). It also lends the steps the
 /// storage of the q-only half of the forward dynamics (in `linked`, written at a stage before

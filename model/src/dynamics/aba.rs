@@ -146,17 +146,23 @@ impl Articulated {
     /// [`ModelError::NotPositiveDefinite`] (then `self` is not to be used).
     #[inline]
     pub fn compute(&mut self, model: &Model, rigid: &RigidLinks, q: &Vec7) -> Result<(), ModelError> {
-        self.pass_2a::<true>(model, rigid, q)
+        self.pass_2a::<true, true>(model, rigid, q)
     }
 
     /// [`Articulated::compute`]; `ALL` false: only the joint rotations of the link transforms
     /// are written, their constant part (a, d, twist) being `model`'s and `rigid`'s already
-    /// ([`Linked`]).
+    /// ([`Linked`]); `BASE` false (with `ALL` false): neither joint 1's rotation nor pass 3's
+    /// start `a'_0` either, which do not depend on q where joint 1's twist is zero
+    /// ([`Linked::new`] computed them once).
     #[inline(always)]
-    fn pass_2a<const ALL: bool>(&mut self, model: &Model, rigid: &RigidLinks, q: &Vec7) -> Result<(), ModelError> {
+    fn pass_2a<const ALL: bool, const BASE: bool>(&mut self, model: &Model, rigid: &RigidLinks, q: &Vec7) -> Result<(), ModelError> {
         const L: usize = N - 1;
-        let (sq, cq) = super::trig::sin_cos(&q.data.0[0]);
-        for i in 0..N {
+        let (sq, cq) = if BASE {
+            super::trig::sin_cos(&q.data.0[0])
+        } else {
+            super::trig::sin_cos_after_first(&q.data.0[0])
+        };
+        for i in (if BASE { 0 } else { 1 })..N {
             if ALL {
                 self.xs[i] = LinkTransform::with_twist(&model.dh[i], rigid.twists[i], sq[i], cq[i]);
             } else {
@@ -189,35 +195,49 @@ impl Articulated {
         let d = self.big_u[0].z.lo();
         positive &= d > 0.0;
         self.inv_d[0] = 1.0 / d;
-        self.a0 = self.x(model, 0).motion_to_child(&Spatial {
-            z: Pair::new(0.0, model.gravity),
-            ..Spatial::ZERO
-        });
+        if BASE {
+            self.a0 = self.base_acceleration(model);
+        }
         self.u0_a0 = self.big_u[0].dot(&self.a0);
         if !positive {
             return Err(ModelError::NotPositiveDefinite);
         }
         Ok(())
     }
+
+    /// Pass 3's start `a'_0 = X_0 a_0`, `a_0` the base's gravity acceleration (rad/s^2, m/s^2).
+    #[inline(always)]
+    fn base_acceleration(&self, model: &Model) -> Spatial {
+        self.x(model, 0).motion_to_child(&Spatial {
+            z: Pair::new(0.0, model.gravity),
+            ..Spatial::ZERO
+        })
+    }
 }
 
 /// [`RigidLinks`] with an [`Articulated`] made for them (the plant's integrator keeps one): the
 /// constant part of the link transforms (a, d and twist of each D-H row) is written once, so
 /// that pass 2a ([`Linked::compute`]) writes only the joint rotations (bit for bit
-/// [`Articulated::compute`]'s result). A function of `model.links` and `model.dh`; build it
-/// again after changing them.
+/// [`Articulated::compute`]'s result). Where joint 1's twist is zero, gravity (along -z_0) is
+/// along joint 1's axis, so that neither pass 3's start `a'_0 = X_0 a_0` nor anything else of
+/// the result depends on joint 1's angle: then `a'_0` is computed here once and pass 2a takes
+/// neither joint 1's sin and cos nor its rotation (`a'_0`'s x and y pairs are zero at any
+/// angle, up to the sign of those zeros). A function of `model.links`, `model.dh` and
+/// `model.gravity`; build it again after changing them.
 #[derive(Debug, Clone)]
 pub struct Linked {
     rigid: RigidLinks,
     /// The link transforms at q = 0 (what `art`'s constant parts are).
     rest: [LinkTransform; N],
+    /// Joint 1's twist is zero: `art.a0` is kept, joint 1's rotation not written.
+    base_fixed: bool,
     art: Articulated,
 }
 
 impl PartialEq for Linked {
     /// Equal what they were built from (the rotations and the rest of `art` are scratch).
     fn eq(&self, o: &Linked) -> bool {
-        self.rigid == o.rigid && self.rest == o.rest
+        self.rigid == o.rigid && self.rest == o.rest && self.base_fixed == o.base_fixed && (!self.base_fixed || self.art.a0 == o.art.a0)
     }
 }
 
@@ -229,9 +249,11 @@ impl Linked {
             xs: rest,
             ..Articulated::default()
         };
-        // (Constant too: the tool link's projection.)
+        // (Constant too: the tool link's projection, and with joint 1's twist zero a'_0.)
         art.proj[N - 1] = rigid.last_proj;
-        Linked { rigid, rest, art }
+        let base_fixed = rigid.twists[0] == Twist::Zero;
+        art.a0 = art.base_acceleration(model);
+        Linked { rigid, rest, base_fixed, art }
     }
 
     pub fn rigid(&self) -> &RigidLinks {
@@ -242,7 +264,11 @@ impl Linked {
     /// (Out of line: inlined at its three stages it costs more than the calls.)
     #[inline(never)]
     pub fn compute(&mut self, model: &Model, q: &Vec7) -> Result<(), ModelError> {
-        self.art.pass_2a::<false>(model, &self.rigid, q)
+        if self.base_fixed {
+            self.art.pass_2a::<false, false>(model, &self.rigid, q)
+        } else {
+            self.art.pass_2a::<false, true>(model, &self.rigid, q)
+        }
     }
 
     /// [`forward_dynamics_articulated`] at the q of the last [`Linked::compute`].
@@ -397,9 +423,14 @@ mod tests {
         twisted.dh[2].alpha_prev = 0.4;
         twisted.dh[4].alpha_prev = -2.5;
         twisted.dh[3].d = 0.05;
-        for model in [Model::paper(), twisted] {
+        // Joint 1 twisted too: gravity no longer along its axis, its rotation is needed.
+        let mut base_twisted = twisted.clone();
+        base_twisted.dh[0].alpha_prev = 0.3;
+        base_twisted.gravity = 9.0;
+        for model in [Model::paper(), twisted, base_twisted] {
             let rigid = RigidLinks::new(&model);
             let mut linked = Linked::new(&model);
+            assert_eq!(linked.base_fixed, model.dh[0].alpha_prev == 0.0);
             assert!(linked == Linked::new(&model) && linked.rigid() == &rigid);
             for _ in 0..300 {
                 let q = Vec7::from_fn(|_, _| r.gen_range(-pi..pi));

@@ -22,6 +22,38 @@ const _: () = assert!(N <= LANES);
 /// `(sin x_i, cos x_i)` of every joint angle (rad).
 #[inline(always)]
 pub fn sin_cos(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    let mut xp = [0.0; LANES];
+    xp[..N].copy_from_slice(x);
+    let (sp, cp) = lanes(&xp);
+    let mut s = [0.0; N];
+    let mut c = [0.0; N];
+    s.copy_from_slice(&sp[..N]);
+    c.copy_from_slice(&cp[..N]);
+    slow_path(x, 0, &mut s, &mut c);
+    (s, c)
+}
+
+/// [`sin_cos`] of the angles `x_1 .. x_{N-1}` only (the same values, bit for bit), with
+/// `(sin, cos)` of angle 0, `(0, 1)`, in place of `x_0`'s: for a caller that does not use
+/// joint 1's rotation (the plant's ABA when gravity is along joint 1's axis), six lanes
+/// (three SSE2 pairs) instead of eight.
+#[inline(always)]
+pub fn sin_cos_after_first(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    let mut xp = [0.0; N - 1];
+    xp.copy_from_slice(&x[1..]);
+    let (sp, cp) = lanes(&xp);
+    let mut s = [0.0; N];
+    let mut c = [1.0; N];
+    s[1..].copy_from_slice(&sp);
+    c[1..].copy_from_slice(&cp);
+    slow_path(x, 1, &mut s, &mut c);
+    (s, c)
+}
+
+/// The fast path on every lane (`L` even: whole SSE2 pairs); lanes beyond the fast path's
+/// range hold garbage that [`slow_path`] replaces.
+#[inline(always)]
+fn lanes<const L: usize>(xp: &[f64; L]) -> ([f64; L], [f64; L]) {
     const TWO_OVER_PI: f64 = core::f64::consts::FRAC_2_PI;
     // pi/2 = PIO2_1 + PIO2_2 + PIO2_2T (fdlibm); the first two have 33 significant bits.
     const PIO2_1: f64 = 1.57079632673412561417e+00;
@@ -41,12 +73,9 @@ pub fn sin_cos(x: &[f64; N]) -> ([f64; N], [f64; N]) {
     const C4: f64 = -2.75573143513906633035e-07;
     const C5: f64 = 2.08757232129817482790e-09;
     const C6: f64 = -1.13596475577881948265e-11;
-    let mut xp = [0.0; LANES];
-    xp[..N].copy_from_slice(x);
-    let mut sp = [0.0; LANES];
-    let mut cp = [0.0; LANES];
-    for i in 0..LANES {
-        let xi = xp[i];
+    let mut sp = [0.0; L];
+    let mut cp = [0.0; L];
+    for (i, &xi) in xp.iter().enumerate() {
         let kr = xi * TWO_OVER_PI + ROUND;
         let k = kr - ROUND;
         // fdlibm's __rem_pio2 medium case with its second step always taken: exact up to
@@ -74,26 +103,28 @@ pub fn sin_cos(x: &[f64; N]) -> ([f64; N], [f64; N]) {
         sp[i] = f64::from_bits(a ^ ((n & 2) << 62));
         cp[i] = f64::from_bits(b ^ (((n + 1) & 2) << 62));
     }
-    let mut s = [0.0; N];
-    let mut c = [0.0; N];
-    s.copy_from_slice(&sp[..N]);
-    c.copy_from_slice(&cp[..N]);
-    // One test for all angles (branch-free), then libm for those outside the fast path.
+    (sp, cp)
+}
+
+/// One test for the angles `x[from..]` (branch-free), then libm for those outside the fast
+/// path.
+#[inline(always)]
+fn slow_path(x: &[f64; N], from: usize, s: &mut [f64; N], c: &mut [f64; N]) {
     let mut fast = true;
-    for &xi in x {
+    for &xi in &x[from..] {
         fast &= xi.abs() <= FAST_MAX;
     }
     if !fast {
-        libm_where_slow(x, &mut s, &mut c);
+        libm_where_slow(x, from, s, c);
     }
-    (s, c)
 }
 
-/// libm's sin and cos for the angles beyond the fast path (|x| > FAST_MAX or not finite).
+/// libm's sin and cos for the angles `x[from..]` beyond the fast path (|x| > FAST_MAX or not
+/// finite).
 #[cold]
 #[inline(never)]
-fn libm_where_slow(x: &[f64; N], s: &mut [f64; N], c: &mut [f64; N]) {
-    for i in 0..N {
+fn libm_where_slow(x: &[f64; N], from: usize, s: &mut [f64; N], c: &mut [f64; N]) {
+    for i in from..N {
         if !(x[i].abs() <= FAST_MAX) {
             (s[i], c[i]) = x[i].sin_cos();
         }
@@ -147,6 +178,20 @@ mod tests {
             }
         }
         eprintln!("sin_cos: worst {} ulp from libm at {:e}", worst.0, worst.1);
+        // sin_cos_after_first: the same bits on lanes 1.., the angle 0's on lane 0, also where
+        // some lanes take the slow path (and lane 0 would).
+        for chunk in xs.chunks(N).chain([&[f64::NAN, 1e22, 0.3, f64::INFINITY, -2.0, 1e5, 1.0000001e5][..]]) {
+            let mut a = [0.0; N];
+            a[..chunk.len()].copy_from_slice(chunk);
+            for first in [a[0], f64::NAN, 3e7] {
+                a[0] = first;
+                let ((s, c), (s1, c1)) = (sin_cos(&a), sin_cos_after_first(&a));
+                assert_eq!((s1[0].to_bits(), c1[0].to_bits()), (0.0f64.to_bits(), 1.0f64.to_bits()));
+                for i in 1..N {
+                    assert_eq!((s1[i].to_bits(), c1[i].to_bits()), (s[i].to_bits(), c[i].to_bits()), "{a:?} lane {i}");
+                }
+            }
+        }
         let (s, c) = sin_cos(&[f64::NAN, f64::INFINITY, -f64::INFINITY, f64::NAN, 1e300, -f64::INFINITY, f64::NAN]);
         let (s, c) = (&s[..3], &c[..3]);
         assert!(s.iter().chain(c.iter()).all(|v| v.is_nan()));
