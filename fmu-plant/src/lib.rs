@@ -230,12 +230,15 @@ impl Plant {
 }
 
 /// Log a warning for each joint that is beyond a stop at `q` (time `t`, s) and was not in
-/// `in_stop`; update `in_stop`. True if a joint entered. Called after every accepted RKN4 step:
-/// the test for an entry is branch-free, the messages are out of line.
+/// `in_stop`; update `in_stop`. True if a joint entered. Called after every accepted RKN4 step
+/// with `stopped` = `cfg.end_stops_on && plant::beyond_any_stop(model, q)` (which
+/// `plant::advance_prepared` knows without a test after a free step): the messages are out of
+/// line.
 #[inline(always)]
-fn note_stops(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &Context, q: &Vec7, t: f64) -> bool {
-    // The usual case first: no joint beyond a stop (one packed test), so none entered.
-    if !(cfg.end_stops_on && plant::beyond_any_stop(model, q)) {
+#[allow(clippy::too_many_arguments)]
+fn note_stops(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &Context, q: &Vec7, t: f64, stopped: bool) -> bool {
+    // The usual case first: no joint beyond a stop, so none entered.
+    if !stopped {
         *in_stop = [false; N];
         return false;
     }
@@ -416,7 +419,8 @@ impl FmuModel for Plant {
         self.in_stop = [false; N];
         self.tau_f_current = false;
         let q = self.state.q;
-        note_stops(&self.model, &self.cfg, &mut self.in_stop, ctx, &q, time);
+        let stopped = self.cfg.end_stops_on && plant::beyond_any_stop(&self.model, &q);
+        note_stops(&self.model, &self.cfg, &mut self.in_stop, ctx, &q, time, stopped);
         self.initialized = true;
         ctx.event(&format!(
             "plant initialised at t = {time} s: q0 = {:?} rad, payload {} kg, mass scale {}, friction {}, end stops {}",
@@ -437,8 +441,8 @@ impl FmuModel for Plant {
         let in_stop = self.in_stop;
         let (model, cfg, now) = (&self.model, &self.cfg, &mut self.in_stop);
         // In place: on error `advance_prepared` leaves the state unchanged.
-        let r = plant::advance_prepared(model, cfg, &mut self.prep, &mut self.state, &self.inputs, step, start_friction, |t, s| {
-            warned |= note_stops(model, cfg, now, ctx, &s.q, time + t);
+        let r = plant::advance_prepared(model, cfg, &mut self.prep, &mut self.state, &self.inputs, step, start_friction, |t, s, stopped| {
+            warned |= note_stops(model, cfg, now, ctx, &s.q, time + t, stopped);
             (done, t_done) = (done + 1, t);
         });
         if let Err(e) = r {

@@ -421,7 +421,8 @@ pub fn advance_observed(
     h: f64,
     observe: impl FnMut(f64, &PlantState),
 ) -> Result<AdvanceStats, ModelError> {
-    advance_prepared(model, cfg, &mut Prepared::new(model, cfg), state, inputs, h, None, observe)
+    let mut observe = observe;
+    advance_prepared(model, cfg, &mut Prepared::new(model, cfg), state, inputs, h, None, |t, s, _| observe(t, s))
 }
 
 /// [`advance_observed`] with `prep` = `Prepared::new(model, cfg)` kept by the caller (the same
@@ -431,6 +432,10 @@ pub fn advance_observed(
 /// plant FMU has already computed for its `tau_f` output at this state): the first stage
 /// evaluation, at the start state, then takes it instead of evaluating Eq. 47 again (the same
 /// value, so the same result bit for bit; one friction evaluation less per step).
+///
+/// `observe(t, state, stopped)` is told besides whether a stop acts at `state`: `stopped` is
+/// `cfg.end_stops_on && beyond_any_stop(model, &state.q)`, known without a test after a slot
+/// taken as one RKN4 step (which never ends beyond a stop).
 #[allow(clippy::too_many_arguments)]
 pub fn advance_prepared(
     model: &Model,
@@ -440,14 +445,17 @@ pub fn advance_prepared(
     inputs: &PlantInputs,
     h: f64,
     start_friction: Option<&Vec7>,
-    mut observe: impl FnMut(f64, &PlantState),
+    mut observe: impl FnMut(f64, &PlantState, bool),
 ) -> Result<AdvanceStats, ModelError> {
-    if !(h.is_finite() && h > 0.0) {
+    // (`0 < h <= MAX` is `h` finite and > 0, NaN excluded: two comparisons.)
+    if !(h > 0.0 && h <= f64::MAX) {
         return Err(ModelError::InvalidParameter(format!(
             "communication step must be finite and > 0, got {h}"
         )));
     }
-    prep.cfg.clone()?;
+    if let Err(e) = &prep.cfg {
+        return Err(e.clone());
+    }
     if !state.is_finite() {
         return Err(ModelError::NonFinite { what: "plant state" });
     }
@@ -474,7 +482,7 @@ pub fn advance_prepared(
             if let Some(next) = free_step(&held, kept, &s, dt, start, &mut st.stages) {
                 s = next;
                 st.steps += 1;
-                observe((j + 1) as f64 * dt, &s);
+                observe((j + 1) as f64 * dt, &s, false);
                 continue;
             }
             st.contact_slots += 1;
@@ -490,7 +498,7 @@ pub fn advance_prepared(
                 return Err(ModelError::NonFinite { what: "plant state" });
             }
             st.steps += 1;
-            observe((j * k + i + 1) as f64 * ds, &s);
+            observe((j * k + i + 1) as f64 * ds, &s, cfg.end_stops_on && beyond_any_stop(model, &s.q));
         }
     }
     *state = s;
@@ -678,14 +686,14 @@ mod tests {
             let h = [1e-3, 5e-3, 2.5e-3][k % 3];
             let s0 = PlantState { q, dq };
             let (mut want, mut got, mut wrong) = (s0, s0, s0);
-            let st = advance_prepared(&model, &cfg, &mut prep, &mut want, &inputs, h, None, |_, _| {}).unwrap();
+            let st = advance_prepared(&model, &cfg, &mut prep, &mut want, &inputs, h, None, |_, _, _| {}).unwrap();
             contact_seen |= st.contact_slots > 0;
             let f = friction_torque(&model, &cfg, &dq);
-            advance_prepared(&model, &cfg, &mut prep, &mut got, &inputs, h, Some(&f), |_, _| {}).unwrap();
+            advance_prepared(&model, &cfg, &mut prep, &mut got, &inputs, h, Some(&f), |_, _, _| {}).unwrap();
             assert_eq!(got.q.map(f64::to_bits), want.q.map(f64::to_bits), "state {k}");
             assert_eq!(got.dq.map(f64::to_bits), want.dq.map(f64::to_bits), "state {k}");
             let off = f + Vec7::repeat(1.0);
-            advance_prepared(&model, &cfg, &mut prep, &mut wrong, &inputs, h, Some(&off), |_, _| {}).unwrap();
+            advance_prepared(&model, &cfg, &mut prep, &mut wrong, &inputs, h, Some(&off), |_, _, _| {}).unwrap();
             assert_ne!(wrong.dq, want.dq, "state {k}: the given friction is not used");
         }
         assert!(contact_seen, "no slot was redone for a stop");
@@ -700,10 +708,10 @@ mod tests {
         };
         let mut prep = Prepared::new(&m, &bad);
         let mut s = PlantState::at_rest(crate::params::paper_waypoints()[0]);
-        let e = advance_prepared(&m, &bad, &mut prep, &mut s, &PlantInputs::default(), 1e-3, None, |_, _| {});
+        let e = advance_prepared(&m, &bad, &mut prep, &mut s, &PlantInputs::default(), 1e-3, None, |_, _, _| {});
         assert_eq!(e.unwrap_err(), bad.validate().unwrap_err());
         // The step size is checked first, as by `advance`.
-        let e = advance_prepared(&m, &bad, &mut prep, &mut s, &PlantInputs::default(), -1.0, None, |_, _| {});
+        let e = advance_prepared(&m, &bad, &mut prep, &mut s, &PlantInputs::default(), -1.0, None, |_, _, _| {});
         assert_eq!(e, advance_observed(&m, &bad, &mut s, &PlantInputs::default(), -1.0, |_, _| {}));
         let stiff = PlantConfig {
             stop_damping: Vec7::from_fn(|i, _| if i == 3 { -1.0 } else { 0.0 }),
