@@ -12,6 +12,7 @@
 //! `tau = clamp(T, -tau_max, tau_max)` (Eq. 41 with the torque limits of Sec. 5.3). The observer
 //! and the LESO see the saturated torque.
 
+use crate::cholesky;
 use crate::fuzzy::{self, FuzzyBasis, FuzzyWeights, NSETS};
 use crate::method::Method;
 use crate::observer::{self, ObserverState};
@@ -233,14 +234,11 @@ impl Controller {
             });
         }
         let tau = Vec7::from_fn(|i, _| tau_unsat[i].clamp(-p.tau_max[i], p.tau_max[i]));
-        // The factor borrowed in its Option, not moved out of it (a 0.4 kB copy), and the
-        // solution written over the right-hand side (`solve` is a copy of it and `solve_mut`).
-        let chol = d.cholesky();
-        let Some(chol) = &chol else {
-            return Err(ModelError::NotPositiveDefinite);
-        };
+        // D is not needed after this: its Cholesky factor is written over it (no copy).
         let mut a_nom = tau - h_dq_g;
-        chol.solve_mut(&mut a_nom);
+        if cholesky::solve_in_place(&mut d, &mut a_nom).is_none() {
+            return Err(ModelError::NotPositiveDefinite);
+        }
         // The arms from the sin and cos of q that the placements computed (as forces_from_torques).
         let cylinder_force = self.arms.forces_from_sin_cos(&pl.sin_q, &pl.cos_q, &tau)?;
         let o = &mut ev.out;
