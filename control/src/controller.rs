@@ -45,6 +45,11 @@ pub struct Evaluation {
     a_nom: Vec7,
     /// Fuzzy memberships of dq (afsmc only, else zero): the output and the adaptation share them.
     xi: FuzzyWeights,
+    /// The link placements of q and D(q)'s Cholesky factor (lower triangle; D above it): work
+    /// space written over at every evaluation, kept here so that an evaluation kept in place
+    /// does not zero-fill them (1.5 kB) per call.
+    pl: Placements,
+    d: Mat7,
 }
 
 /// The controller of Sec. 5 and its comparison methods.
@@ -166,7 +171,9 @@ impl Controller {
     }
 
     /// [`Controller::evaluate`] written into `ev` (a caller that keeps its evaluation avoids
-    /// moving the ~1.4 kB struct per step); on error `ev` is unchanged.
+    /// moving the ~3 kB struct per step and zero-filling its work space); on error `ev.out` is
+    /// unchanged, its other values may not be (an evaluation that failed is not one to
+    /// [`Controller::advance_evaluated`] from).
     pub fn evaluate_into(&self, t: f64, q: &Vec7, dq: &Vec7, ev: &mut Evaluation) -> Result<(), ModelError> {
         if !t.is_finite() {
             return Err(ModelError::NonFinite {
@@ -177,32 +184,39 @@ impl Controller {
         check_finite(dq, "controller input dq")?;
         let p = &self.params;
         let r = self.reference.reference(t); // Trajectory::sample (q, dq, ddq) bit for bit
-        let sl = sliding_state(&p.c, q, dq, &r.q, &r.dq, &r.ddq);
+        // Into the evaluation directly (no 0.3 kB copy at the end).
+        ev.sl = sliding_state(&p.c, q, dq, &r.q, &r.dq, &r.ddq);
+        let sl = &ev.sl;
         // D, and the products with H and G, from one set of link placements. H = H(q, dq) is
         // the Christoffel-consistent Coriolis matrix, never formed: `D ddq_r + H dq_r + G` and
         // `H dq + G` come from one recursive pass (coriolis_product::with_bias), `H dq + G`
         // alone from the RNEA.
-        let pl = Placements::new(&self.model, q);
+        let pl = &mut ev.pl;
+        pl.update(&self.model, q);
+        let pl = &ev.pl;
         // Written in place: a returned D was copied (0.4 kB).
-        let mut d = Mat7::zeros();
-        crba::crba_into(&self.model, &pl, &mut d);
+        let d = &mut ev.d;
+        crba::crba_into(&self.model, pl, d);
         let sliding_law = p.method != Method::TsmcLeso;
         let (law, h_dq_g) = if sliding_law {
-            coriolis_product::with_bias(&self.model, &pl, dq, &sl.dq_r, &sl.ddq_r)
+            coriolis_product::with_bias(&self.model, pl, dq, &sl.dq_r, &sl.ddq_r)
         } else {
-            (Vec7::zeros(), rnea::rnea(&self.model, &pl, dq, &Vec7::zeros(), 1.0))
+            (Vec7::zeros(), rnea::rnea(&self.model, pl, dq, &Vec7::zeros(), 1.0))
         };
 
         let f_obs;
         let mut f_fuzzy = Vec7::zeros();
         let mut f_rl = Vec7::zeros();
         let mut s_out = sl.s;
-        let mut xi: FuzzyWeights = [[0.0; NSETS]; N];
+        // Into the evaluation directly (no 0.3 kB copy).
+        let xi = &mut ev.xi;
         let tau_unsat = match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
                 if p.method == Method::Afsmc {
-                    xi = fuzzy::bases_with(&self.fuzzy, dq);
-                    f_fuzzy = fuzzy::output_from(&self.eta, &xi); // Eq. 37
+                    *xi = fuzzy::bases_with(&self.fuzzy, dq);
+                    f_fuzzy = fuzzy::output_from(&self.eta, xi); // Eq. 37
+                } else {
+                    *xi = [[0.0; NSETS]; N];
                 }
                 for i in 0..N {
                     f_rl[i] = if p.method == Method::SmcExp {
@@ -214,7 +228,7 @@ impl Controller {
                 // The reaching law prescribes ds/dt (Eq. 40, rad/s^2): its torque is D times it,
                 // so that ds/dt = rl(s) holds joint by joint despite the coupling of D. With
                 // F_hat = D u_eq (Eq. 36, observer::estimate) in the same pass over D.
-                (f_obs, f_rl) = mul_two(&d, &self.obs.u_eq, &f_rl);
+                (f_obs, f_rl) = mul_two(d, &self.obs.u_eq, &f_rl);
                 law + f_obs + f_fuzzy + f_rl // Eq. 41: law = D ddq_r + H dq_r + G
             }
             Method::TsmcLeso => {
@@ -224,8 +238,9 @@ impl Controller {
                     s_out[i] = tsmc_leso::surface(&tg, sl.e[i], sl.de[i]);
                     ddq_c[i] = tsmc_leso::commanded_acceleration(&tg, r.ddq[i], sl.e[i], sl.de[i]);
                 }
-                f_obs = -(d * self.leso.x3);
-                d * ddq_c + h_dq_g + f_obs
+                *xi = [[0.0; NSETS]; N];
+                f_obs = -(*d * self.leso.x3);
+                *d * ddq_c + h_dq_g + f_obs
             }
         };
         if !all_finite(tau_unsat.as_slice()) {
@@ -236,7 +251,7 @@ impl Controller {
         let tau = Vec7::from_fn(|i, _| tau_unsat[i].clamp(-p.tau_max[i], p.tau_max[i]));
         // D is not needed after this: its Cholesky factor is written over it (no copy).
         let mut a_nom = tau - h_dq_g;
-        if cholesky::solve_in_place(&mut d, &mut a_nom).is_none() {
+        if cholesky::solve_in_place(d, &mut a_nom).is_none() {
             return Err(ModelError::NotPositiveDefinite);
         }
         // The arms from the sin and cos of q that the placements computed (as forces_from_torques).
@@ -253,9 +268,7 @@ impl Controller {
         o.set_f_obs(&f_obs);
         o.set_f_fuzzy(&f_fuzzy);
         o.set_f_rl(&f_rl);
-        ev.sl = sl;
         ev.a_nom = a_nom;
-        ev.xi = xi;
         Ok(())
     }
 

@@ -391,7 +391,9 @@ impl FmuModel for ControllerFmu {
     fn update_outputs(&mut self, _ctx: &Context, time: f64) -> Result<(), FmuError> {
         self.rebuild()?;
         let t = self.clock.at(time);
-        // In place: no move of the evaluation per step; on error the last one stays.
+        // In place: no move of the evaluation per step; on error its outputs stay (the last
+        // ones) but not its other values, so it is not kept for the step.
+        self.ev_at = None;
         let r = match &mut self.ev {
             Some(ev) => self.ctrl.evaluate_into(t, &self.q, &self.dq, ev),
             None => self.ctrl.evaluate(t, &self.q, &self.dq).map(|ev| self.ev = Some(ev)),

@@ -7,7 +7,7 @@ use super::pair::Pair;
 use crate::{Mat3, Model, Vec3, Vec7, N};
 
 /// Link placements in frame {0}.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Placements {
     /// Origin o_i of frame {i} (index i-1) (m).
     pub origin: [Vec3; N],
@@ -62,16 +62,18 @@ impl Placements {
     /// Forward kinematics `T(i-1,i) = RotX(alpha) TransX(a) RotZ(q) TransZ(d)` (Sec. 2.1).
     #[inline]
     pub fn new(model: &Model, q: &Vec7) -> Self {
+        let mut p = Placements::default();
+        p.update(model, q);
+        p
+    }
+
+    /// [`Placements::new`] written over `self` (every field): a caller that keeps its
+    /// placements between calls avoids their zero fill (1.1 kB).
+    #[inline(always)]
+    pub fn update(&mut self, model: &Model, q: &Vec7) {
+        let p = self;
         let (sin_q, cos_q) = super::trig::sin_cos(&(*q).into());
-        // Written in place (the return value), not assembled from local arrays and copied.
-        let mut p = Placements {
-            origin: [Vec3::zeros(); N],
-            axis: [Vec3::zeros(); N],
-            com: [Vec3::zeros(); N],
-            inertia: [Mat3::zeros(); N],
-            sin_q,
-            cos_q,
-        };
+        (p.sin_q, p.cos_q) = (sin_q, cos_q);
         let (mut x, mut y, mut z) = (Vec3::x(), Vec3::y(), Vec3::z());
         let mut o = Vec3::zeros();
         for i in 0..N {
@@ -100,7 +102,6 @@ impl Placements {
             p.com[i] = o + x * l.com.x + y * l.com.y + z * l.com.z;
             p.inertia[i] = rotate_symmetric(&r, &l.inertia_com);
         }
-        p
     }
 }
 
