@@ -5,6 +5,7 @@
 //! jerk at every waypoint (the paper's case) it reduces to
 //! `q = q0 + (qf - q0)(35u^4 - 84u^5 + 70u^6 - 20u^7)`, u = t/T.
 
+use crate::dynamics::pair::Pair;
 use crate::{ModelError, Vec7, N};
 use nalgebra::{SMatrix, SVector};
 
@@ -198,16 +199,20 @@ impl Trajectory {
 /// Lanes of a [`TableSegment`] row: the joints padded to an even count (the padding lane is
 /// zero), so the Horner steps vectorise in pairs without a scalar tail.
 const LANES: usize = N + N % 2;
+/// Joint pairs (j = 2m, 2m + 1) of a row.
+const PAIRS: usize = LANES / 2;
 
 /// One segment of a [`ReferenceTable`]: the coefficients of q, dq and ddq per power and joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct TableSegment {
     /// Duration of each joint's septic (s).
     duration: [f64; LANES],
-    /// `p[k][j] = c_k`, `v[k][j] = k c_k`, `a[k][j] = k (k - 1) c_k` of joint j.
-    p: [[f64; LANES]; 8],
-    v: [[f64; LANES]; 8],
-    a: [[f64; LANES]; 8],
+    /// `p[k][m] = c_k`, `v[k][m] = k c_k`, `a[k][m] = k (k - 1) c_k` of joints 2m, 2m + 1 as
+    /// one [`Pair`] (16-byte aligned: the Horner steps take them as memory operands, where
+    /// `[f64; LANES]` rows needed a separate unaligned load per pair).
+    p: [[Pair; PAIRS]; 8],
+    v: [[Pair; PAIRS]; 8],
+    a: [[Pair; PAIRS]; 8],
 }
 
 /// [`Trajectory::sample`] without the jerk, with the derivative factors `k c_k`, `k (k - 1) c_k`
@@ -229,17 +234,19 @@ impl ReferenceTable {
             .map(|seg| {
                 let mut t = TableSegment {
                     duration: core::array::from_fn(|j| if j < N { seg[j].duration } else { 0.0 }),
-                    p: [[0.0; LANES]; 8],
-                    v: [[0.0; LANES]; 8],
-                    a: [[0.0; LANES]; 8],
+                    p: [[Pair::default(); PAIRS]; 8],
+                    v: [[Pair::default(); PAIRS]; 8],
+                    a: [[Pair::default(); PAIRS]; 8],
                 };
                 for k in 0..8 {
                     let kf = k as f64;
-                    for j in 0..N {
-                        let c = seg[j].c[k];
-                        t.p[k][j] = c;
-                        t.v[k][j] = kf * c;
-                        t.a[k][j] = kf * (kf - 1.0) * c;
+                    // Joint j's coefficient (0 in the padding lane).
+                    let c = |j: usize| if j < N { seg[j].c[k] } else { 0.0 };
+                    for m in 0..PAIRS {
+                        let (c0, c1) = (c(2 * m), c(2 * m + 1));
+                        t.p[k][m] = Pair::new(c0, c1);
+                        t.v[k][m] = Pair::new(kf * c0, kf * c1);
+                        t.a[k][m] = Pair::new(kf * (kf - 1.0) * c0, kf * (kf - 1.0) * c1);
                     }
                 }
                 t
@@ -269,23 +276,26 @@ impl ReferenceTable {
                 x
             }
         });
-        let (mut p, mut v, mut a) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let tp: [Pair; PAIRS] = core::array::from_fn(|m| Pair::new(tj[2 * m], tj[2 * m + 1]));
+        let zero = Pair::default();
+        let (mut p, mut v, mut a) = ([zero; PAIRS], [zero; PAIRS], [zero; PAIRS]);
         for k in (0..8).rev() {
-            for j in 0..LANES {
-                p[j] = p[j] * tj[j] + seg.p[k][j];
+            for m in 0..PAIRS {
+                p[m] = p[m] * tp[m] + seg.p[k][m];
                 if k >= 1 {
-                    v[j] = v[j] * tj[j] + seg.v[k][j];
+                    v[m] = v[m] * tp[m] + seg.v[k][m];
                 }
                 if k >= 2 {
-                    a[j] = a[j] * tj[j] + seg.a[k][j];
+                    a[m] = a[m] * tp[m] + seg.a[k][m];
                 }
             }
         }
+        let lane = |x: &[Pair; PAIRS], j: usize| if j % 2 == 0 { x[j / 2].lo() } else { x[j / 2].hi() };
         for j in 0..N {
-            out.q[j] = p[j];
+            out.q[j] = lane(&p, j);
             if local >= 0.0 && local <= seg.duration[j] {
-                out.dq[j] = v[j];
-                out.ddq[j] = a[j];
+                out.dq[j] = lane(&v, j);
+                out.ddq[j] = lane(&a, j);
             }
         }
         out
