@@ -45,11 +45,12 @@ pub struct Evaluation {
     a_nom: Vec7,
     /// Fuzzy memberships of dq (afsmc only, else zero): the output and the adaptation share them.
     xi: FuzzyWeights,
-    /// The link placements of q and D(q)'s Cholesky factor (lower triangle; D above it): work
-    /// space written over at every evaluation, kept here so that an evaluation kept in place
-    /// does not zero-fill them (1.5 kB) per call.
+    /// The link placements of q, D(q)'s Cholesky factor (lower triangle; D above it) and the
+    /// Newton-Euler pass's link forces: work space written over at every evaluation, kept here
+    /// so that an evaluation kept in place does not zero-fill them (2.2 kB) per call.
     pl: Placements,
     d: Mat7,
+    bias: coriolis_product::BiasWork,
 }
 
 /// The controller of Sec. 5 and its comparison methods.
@@ -199,7 +200,7 @@ impl Controller {
         crba::crba_into(&self.model, pl, d);
         let sliding_law = p.method != Method::TsmcLeso;
         let (law, h_dq_g) = if sliding_law {
-            coriolis_product::with_bias(&self.model, pl, dq, &sl.dq_r, &sl.ddq_r)
+            coriolis_product::with_bias_in(&mut ev.bias, &self.model, pl, dq, &sl.dq_r, &sl.ddq_r)
         } else {
             (Vec7::zeros(), rnea::rnea(&self.model, pl, dq, &Vec7::zeros(), 1.0))
         };
