@@ -27,22 +27,22 @@ pub fn crba_into(model: &Model, p: &Placements, d: &mut Mat7) {
     // D_jk = z_j . (a - o_j x p) = z_j . a + v_j . p.
     // z_j and v_j by component (rows of [x, y, z]), so that the column loop below takes two
     // rows j, j+1 at a time as one pair of lanes.
-    let mut zs = [[0.0; N]; 3];
-    let mut vs = [[0.0; N]; 3];
-    for j in 0..N {
-        let v = p.origin[j].cross(&p.axis[j]);
-        for c in 0..3 {
-            zs[c][j] = p.axis[j][c];
-            vs[c][j] = v[c];
-        }
-    }
+    // Rows 2m, 2m + 1 as one Pair (16-byte aligned: the products below take them as memory
+    // operands), the padding lane of the last pair zero.
+    const PAIRS: usize = N.div_ceil(2);
+    let v: [Vec3; N] = core::array::from_fn(|j| p.origin[j].cross(&p.axis[j]));
+    let row = |w: &[Vec3; N], c: usize| -> [Pair; PAIRS] {
+        core::array::from_fn(|m| Pair::new(w[2 * m][c], if 2 * m + 1 < N { w[2 * m + 1][c] } else { 0.0 }))
+    };
+    let zs = [row(&p.axis, 0), row(&p.axis, 1), row(&p.axis, 2)];
+    let vs = [row(&v, 0), row(&v, 1), row(&v, 2)];
     composites(model, p, |k, d_kk, a, pk| {
         d[(k, k)] = d_kk;
         // Rows j, j+1 in the two lanes, each summed as `z_j.dot(&a) + v_j.dot(&pk)` (nalgebra's
         // order: (x + y) + z); for odd k the last pair's second lane (j + 1 = k) is not stored.
         let mut j = 0;
         while j < k {
-            let ld = |r: &[f64; N]| Pair::new(r[j], r[j + 1]);
+            let ld = |r: &[Pair; PAIRS]| r[j / 2];
             let za = ld(&zs[0]) * a.x + ld(&zs[1]) * a.y + ld(&zs[2]) * a.z;
             let vp = ld(&vs[0]) * pk.x + ld(&vs[1]) * pk.y + ld(&vs[2]) * pk.z;
             let x = za + vp;
