@@ -159,7 +159,7 @@ fn pass_pair(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &
         w += z * dq[i];
         al = al.add(&V2::outer(&dz, xi).add(&V2::outer(&z, Pair::new(a[i], 0.0))));
         wr = wr.add(&V2::outer(&z, xi));
-        let rc = p.com[i] - p.origin[i];
+        let rc = p.com_arm[i];
         let wxrc = w.cross(&rc);
         let ii = &p.inertia[i];
         let iw = mat_vec(ii, &w);
@@ -219,7 +219,7 @@ fn pass<const BIAS: bool>(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a:
         w += z * dq[i];
         al += dz * x[i] + z * a[i];
         wr += z * x[i];
-        let rc = p.com[i] - p.origin[i];
+        let rc = p.com_arm[i];
         let wxrc = w.cross(&rc);
         let ii = &p.inertia[i];
         let iw = ii * w;

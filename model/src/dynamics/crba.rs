@@ -86,7 +86,7 @@ fn composites(model: &Model, p: &Placements, mut column: impl FnMut(usize, f64, 
         }
         let l = &model.links[k];
         // Link k about o_k: I_c + m (|rc|^2 1 - rc rc^T).
-        let rc = p.com[k] - p.origin[k];
+        let rc = p.com_arm[k];
         let mrc = rc * l.mass;
         let ic = &p.inertia[k];
         let t = &mut big_i;

@@ -15,6 +15,9 @@ pub struct Placements {
     pub axis: [Vec3; N],
     /// Centre of mass c_i (m).
     pub com: [Vec3; N],
+    /// `c_i - o_i` (m), world axes: the CoM's arm about the joint origin, as the recursions
+    /// would compute it from `com` and `origin` (the same subtraction, done once here).
+    pub com_arm: [Vec3; N],
     /// Inertia tensor about c_i in world axes, R_0i I_c R_0i^T (kg m^2).
     pub inertia: [Mat3; N],
     /// sin q_i and cos q_i of the joint angles the placements were computed for (by
@@ -99,7 +102,9 @@ impl Placements {
             let l = &model.links[i];
             p.origin[i] = o;
             p.axis[i] = z;
-            p.com[i] = o + x * l.com.x + y * l.com.y + z * l.com.z;
+            let c = o + x * l.com.x + y * l.com.y + z * l.com.z;
+            p.com[i] = c;
+            p.com_arm[i] = c - o;
             p.inertia[i] = rotate_symmetric(&r, &l.inertia_com);
         }
     }

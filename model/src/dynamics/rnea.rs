@@ -22,7 +22,7 @@ pub fn rnea(model: &Model, p: &Placements, dq: &Vec7, ddq: &Vec7, g_scale: f64) 
         let wz = z * dq[i];
         dw += z * ddq[i] + w.cross(&wz);
         w += wz;
-        let rc = p.com[i] - p.origin[i];
+        let rc = p.com_arm[i];
         let ac = a + dw.cross(&rc) + w.cross(&w.cross(&rc));
         let l = &model.links[i];
         let ii = &p.inertia[i];
@@ -36,7 +36,7 @@ pub fn rnea(model: &Model, p: &Placements, dq: &Vec7, ddq: &Vec7, g_scale: f64) 
     for i in (0..N).rev() {
         // n_i about o_i: own moment, child's moment and force, own force at the CoM.
         let arm_child = if i + 1 < N { p.origin[i + 1] - p.origin[i] } else { Vec3::zeros() };
-        n += moment[i] + arm_child.cross(&f) + (p.com[i] - p.origin[i]).cross(&force[i]);
+        n += moment[i] + arm_child.cross(&f) + p.com_arm[i].cross(&force[i]);
         f += force[i];
         tau[i] = p.axis[i].dot(&n);
     }
