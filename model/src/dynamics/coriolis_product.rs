@@ -147,10 +147,9 @@ fn pass_pair(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &
         z: Pair::new(model.gravity, model.gravity),
         ..V2::default()
     };
-    let mut o_prev = Vec3::zeros();
     for i in 0..N {
         let z = p.axis[i];
-        let r = p.origin[i] - o_prev;
+        let r = p.origin_step[i];
         // o_i as a point of link i-1.
         let wxr = w.cross(&r);
         let dz = w.cross(&z);
@@ -170,13 +169,12 @@ fn pass_pair(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &
         let ni = V2::mat_mul(ii, &al.sub(&c)).add(&c.scale(0.5 * ii.trace())).sub(&V2::v_cross(&iw, &wr));
         f[i] = fi;
         n[i] = ni.add(&V2::v_cross(&rc, &fi));
-        o_prev = p.origin[i];
     }
     // About o_i: own force and moment, child's moment and force.
     let (mut t, mut tb) = (Vec7::zeros(), Vec7::zeros());
     let (mut ft, mut nt) = (V2::default(), V2::default());
     for i in (0..N).rev() {
-        let arm_child = if i + 1 < N { p.origin[i + 1] - p.origin[i] } else { Vec3::zeros() };
+        let arm_child = if i + 1 < N { p.origin_step[i + 1] } else { Vec3::zeros() };
         nt = nt.add(&n[i].add(&V2::v_cross(&arm_child, &ft)));
         ft = ft.add(&f[i]);
         let ti = nt.dot_v(&p.axis[i]);
@@ -204,10 +202,9 @@ fn pass<const BIAS: bool>(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a:
     // Chain of dq (the RNEA): dw and the acceleration of the link origin.
     let mut dw = Vec3::zeros();
     let mut aob = Vec3::new(0.0, 0.0, model.gravity);
-    let mut o_prev = Vec3::zeros();
     for i in 0..N {
         let z = p.axis[i];
-        let r = p.origin[i] - o_prev;
+        let r = p.origin_step[i];
         // o_i as a point of link i-1.
         let wxr = w.cross(&r);
         let dz = w.cross(&z);
@@ -235,7 +232,6 @@ fn pass<const BIAS: bool>(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a:
             fb[i] = fi;
             nb[i] = ni + rc.cross(&fi);
         }
-        o_prev = p.origin[i];
     }
     // About o_i: own force and moment, child's moment and force; both chains in one loop.
     let mut t = Vec7::zeros();
@@ -243,7 +239,7 @@ fn pass<const BIAS: bool>(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a:
     let (mut ft, mut nt) = (Vec3::zeros(), Vec3::zeros());
     let (mut ftb, mut ntb) = (Vec3::zeros(), Vec3::zeros());
     for i in (0..N).rev() {
-        let arm_child = if i + 1 < N { p.origin[i + 1] - p.origin[i] } else { Vec3::zeros() };
+        let arm_child = if i + 1 < N { p.origin_step[i + 1] } else { Vec3::zeros() };
         nt += n[i] + arm_child.cross(&ft);
         ft += f[i];
         t[i] = p.axis[i].dot(&nt);

@@ -71,7 +71,7 @@ fn composites(model: &Model, p: &Placements, mut column: impl FnMut(usize, f64, 
         if k + 1 < N {
             // Move the reference point from o_{k+1} to o_k: c - o_k = (c - o_{k+1}) + s,
             // I += (m |s|^2 + 2 h.s) 1 - g s^T - s h^T with g = m s + h.
-            let s = p.origin[k + 1] - p.origin[k];
+            let s = p.origin_step[k + 1];
             let diag = m * s.dot(&s) + 2.0 * h.dot(&s);
             let g = s * m + h;
             let e = |a: usize, b: usize| g[a] * s[b] + s[a] * h[b];

@@ -11,6 +11,9 @@ use crate::{Mat3, Model, Vec3, Vec7, N};
 pub struct Placements {
     /// Origin o_i of frame {i} (index i-1) (m).
     pub origin: [Vec3; N],
+    /// `o_i - o_(i-1)` (m), `o_0` for i = 0: the link's step from its parent's origin, as the
+    /// recursions would compute it from `origin` (the same subtraction, done once here).
+    pub origin_step: [Vec3; N],
     /// Joint axis z_i (unit), the third column of R_0i.
     pub axis: [Vec3; N],
     /// Centre of mass c_i (m).
@@ -93,7 +96,9 @@ impl Placements {
                     (y * ca + z * sa, z * ca - y * sa)
                 }
             };
+            let o_prev = o;
             o += x * row.a_prev + z1 * row.d;
+            p.origin_step[i] = o - o_prev;
             // ... RotZ(q): columns cq x + sq y1, -sq x + cq y1, z1.
             let xn = x * cq + y1 * sq;
             let yn = y1 * cq - x * sq;

@@ -13,10 +13,9 @@ pub fn rnea(model: &Model, p: &Placements, dq: &Vec7, ddq: &Vec7, g_scale: f64) 
     let mut w = Vec3::zeros();
     let mut dw = Vec3::zeros();
     let mut a = Vec3::new(0.0, 0.0, g_scale * model.gravity);
-    let mut o_prev = Vec3::zeros();
     for i in 0..N {
         let z = p.axis[i];
-        let r = p.origin[i] - o_prev;
+        let r = p.origin_step[i];
         // Acceleration of o_i (carried by link i-1).
         a += dw.cross(&r) + w.cross(&w.cross(&r));
         let wz = z * dq[i];
@@ -28,14 +27,13 @@ pub fn rnea(model: &Model, p: &Placements, dq: &Vec7, ddq: &Vec7, g_scale: f64) 
         let ii = &p.inertia[i];
         force[i] = ac * l.mass;
         moment[i] = ii * dw + w.cross(&(ii * w));
-        o_prev = p.origin[i];
     }
     let mut tau = Vec7::zeros();
     let mut f = Vec3::zeros();
     let mut n = Vec3::zeros();
     for i in (0..N).rev() {
         // n_i about o_i: own moment, child's moment and force, own force at the CoM.
-        let arm_child = if i + 1 < N { p.origin[i + 1] - p.origin[i] } else { Vec3::zeros() };
+        let arm_child = if i + 1 < N { p.origin_step[i + 1] } else { Vec3::zeros() };
         n += moment[i] + arm_child.cross(&f) + p.com_arm[i].cross(&force[i]);
         f += force[i];
         tau[i] = p.axis[i].dot(&n);
