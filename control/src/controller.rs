@@ -96,6 +96,15 @@ fn mul_two(d: &Mat7, a: &Vec7, b: &Vec7) -> (Vec7, Vec7) {
     (Vec7::from(da), Vec7::from(db))
 }
 
+/// t, q and dq all finite, as one test: `x - x` is 0 for a finite x and NaN otherwise, so the
+/// sum of them over the 15 inputs (in any order) is 0 exactly when every input is finite.
+#[inline(always)]
+#[allow(clippy::eq_op)]
+fn inputs_finite(t: f64, q: &Vec7, dq: &Vec7) -> bool {
+    let z: [f64; N] = core::array::from_fn(|i| (q[i] - q[i]) + (dq[i] - dq[i]));
+    ((z[0] + z[1]) + (z[2] + z[3])) + ((z[4] + z[5]) + (z[6] + (t - t))) == 0.0
+}
+
 fn check_finite(v: &Vec7, what: &'static str) -> Result<(), ModelError> {
     if all_finite(v.as_slice()) {
         Ok(())
@@ -176,13 +185,15 @@ impl Controller {
     /// unchanged, its other values may not be (an evaluation that failed is not one to
     /// [`Controller::advance_evaluated`] from).
     pub fn evaluate_into(&self, t: f64, q: &Vec7, dq: &Vec7, ev: &mut Evaluation) -> Result<(), ModelError> {
-        if !t.is_finite() {
-            return Err(ModelError::NonFinite {
-                what: "controller time t",
-            });
+        if !inputs_finite(t, q, dq) {
+            if !t.is_finite() {
+                return Err(ModelError::NonFinite {
+                    what: "controller time t",
+                });
+            }
+            check_finite(q, "controller input q")?;
+            check_finite(dq, "controller input dq")?;
         }
-        check_finite(q, "controller input q")?;
-        check_finite(dq, "controller input dq")?;
         let p = &self.params;
         let r = self.reference.reference(t); // Trajectory::sample (q, dq, ddq) bit for bit
         // Into the evaluation directly (no 0.3 kB copy at the end).
@@ -383,5 +394,33 @@ impl Controller {
         self.leso.x2 = take2(1);
         self.leso.x3 = take2(2);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// inputs_finite is "t, every q_i and every dq_i is_finite" for each special value at each
+    /// of the 15 positions, among finite values of every kind.
+    #[test]
+    fn inputs_finite_is_is_finite_at_every_position() {
+        let finite = [0.0, -0.0, 1.5, -2.0e300, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324];
+        let special = [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        for (k, &base) in finite.iter().enumerate() {
+            let q = Vec7::from_fn(|i, _| finite[(i + k) % finite.len()]);
+            let dq = Vec7::from_fn(|i, _| finite[(i + 3 * k + 1) % finite.len()]);
+            assert!(inputs_finite(base, &q, &dq));
+            for &x in &special {
+                assert!(!inputs_finite(x, &q, &dq));
+                for i in 0..N {
+                    let (mut qx, mut dqx) = (q, dq);
+                    qx[i] = x;
+                    dqx[i] = x;
+                    assert!(!inputs_finite(base, &qx, &dq), "q[{i}] = {x}");
+                    assert!(!inputs_finite(base, &q, &dqx), "dq[{i}] = {x}");
+                }
+            }
+        }
     }
 }

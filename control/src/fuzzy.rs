@@ -62,6 +62,8 @@ pub struct FuzzyBasis {
     sets: FuzzySets,
     /// For evenly spaced increasing centres: s = step / w and Q_k, k = 0..NSETS.
     even: Option<(f64, [f64; NSETS])>,
+    /// `s w` (rad/s), the divisor of [`FuzzyBasis::nearest`] (the same product, once).
+    sw: f64,
 }
 
 impl FuzzyBasis {
@@ -74,7 +76,8 @@ impl FuzzyBasis {
             let s = step / sets.width;
             (s, core::array::from_fn(|k| (-0.5 * (k * k) as f64 * s * s).exp()))
         });
-        FuzzyBasis { sets, even }
+        let sw = even.map_or(f64::NAN, |(s, _)| s * sets.width);
+        FuzzyBasis { sets, even, sw }
     }
 
     /// Normalised basis xi(x) (Eq. 38), summing to 1 for every finite x.
@@ -93,7 +96,7 @@ impl FuzzyBasis {
         let (s, _) = self.even.as_ref()?;
         let c = &self.sets.centres;
         // Nearest centre (any m is exact in exact arithmetic; the nearest keeps E^k bounded).
-        let u = (x - c[0]) / (s * self.sets.width);
+        let u = (x - c[0]) / self.sw;
         // m = trunc(u + 0.5) clamped to 0..NSETS-1 (0 for NaN): the count of k = 1..NSETS-1
         // with u + 0.5 >= k, branch-free.
         let v = u + 0.5;
