@@ -260,7 +260,18 @@ impl Controller {
                 what: "controller torque",
             });
         }
-        let tau = Vec7::from_fn(|i, _| tau_unsat[i].clamp(-p.tau_max[i], p.tau_max[i]));
+        // `f64::clamp` without its per-call assert `min <= max` (tau_max is validated finite
+        // and >= 0): the same comparisons in the same order.
+        let tau = Vec7::from_fn(|i, _| {
+            let (x, lo, hi) = (tau_unsat[i], -p.tau_max[i], p.tau_max[i]);
+            if x < lo {
+                lo
+            } else if x > hi {
+                hi
+            } else {
+                x
+            }
+        });
         // D is not needed after this: its Cholesky factor is written over it (no copy).
         let mut a_nom = tau - h_dq_g;
         if cholesky::solve_in_place(d, &mut a_nom).is_none() {
