@@ -29,7 +29,7 @@
 //! there (the plant checks it).
 
 use super::pair::Pair;
-use super::spatial::{BiasTerms, LinkTransform, PairInertia, PairProjected, RigidPairs, Rot, Spatial, Twist};
+use super::spatial::{BiasTerms, LinkTransform, PairInertia, PairProjected, RigidPairs, Rot, Shape, Spatial, Twist};
 use crate::{Model, ModelError, Vec7, N};
 
 /// What the algorithm needs of the links' inertial data, constant for a model: computed once
@@ -51,7 +51,49 @@ pub struct RigidLinks {
     last_d: f64,
     last_inv_d: f64,
     last_proj: PairProjected,
+    /// The links' [`Shape`]s, link i in bits 4 i .. 4 i + 3 ([`shape_code`]).
+    shape: u32,
 }
+
+/// The rate passes are unrolled over links 1..6 (literal indices, [`links!`]).
+const _: () = assert!(N == 7);
+
+/// `$body` for `$i` = each of the literal indices given, in order (unrolled, so that a link's
+/// [`Shape`] taken from a constant code is a constant).
+macro_rules! links {
+    ($i:ident in [$($n:literal)*] $body:block) => {
+        $( { let $i: usize = $n; $body } )*
+    };
+}
+
+/// The [`Shape`]s of the D-H rows, link i in bits 4 i .. 4 i + 3.
+fn shape_code(model: &Model, twists: &[Twist; N]) -> u32 {
+    (0..N).fold(0, |code, i| code | (Shape::of(&model.dh[i], twists[i]).0 as u32) << (4 * i))
+}
+
+/// Link i's shape in a code of [`shape_code`].
+#[inline(always)]
+const fn link_shape(code: u32, i: usize) -> Shape {
+    Shape(((code >> (4 * i)) & 15) as u8)
+}
+
+/// The shape code of the paper's arm (`params::paper_dh`: twists 0, -90, 0, 0, 0, 90, 90 deg;
+/// d = 0 at joints 2 to 5, a = 0 at joints 1 and 7), for which the rate passes are compiled
+/// with every twist and zero translation known.
+const PAPER_SHAPE: u32 = {
+    const Z: u32 = Shape::ZERO_TWIST as u32;
+    const H: u32 = Shape::HALF_TWIST as u32;
+    const A: u32 = Shape::NO_A as u32;
+    const D: u32 = Shape::NO_D as u32;
+    let links = [Z | A, H | D, Z | D, Z | D, Z | D, H, H | A];
+    let mut code = 0;
+    let mut i = 0;
+    while i < N {
+        code |= links[i] << (4 * i);
+        i += 1;
+    }
+    code
+};
 
 impl RigidLinks {
     pub fn new(model: &Model) -> Self {
@@ -66,8 +108,10 @@ impl RigidLinks {
         let last_u = last.column_z();
         let last_d = last_u.z.lo();
         let last_inv_d = 1.0 / last_d;
+        let twists = core::array::from_fn(|i| Twist::new(model.dh[i].alpha_prev));
         RigidLinks {
-            twists: core::array::from_fn(|i| Twist::new(model.dh[i].alpha_prev)),
+            twists,
+            shape: shape_code(model, &twists),
             terms,
             bias,
             last_u,
@@ -282,6 +326,19 @@ impl Linked {
 /// (N m): passes 1, 2b and 3 ([`forward_dynamics_rigid`] is pass 2a and this).
 #[inline]
 pub fn forward_dynamics_articulated(rigid: &RigidLinks, art: &mut Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
+    if rigid.shape == PAPER_SHAPE {
+        rate_passes::<PAPER_SHAPE>(rigid, art, dq, tau)
+    } else {
+        rate_passes::<0>(rigid, art, dq, tau)
+    }
+}
+
+/// Passes 1, 2b and 3 with the links' shapes `SHAPE` ([`shape_code`]; 0 knows nothing, the
+/// transforms look at the twists then). (The tool link's last `a_i` is not read.) Out of
+/// line: unrolled, each is ~5 kB of code, which the plant's four stages would copy.
+#[inline(never)]
+#[allow(unused_assignments)]
+fn rate_passes<const SHAPE: u32>(rigid: &RigidLinks, art: &mut Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
     let Articulated { xs, big_u, inv_d, proj, a0, u0_a0, c, p } = art;
     // Pass 1: link velocities, velocity-product accelerations c_i (x and y pairs; the z
     // components are zero) and bias forces p_i, to which the projected inertia's I^a_i c_i is
@@ -292,8 +349,8 @@ pub fn forward_dynamics_articulated(rigid: &RigidLinks, art: &mut Articulated, d
         z: Pair::new(dq[0], 0.0),
         ..Spatial::ZERO
     };
-    for i in 1..N {
-        v = xs[i].motion_to_child(&v);
+    links!(i in [1 2 3 4 5 6] {
+        v = xs[i].motion_to_child_as(&v, link_shape(SHAPE, i));
         let r = dq[i];
         // v x (e_z dq); the joint's own rate does not contribute.
         c[i] = [v.y * r, v.x * -r];
@@ -304,34 +361,33 @@ pub fn forward_dynamics_articulated(rigid: &RigidLinks, art: &mut Articulated, d
             z: Pair::ZERO,
         };
         p[i] = rigid.bias[i].bias(&v) + proj[i].mul_xy(&ci);
-    }
+    });
     // Pass 2b: bias forces, tool to base.
     let mut u = [0.0; N];
     let mut pa = Spatial::ZERO;
-    for i in (1..N).rev() {
+    links!(i in [6 5 4 3 2 1] {
         pa += p[i];
         let ui = tau[i] - pa.z.lo();
         u[i] = ui;
         let f = pa + big_u[i] * (ui * inv_d[i]);
-        pa = xs[i].force_to_parent(&f);
-    }
+        pa = xs[i].force_to_parent_as(&f, link_shape(SHAPE, i));
+    });
     u[0] = tau[0] - pa.z.lo();
     // Pass 3: accelerations, base to tool (link 0's a'_0 and U_0 . a'_0 from pass 2a).
     let mut a = *a0;
     let mut ddq = Vec7::zeros();
-    for i in 0..N {
-        let ua = if i > 0 {
-            a = xs[i].motion_to_child(&a);
-            a.x += c[i][0];
-            a.y += c[i][1];
-            big_u[i].dot(&a)
-        } else {
-            *u0_a0
-        };
+    let qdd = (u[0] - *u0_a0) * inv_d[0];
+    a.z = a.z.add_lo(qdd);
+    ddq[0] = qdd;
+    links!(i in [1 2 3 4 5 6] {
+        a = xs[i].motion_to_child_as(&a, link_shape(SHAPE, i));
+        a.x += c[i][0];
+        a.y += c[i][1];
+        let ua = big_u[i].dot(&a);
         let qdd = (u[i] - ua) * inv_d[i];
         a.z = a.z.add_lo(qdd);
         ddq[i] = qdd;
-    }
+    });
     ddq
 }
 
@@ -447,6 +503,41 @@ mod tests {
         let mut model = Model::paper();
         model.links[3].mass = f64::NAN;
         assert_eq!(Linked::new(&model).compute(&model, &Vec7::zeros()), Err(ModelError::NotPositiveDefinite));
+    }
+
+    /// The paper's arm (also with payload and mass scale) has the shape code the rate passes
+    /// are compiled for, and those give the general passes' ddq bit for bit, at random states,
+    /// at rest and with rates that are exactly zero at some joints.
+    #[test]
+    fn paper_shape_passes_equal_general_bit_for_bit() {
+        let mut r = rand::rngs::SmallRng::seed_from_u64(0x5ba9e);
+        for model in [Model::paper(), Model::paper().with_uncertainty(12.0, 1.15).unwrap()] {
+            let mut linked = Linked::new(&model);
+            assert_eq!(linked.rigid().shape, PAPER_SHAPE);
+            assert_ne!(Linked::new(&twisted_copy(&model)).rigid().shape, PAPER_SHAPE);
+            let lim = model.limits;
+            for k in 0..1000 {
+                let q = Vec7::from_fn(|i, _| r.gen_range(lim.q_min[i]..lim.q_max[i]));
+                linked.compute(&model, &q).unwrap();
+                let mut dq = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
+                match k % 4 {
+                    0 => dq = Vec7::zeros(),
+                    1 => dq[k % N] = 0.0,
+                    2 => dq[(k / 4) % N] = -0.0,
+                    _ => {}
+                }
+                let tau = Vec7::from_fn(|i, _| r.gen_range(-lim.tau_max[i]..lim.tau_max[i]));
+                let general = rate_passes::<0>(&linked.rigid, &mut linked.art, &dq, &tau);
+                let got = linked.forward_dynamics(&dq, &tau);
+                assert_eq!(got.map(f64::to_bits), general.map(f64::to_bits), "state {k}");
+            }
+        }
+    }
+
+    fn twisted_copy(model: &Model) -> Model {
+        let mut m = model.clone();
+        m.dh[3].d = 0.05;
+        m
     }
 
     #[test]

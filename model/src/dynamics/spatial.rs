@@ -22,7 +22,8 @@
 //! translation along one axis touches a few entries (Eq. 2.66 for an inertia); alpha = 0 skips
 //! its factor and +-90 deg (the paper's arm has alpha in {0, +-90 deg}) is a signed
 //! permutation. A vector's translations are applied also for a = 0 or d = 0 (a branch costs
-//! more than their products); an inertia's are skipped there (about 25 flops each).
+//! more than their products) unless the link's [`Shape`] is known ahead (a constant, so that
+//! no branch is left); an inertia's are skipped there (about 25 flops each).
 
 use super::pair::Pair;
 use crate::params::{DhRow, LinkInertia};
@@ -630,6 +631,44 @@ impl Twist {
     }
 }
 
+/// What is known of a link's transform ahead of time, for the vector transforms'
+/// branches to fold where it is a constant ([`LinkTransform::motion_to_child_as`]): the
+/// twist 0 or +-90 deg, a = 0, d = 0 (each a flag; [`Shape::NONE`] knows nothing and is
+/// [`LinkTransform::motion_to_child`] itself). A translation by zero is skipped: with finite
+/// operands it adds a zero, which leaves every nonzero lane as it is (only a zero lane's sign
+/// can differ, and the rate passes divide by none of theirs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shape(pub u8);
+
+impl Shape {
+    pub const NONE: Shape = Shape(0);
+    /// Twist zero.
+    pub const ZERO_TWIST: u8 = 1;
+    /// Twist +-90 deg.
+    pub const HALF_TWIST: u8 = 2;
+    /// a = 0.
+    pub const NO_A: u8 = 4;
+    /// d = 0.
+    pub const NO_D: u8 = 8;
+
+    /// Of a D-H row and its twist.
+    pub fn of(row: &DhRow, twist: Twist) -> Shape {
+        let t = match twist {
+            Twist::Zero => Shape::ZERO_TWIST,
+            Twist::Half { .. } => Shape::HALF_TWIST,
+            Twist::Any(_) => 0,
+        };
+        let a = if row.a_prev == 0.0 { Shape::NO_A } else { 0 };
+        let d = if row.d == 0.0 { Shape::NO_D } else { 0 };
+        Shape(t | a | d)
+    }
+
+    #[inline(always)]
+    fn has(self, flag: u8) -> bool {
+        self.0 & flag != 0
+    }
+}
+
 /// The transform between link frame {i} and its parent {i-1} at joint angle q.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinkTransform {
@@ -641,6 +680,10 @@ pub struct LinkTransform {
     d_lin: Pair,
     d_ang: Pair,
     twist: Twist,
+    /// The twist's `(s, s)`, `(-s, -s)` where it is +-90 deg (zero otherwise), for the
+    /// transforms whose [`Shape`] knows the twist.
+    half_sp: Pair,
+    half_nsp: Pair,
     /// cos q, sin q.
     pub q: Rot,
 }
@@ -655,6 +698,10 @@ impl LinkTransform {
     /// [`LinkTransform::new`] with the row's twist given (`Twist::new(row.alpha_prev)`).
     #[inline(always)]
     pub fn with_twist(row: &DhRow, twist: Twist, s: f64, c: f64) -> LinkTransform {
+        let (half_sp, half_nsp) = match twist {
+            Twist::Half { sp, nsp, .. } => (sp, nsp),
+            _ => (Pair::ZERO, Pair::ZERO),
+        };
         LinkTransform {
             a: row.a_prev,
             d: row.d,
@@ -663,6 +710,8 @@ impl LinkTransform {
             d_lin: Pair::new(0.0, row.d),
             d_ang: Pair::new(row.d, 0.0),
             twist,
+            half_sp,
+            half_nsp,
             q: Rot::new(s, c),
         }
     }
@@ -670,23 +719,40 @@ impl LinkTransform {
     /// A motion vector of frame {i-1} expressed in frame {i} (`X_i m`).
     #[inline(always)]
     pub fn motion_to_child(&self, m: &Spatial) -> Spatial {
+        self.motion_to_child_as(m, Shape::NONE)
+    }
+
+    /// [`LinkTransform::motion_to_child`] for a link of shape `k` (this link's
+    /// [`Shape::of`], or less).
+    #[inline(always)]
+    pub fn motion_to_child_as(&self, m: &Spatial, k: Shape) -> Spatial {
         let (x, mut y, mut z) = (m.x, m.y, m.z);
         // v -= (a e_x) x w: v_y += a w_z, v_z -= a w_y (angular lane into linear).
-        let a = self.a_lin;
-        let wy = y.dup_lo();
-        y += z.dup_lo() * a;
-        z -= wy * a;
-        let (mut x, mut y, z) = match self.twist {
-            Twist::Zero => (x, y, z),
-            // RotX^T: (x, y, z) -> (x, s z, -s y).
-            Twist::Half { sp, nsp, .. } => (x, z * sp, y * nsp),
-            Twist::Any(r) => (x, y * r.c + z * r.s, z * r.c - y * r.s),
+        if !k.has(Shape::NO_A) {
+            let a = self.a_lin;
+            let wy = y.dup_lo();
+            y += z.dup_lo() * a;
+            z -= wy * a;
+        }
+        let (mut x, mut y, z) = if k.has(Shape::ZERO_TWIST) {
+            (x, y, z)
+        } else if k.has(Shape::HALF_TWIST) {
+            (x, z * self.half_sp, y * self.half_nsp)
+        } else {
+            match self.twist {
+                Twist::Zero => (x, y, z),
+                // RotX^T: (x, y, z) -> (x, s z, -s y).
+                Twist::Half { sp, nsp, .. } => (x, z * sp, y * nsp),
+                Twist::Any(r) => (x, y * r.c + z * r.s, z * r.c - y * r.s),
+            }
         };
         // v -= (d e_z) x w: v_x += d w_y, v_y -= d w_x.
-        let d = self.d_lin;
-        let wx = x.dup_lo();
-        x += y.dup_lo() * d;
-        y -= wx * d;
+        if !k.has(Shape::NO_D) {
+            let d = self.d_lin;
+            let wx = x.dup_lo();
+            x += y.dup_lo() * d;
+            y -= wx * d;
+        }
         let r = &self.q;
         Spatial {
             x: x * r.cp + y * r.sp,
@@ -698,24 +764,41 @@ impl LinkTransform {
     /// A force vector of frame {i} expressed in frame {i-1} (`X_i^T f`).
     #[inline(always)]
     pub fn force_to_parent(&self, f: &Spatial) -> Spatial {
+        self.force_to_parent_as(f, Shape::NONE)
+    }
+
+    /// [`LinkTransform::force_to_parent`] for a link of shape `k` (as
+    /// [`LinkTransform::motion_to_child_as`]).
+    #[inline(always)]
+    pub fn force_to_parent_as(&self, f: &Spatial, k: Shape) -> Spatial {
         let r = &self.q;
         let (mut x, mut y) = (f.x * r.cp - f.y * r.sp, f.x * r.sp + f.y * r.cp);
         // n += (d e_z) x f: n_x -= d f_y, n_y += d f_x (linear lane into angular).
-        let d = self.d_ang;
-        let fx = x.dup_hi();
-        x -= y.dup_hi() * d;
-        y += fx * d;
-        let (x, mut y, mut z) = match self.twist {
-            Twist::Zero => (x, y, f.z),
-            // RotX: (x, y, z) -> (x, -s z, s y).
-            Twist::Half { sp, nsp, .. } => (x, f.z * nsp, y * sp),
-            Twist::Any(r) => (x, y * r.c - f.z * r.s, y * r.s + f.z * r.c),
+        if !k.has(Shape::NO_D) {
+            let d = self.d_ang;
+            let fx = x.dup_hi();
+            x -= y.dup_hi() * d;
+            y += fx * d;
+        }
+        let (x, mut y, mut z) = if k.has(Shape::ZERO_TWIST) {
+            (x, y, f.z)
+        } else if k.has(Shape::HALF_TWIST) {
+            (x, f.z * self.half_nsp, y * self.half_sp)
+        } else {
+            match self.twist {
+                Twist::Zero => (x, y, f.z),
+                // RotX: (x, y, z) -> (x, -s z, s y).
+                Twist::Half { sp, nsp, .. } => (x, f.z * nsp, y * sp),
+                Twist::Any(r) => (x, y * r.c - f.z * r.s, y * r.s + f.z * r.c),
+            }
         };
         // n += (a e_x) x f: n_y -= a f_z, n_z += a f_y.
-        let a = self.a_ang;
-        let fy = y.dup_hi();
-        y -= z.dup_hi() * a;
-        z += fy * a;
+        if !k.has(Shape::NO_A) {
+            let a = self.a_ang;
+            let fy = y.dup_hi();
+            y -= z.dup_hi() * a;
+            z += fy * a;
+        }
         Spatial { x, y, z }
     }
 
@@ -852,6 +935,32 @@ mod tests {
                 assert!((v6(&p.mul_xy(&c)) - want_mul(&full, &c)).abs().max() < 1e-13 * want.abs().max());
                 // Momentum.
                 assert!((v6(&i.mul(&m)) - m6(&i) * v6(&m)).abs().max() < 1e-13);
+            }
+        }
+    }
+
+    /// The transforms for a link's [`Shape`] give the general ones' values (zero lanes up to
+    /// their sign), for each twist kind with a = 0, d = 0, both and neither.
+    #[test]
+    fn shaped_transforms_equal_general_ones() {
+        let mut r = rand::rngs::SmallRng::seed_from_u64(0x5a);
+        let h = core::f64::consts::FRAC_PI_2;
+        for alpha in [0.0, h, -h, 0.7] {
+            for (a, d) in [(0.0, 0.0), (0.3, 0.0), (0.0, 0.4), (0.3, 0.4)] {
+                let row = DhRow { alpha_prev: alpha, a_prev: a, d };
+                let k = Shape::of(&row, Twist::new(alpha));
+                assert_eq!(k.has(Shape::NO_A), a == 0.0);
+                assert_eq!(k.has(Shape::NO_D), d == 0.0);
+                assert_eq!(k.has(Shape::ZERO_TWIST), alpha == 0.0);
+                assert_eq!(k.has(Shape::HALF_TWIST), alpha.abs() == h);
+                for _ in 0..50 {
+                    let q: f64 = r.gen_range(-4.0..4.0);
+                    let t = LinkTransform::new(&row, q.sin(), q.cos());
+                    let mut g = || Vec3::new(r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0), r.gen_range(-3.0..3.0));
+                    let m = Spatial::new(&g(), &g());
+                    assert_eq!(t.motion_to_child_as(&m, k), t.motion_to_child(&m));
+                    assert_eq!(t.force_to_parent_as(&m, k), t.force_to_parent(&m));
+                }
             }
         }
     }
