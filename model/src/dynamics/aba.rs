@@ -51,8 +51,8 @@ pub struct RigidLinks {
     last_d: f64,
     last_inv_d: f64,
     last_proj: PairProjected,
-    /// The links' [`Shape`]s, link i in bits 4 i .. 4 i + 3 ([`shape_code`]).
-    shape: u32,
+    /// The links' [`Shape`]s, link i in bits 8 i .. 8 i + 7 ([`shape_code`]).
+    shape: u64,
 }
 
 /// The rate passes are unrolled over links 1..6 (literal indices, [`links!`]).
@@ -66,30 +66,30 @@ macro_rules! links {
     };
 }
 
-/// The [`Shape`]s of the D-H rows, link i in bits 4 i .. 4 i + 3.
-fn shape_code(model: &Model, twists: &[Twist; N]) -> u32 {
-    (0..N).fold(0, |code, i| code | (Shape::of(&model.dh[i], twists[i]).0 as u32) << (4 * i))
+/// The [`Shape`]s of the D-H rows, link i in bits 8 i .. 8 i + 7.
+fn shape_code(model: &Model, twists: &[Twist; N]) -> u64 {
+    (0..N).fold(0, |code, i| code | (Shape::of(&model.dh[i], twists[i]).0 as u64) << (8 * i))
 }
 
 /// Link i's shape in a code of [`shape_code`].
 #[inline(always)]
-const fn link_shape(code: u32, i: usize) -> Shape {
-    Shape(((code >> (4 * i)) & 15) as u8)
+const fn link_shape(code: u64, i: usize) -> Shape {
+    Shape((code >> (8 * i)) as u8)
 }
 
 /// The shape code of the paper's arm (`params::paper_dh`: twists 0, -90, 0, 0, 0, 90, 90 deg;
 /// d = 0 at joints 2 to 5, a = 0 at joints 1 and 7), for which the rate passes are compiled
 /// with every twist and zero translation known.
-const PAPER_SHAPE: u32 = {
-    const Z: u32 = Shape::ZERO_TWIST as u32;
-    const H: u32 = Shape::HALF_TWIST as u32;
-    const A: u32 = Shape::NO_A as u32;
-    const D: u32 = Shape::NO_D as u32;
+const PAPER_SHAPE: u64 = {
+    const Z: u64 = (Shape::KNOWN | Shape::ZERO_TWIST) as u64;
+    const H: u64 = (Shape::KNOWN | Shape::HALF_TWIST) as u64;
+    const A: u64 = Shape::NO_A as u64;
+    const D: u64 = Shape::NO_D as u64;
     let links = [Z | A, H | D, Z | D, Z | D, Z | D, H, H | A];
     let mut code = 0;
     let mut i = 0;
     while i < N {
-        code |= links[i] << (4 * i);
+        code |= links[i] << (8 * i);
         i += 1;
     }
     code
@@ -190,16 +190,17 @@ impl Articulated {
     /// [`ModelError::NotPositiveDefinite`] (then `self` is not to be used).
     #[inline]
     pub fn compute(&mut self, model: &Model, rigid: &RigidLinks, q: &Vec7) -> Result<(), ModelError> {
-        self.pass_2a::<true, true>(model, rigid, q)
+        self.pass_2a::<true, true, 0>(model, rigid, q)
     }
 
     /// [`Articulated::compute`]; `ALL` false: only the joint rotations of the link transforms
     /// are written, their constant part (a, d, twist) being `model`'s and `rigid`'s already
     /// ([`Linked`]); `BASE` false (with `ALL` false): neither joint 1's rotation nor pass 3's
     /// start `a'_0` either, which do not depend on q where joint 1's twist is zero
-    /// ([`Linked::new`] computed them once).
+    /// ([`Linked::new`] computed them once). `SHAPE`: the links' shapes ([`shape_code`]; 0
+    /// knows nothing).
     #[inline(always)]
-    fn pass_2a<const ALL: bool, const BASE: bool>(&mut self, model: &Model, rigid: &RigidLinks, q: &Vec7) -> Result<(), ModelError> {
+    fn pass_2a<const ALL: bool, const BASE: bool, const SHAPE: u64>(&mut self, model: &Model, rigid: &RigidLinks, q: &Vec7) -> Result<(), ModelError> {
         const L: usize = N - 1;
         let (sq, cq) = if BASE {
             super::trig::sin_cos(&q.data.0[0])
@@ -221,8 +222,8 @@ impl Articulated {
             self.proj[L] = rigid.last_proj;
         }
         let mut positive = rigid.last_d > 0.0;
-        let mut ia = self.x(model, L).inertia_to_parent(&rigid.last_proj);
-        for i in (1..L).rev() {
+        let mut ia = self.x(model, L).inertia_to_parent_as(&rigid.last_proj, link_shape(SHAPE, L));
+        links!(i in [5 4 3 2 1] {
             ia.add_rigid(&rigid.terms[i]);
             let ui_col = ia.column_z();
             let d = ui_col.z.lo();
@@ -232,8 +233,8 @@ impl Articulated {
             self.inv_d[i] = inv;
             let proj = ia.project_z(&ui_col, inv);
             self.proj[i] = proj;
-            ia = self.x(model, i).inertia_to_parent(&proj);
-        }
+            ia = self.x(model, i).inertia_to_parent_as(&proj, link_shape(SHAPE, i));
+        });
         ia.add_rigid(&rigid.terms[0]);
         self.big_u[0] = ia.column_z();
         let d = self.big_u[0].z.lo();
@@ -308,10 +309,10 @@ impl Linked {
     /// (Out of line: inlined at its three stages it costs more than the calls.)
     #[inline(never)]
     pub fn compute(&mut self, model: &Model, q: &Vec7) -> Result<(), ModelError> {
-        if self.base_fixed {
-            self.art.pass_2a::<false, false>(model, &self.rigid, q)
-        } else {
-            self.art.pass_2a::<false, true>(model, &self.rigid, q)
+        match (self.base_fixed, self.rigid.shape == PAPER_SHAPE) {
+            (true, true) => self.art.pass_2a::<false, false, PAPER_SHAPE>(model, &self.rigid, q),
+            (true, false) => self.art.pass_2a::<false, false, 0>(model, &self.rigid, q),
+            (false, _) => self.art.pass_2a::<false, true, 0>(model, &self.rigid, q),
         }
     }
 
@@ -338,7 +339,7 @@ pub fn forward_dynamics_articulated(rigid: &RigidLinks, art: &mut Articulated, d
 /// line: unrolled, each is ~5 kB of code, which the plant's four stages would copy.
 #[inline(never)]
 #[allow(unused_assignments)]
-fn rate_passes<const SHAPE: u32>(rigid: &RigidLinks, art: &mut Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
+fn rate_passes<const SHAPE: u64>(rigid: &RigidLinks, art: &mut Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
     let Articulated { xs, big_u, inv_d, proj, a0, u0_a0, c, p } = art;
     // Pass 1: link velocities, velocity-product accelerations c_i (x and y pairs; the z
     // components are zero) and bias forces p_i, to which the projected inertia's I^a_i c_i is

@@ -631,9 +631,10 @@ impl Twist {
     }
 }
 
-/// What is known of a link's transform ahead of time, for the vector transforms'
-/// branches to fold where it is a constant ([`LinkTransform::motion_to_child_as`]): the
-/// twist 0 or +-90 deg, a = 0, d = 0 (each a flag; [`Shape::NONE`] knows nothing and is
+/// What is known of a link's transform ahead of time, for the transforms' branches to fold
+/// where it is a constant ([`LinkTransform::motion_to_child_as`]): the twist 0 or +-90 deg,
+/// a = 0, d = 0 (each a flag; with [`Shape::KNOWN`] their absence says the opposite, for the
+/// inertia's translations; [`Shape::NONE`] knows nothing and is
 /// [`LinkTransform::motion_to_child`] itself). A translation by zero is skipped: with finite
 /// operands it adds a zero, which leaves every nonzero lane as it is (only a zero lane's sign
 /// can differ, and the rate passes divide by none of theirs).
@@ -650,6 +651,8 @@ impl Shape {
     pub const NO_A: u8 = 4;
     /// d = 0.
     pub const NO_D: u8 = 8;
+    /// The flags above are the row's (a != 0 where `NO_A` is not set, and so on).
+    pub const KNOWN: u8 = 16;
 
     /// Of a D-H row and its twist.
     pub fn of(row: &DhRow, twist: Twist) -> Shape {
@@ -660,7 +663,7 @@ impl Shape {
         };
         let a = if row.a_prev == 0.0 { Shape::NO_A } else { 0 };
         let d = if row.d == 0.0 { Shape::NO_D } else { 0 };
-        Shape(t | a | d)
+        Shape(Shape::KNOWN | t | a | d)
     }
 
     #[inline(always)]
@@ -806,18 +809,32 @@ impl LinkTransform {
     /// {i-1}.
     #[inline(always)]
     pub fn inertia_to_parent(&self, i: &PairProjected) -> PairInertia {
+        self.inertia_to_parent_as(i, Shape::NONE)
+    }
+
+    /// [`LinkTransform::inertia_to_parent`] for a link of shape `k` (the same operations:
+    /// the translations are skipped exactly where a or d is zero, known or tested).
+    #[inline(always)]
+    pub fn inertia_to_parent_as(&self, i: &PairProjected, k: Shape) -> PairInertia {
         // (Many D-H rows have d = 0 or a = 0: skipping those translations, ~25 flops each,
         // pays for the branch.)
+        let known = k.has(Shape::KNOWN);
         let mut o = i.rot_z(&self.q);
-        if self.d != 0.0 {
+        if if known { !k.has(Shape::NO_D) } else { self.d != 0.0 } {
             o = o.trans_z(self.d);
         }
-        let full = match self.twist {
-            Twist::Zero => o.to_full(),
-            Twist::Half { s, .. } => o.rot_x_half(s),
-            Twist::Any(r) => rot_x_any(&o, &r),
+        let full = if k.has(Shape::ZERO_TWIST) {
+            o.to_full()
+        } else if k.has(Shape::HALF_TWIST) {
+            o.rot_x_half(self.half_sp.lo())
+        } else {
+            match self.twist {
+                Twist::Zero => o.to_full(),
+                Twist::Half { s, .. } => o.rot_x_half(s),
+                Twist::Any(r) => rot_x_any(&o, &r),
+            }
         };
-        if self.a != 0.0 {
+        if if known { !k.has(Shape::NO_A) } else { self.a != 0.0 } {
             full.translated_x(self.a)
         } else {
             full
@@ -953,6 +970,7 @@ mod tests {
                 assert_eq!(k.has(Shape::NO_D), d == 0.0);
                 assert_eq!(k.has(Shape::ZERO_TWIST), alpha == 0.0);
                 assert_eq!(k.has(Shape::HALF_TWIST), alpha.abs() == h);
+                assert!(k.has(Shape::KNOWN));
                 for _ in 0..50 {
                     let q: f64 = r.gen_range(-4.0..4.0);
                     let t = LinkTransform::new(&row, q.sin(), q.cos());
@@ -960,6 +978,10 @@ mod tests {
                     let m = Spatial::new(&g(), &g());
                     assert_eq!(t.motion_to_child_as(&m, k), t.motion_to_child(&m));
                     assert_eq!(t.force_to_parent_as(&m, k), t.force_to_parent(&m));
+                    let p = PairInertia::from_inertia(&random_inertia(&mut r));
+                    let p = p.project_z(&p.column_z(), 1.0 / p.column_z().z.lo());
+                    let bits = |i: &PairInertia| m6(&i.to_inertia()).map(f64::to_bits);
+                    assert_eq!(bits(&t.inertia_to_parent_as(&p, k)), bits(&t.inertia_to_parent(&p)));
                 }
             }
         }
