@@ -55,7 +55,7 @@ pub struct RigidLinks {
     shape: u64,
 }
 
-/// The rate passes are unrolled over links 1..6 (literal indices, [`links!`]).
+/// The rate passes are unrolled over links 1..6 (literal indices, `links!`).
 const _: () = assert!(N == 7);
 
 /// `$body` for `$i` = each of the literal indices given, in order (unrolled, so that a link's
