@@ -17,12 +17,13 @@ import subprocess
 
 FUNCTIONS = {
     "plant doStep (model part)": "<hydroarm_plant::Plant as hydroarm_fmi_export::model::FmuModel>::do_step",
-    # pass 2a at the 3 positions of an RKN4 step + passes 1, 2b, 3 at its 4 stages
+    # pass 2a at the 3 positions of an RKN4 step + passes 1, 2b, 3 at its 4 stages (out of line
+    # in `rate_passes`, which `forward_dynamics_articulated` calls inlined)
     "plant forward dynamics (ABA, all RKN4 stages)": (
         "hydroarm_model::dynamics::aba::Linked::compute",
-        "hydroarm_model::dynamics::aba::forward_dynamics_articulated",
+        "hydroarm_model::dynamics::aba::rate_passes",
     ),
-    "plant friction of Eq. 47 (all stages + tau_f output)": "hydroarm_model::friction::friction_torque",
+    "plant friction of Eq. 47 (all stages + tau_f output)": "hydroarm_model::friction::friction_torque_terms",
     "controller outputs (ControllerFmu::update_outputs)": "<hydroarm_controller::ControllerFmu as hydroarm_fmi_export::model::FmuModel>::update_outputs",
     "controller doStep (model part)": "<hydroarm_controller::ControllerFmu as hydroarm_fmi_export::model::FmuModel>::do_step",
     "Controller::evaluate_into": "hydroarm_control::controller::Controller::evaluate_into",
@@ -102,6 +103,9 @@ def main() -> int:
             v = (pb[label] - pa[label]) / d
             rec["calls"][label] = v
             print(f"    {label:55s} {v:>10,.0f}")
+        else:
+            # a renamed or inlined function: say so rather than drop the row silently
+            print(f"    {label:55s} {'(function not found)':>10s}")
     if x.top:
         ea, eb = exclusive(x.a), exclusive(x.b)
         rows = sorted((((eb.get(k, 0) - ea.get(k, 0)) / d, k) for k in set(ea) | set(eb)), reverse=True)
