@@ -196,7 +196,7 @@ impl Controller {
         }
         let p = &self.params;
         let r = self.reference.reference(t); // Trajectory::sample (q, dq, ddq) bit for bit
-        // Into the evaluation directly (no 0.3 kB copy at the end).
+                                             // Into the evaluation directly (no 0.3 kB copy at the end).
         ev.sl = sliding_state(&p.c, q, dq, &r.q, &r.dq, &r.ddq);
         let sl = &ev.sl;
         // D, and the products with H and G, from one set of link placements. H = H(q, dq) is
@@ -327,7 +327,11 @@ impl Controller {
         match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
                 if self.obs_gain.0 != h {
-                    self.obs_gain = (h, observer::filter_gain(&p.gamma, h), observer::effective_layer(&p.eps, &p.eps_layer, h));
+                    self.obs_gain = (
+                        h,
+                        observer::filter_gain(&p.gamma, h),
+                        observer::effective_layer(&p.eps, &p.eps_layer, h),
+                    );
                 }
                 observer::step_with_layer(
                     &mut self.obs,

@@ -263,7 +263,9 @@ mod tests {
             two_sum(p, h.mul_add(h, -p) + 2.0 * h * l)
         };
         let u: [(f64, f64); NSETS] = core::array::from_fn(|l| two_sum(x, -sets.centres[l]));
-        let m = (0..NSETS).min_by(|&a, &b| u[a].0.abs().total_cmp(&u[b].0.abs())).unwrap();
+        let m = (0..NSETS)
+            .min_by(|&a, &b| u[a].0.abs().total_cmp(&u[b].0.abs()))
+            .unwrap();
         let w2 = {
             let p = sets.width * sets.width;
             (2.0 * p, 2.0 * sets.width.mul_add(sets.width, -p))
@@ -319,7 +321,10 @@ mod tests {
                 "{:?}: largest relative error / 2^-53: FuzzyBasis {err_new:.1} ({per_exp:.2} per unit of exponent), basis {err_old:.1}",
                 sets.centres
             );
-            assert!(per_exp <= 8.0 && err_new <= err_old, "{err_new} ({per_exp}) vs {err_old}");
+            assert!(
+                per_exp <= 8.0 && err_new <= err_old,
+                "{err_new} ({per_exp}) vs {err_old}"
+            );
         }
         // Far outside every set: all weight on the nearest one.
         let fb = FuzzyBasis::new(FuzzySets::evenly_spaced(-0.5, 0.5, 0.2));
@@ -343,7 +348,10 @@ mod tests {
     /// and for infinities and NaN.
     #[test]
     fn nearest_is_the_former_rounding() {
-        for sets in [FuzzySets::evenly_spaced(-0.5, 0.5, 0.2), FuzzySets::evenly_spaced(-2.0, 3.0, 0.35)] {
+        for sets in [
+            FuzzySets::evenly_spaced(-0.5, 0.5, 0.2),
+            FuzzySets::evenly_spaced(-2.0, 3.0, 0.35),
+        ] {
             let fb = FuzzyBasis::new(sets);
             let (s, _) = fb.even.unwrap();
             let c = &sets.centres;
@@ -358,12 +366,30 @@ mod tests {
                 };
                 (m, s * ((x - c[m]) / sets.width))
             };
-            let mut xs: Vec<f64> = (0..=40_000).map(|k| c[0] - 2.0 + (c[5] - c[0] + 4.0) * k as f64 / 40_000.0).collect();
+            let mut xs: Vec<f64> = (0..=40_000)
+                .map(|k| c[0] - 2.0 + (c[5] - c[0] + 4.0) * k as f64 / 40_000.0)
+                .collect();
             for l in 0..NSETS - 1 {
                 let mid = 0.5 * (c[l] + c[l + 1]);
-                xs.extend([mid, mid.next_up(), mid.next_down(), c[l], c[l].next_up(), c[l].next_down()]);
+                xs.extend([
+                    mid,
+                    mid.next_up(),
+                    mid.next_down(),
+                    c[l],
+                    c[l].next_up(),
+                    c[l].next_down(),
+                ]);
             }
-            xs.extend([c[5], c[5].next_up(), c[5].next_down(), f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1e300, -1e300]);
+            xs.extend([
+                c[5],
+                c[5].next_up(),
+                c[5].next_down(),
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NAN,
+                1e300,
+                -1e300,
+            ]);
             for x in xs {
                 let (got, want) = (fb.nearest(x).unwrap(), former(x));
                 assert_eq!((got.0, got.1.to_bits()), (want.0, want.1.to_bits()), "x = {x}");
@@ -382,7 +408,11 @@ mod tests {
         }
         let mut mu = [0.0; NSETS];
         for l in 0..NSETS {
-            mu[l] = if l >= m { up[l - m] * q[l - m] } else { down[m - l] * q[m - l] };
+            mu[l] = if l >= m {
+                up[l - m] * q[l - m]
+            } else {
+                down[m - l] * q[m - l]
+            };
         }
         let sum: f64 = mu.iter().sum();
         core::array::from_fn(|l| mu[l] / sum)
@@ -410,7 +440,11 @@ mod tests {
             for m in 0..NSETS {
                 for k in -2000..=2000 {
                     let e = (k as f64 * 1e-3).exp();
-                    assert_eq!(bits(fb.normalised(m, e)), bits(normalised_former(&q, m, e)), "m = {m}, E = {e}");
+                    assert_eq!(
+                        bits(fb.normalised(m, e)),
+                        bits(normalised_former(&q, m, e)),
+                        "m = {m}, E = {e}"
+                    );
                 }
             }
         }

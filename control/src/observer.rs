@@ -75,7 +75,16 @@ pub fn step(
     ddq_r: &Vec7,
     h: f64,
 ) {
-    step_with_layer(st, eps, &effective_layer(eps, layer, h), &filter_gain(gamma, h), s, a_nom, ddq_r, h);
+    step_with_layer(
+        st,
+        eps,
+        &effective_layer(eps, layer, h),
+        &filter_gain(gamma, h),
+        s,
+        a_nom,
+        ddq_r,
+        h,
+    );
 }
 
 /// Gain `1 - exp(-h/gamma)` of the exact step of the filter of Eq. 35 over `h` seconds.

@@ -52,7 +52,11 @@ pub struct FastReaching {
 
 impl FastReaching {
     pub fn new(gains: FastReachingGains) -> Self {
-        let chord = if gains.layer > 0.0 { fast_reaching_exact(&gains, gains.layer) } else { 0.0 };
+        let chord = if gains.layer > 0.0 {
+            fast_reaching_exact(&gains, gains.layer)
+        } else {
+            0.0
+        };
         FastReaching { gains, chord }
     }
 
@@ -233,10 +237,18 @@ mod tests {
             let f = FastReaching::new(g);
             for k in -3000..=3000 {
                 let s = k as f64 * 1.7e-7 * (1.0 + (k as f64).abs() * 0.01);
-                assert_eq!(f.eval(s).to_bits(), fast_reaching(&g, s).to_bits(), "layer {layer}, s = {s}");
+                assert_eq!(
+                    f.eval(s).to_bits(),
+                    fast_reaching(&g, s).to_bits(),
+                    "layer {layer}, s = {s}"
+                );
             }
             for s in [layer, -layer, 1.0, -1.0, 5.0, 0.0, -0.0] {
-                assert_eq!(f.eval(s).to_bits(), fast_reaching(&g, s).to_bits(), "layer {layer}, s = {s}");
+                assert_eq!(
+                    f.eval(s).to_bits(),
+                    fast_reaching(&g, s).to_bits(),
+                    "layer {layer}, s = {s}"
+                );
             }
         }
     }

@@ -77,7 +77,11 @@ fn changing_step_size_matches_a_fresh_controller_each_step() {
             c.advance(t, h, &q, &dq).unwrap();
             fresh.advance(t, h, &q, &dq).unwrap();
             let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
-            assert_eq!(bits(c.state_vector()), bits(fresh.state_vector()), "{m}, step {k}, h = {h}");
+            assert_eq!(
+                bits(c.state_vector()),
+                bits(fresh.state_vector()),
+                "{m}, step {k}, h = {h}"
+            );
             t += h;
         }
     }

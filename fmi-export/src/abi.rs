@@ -25,7 +25,11 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 /// every FMI function: NULL and magic check of the instance, one state check (a table lookup),
 /// one test of the logCalls flag, `f` under `catch_unwind`; the paths that log are out of line.
 #[inline]
-unsafe fn with<M: FmuModel>(c: fmi2Component, call: Call, f: impl FnOnce(&mut Instance<M>) -> fmi2Status) -> fmi2Status {
+unsafe fn with<M: FmuModel>(
+    c: fmi2Component,
+    call: Call,
+    f: impl FnOnce(&mut Instance<M>) -> fmi2Status,
+) -> fmi2Status {
     if c.is_null() {
         return fmi2Error; // no instance, no logger to tell
     }
@@ -199,7 +203,12 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
     }));
 }
 
-pub unsafe fn set_debug_logging<M: FmuModel>(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_debug_logging<M: FmuModel>(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    cats: *const fmi2String,
+) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::SetDebugLogging, |i| {
             let call = Call::SetDebugLogging;
@@ -264,7 +273,12 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
 /// fmi2GetReal / fmi2GetInteger: the C array is written directly (no allocation).
 macro_rules! get_direct {
     ($fname:ident, $call:expr, $cty:ty, $method:ident) => {
-        pub unsafe fn $fname<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $cty) -> fmi2Status {
+        pub unsafe fn $fname<M: FmuModel>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *mut $cty,
+        ) -> fmi2Status {
             unsafe {
                 with::<M>(c, $call, |i| {
                     let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
@@ -280,7 +294,12 @@ macro_rules! get_direct {
 get_direct!(get_real, Call::GetReal, fmi2Real, get_real);
 get_direct!(get_integer, Call::GetInteger, fmi2Integer, get_integer);
 
-pub unsafe fn get_boolean<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::GetBoolean, |i| {
             let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
@@ -298,7 +317,12 @@ pub unsafe fn get_boolean<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueRef
     }
 }
 
-pub unsafe fn get_string<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::GetString, |i| {
             let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
@@ -321,7 +345,12 @@ pub unsafe fn get_string<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueRefe
 /// fmi2SetReal / fmi2SetInteger: the C array is read directly (no allocation).
 macro_rules! set_direct {
     ($fname:ident, $call:expr, $cty:ty, $method:ident) => {
-        pub unsafe fn $fname<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const $cty) -> fmi2Status {
+        pub unsafe fn $fname<M: FmuModel>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *const $cty,
+        ) -> fmi2Status {
             unsafe {
                 with::<M>(c, $call, |i| {
                     let (Some(vrs), Some(vals)) = (slice(vr, nvr), slice(value, nvr)) else {
@@ -354,7 +383,12 @@ pub unsafe fn set_boolean<M: FmuModel>(
     }
 }
 
-pub unsafe fn set_string<M: FmuModel>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_string<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::SetString, |i| {
             let (Some(vrs), Some(ptrs)) = (slice(vr, nvr), slice(value, nvr)) else {
@@ -393,7 +427,12 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
             } else {
                 match snapshot_ref::<M>(old) {
                     Some(s) => i.snapshot_into(s),
-                    None => return st(i.err(Call::GetFMUstate, "*FMUstate is not NULL and not an FMU state of this FMU")),
+                    None => {
+                        return st(i.err(
+                            Call::GetFMUstate,
+                            "*FMUstate is not NULL and not an FMU state of this FMU",
+                        ))
+                    }
                 }
             }
             fmi2OK
@@ -406,7 +445,10 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) 
         with::<M>(c, Call::SetFMUstate, |i| match snapshot_ref::<M>(state) {
             Some(s) => {
                 i.restore(s);
-                i.logger.log_args(Category::Events, format_args!("FMU state restored (t = {} s)", i.time()));
+                i.logger.log_args(
+                    Category::Events,
+                    format_args!("FMU state restored (t = {} s)", i.time()),
+                );
                 fmi2OK
             }
             None => st(i.err(Call::SetFMUstate, "FMUstate is NULL or not an FMU state of this FMU")),
@@ -436,7 +478,11 @@ pub unsafe fn free_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUs
     }
 }
 
-pub unsafe fn serialized_fmu_state_size<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::SerializedFMUstateSize, |i| {
             let Some(s) = snapshot_ref::<M>(state) else {
@@ -451,7 +497,12 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(c: fmi2Component, state: fm
     }
 }
 
-pub unsafe fn serialize_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe fn serialize_fmu_state<M: FmuModel>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::SerializeFMUstate, |i| {
             let Some(s) = snapshot_ref::<M>(state) else {
@@ -533,7 +584,10 @@ pub unsafe fn set_real_input_derivatives<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::SetRealInputDerivatives, |i| {
-            st(i.err(Call::SetRealInputDerivatives, "not supported (canInterpolateInputs = false)"))
+            st(i.err(
+                Call::SetRealInputDerivatives,
+                "not supported (canInterpolateInputs = false)",
+            ))
         })
     }
 }
@@ -547,12 +601,20 @@ pub unsafe fn get_real_output_derivatives<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::GetRealOutputDerivatives, |i| {
-            st(i.err(Call::GetRealOutputDerivatives, "not supported (maxOutputDerivativeOrder = 0)"))
+            st(i.err(
+                Call::GetRealOutputDerivatives,
+                "not supported (maxOutputDerivativeOrder = 0)",
+            ))
         })
     }
 }
 
-pub unsafe fn do_step<M: FmuModel>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
+pub unsafe fn do_step<M: FmuModel>(
+    c: fmi2Component,
+    t: fmi2Real,
+    h: fmi2Real,
+    _no_set_prior: fmi2Boolean,
+) -> fmi2Status {
     unsafe { with::<M>(c, Call::DoStep, |i| i.do_step(t, h).unwrap_or(fmi2Error)) }
 }
 
@@ -580,7 +642,10 @@ unsafe fn status_common<M: FmuModel, T>(
                 None => {
                     i.logger.log_args(
                         Category::StatusDiscard,
-                        format_args!("{}: this status kind is not available (synchronous doStep)", call.name()),
+                        format_args!(
+                            "{}: this status kind is not available (synchronous doStep)",
+                            call.name()
+                        ),
                     );
                     fmi2Discard
                 }
@@ -601,11 +666,19 @@ pub unsafe fn get_real_status<M: FmuModel>(c: fmi2Component, kind: fmi2StatusKin
     }
 }
 
-pub unsafe fn get_integer_status<M: FmuModel>(c: fmi2Component, _kind: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe fn get_integer_status<M: FmuModel>(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     unsafe { status_common::<M, fmi2Integer>(c, Call::GetIntegerStatus, value, |_| None) }
 }
 
-pub unsafe fn get_boolean_status<M: FmuModel>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: FmuModel>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     unsafe {
         status_common::<M, fmi2Boolean>(c, Call::GetBooleanStatus, value, |i| {
             (kind == fmi2Terminated).then(|| i.terminated_by_model() as fmi2Boolean)
@@ -613,7 +686,11 @@ pub unsafe fn get_boolean_status<M: FmuModel>(c: fmi2Component, kind: fmi2Status
     }
 }
 
-pub unsafe fn get_string_status<M: FmuModel>(c: fmi2Component, _kind: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string_status<M: FmuModel>(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
     unsafe { status_common::<M, fmi2String>(c, Call::GetStringStatus, value, |_| None) }
 }
 
@@ -672,7 +749,11 @@ macro_rules! export_fmi2 {
 
             /// modelDescription.xml (kind 0) / documentation (kind 1) for the packager.
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn hydroarm_fmi_artifact(kind: ::std::ffi::c_int, buf: *mut fmi2Char, len: usize) -> usize {
+            pub unsafe extern "C" fn hydroarm_fmi_artifact(
+                kind: ::std::ffi::c_int,
+                buf: *mut fmi2Char,
+                len: usize,
+            ) -> usize {
                 unsafe { a::artifact::<M>(kind, buf, len) }
             }
             #[unsafe(no_mangle)]
@@ -820,11 +901,20 @@ macro_rules! export_fmi2 {
                 unsafe { a::free_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                size: *mut usize,
+            ) -> fmi2Status {
                 unsafe { a::serialized_fmu_state_size::<M>(c, s, size) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, b: *mut fmi2Byte, size: usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                b: *mut fmi2Byte,
+                size: usize,
+            ) -> fmi2Status {
                 unsafe { a::serialize_fmu_state::<M>(c, s, b, size) }
             }
             #[unsafe(no_mangle)]
@@ -869,7 +959,12 @@ macro_rules! export_fmi2 {
                 unsafe { a::get_real_output_derivatives::<M>(c, vr, n, o, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, t: fmi2Real, h: fmi2Real, no_prior: fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: fmi2Component,
+                t: fmi2Real,
+                h: fmi2Real,
+                no_prior: fmi2Boolean,
+            ) -> fmi2Status {
                 unsafe { a::do_step::<M>(c, t, h, no_prior) }
             }
             #[unsafe(no_mangle)]
@@ -877,23 +972,43 @@ macro_rules! export_fmi2 {
                 unsafe { a::cancel_step::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Status) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Status,
+            ) -> fmi2Status {
                 unsafe { a::get_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
                 unsafe { a::get_real_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Integer) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
                 unsafe { a::get_integer_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
                 unsafe { a::get_boolean_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2String,
+            ) -> fmi2Status {
                 unsafe { a::get_string_status::<M>(c, k, v) }
             }
         }

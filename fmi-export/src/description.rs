@@ -64,17 +64,21 @@ pub fn check_table(info: &ModelInfo, vars: &[Variable]) -> Vec<String> {
             errs.push(format!("{}: duplicate name", v.name));
         }
         match &v.kind {
-            Kind::Real { unit: Some(u), .. } if si_unit(u).is_none() => errs.push(format!("{}: unknown unit {u}", v.name)),
-            Kind::Enumeration { declared_type, start } => match info.enum_types.iter().find(|t| t.name == *declared_type) {
-                None => errs.push(format!("{}: unknown enumeration type {declared_type}", v.name)),
-                Some(t) => {
-                    if let Some(s) = start {
-                        if !t.items.iter().any(|it| it.1 == *s) {
-                            errs.push(format!("{}: start {s} is not an item of {declared_type}", v.name));
+            Kind::Real { unit: Some(u), .. } if si_unit(u).is_none() => {
+                errs.push(format!("{}: unknown unit {u}", v.name))
+            }
+            Kind::Enumeration { declared_type, start } => {
+                match info.enum_types.iter().find(|t| t.name == *declared_type) {
+                    None => errs.push(format!("{}: unknown enumeration type {declared_type}", v.name)),
+                    Some(t) => {
+                        if let Some(s) = start {
+                            if !t.items.iter().any(|it| it.1 == *s) {
+                                errs.push(format!("{}: start {s} is not an item of {declared_type}", v.name));
+                            }
                         }
                     }
                 }
-            },
+            }
             _ => {}
         }
         for dep in v.dependencies.iter().flatten() {
@@ -160,7 +164,8 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
     }
     let e = |x: md::WriteError| x.to_string();
     // 1-based index of a value reference (dependencies are on inputs/exact: unique per vr among those).
-    let index_of = |vr: u32, pred: &dyn Fn(&Variable) -> bool| vars.iter().position(|w| w.vr == vr && pred(w)).map(|i| i + 1);
+    let index_of =
+        |vr: u32, pred: &dyn Fn(&Variable) -> bool| vars.iter().position(|w| w.vr == vr && pred(w)).map(|i| i + 1);
     let deps = |list: &Option<Vec<u32>>, pred: &dyn Fn(&Variable) -> bool| -> Option<Vec<usize>> {
         list.as_ref().map(|l| {
             let mut d: Vec<usize> = l.iter().filter_map(|&vr| index_of(vr, pred)).collect();
@@ -263,7 +268,11 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
             step_size: Some(md::fmt_real(info.step_size).map_err(e)?),
         }),
         model_variables: md::ModelVariables {
-            variables: vars.iter().map(|v| scalar(v, info)).collect::<Result<_, _>>().map_err(e)?,
+            variables: vars
+                .iter()
+                .map(|v| scalar(v, info))
+                .collect::<Result<_, _>>()
+                .map_err(e)?,
         },
         model_structure: md::ModelStructure {
             outputs: (!outputs.is_empty()).then_some(md::Unknowns { unknowns: outputs }),
@@ -276,7 +285,9 @@ const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
 
 /// The GUID: SHA-256 of the XML written with a zero GUID, as {8-4-4-4-12} hex.
 pub fn guid_of(info: &ModelInfo, vars: &[Variable]) -> Result<String, String> {
-    let xml = build(info, vars, GUID_PLACEHOLDER)?.to_xml().map_err(|e| e.to_string())?;
+    let xml = build(info, vars, GUID_PLACEHOLDER)?
+        .to_xml()
+        .map_err(|e| e.to_string())?;
     let h = Sha256::digest(xml.as_bytes());
     let x: String = h[..16].iter().map(|b| format!("{b:02x}")).collect();
     Ok(format!(

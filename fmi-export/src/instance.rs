@@ -165,7 +165,10 @@ impl<M: FmuModel> Instance<M> {
         };
         let v = &self.vars[s.var as usize];
         if s.ty != ty {
-            return self.err(call, format!("value reference {vr} ({}) is a {:?}, not a {ty:?}", v.name, s.ty));
+            return self.err(
+                call,
+                format!("value reference {vr} ({}) is a {:?}, not a {ty:?}", v.name, s.ty),
+            );
         }
         Ok(v)
     }
@@ -267,10 +270,24 @@ impl<M: FmuModel> Instance<M> {
         plain
     }
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Res {
-        self.get(Call::GetInteger, BaseType::Integer, vrs, out, |m, vr| m.get_integer(vr), |_| 0)
+        self.get(
+            Call::GetInteger,
+            BaseType::Integer,
+            vrs,
+            out,
+            |m, vr| m.get_integer(vr),
+            |_| 0,
+        )
     }
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Res {
-        self.get(Call::GetBoolean, BaseType::Boolean, vrs, out, |m, vr| m.get_boolean(vr), |_| false)
+        self.get(
+            Call::GetBoolean,
+            BaseType::Boolean,
+            vrs,
+            out,
+            |m, vr| m.get_boolean(vr),
+            |_| false,
+        )
     }
     pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Res {
         self.get(
@@ -393,7 +410,9 @@ impl<M: FmuModel> Instance<M> {
             Ok(())
         };
         let ok = |_: &Self, s: &Slot, x: f64| s.real_ok(x);
-        self.set(Call::SetReal, BaseType::Real, vrs, vals, ok, check, |m, vr, x| m.set_real(vr, x))
+        self.set(Call::SetReal, BaseType::Real, vrs, vals, ok, check, |m, vr, x| {
+            m.set_real(vr, x)
+        })
     }
 
     /// fmi2SetReal of a long list: the kept list of inputs again in the same state is checked
@@ -486,7 +505,9 @@ impl<M: FmuModel> Instance<M> {
         };
         // Integers are not on any per-step path: the value check is `check` itself.
         let ok = |i: &Self, s: &Slot, x: i32| check(i, &i.vars[s.var as usize], x).is_ok();
-        self.set(Call::SetInteger, BaseType::Integer, vrs, vals, ok, check, |m, vr, x| m.set_integer(vr, x))
+        self.set(Call::SetInteger, BaseType::Integer, vrs, vals, ok, check, |m, vr, x| {
+            m.set_integer(vr, x)
+        })
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> Res {
@@ -557,8 +578,10 @@ impl<M: FmuModel> Instance<M> {
         }
         self.dirty = false;
         self.state = MachineState::StepComplete;
-        self.logger
-            .log_args(Category::Events, format_args!("initialization done at t = {} s", self.time));
+        self.logger.log_args(
+            Category::Events,
+            format_args!("initialization done at t = {} s", self.time),
+        );
         Ok(())
     }
 
@@ -568,7 +591,8 @@ impl<M: FmuModel> Instance<M> {
             return self.model_err(Call::Terminate, e);
         }
         self.state = MachineState::Terminated;
-        self.logger.log_args(Category::Events, format_args!("terminated at t = {} s", self.time));
+        self.logger
+            .log_args(Category::Events, format_args!("terminated at t = {} s", self.time));
         Ok(())
     }
 
@@ -589,7 +613,10 @@ impl<M: FmuModel> Instance<M> {
         if !t.is_finite() || (t - self.time).abs() > tol(self.time) {
             return self.err(
                 call,
-                format!("currentCommunicationPoint {t} does not match the instance time {}", self.time),
+                format!(
+                    "currentCommunicationPoint {t} does not match the instance time {}",
+                    self.time
+                ),
             );
         }
         if let Some(stop) = self.stop_time {
@@ -600,7 +627,10 @@ impl<M: FmuModel> Instance<M> {
         if !self.variable_step && (h - self.step_size).abs() > tol(self.step_size) {
             return self.err(
                 call,
-                format!("communicationStepSize {h} differs from the fixed step {}", self.step_size),
+                format!(
+                    "communicationStepSize {h} differs from the fixed step {}",
+                    self.step_size
+                ),
             );
         }
         // The outputs are not computed here, neither before the step (the step recomputes
@@ -709,7 +739,9 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, FmuError> {
         let mut r = ByteReader::new(bytes);
-        let magic = bytes.get(..8).ok_or_else(|| FmuError::new("serialized FMU state is truncated"))?;
+        let magic = bytes
+            .get(..8)
+            .ok_or_else(|| FmuError::new("serialized FMU state is truncated"))?;
         if magic != SERIAL_MAGIC {
             return Err(FmuError::new("not a serialized FMU state of this FMU (bad magic)"));
         }
@@ -812,7 +844,12 @@ mod tests {
             v
         }
         fn new() -> Self {
-            Sum { u: [0.0; NU], k: 1.0, sets: Default::default(), gets: Default::default() }
+            Sum {
+                u: [0.0; NU],
+                k: 1.0,
+                sets: Default::default(),
+                gets: Default::default(),
+            }
         }
         fn get_real(&self, vr: u32) -> Result<f64, FmuError> {
             self.gets.set(self.gets.get() + 1);
@@ -839,13 +876,21 @@ mod tests {
             (RUNS && (1..=NU as u32).contains(&vr)).then(|| &mut self.u[vr as usize - 1..])
         }
         fn real_block(&self) -> &[f64] {
-            if BLOCK { &self.u } else { &[] }
+            if BLOCK {
+                &self.u
+            } else {
+                &[]
+            }
         }
         fn real_block_offset(vr: u32) -> Option<(usize, usize)> {
             (BLOCK && (1..=NU as u32).contains(&vr)).then(|| (vr as usize - 1, NU + 1 - vr as usize))
         }
         fn real_input_block_mut(&mut self) -> &mut [f64] {
-            if BLOCK { &mut self.u } else { &mut [] }
+            if BLOCK {
+                &mut self.u
+            } else {
+                &mut []
+            }
         }
         fn real_input_block_offset(vr: u32) -> Option<(usize, usize)> {
             Self::real_block_offset(vr)
@@ -980,7 +1025,11 @@ mod tests {
                 let mut v = vec![0.25; NU];
                 v[at] = bad;
                 assert!(i.set_real(&free, &v).is_err(), "{bad} at {at} accepted");
-                assert_eq!(i.model.u.map(f64::to_bits), before.map(f64::to_bits), "{bad} at {at} wrote");
+                assert_eq!(
+                    i.model.u.map(f64::to_bits),
+                    before.map(f64::to_bits),
+                    "{bad} at {at} wrote"
+                );
             }
         }
         assert!(i.real_inputs.unbounded);
@@ -1039,7 +1088,11 @@ mod tests {
                 let (kept, before) = (a.real_inputs.list.vrs() == list.as_slice(), a.model.sets.get());
                 a.set_real(list, &vals).unwrap();
                 b.set_real(list, &vals).unwrap();
-                assert_eq!(a.model.u.map(f64::to_bits), b.model.u.map(f64::to_bits), "{list:?} {vals:?}");
+                assert_eq!(
+                    a.model.u.map(f64::to_bits),
+                    b.model.u.map(f64::to_bits),
+                    "{list:?} {vals:?}"
+                );
                 if kept {
                     assert_eq!(a.model.sets.get(), before, "kept {list:?}: written through the runs");
                 }
@@ -1092,7 +1145,11 @@ mod tests {
         let kept = a.model.u;
         // list[0] is u[NU], the input without bounds: only non-finite values are bad there.
         for at in [0, NU / 2, NU - 1] {
-            let out_of_range: &[f64] = if at == 0 { &[] } else { &[1.0000000000000002, -1.5, f64::MAX] };
+            let out_of_range: &[f64] = if at == 0 {
+                &[]
+            } else {
+                &[1.0000000000000002, -1.5, f64::MAX]
+            };
             for &bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY].iter().chain(out_of_range) {
                 let mut v = good.clone();
                 v[at] = bad;
@@ -1139,7 +1196,20 @@ mod tests {
     fn finite_bounds_check_is_real_ok() {
         let inf = f64::INFINITY;
         let bounds = [-inf, -f64::MAX, -1.0, -0.0, 0.0, 1e-300, 2.5, f64::MAX, inf, f64::NAN];
-        let xs = [f64::NAN, -inf, inf, -f64::MAX, f64::MAX, -1.0, -0.0, 0.0, 1e-300, 2.5, 3.0, -2.0];
+        let xs = [
+            f64::NAN,
+            -inf,
+            inf,
+            -f64::MAX,
+            f64::MAX,
+            -1.0,
+            -0.0,
+            0.0,
+            1e-300,
+            2.5,
+            3.0,
+            -2.0,
+        ];
         for &min in &bounds {
             for &max in &bounds {
                 let (lo, hi) = KeptInputs::finite_bounds(min, max);
@@ -1187,7 +1257,10 @@ mod tests {
             i.model.u[at] = bad;
             assert!(i.get_real(&list, &mut out).is_err(), "{bad} in u[{at}] passed");
             let (_, _, msg) = log.lock().unwrap().pop().unwrap();
-            assert_eq!(msg, format!("fmi2GetReal: value reference {} is not finite ({bad})", at + 1));
+            assert_eq!(
+                msg,
+                format!("fmi2GetReal: value reference {} is not finite ({bad})", at + 1)
+            );
         }
         assert_eq!(i.plain_reals.vrs(), list.as_slice());
     }

@@ -86,7 +86,12 @@ impl KeptList {
                         (m, NO_BLOCK)
                     }
                 };
-                self.runs.push(Run { at: k as u32, len: m as u32, first: vrs[k], off });
+                self.runs.push(Run {
+                    at: k as u32,
+                    len: m as u32,
+                    first: vrs[k],
+                    off,
+                });
                 k += m;
             }
         }
@@ -261,7 +266,10 @@ mod tests {
         let mut k = KeptList::default();
         k.keep(&[100, 101, 102, 120, 121, 7, 9, 10, u32::MAX, 0], |_| None);
         let runs = |k: &KeptList| k.runs.iter().map(|r| (r.at, r.len, r.first)).collect::<Vec<_>>();
-        assert_eq!(runs(&k), vec![(0, 3, 100), (3, 2, 120), (5, 1, 7), (6, 2, 9), (8, 2, u32::MAX)]);
+        assert_eq!(
+            runs(&k),
+            vec![(0, 3, 100), (3, 2, 120), (5, 1, 7), (6, 2, 9), (8, 2, u32::MAX)]
+        );
         assert!(k.is(&[100, 101, 102, 120, 121, 7, 9, 10, u32::MAX, 0]));
         assert!(!k.is(&[100, 101, 102, 120, 121, 7, 9, 10, u32::MAX]));
         k.keep(&[], |_| None);
@@ -286,7 +294,14 @@ mod tests {
         let offs = k.runs.iter().map(|r| (r.first, r.len, r.off)).collect::<Vec<_>>();
         assert_eq!(
             offs,
-            vec![(10, 7, 3), (21, 2, 41), (20, 3, 40), (23, 1, NO_BLOCK), (5, 1, NO_BLOCK), (12, 2, 5)]
+            vec![
+                (10, 7, 3),
+                (21, 2, 41),
+                (20, 3, 40),
+                (23, 1, NO_BLOCK),
+                (5, 1, NO_BLOCK),
+                (12, 2, 5)
+            ]
         );
         assert_eq!(k.runs[0].block(), Some(3..10));
         assert_eq!(k.runs[3].block(), None);

@@ -9,16 +9,16 @@
 pub mod abi;
 pub mod bytes;
 pub mod description;
-pub mod instance;
 mod finite;
+pub mod instance;
 mod kept;
 pub mod logging;
 pub mod model;
 pub mod package;
 pub mod state;
-pub mod types;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
+pub mod types;
 pub mod variable;
 mod vr_table;
 

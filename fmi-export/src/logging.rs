@@ -5,7 +5,10 @@ use std::ffi::CString;
 
 /// The log categories declared in every modelDescription (name, description).
 pub const CATEGORIES: [(&str, &str); 7] = [
-    ("logEvents", "Log events (initialisation, termination, state changes of the model)"),
+    (
+        "logEvents",
+        "Log events (initialisation, termination, state changes of the model)",
+    ),
     ("logStatusWarning", "Log messages with status fmi2Warning"),
     ("logStatusDiscard", "Log messages with status fmi2Discard"),
     ("logStatusError", "Log messages with status fmi2Error"),
@@ -54,7 +57,12 @@ pub struct Logger {
 unsafe impl Send for Logger {}
 
 impl Logger {
-    pub fn new(callback: fmi2CallbackLogger, env: fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         Logger {
             callback,
             env,

@@ -159,7 +159,11 @@ impl Call {
             Call::DoStep => SC,
             // Only meaningful in stepInProgress, which never occurs here.
             Call::CancelStep => 0,
-            Call::GetStatus | Call::GetRealStatus | Call::GetIntegerStatus | Call::GetBooleanStatus | Call::GetStringStatus => SC | SF | T,
+            Call::GetStatus
+            | Call::GetRealStatus
+            | Call::GetIntegerStatus
+            | Call::GetBooleanStatus
+            | Call::GetStringStatus => SC | SF | T,
         }
     }
 

@@ -51,9 +51,8 @@ pub fn callbacks(log: &Log) -> Box<fmi2CallbackFunctions> {
 /// Whether `vr` is a Real of the table `vars` (a Real input, if `input`): the checks below.
 fn is_real_of(vars: &[crate::variable::Variable], vr: u32, input: bool) -> bool {
     use crate::variable::{BaseType, Causality};
-    vars.iter().any(|v| {
-        v.vr == vr && v.kind.base_type() == BaseType::Real && (!input || v.causality == Causality::Input)
-    })
+    vars.iter()
+        .any(|v| v.vr == vr && v.kind.base_type() == BaseType::Real && (!input || v.causality == Causality::Input))
 }
 
 /// The model's whole state as `serialize` writes it: two copies compared bit for bit.
@@ -77,9 +76,18 @@ pub fn check_real_runs<M: crate::FmuModel>(model: &M) -> usize {
         with_run += 1;
         for (j, x) in run.iter().enumerate() {
             let r = v.vr + j as u32;
-            assert!(is_real(r), "real_run({}) element {j}: vr {r} is not a Real of the table", v.vr);
+            assert!(
+                is_real(r),
+                "real_run({}) element {j}: vr {r} is not a Real of the table",
+                v.vr
+            );
             let y = model.get_real(r).unwrap_or_else(|e| panic!("get_real({r}): {e}"));
-            assert_eq!(x.to_bits(), y.to_bits(), "real_run({})[{j}] = {x}, get_real({r}) = {y}", v.vr);
+            assert_eq!(
+                x.to_bits(),
+                y.to_bits(),
+                "real_run({})[{j}] = {x}, get_real({r}) = {y}",
+                v.vr
+            );
         }
     }
     with_run
@@ -97,11 +105,17 @@ pub fn check_real_input_runs<M: crate::FmuModel>(model: &M) -> usize {
     let mut with_run = 0;
     for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
         let mut probe = model.clone();
-        let Some(n) = probe.real_input_run_mut(v.vr).map(|run| run.len()) else { continue };
+        let Some(n) = probe.real_input_run_mut(v.vr).map(|run| run.len()) else {
+            continue;
+        };
         with_run += 1;
         for j in 0..n {
             let r = v.vr + j as u32;
-            assert!(is_input(r), "real_input_run_mut({}) element {j}: vr {r} is not a Real input", v.vr);
+            assert!(
+                is_input(r),
+                "real_input_run_mut({}) element {j}: vr {r} is not a Real input",
+                v.vr
+            );
             // A value no variable starts at, distinct per element.
             let x = 0.375 + r as f64 * 1e-3;
             let (mut by_run, mut by_set) = (model.clone(), model.clone());
@@ -112,7 +126,11 @@ pub fn check_real_input_runs<M: crate::FmuModel>(model: &M) -> usize {
                 "real_input_run_mut({})[{j}] = {x} differs from set_real({r})",
                 v.vr
             );
-            assert_eq!(by_run.get_real(r).map(f64::to_bits), Ok(x.to_bits()), "vr {r} after the write");
+            assert_eq!(
+                by_run.get_real(r).map(f64::to_bits),
+                Ok(x.to_bits()),
+                "vr {r} after the write"
+            );
         }
     }
     with_run
@@ -131,14 +149,33 @@ pub fn check_real_block<M: crate::FmuModel>(model: &M) -> usize {
     let block = model.real_block();
     let mut with_offset = 0;
     for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
-        let Some((off, len)) = M::real_block_offset(v.vr) else { continue };
+        let Some((off, len)) = M::real_block_offset(v.vr) else {
+            continue;
+        };
         with_offset += 1;
-        assert!(len > 0 && off + len <= block.len(), "real_block_offset({}) = ({off}, {len}), block of {}", v.vr, block.len());
+        assert!(
+            len > 0 && off + len <= block.len(),
+            "real_block_offset({}) = ({off}, {len}), block of {}",
+            v.vr,
+            block.len()
+        );
         for j in 0..len {
             let r = v.vr + j as u32;
-            assert!(is_real(r), "real_block_offset({}) element {j}: vr {r} is not a Real of the table", v.vr);
-            let (x, y) = (block[off + j], model.get_real(r).unwrap_or_else(|e| panic!("get_real({r}): {e}")));
-            assert_eq!(x.to_bits(), y.to_bits(), "real_block()[{}] = {x}, get_real({r}) = {y}", off + j);
+            assert!(
+                is_real(r),
+                "real_block_offset({}) element {j}: vr {r} is not a Real of the table",
+                v.vr
+            );
+            let (x, y) = (
+                block[off + j],
+                model.get_real(r).unwrap_or_else(|e| panic!("get_real({r}): {e}")),
+            );
+            assert_eq!(
+                x.to_bits(),
+                y.to_bits(),
+                "real_block()[{}] = {x}, get_real({r}) = {y}",
+                off + j
+            );
         }
     }
     with_offset
@@ -156,18 +193,36 @@ pub fn check_real_input_block<M: crate::FmuModel>(model: &M) -> usize {
     let n_block = model.clone().real_input_block_mut().len();
     let mut with_offset = 0;
     for v in vars.iter().filter(|v| v.kind.base_type() == BaseType::Real) {
-        let Some((off, len)) = M::real_input_block_offset(v.vr) else { continue };
+        let Some((off, len)) = M::real_input_block_offset(v.vr) else {
+            continue;
+        };
         with_offset += 1;
-        assert!(len > 0 && off + len <= n_block, "real_input_block_offset({}) = ({off}, {len}), block of {n_block}", v.vr);
+        assert!(
+            len > 0 && off + len <= n_block,
+            "real_input_block_offset({}) = ({off}, {len}), block of {n_block}",
+            v.vr
+        );
         for j in 0..len {
             let r = v.vr + j as u32;
-            assert!(is_input(r), "real_input_block_offset({}) element {j}: vr {r} is not a Real input", v.vr);
+            assert!(
+                is_input(r),
+                "real_input_block_offset({}) element {j}: vr {r} is not a Real input",
+                v.vr
+            );
             let x = 0.625 + r as f64 * 1e-3;
             let (mut by_block, mut by_set) = (model.clone(), model.clone());
             by_block.real_input_block_mut()[off + j] = x;
             by_set.set_real(r, x).unwrap_or_else(|e| panic!("set_real({r}): {e}"));
-            assert!(serialized(&by_block) == serialized(&by_set), "real_input_block_mut()[{}] = {x} differs from set_real({r})", off + j);
-            assert_eq!(by_block.get_real(r).map(f64::to_bits), Ok(x.to_bits()), "vr {r} after the write");
+            assert!(
+                serialized(&by_block) == serialized(&by_set),
+                "real_input_block_mut()[{}] = {x} differs from set_real({r})",
+                off + j
+            );
+            assert_eq!(
+                by_block.get_real(r).map(f64::to_bits),
+                Ok(x.to_bits()),
+                "vr {r} after the write"
+            );
         }
     }
     with_offset

@@ -369,7 +369,9 @@ impl Variable {
         match state {
             S::Instantiated => is_input || matches!(self.initial, Some(Initial::Exact | Initial::Approx)),
             S::InitializationMode => is_input || self.initial == Some(Initial::Exact),
-            S::StepComplete => is_input || (self.causality == Causality::Parameter && self.variability == Variability::Tunable),
+            S::StepComplete => {
+                is_input || (self.causality == Causality::Parameter && self.variability == Variability::Tunable)
+            }
             _ => false,
         }
     }
@@ -407,10 +409,20 @@ impl From<&str> for Start {
 
 /// `n` Reals `base[1]..base[n]` with consecutive value references from `vr0`, built by `f`
 /// from the element's (vr, name, 1-based index).
-pub fn real_array(vr0: u32, base: &str, n: usize, description: &str, f: impl Fn(Variable, usize) -> Variable) -> Vec<Variable> {
+pub fn real_array(
+    vr0: u32,
+    base: &str,
+    n: usize,
+    description: &str,
+    f: impl Fn(Variable, usize) -> Variable,
+) -> Vec<Variable> {
     (1..=n)
         .map(|i| {
-            let v = Variable::real(vr0 + i as u32 - 1, &format!("{base}[{i}]"), &format!("{description} {i}"));
+            let v = Variable::real(
+                vr0 + i as u32 - 1,
+                &format!("{base}[{i}]"),
+                &format!("{description} {i}"),
+            );
             f(v, i)
         })
         .collect()
@@ -419,10 +431,20 @@ pub fn real_array(vr0: u32, base: &str, n: usize, description: &str, f: impl Fn(
 /// `n` Reals `name[1]..name[n]` with consecutive value references from `vr0`, element `i`
 /// (0-based) described as "`description` (joint i+1)" and finished by `f(variable, i)`: the
 /// per-joint blocks of the arm's FMUs.
-pub fn joint_reals(vr0: u32, name: &str, description: &str, n: usize, f: &dyn Fn(Variable, usize) -> Variable) -> Vec<Variable> {
+pub fn joint_reals(
+    vr0: u32,
+    name: &str,
+    description: &str,
+    n: usize,
+    f: &dyn Fn(Variable, usize) -> Variable,
+) -> Vec<Variable> {
     (0..n)
         .map(|i| {
-            let v = Variable::real(vr0 + i as u32, &format!("{name}[{}]", i + 1), &format!("{description} (joint {})", i + 1));
+            let v = Variable::real(
+                vr0 + i as u32,
+                &format!("{name}[{}]", i + 1),
+                &format!("{description} (joint {})", i + 1),
+            );
             f(v, i)
         })
         .collect()
@@ -433,7 +455,9 @@ pub fn joint_reals(vr0: u32, name: &str, description: &str, n: usize, f: &dyn Fn
 pub fn stored_real_vrs(variables: &[Variable]) -> Vec<u32> {
     variables
         .iter()
-        .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter) && matches!(v.kind, Kind::Real { .. }))
+        .filter(|v| {
+            matches!(v.causality, Causality::Input | Causality::Parameter) && matches!(v.kind, Kind::Real { .. })
+        })
         .map(|v| v.vr)
         .collect()
 }

@@ -195,7 +195,11 @@ mod tests {
 
     #[test]
     fn large_value_references_are_hashed() {
-        let vars = vec![Variable::time(0), Variable::real(1 << 20, "F", "").input(0.0), Variable::real(7, "x", "").output()];
+        let vars = vec![
+            Variable::time(0),
+            Variable::real(1 << 20, "F", "").input(0.0),
+            Variable::real(7, "x", "").output(),
+        ];
         let t = VrTable::new(&vars);
         assert!(matches!(t.index, Index::Hashed(_)));
         assert_eq!(t.get(1 << 20).map(|s| (s.var, s.input)), Some((1, true)));

@@ -19,8 +19,7 @@
 //! re-anchors the grid at the instance time.
 use hydroarm_control::{ControlOutputs, Controller, ControllerParams, Evaluation, Method};
 use hydroarm_fmi_export::{
-    export_fmi2, ByteReader, ByteWriter, Category, Context, FmuError, FmuModel, ModelInfo,
-    StepOutcome, Variable,
+    export_fmi2, ByteReader, ByteWriter, Category, Context, FmuError, FmuModel, ModelInfo, StepOutcome, Variable,
 };
 use hydroarm_model::trajectory::Trajectory;
 use hydroarm_model::{params, Model, ModelError, Vec7, N};
@@ -203,8 +202,7 @@ impl ControllerFmu {
         let n = self.n_seg.clamp(1, NSEG as i32) as usize;
         let traj = Trajectory::through_waypoints(&self.waypoints[..=n], &self.t_seg[..n])
             .map_err(|e| model_err("reference trajectory (wp, t_seg, n_seg)", e))?;
-        Controller::new(model, self.params.clone(), traj)
-            .map_err(|e| model_err("controller parameters", e))
+        Controller::new(model, self.params.clone(), traj).map_err(|e| model_err("controller parameters", e))
     }
 
     /// Rebuild the controller (fresh internal state) if a parameter changed.
@@ -374,9 +372,7 @@ impl FmuModel for ControllerFmu {
 
     fn set_integer(&mut self, r: u32, value: i32) -> Result<(), FmuError> {
         match r {
-            vr::METHOD => {
-                self.params.method = Method::from_code(value).map_err(|e| model_err("method", e))?
-            }
+            vr::METHOD => self.params.method = Method::from_code(value).map_err(|e| model_err("method", e))?,
             vr::LESO_SUBSTEPS => {
                 self.params.leso_substeps = usize::try_from(value)
                     .map_err(|_| FmuError::new(format!("leso.substeps = {value} must be >= 1")))?
@@ -438,9 +434,7 @@ impl FmuModel for ControllerFmu {
             // Same time and inputs, bit for bit, and no state change since: the evaluation
             // `advance` would compute is this one.
             (Some((t0, q0, dq0)), Some(ev))
-                if t0.to_bits() == t.to_bits()
-                    && bits(q0) == bits(&self.q)
-                    && bits(dq0) == bits(&self.dq) =>
+                if t0.to_bits() == t.to_bits() && bits(q0) == bits(&self.q) && bits(dq0) == bits(&self.dq) =>
             {
                 self.ctrl.advance_evaluated(ev, step, &self.q, &self.dq)
             }

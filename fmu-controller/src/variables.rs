@@ -194,7 +194,9 @@ pub fn variables() -> Vec<Variable> {
     let inputs = input_vrs();
     let none: &[u32] = &[];
     let traj = trajectory_vrs();
-    let joints = |base: u32, name: &str, desc: &str, f: &dyn Fn(Variable, usize) -> Variable| joint_reals(base, name, desc, N, f);
+    let joints = |base: u32, name: &str, desc: &str, f: &dyn Fn(Variable, usize) -> Variable| {
+        joint_reals(base, name, desc, N, f)
+    };
     let q_of = |i: usize| [Q + i as u32];
     let q_dq_of = |i: usize| [Q + i as u32, DQ + i as u32];
     let all_q: Vec<u32> = (0..N as u32).map(|i| Q + i).collect();
@@ -238,10 +240,7 @@ pub fn variables() -> Vec<Variable> {
             .filter(|&r| wp_of(r).is_none_or(|(_, k)| k == i))
             .collect();
         d.sort_unstable();
-        v.output()
-            .unit(unit)
-            .depends_on(none)
-            .initial_depends_on(&d)
+        v.output().unit(unit).depends_on(none).initial_depends_on(&d)
     };
     v.extend(joints(
         Q_D,
@@ -252,12 +251,9 @@ pub fn variables() -> Vec<Variable> {
     v.extend(joints(DQ_D, "dq_d", "reference joint velocity", &|v, i| {
         reference(v, i, "rad/s")
     }));
-    v.extend(joints(
-        DDQ_D,
-        "ddq_d",
-        "reference joint acceleration",
-        &|v, i| reference(v, i, "rad/s2"),
-    ));
+    v.extend(joints(DDQ_D, "ddq_d", "reference joint acceleration", &|v, i| {
+        reference(v, i, "rad/s2")
+    }));
     v.extend(joints(E, "e", "tracking error e = q - q_d", &|v, i| {
         v.output().unit("rad").depends_on(&q_of(i))
     }));
@@ -293,10 +289,7 @@ pub fn variables() -> Vec<Variable> {
     ));
 
     // Parameters (all fixed: set them before exitInitializationMode).
-    v.push(
-        Variable::enumeration(METHOD, "method", "control law", METHOD_TYPE)
-            .parameter(p.method.code()),
-    );
+    v.push(Variable::enumeration(METHOD, "method", "control law", METHOD_TYPE).parameter(p.method.code()));
     v.push(
         Variable::integer(
             LESO_SUBSTEPS,
@@ -370,11 +363,7 @@ pub fn variables() -> Vec<Variable> {
                 Variable::real(
                     WP + 10 * j as u32 + i as u32,
                     &format!("wp[{}].q[{}]", j + 1, i + 1),
-                    &format!(
-                        "waypoint {} joint {} angle (default Tables 5/6)",
-                        j + 1,
-                        i + 1
-                    ),
+                    &format!("waypoint {} joint {} angle (default Tables 5/6)", j + 1, i + 1),
                 )
                 .parameter(w[i])
                 .unit("rad"),

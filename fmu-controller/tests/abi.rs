@@ -25,20 +25,14 @@ fn var(name: &str) -> hydroarm_fmi_export::Variable {
 
 #[test]
 fn table_is_valid() {
-    let errs = hydroarm_fmi_export::description::check_table(
-        &ControllerFmu::info(),
-        &ControllerFmu::variables(),
-    );
+    let errs = hydroarm_fmi_export::description::check_table(&ControllerFmu::info(), &ControllerFmu::variables());
     assert!(errs.is_empty(), "{errs:?}");
     let vars = ControllerFmu::variables();
     let count = |c: Causality| vars.iter().filter(|v| v.causality == c).count();
     assert_eq!(count(Causality::Input), 2 * N);
     assert_eq!(count(Causality::Output), 10 * N + NCYL);
     // 26 gains x 7, 42 fuzzy centres, 56 waypoint angles, 7 segment times, 5 scalars.
-    assert_eq!(
-        count(Causality::Parameter),
-        26 * N + N * NSETS + 8 * N + 7 + 5
-    );
+    assert_eq!(count(Causality::Parameter), 26 * N + N * NSETS + 8 * N + 7 + 5);
     // Every parameter is fixed: the controller is built once, at exitInitializationMode.
     assert!(vars
         .iter()
@@ -76,15 +70,9 @@ fn table_is_valid() {
         xml.contains("<SimpleType name=\"Method\""),
         "no enumeration type Method"
     );
-    assert!(
-        xml.contains("declaredType=\"Method\""),
-        "method is not of type Method"
-    );
+    assert!(xml.contains("declaredType=\"Method\""), "method is not of type Method");
     for m in Method::ALL {
-        assert!(
-            xml.contains(&format!("name=\"{}\"", m.name())),
-            "item {m} missing"
-        );
+        assert!(xml.contains(&format!("name=\"{}\"", m.name())), "item {m} missing");
     }
 }
 
@@ -188,8 +176,7 @@ fn starts_match_the_library() {
     for g in GAINS.iter() {
         for i in 0..N {
             assert_eq!(var(&format!("{}[{}]", g.name, i + 1)).vr, g.base + i as u32);
-            let Kind::Real { start: Some(s), .. } = var(&format!("{}[{}]", g.name, i + 1)).kind
-            else {
+            let Kind::Real { start: Some(s), .. } = var(&format!("{}[{}]", g.name, i + 1)).kind else {
                 panic!()
             };
             assert_eq!(s, (g.get)(&p)[i]);
@@ -217,30 +204,15 @@ fn model_structure_dependencies() {
     let all: Vec<u32> = q.iter().chain(dq.iter()).copied().collect();
     for i in 1..=N {
         let k = (i - 1) as u32;
-        assert_eq!(
-            var(&format!("tau[{i}]")).dependencies.as_deref(),
-            Some(&all[..])
-        );
-        assert_eq!(
-            var(&format!("tau_unsat[{i}]")).dependencies.as_deref(),
-            Some(&all[..])
-        );
-        assert_eq!(
-            var(&format!("F_RL[{i}]")).dependencies.as_deref(),
-            Some(&all[..])
-        );
-        assert_eq!(
-            var(&format!("e[{i}]")).dependencies.as_deref(),
-            Some(&[vr::Q + k][..])
-        );
+        assert_eq!(var(&format!("tau[{i}]")).dependencies.as_deref(), Some(&all[..]));
+        assert_eq!(var(&format!("tau_unsat[{i}]")).dependencies.as_deref(), Some(&all[..]));
+        assert_eq!(var(&format!("F_RL[{i}]")).dependencies.as_deref(), Some(&all[..]));
+        assert_eq!(var(&format!("e[{i}]")).dependencies.as_deref(), Some(&[vr::Q + k][..]));
         assert_eq!(
             var(&format!("s[{i}]")).dependencies.as_deref(),
             Some(&[vr::Q + k, vr::DQ + k][..])
         );
-        assert_eq!(
-            var(&format!("F_obs[{i}]")).dependencies.as_deref(),
-            Some(&q[..])
-        );
+        assert_eq!(var(&format!("F_obs[{i}]")).dependencies.as_deref(), Some(&q[..]));
         assert_eq!(
             var(&format!("F_fuzzy[{i}]")).dependencies.as_deref(),
             Some(&[vr::DQ + k][..])
@@ -250,45 +222,24 @@ fn model_structure_dependencies() {
             assert_eq!(v.dependencies.as_deref(), Some(&[][..]), "{r}[{i}]");
             let init = v.initial_dependencies.unwrap();
             assert!(
-                init.contains(&(vr::WP + 10 * 3 + k))
-                    && init.contains(&(vr::T_SEG + 2))
-                    && init.contains(&vr::N_SEG)
+                init.contains(&(vr::WP + 10 * 3 + k)) && init.contains(&(vr::T_SEG + 2)) && init.contains(&vr::N_SEG)
             );
             assert!(!init.contains(&(vr::WP + 10 * 3 + (k + 1) % N as u32)));
         }
     }
     for k in 2..=6 {
-        assert_eq!(
-            var(&format!("cyl{k}.F")).dependencies.as_deref(),
-            Some(&all[..])
-        );
+        assert_eq!(var(&format!("cyl{k}.F")).dependencies.as_deref(), Some(&all[..]));
     }
     // In the XML: the Unknown of q_d[1] has dependencies="" and tau[1] lists 14 indices.
     let xml = hydroarm_controller::model_description().unwrap();
-    let index = |name: &str| {
-        ControllerFmu::variables()
-            .iter()
-            .position(|v| v.name == name)
-            .unwrap()
-            + 1
-    };
+    let index = |name: &str| ControllerFmu::variables().iter().position(|v| v.name == name).unwrap() + 1;
     assert!(
-        xml.contains(&format!(
-            "<Unknown index=\"{}\" dependencies=\"\"",
-            index("q_d[1]")
-        )),
+        xml.contains(&format!("<Unknown index=\"{}\" dependencies=\"\"", index("q_d[1]"))),
         "q_d[1]"
     );
     let tau_deps: Vec<String> = all
         .iter()
-        .map(|&r| {
-            (ControllerFmu::variables()
-                .iter()
-                .position(|v| v.vr == r)
-                .unwrap()
-                + 1)
-            .to_string()
-        })
+        .map(|&r| (ControllerFmu::variables().iter().position(|v| v.vr == r).unwrap() + 1).to_string())
         .collect();
     assert!(
         xml.contains(&format!(
@@ -307,28 +258,17 @@ fn method_enumeration_items_and_out_of_range_rejected() {
     let items: Vec<(&str, i32)> = t.items.iter().map(|it| (it.0, it.1)).collect();
     assert_eq!(
         items,
-        vec![
-            ("afsmc", 1),
-            ("afsmc_nofuzzy", 2),
-            ("smc_exp", 3),
-            ("tsmc_leso", 4)
-        ]
+        vec![("afsmc", 1), ("afsmc_nofuzzy", 2), ("smc_exp", 3), ("tsmc_leso", 4)]
     );
     for bad in [0, 5, -1, i32::MAX] {
         let f = Fmu::init_mode();
         assert_eq!(f.set_int(vr::METHOD, bad), fmi2Error);
         let msg = f.last_error();
         assert!(
-            msg.contains("fmi2SetInteger")
-                && msg.contains("method")
-                && msg.contains("enumeration Method"),
+            msg.contains("fmi2SetInteger") && msg.contains("method") && msg.contains("enumeration Method"),
             "{msg}"
         );
-        assert_eq!(
-            f.get_int(vr::METHOD),
-            1,
-            "rejected value must not be stored"
-        );
+        assert_eq!(f.get_int(vr::METHOD), 1, "rejected value must not be stored");
     }
     // Each value is accepted in initialization mode and selects its law (the closed-loop tests
     // run each one against the library); it cannot change after initialisation (fixed).
@@ -339,8 +279,7 @@ fn method_enumeration_items_and_out_of_range_rejected() {
         assert_eq!(ff, Vec7::zeros());
         assert_eq!(f.set_int(vr::METHOD, 2), fmi2Error);
         assert!(
-            f.last_error()
-                .contains("cannot be set in state StepComplete"),
+            f.last_error().contains("cannot be set in state StepComplete"),
             "{}",
             f.last_error()
         );
@@ -361,10 +300,7 @@ fn outputs_depend_on_inputs_at_the_same_instant() {
     let dq = Vec7::from([0.1, -0.2, 0.0, 0.05, 0.0, 0.3, -0.1]);
     f.set_inputs(&q, &dq);
     let tau1 = f.get7(vr::TAU);
-    assert!(
-        (tau1 - tau0).amax() > 1.0,
-        "tau did not follow q: {tau0} -> {tau1}"
-    );
+    assert!((tau1 - tau0).amax() > 1.0, "tau did not follow q: {tau0} -> {tau1}");
     let o = lib.outputs(0.0, &q, &dq).unwrap();
     assert_eq!(bits(&[tau1]), bits(&[o.tau()]));
     assert_eq!(bits(&[f.get7(vr::E)]), bits(&[o.e()]));
@@ -396,11 +332,7 @@ fn outputs_depend_on_inputs_at_the_same_instant() {
         if k % 250 == 0 {
             assert_eq!(bits(&[f.get7(vr::Q_D)]), bits(&[r.q]), "q_d at t = {t}");
             assert_eq!(bits(&[f.get7(vr::DQ_D)]), bits(&[r.dq]), "dq_d at t = {t}");
-            assert_eq!(
-                bits(&[f.get7(vr::DDQ_D)]),
-                bits(&[r.ddq]),
-                "ddq_d at t = {t}"
-            );
+            assert_eq!(bits(&[f.get7(vr::DDQ_D)]), bits(&[r.ddq]), "ddq_d at t = {t}");
             assert_eq!(f.get7(vr::E), Vec7::zeros());
         }
         assert_eq!(f.step(t, h), fmi2OK);
@@ -492,9 +424,7 @@ fn fmu_state_replays_bit_identically() {
     assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
     let first = lp.run(&f, 400, 700);
     // The fuzzy weights moved: the replay covers adapted internal state.
-    assert!(first
-        .iter()
-        .any(|b| b.iter().any(|x| f64::from_bits(*x) != 0.0)));
+    assert!(first.iter().any(|b| b.iter().any(|x| f64::from_bits(*x) != 0.0)));
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, fmi2OK);
     lp.state = saved_plant;
     let again = lp.run(&f, 400, 700);
@@ -502,15 +432,9 @@ fn fmu_state_replays_bit_identically() {
 
     // Serialize, deserialize into a fresh instance, replay there.
     let mut size = 0usize;
-    assert_eq!(
-        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) },
-        fmi2OK
-    );
+    assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) }, fmi2OK);
     let mut buf = vec![0 as fmi2Byte; size];
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(f.c, s, buf.as_mut_ptr(), size) },
-        fmi2OK
-    );
+    assert_eq!(unsafe { fmi2SerializeFMUstate(f.c, s, buf.as_mut_ptr(), size) }, fmi2OK);
     let g = Fmu::ready();
     let mut s2: fmi2FMUstate = null_mut();
     assert_eq!(
@@ -562,11 +486,7 @@ fn invalid_parameters_fail_initialisation_with_a_clear_message() {
     // Fixed parameters cannot change after initialisation.
     let f = Fmu::ready();
     assert_eq!(f.set(var("C[1]").vr, 10.0), fmi2Error);
-    assert!(
-        f.last_error().contains("cannot be set"),
-        "{}",
-        f.last_error()
-    );
+    assert!(f.last_error().contains("cannot be set"), "{}", f.last_error());
     assert_eq!(f.get(var("C[1]").vr), 20.0);
 }
 
@@ -652,7 +572,9 @@ fn real_runs_agree_with_get_real() {
     let mut w = hydroarm_fmi_export::ByteWriter::default();
     m.serialize(&mut w);
     let mut restored = ControllerFmu::new();
-    restored.deserialize(&mut hydroarm_fmi_export::ByteReader::new(&w.buf)).unwrap();
+    restored
+        .deserialize(&mut hydroarm_fmi_export::ByteReader::new(&w.buf))
+        .unwrap();
     assert_eq!(restored.outputs(), m.outputs());
     assert_eq!(hydroarm_fmi_export::testing::check_real_block(&restored), outputs);
     assert_eq!(ControllerFmu::real_block_offset(vr::TAU), Some((0, N)));

@@ -31,11 +31,7 @@ fn fmu_equals_in_process_closed_loop_and_tracks() {
     assert_eq!(run.tau.len(), rec.tau.len());
     assert_eq!(run.tau.len(), 13871);
     for (k, (a, b)) in bits(&run.tau).iter().zip(bits(&rec.tau)).enumerate() {
-        assert_eq!(
-            *a, b,
-            "tau differs at step {k}: {} vs {}",
-            run.tau[k], rec.tau[k]
-        );
+        assert_eq!(*a, b, "tau differs at step {k}: {} vs {}", run.tau[k], rec.tau[k]);
     }
     assert_eq!(bits(&run.e), bits(&rec.e), "e");
     assert_eq!(bits(&run.q_d), bits(&rec.q_d), "q_d");
@@ -68,11 +64,7 @@ fn fmu_equals_in_process_closed_loop_and_tracks() {
     }
     // Paper-style figures (SPEC.md): CE below the paper's, EC within 5 % of it.
     assert!(run.paper.ce < 5.3573, "CE {}", run.paper.ce);
-    assert!(
-        (run.paper.ec / 2.2522e6 - 1.0).abs() < 0.05,
-        "EC {}",
-        run.paper.ec
-    );
+    assert!((run.paper.ec / 2.2522e6 - 1.0).abs() < 0.05, "EC {}", run.paper.ec);
 }
 
 /// Every method through the FMU equals the in-process run with the same method (whole
@@ -88,16 +80,8 @@ fn every_method_equals_in_process_run() {
         let run = run_with_plant(&f, &cfg);
         assert_eq!(bits(&run.tau), bits(&rec.tau), "{m}: tau");
         assert_eq!(bits(&run.e), bits(&rec.e), "{m}: e");
-        assert_eq!(
-            run.paper.ce.to_bits(),
-            rec.metrics.paper.ce.to_bits(),
-            "{m}: CE"
-        );
-        assert_eq!(
-            run.paper.ec.to_bits(),
-            rec.metrics.paper.ec.to_bits(),
-            "{m}: EC"
-        );
+        assert_eq!(run.paper.ce.to_bits(), rec.metrics.paper.ce.to_bits(), "{m}: CE");
+        assert_eq!(run.paper.ec.to_bits(), rec.metrics.paper.ec.to_bits(), "{m}: EC");
         let (rms, max) = (run.error.rms(), run.error.max_abs);
         println!(
             "{m}: CE = {:.4} rad, EC = {:.5e} N m, max RMS |e| = {:.3e} rad, max |e| = {:.3e} rad (after 0.2 s)",

@@ -14,10 +14,14 @@ use hydroarm_model::{params, Model, N};
 fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let num = |s: &str| s.parse::<f64>().map_err(|e| format!("{s}: {e}"));
-    let (stop, step) = match args.as_slice() {
-        [a, b, ..] => (num(a)?, num(b)?),
-        _ => return Err("usage: plant_reference STOP STEP [friction_on=0|1] [end_stops_on=0|1] [h_max=S] [h_contact=S] [a3=X]".into()),
-    };
+    let (stop, step) =
+        match args.as_slice() {
+            [a, b, ..] => (num(a)?, num(b)?),
+            _ => return Err(
+                "usage: plant_reference STOP STEP [friction_on=0|1] [end_stops_on=0|1] [h_max=S] [h_contact=S] [a3=X]"
+                    .into(),
+            ),
+        };
     let mut model = Model::paper().with_uncertainty(0.0, 1.0).map_err(|e| e.to_string())?;
     let mut cfg = PlantConfig::default();
     for kv in &args[2..] {

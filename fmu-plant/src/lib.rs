@@ -11,7 +11,9 @@
 //! where a stop acts); the state after every accepted RKN4 step is checked for entry into an
 //! end stop: it is logged once per entry (category logStatusWarning) and that doStep returns
 //! fmi2Warning.
-use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome, Variable};
+use hydroarm_fmi_export::{
+    export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome, Variable,
+};
 use hydroarm_model::cylinders::CylinderState;
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
 use hydroarm_model::{kinematics, params, Model, ModelError, Vec7, N};
@@ -236,7 +238,15 @@ impl Plant {
 /// line.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn note_stops(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &Context, q: &Vec7, t: f64, stopped: bool) -> bool {
+fn note_stops(
+    model: &Model,
+    cfg: &PlantConfig,
+    in_stop: &mut [bool; N],
+    ctx: &Context,
+    q: &Vec7,
+    t: f64,
+    stopped: bool,
+) -> bool {
     // The usual case first: no joint beyond a stop, so none entered.
     if !stopped {
         *in_stop = [false; N];
@@ -247,7 +257,14 @@ fn note_stops(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &C
 
 /// [`note_stops`] with a joint beyond a stop.
 #[inline(never)]
-fn note_stops_beyond(model: &Model, cfg: &PlantConfig, in_stop: &mut [bool; N], ctx: &Context, q: &Vec7, t: f64) -> bool {
+fn note_stops_beyond(
+    model: &Model,
+    cfg: &PlantConfig,
+    in_stop: &mut [bool; N],
+    ctx: &Context,
+    q: &Vec7,
+    t: f64,
+) -> bool {
     let now = if cfg.end_stops_on {
         plant::joints_beyond_stops(model, q)
     } else {
@@ -441,10 +458,19 @@ impl FmuModel for Plant {
         let in_stop = self.in_stop;
         let (model, cfg, now) = (&self.model, &self.cfg, &mut self.in_stop);
         // In place: on error `advance_prepared` leaves the state unchanged.
-        let r = plant::advance_prepared(model, cfg, &mut self.prep, &mut self.state, &self.inputs, step, start_friction, |t, s, stopped| {
-            warned |= note_stops(model, cfg, now, ctx, &s.q, time + t, stopped);
-            (done, t_done) = (done + 1, t);
-        });
+        let r = plant::advance_prepared(
+            model,
+            cfg,
+            &mut self.prep,
+            &mut self.state,
+            &self.inputs,
+            step,
+            start_friction,
+            |t, s, stopped| {
+                warned |= note_stops(model, cfg, now, ctx, &s.q, time + t, stopped);
+                (done, t_done) = (done + 1, t);
+            },
+        );
         if let Err(e) = r {
             self.in_stop = in_stop;
             return Err(model_err(

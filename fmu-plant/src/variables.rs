@@ -96,7 +96,9 @@ pub fn variables() -> Vec<Variable> {
     let pins = cylinders::default_pins();
     let none: &[u32] = &[];
     // Element i (0-based) of a 7-vector block, named base[i+1].
-    let joints = |base: u32, name: &str, desc: &str, f: &dyn Fn(Variable, usize) -> Variable| joint_reals(base, name, desc, N, f);
+    let joints = |base: u32, name: &str, desc: &str, f: &dyn Fn(Variable, usize) -> Variable| {
+        joint_reals(base, name, desc, N, f)
+    };
     let cyls = |base: u32, field: &str, desc: &str, f: &dyn Fn(Variable, usize) -> Variable| -> Vec<Variable> {
         (0..NCYL)
             .map(|k| {
@@ -134,7 +136,10 @@ pub fn variables() -> Vec<Variable> {
 
     // Outputs.
     v.extend(joints(Q, "q", "joint angle", &|v, i| {
-        v.output().unit("rad").depends_on(none).initial_depends_on(&[Q0 + i as u32])
+        v.output()
+            .unit("rad")
+            .depends_on(none)
+            .initial_depends_on(&[Q0 + i as u32])
     }));
     v.extend(joints(DQ, "dq", "joint velocity", &|v, i| {
         v.output()
@@ -312,9 +317,12 @@ pub fn variables() -> Vec<Variable> {
         ("a3", "N.m.s/rad", "friction a3 of Eq. 47, viscous coefficient of a3 dq"),
     ];
     for (k, (n, u, d)) in fa.iter().enumerate() {
-        v.extend(joints(FRICTION_A + 10 * k as u32, &format!("friction.{n}"), d, &|v, i| {
-            v.tunable(fr.a[i][k]).unit(u).min(0.0)
-        }));
+        v.extend(joints(
+            FRICTION_A + 10 * k as u32,
+            &format!("friction.{n}"),
+            d,
+            &|v, i| v.tunable(fr.a[i][k]).unit(u).min(0.0),
+        ));
     }
     let fb = [
         ("b1", "friction b1 of Eq. 47 (Table 8)"),
@@ -322,9 +330,12 @@ pub fn variables() -> Vec<Variable> {
         ("b3", "friction b3 of Eq. 47 (Table 8)"),
     ];
     for (k, (n, d)) in fb.iter().enumerate() {
-        v.extend(joints(FRICTION_B + 10 * k as u32, &format!("friction.{n}"), d, &|v, i| {
-            v.tunable(fr.b[i][k]).unit("s/rad").min(0.0)
-        }));
+        v.extend(joints(
+            FRICTION_B + 10 * k as u32,
+            &format!("friction.{n}"),
+            d,
+            &|v, i| v.tunable(fr.b[i][k]).unit("s/rad").min(0.0),
+        ));
     }
     v.extend(joints(
         STOP_K,

@@ -30,7 +30,10 @@ fn real_runs_agree_with_get_real() {
     }
     m.update_outputs(&ctx, 0.02).unwrap();
     let tau_f = Vec7::from_fn(|i, _| m.get_real(vr::TAU_F + i as u32).unwrap());
-    assert!(m.state().dq.iter().all(|x| *x != 0.0) && tau_f.iter().all(|x| *x != 0.0), "{tau_f:?}");
+    assert!(
+        m.state().dq.iter().all(|x| *x != 0.0) && tau_f.iter().all(|x| *x != 0.0),
+        "{tau_f:?}"
+    );
     assert_eq!(hydroarm_fmi_export::testing::check_real_runs(&m), 3 * N);
     // The inputs tau, cylinder forces, tau_ext are written as runs, each exactly a set_real.
     assert_eq!(hydroarm_fmi_export::testing::check_real_input_runs(&m), 2 * N + NCYL);
@@ -43,11 +46,19 @@ fn real_runs_agree_with_get_real() {
     assert!(m.real_input_run_mut(vr::Q0).is_none() && m.real_input_run_mut(vr::Q).is_none());
     for base in [vr::Q, vr::DQ, vr::TAU_F] {
         for j in 0..N as u32 {
-            assert_eq!(m.real_run(base + j).map(<[f64]>::len), Some(N - j as usize), "vr {}", base + j);
+            assert_eq!(
+                m.real_run(base + j).map(<[f64]>::len),
+                Some(N - j as usize),
+                "vr {}",
+                base + j
+            );
         }
     }
     // Everything else is get_real per value.
-    for v in Plant::variables().iter().filter(|v| v.kind.base_type() == BaseType::Real) {
+    for v in Plant::variables()
+        .iter()
+        .filter(|v| v.kind.base_type() == BaseType::Real)
+    {
         let state = [vr::Q, vr::DQ, vr::TAU_F].contains(&(v.vr - v.vr % 10));
         assert_eq!(m.real_run(v.vr).is_some(), state, "{} (vr {})", v.name, v.vr);
     }
@@ -61,12 +72,22 @@ fn every_real_set_is_read_back() {
     let vars = Plant::variables();
     for (n, v) in vars
         .iter()
-        .filter(|v| v.kind.base_type() == BaseType::Real && v.causality != Causality::Output && v.causality != Causality::Independent)
+        .filter(|v| {
+            v.kind.base_type() == BaseType::Real
+                && v.causality != Causality::Output
+                && v.causality != Causality::Independent
+        })
         .enumerate()
     {
         let x = 0.25 + n as f64 * 1e-3;
         m.set_real(v.vr, x).unwrap();
-        assert_eq!(m.get_real(v.vr).unwrap().to_bits(), x.to_bits(), "{} (vr {})", v.name, v.vr);
+        assert_eq!(
+            m.get_real(v.vr).unwrap().to_bits(),
+            x.to_bits(),
+            "{} (vr {})",
+            v.name,
+            v.vr
+        );
     }
     let i = m.inputs();
     for k in 0..N {
@@ -98,7 +119,10 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
         r.inputs.tau = tau;
         if k % 3 == 0 {
             // The lazily computed outputs read before the step.
-            assert_eq!(f.get7(vr::DDQ), plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap());
+            assert_eq!(
+                f.get7(vr::DDQ),
+                plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap()
+            );
         }
         if k == 150 || k == 250 {
             let on = k == 250;
@@ -107,24 +131,47 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
         }
         // (A warning: a joint entered an end stop, which the library's run goes through too.)
         let st = f.step(1e-3);
-        assert!(st == fmi2OK || st == fmi2Warning, "step {k}: {st} {:?}", f.messages().last());
+        assert!(
+            st == fmi2OK || st == fmi2Warning,
+            "step {k}: {st} {:?}",
+            f.messages().last()
+        );
         r.step(1e-3);
-        assert_eq!(unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, fmi2OK);
+        assert_eq!(
+            unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
+            fmi2OK
+        );
         let expect_f = plant::friction_torque(&r.model, &r.cfg, &r.state.dq);
         let want = r.state.q.iter().chain(r.state.dq.iter()).chain(expect_f.iter());
         for (j, (got, want)) in out.iter().zip(want).enumerate() {
-            assert_eq!(got.to_bits(), want.to_bits(), "vr {} after step {k}: {got} vs {want}", vrs[j]);
+            assert_eq!(
+                got.to_bits(),
+                want.to_bits(),
+                "vr {} after step {k}: {got} vs {want}",
+                vrs[j]
+            );
         }
         // The same through the full outputs.
         if k % 5 == 0 {
-            assert_eq!(f.get7(vr::DDQ), plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap());
+            assert_eq!(
+                f.get7(vr::DDQ),
+                plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap()
+            );
             assert_eq!(f.get7(vr::TAU_F), expect_f);
         }
         moving += usize::from(expect_f.iter().any(|x| *x != 0.0));
-        assert_eq!(expect_f == Vec7::zeros(), (150..250).contains(&k), "friction at step {k}: {expect_f:?}");
+        assert_eq!(
+            expect_f == Vec7::zeros(),
+            (150..250).contains(&k),
+            "friction at step {k}: {expect_f:?}"
+        );
     }
     assert_eq!(moving, 300);
-    assert!(f.warnings().iter().any(|w| w.contains("end stop")), "{:?}", f.warnings());
+    assert!(
+        f.warnings().iter().any(|w| w.contains("end stop")),
+        "{:?}",
+        f.warnings()
+    );
 }
 
 /// At a state whose other outputs cannot be computed (a huge torque: non-finite ddq), tau_f is
@@ -149,14 +196,20 @@ fn saved_state_keeps_tau_f_where_the_outputs_fail() {
     let mut size = 0usize;
     assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) }, fmi2OK);
     let mut bytes: Vec<fmi2Byte> = vec![0; size];
-    assert_eq!(unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr(), size) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr(), size) },
+        fmi2OK
+    );
     // The outputs at that state fail indeed (so serialize took its fallback).
     let mut x = 0.0;
     assert_eq!(unsafe { fmi2GetReal(f.c, &vr::DDQ, 1, &mut x) }, fmi2Error);
     assert!(f.last_error().contains("plant outputs"), "{}", f.last_error());
     let g = Fmu::ready();
     let mut s2: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut s2) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut s2) },
+        fmi2OK
+    );
     assert_eq!(unsafe { fmi2SetFMUstate(g.c, s2) }, fmi2OK);
     assert_eq!(g.dq(), dq);
     let got = g.get7(vr::TAU_F);

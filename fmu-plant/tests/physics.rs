@@ -108,14 +108,21 @@ fn five_seconds_boom_comes_to_rest_on_its_stops() {
             i + 1
         );
         let over = q[i] - lim.q_max[i];
-        assert!(over > 0.0 && over < 1e-3, "joint {} is {over} rad into its upper stop", i + 1);
+        assert!(
+            over > 0.0 && over < 1e-3,
+            "joint {} is {over} rad into its upper stop",
+            i + 1
+        );
         assert!(dq[i].abs() < 1e-3, "joint {}: dq = {}", i + 1, dq[i]);
     }
     assert!(f.get(vr::ENERGY) < e0 - 100.0);
     // One warning per entry: entries seen at communication points are a lower bound (a joint
     // may touch and leave within a step), the joint-steps spent in stops far more.
     assert!(w.iter().all(|m| m.contains("end stop")), "{w:?}");
-    assert!(w.len() >= entries && warned_steps >= 1 && warned_steps <= w.len(), "{w:?}");
+    assert!(
+        w.len() >= entries && warned_steps >= 1 && warned_steps <= w.len(),
+        "{w:?}"
+    );
     assert!(
         w.len() < steps_in_stop / 100,
         "{} warnings for {steps_in_stop} joint-steps in a stop",
@@ -214,7 +221,11 @@ fn communication_step_size_does_not_matter() {
             ..PlantConfig::default()
         });
         r.step(T_RUN);
-        assert_eq!((r.state.q, r.state.dq), runs[2], "h_max {h_max:?}: library, one call of 0.6 s");
+        assert_eq!(
+            (r.state.q, r.state.dq),
+            runs[2],
+            "h_max {h_max:?}: library, one call of 0.6 s"
+        );
     }
     let h_max = 3e-4;
     let lib = |h_max: f64| {
@@ -267,7 +278,11 @@ fn cylinder_force_equals_joint_torque() {
     b.set_ok(vr::CYL_F + 1, t3 / arm);
     let (da, db) = (a.get7(vr::DDQ), b.get7(vr::DDQ));
     let free = Fmu::ready().get7(vr::DDQ);
-    println!("ddq via tau[3]: {:?}\nddq via cyl3.F: {:?}", da.as_slice(), db.as_slice());
+    println!(
+        "ddq via tau[3]: {:?}\nddq via cyl3.F: {:?}",
+        da.as_slice(),
+        db.as_slice()
+    );
     assert!((da - free).amax() > 0.1, "the torque must change ddq");
     assert!((da - db).amax() < 1e-12 * da.amax(), "{}", (da - db).amax());
 }
@@ -298,7 +313,11 @@ fn ddq_after_initialisation_is_forward_dynamics() {
     let expect = dynamics::forward_dynamics(&model, &q0, &dq0, &net).unwrap();
     let got = f.get7(vr::DDQ);
     println!("ddq {:?}\nexpected {:?}", got.as_slice(), expect.as_slice());
-    assert!((got - expect).amax() <= 1e-12 * expect.amax(), "{}", (got - expect).amax());
+    assert!(
+        (got - expect).amax() <= 1e-12 * expect.amax(),
+        "{}",
+        (got - expect).amax()
+    );
     assert_eq!(f.get7(vr::TAU_F), fr);
     assert_eq!(f.q(), q0);
     assert_eq!(f.dq(), dq0);
@@ -398,7 +417,10 @@ fn fmu_state_replays_bit_identically() {
     let mut size = 0usize;
     assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) }, fmi2OK);
     let mut bytes: Vec<fmi2Byte> = vec![0; size];
-    assert_eq!(unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr(), size) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr(), size) },
+        fmi2OK
+    );
     let t_save = f.t;
     let run = |f: &mut Fmu| -> Vec<u64> {
         let mut out = Vec::new();
@@ -416,7 +438,10 @@ fn fmu_state_replays_bit_identically() {
     assert_eq!(run(&mut f), first);
     let mut g = Fmu::ready();
     let mut s2: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut s2) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut s2) },
+        fmi2OK
+    );
     assert_eq!(unsafe { fmi2SetFMUstate(g.c, s2) }, fmi2OK);
     g.t = t_save;
     assert_eq!(g.get(vr::TAU + 1), 500.0);

@@ -20,9 +20,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| kinematics::manipulability(black_box(&m), black_box(&q)))
     });
     c.bench_function("jacobian_checked", |b| {
-        b.iter(|| {
-            kinematics::jacobian_checked(black_box(&m), black_box(&q), kinematics::SINGULAR_TOL)
-        })
+        b.iter(|| kinematics::jacobian_checked(black_box(&m), black_box(&q), kinematics::SINGULAR_TOL))
     });
     c.bench_function("ik_solve_all", |b| {
         b.iter(|| ik::solve_all(black_box(&m), black_box(&target), black_box(q[1])))
@@ -32,14 +30,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| ik::solve_all_into(black_box(&m), black_box(&target), black_box(q[1]), &mut buf))
     });
     c.bench_function("ik_solve", |b| {
-        b.iter(|| {
-            ik::solve(
-                black_box(&m),
-                black_box(&target),
-                black_box(q[1]),
-                black_box(&q),
-            )
-        })
+        b.iter(|| ik::solve(black_box(&m), black_box(&target), black_box(q[1]), black_box(&q)))
     });
     let mut q_ref = q;
     q_ref[1] = m.limits.q_max[1];

@@ -17,7 +17,13 @@ fn state() -> (Vec7, Vec7, Vec7) {
 /// `aba::forward_dynamics_rigid` as one call (not inlined into the benchmark loop), so that
 /// callgrind counts its instructions per call (tools/bench/run.sh --callgrind).
 #[inline(never)]
-fn forward_dynamics_prebuilt(m: &Model, rigid: &aba::RigidLinks, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Result<Vec7, hydroarm_model::ModelError> {
+fn forward_dynamics_prebuilt(
+    m: &Model,
+    rigid: &aba::RigidLinks,
+    q: &Vec7,
+    dq: &Vec7,
+    tau: &Vec7,
+) -> Result<Vec7, hydroarm_model::ModelError> {
     aba::forward_dynamics_rigid(m, rigid, q, dq, tau)
 }
 
@@ -30,7 +36,15 @@ fn dynamics_benches(c: &mut Criterion) {
     // the same way): the row compared with Pinocchio's ABA.
     let rigid = aba::RigidLinks::new(&m);
     c.bench_function("forward_dynamics", |b| {
-        b.iter(|| forward_dynamics_prebuilt(black_box(&m), black_box(&rigid), black_box(&q), black_box(&dq), black_box(&tau)))
+        b.iter(|| {
+            forward_dynamics_prebuilt(
+                black_box(&m),
+                black_box(&rigid),
+                black_box(&q),
+                black_box(&dq),
+                black_box(&tau),
+            )
+        })
     });
     c.bench_function("forward_dynamics (RigidLinks built per call)", |b| {
         b.iter(|| dynamics::forward_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&tau)))
@@ -44,11 +58,15 @@ fn dynamics_benches(c: &mut Criterion) {
     c.bench_function("inverse_dynamics", |b| {
         b.iter(|| dynamics::inverse_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&ddq)))
     });
-    c.bench_function("mass_matrix", |b| b.iter(|| dynamics::mass_matrix(black_box(&m), black_box(&q))));
+    c.bench_function("mass_matrix", |b| {
+        b.iter(|| dynamics::mass_matrix(black_box(&m), black_box(&q)))
+    });
     c.bench_function("coriolis_matrix", |b| {
         b.iter(|| dynamics::coriolis_matrix(black_box(&m), black_box(&q), black_box(&dq)))
     });
-    c.bench_function("gravity", |b| b.iter(|| dynamics::gravity(black_box(&m), black_box(&q))));
+    c.bench_function("gravity", |b| {
+        b.iter(|| dynamics::gravity(black_box(&m), black_box(&q)))
+    });
     c.bench_function("lagrange_mass_matrix (reference)", |b| {
         b.iter(|| lagrange::mass_matrix(black_box(&m), black_box(&q)))
     });

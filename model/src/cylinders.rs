@@ -116,7 +116,11 @@ pub fn state(model: &Model, k: usize, q: &Vec7, dq: &Vec7) -> CylinderState {
     let ab = pb - pins.base;
     let length = ab.norm();
     // dL/dq = u . (z x (P_B - o)), u = (P_B - A) / L.
-    let arm = if length > 0.0 { ab.dot(&z.cross(&(pb - o))) / length } else { 0.0 };
+    let arm = if length > 0.0 {
+        ab.dot(&z.cross(&(pb - o))) / length
+    } else {
+        0.0
+    };
     CylinderState {
         length,
         velocity: arm * dq[j],
@@ -181,7 +185,10 @@ pub struct CylinderArms {
 
 impl CylinderArms {
     pub fn new(model: &Model) -> Self {
-        let mut arms = CylinderArms { joint: [0; 5], k: [[0.0; 3]; 5] };
+        let mut arms = CylinderArms {
+            joint: [0; 5],
+            k: [[0.0; 3]; 5],
+        };
         for (c, pins) in model.cylinders.iter().enumerate() {
             arms.joint[c] = pins.joint;
             let Some(row) = pins.joint.checked_sub(1).and_then(|j| model.dh.get(j)) else {
@@ -226,7 +233,12 @@ impl CylinderArms {
     /// [`crate::dynamics::trig::sin_cos`] gives them (e.g. kept by
     /// [`crate::dynamics::placement::Placements`]): bit for bit the same result.
     #[inline]
-    pub fn forces_from_sin_cos(&self, sin_q: &[f64; crate::N], cos_q: &[f64; crate::N], tau: &Vec7) -> Result<[f64; 5], ModelError> {
+    pub fn forces_from_sin_cos(
+        &self,
+        sin_q: &[f64; crate::N],
+        cos_q: &[f64; crate::N],
+        tau: &Vec7,
+    ) -> Result<[f64; 5], ModelError> {
         let mut f = [0.0; 5];
         for c in 0..5 {
             let joint = self.joint[c];
@@ -323,7 +335,13 @@ mod tests {
             for q in grid(&m, k) {
                 let s = state(&m, k, &q, &Vec7::zeros());
                 assert!(s.length > 0.0);
-                assert!(s.arm.abs() > 0.05, "cylinder of joint {}: arm {} at q {}", k + 2, s.arm, q[k + 1]);
+                assert!(
+                    s.arm.abs() > 0.05,
+                    "cylinder of joint {}: arm {} at q {}",
+                    k + 2,
+                    s.arm,
+                    q[k + 1]
+                );
                 lmin = lmin.min(s.length);
                 lmax = lmax.max(s.length);
             }
@@ -343,7 +361,8 @@ mod tests {
                 qp[j] += eps;
                 let mut qm = q;
                 qm[j] -= eps;
-                let fd = (state(&m, k, &qp, &Vec7::zeros()).length - state(&m, k, &qm, &Vec7::zeros()).length) / (2.0 * eps);
+                let fd =
+                    (state(&m, k, &qp, &Vec7::zeros()).length - state(&m, k, &qm, &Vec7::zeros()).length) / (2.0 * eps);
                 let dq = Vec7::from_fn(|i, _| 0.3 + 0.1 * i as f64);
                 let s = state(&m, k, &q, &dq);
                 assert!((s.arm - fd).abs() < 1e-8, "joint {}: {} vs {fd}", k + 2, s.arm);

@@ -73,10 +73,7 @@ impl Geometry {
             }
         }
         let zero_d = [1, 2, 3, 4];
-        if dh[0].a_prev.abs() > tol
-            || dh[6].a_prev.abs() > tol
-            || zero_d.iter().any(|&i| dh[i].d.abs() > tol)
-        {
+        if dh[0].a_prev.abs() > tol || dh[6].a_prev.abs() > tol || zero_d.iter().any(|&i| dh[i].d.abs() > tol) {
             return Err(ModelError::InvalidParameter(
                 "ik: closed form needs a_0 = a_6 = 0 and d_2..d_5 = 0".into(),
             ));
@@ -92,9 +89,7 @@ impl Geometry {
             d7: dh[6].d,
         };
         if !(g.a3 > 0.0 && g.a4 > 0.0) {
-            return Err(ModelError::InvalidParameter(
-                "ik: a_3 and a_4 must be > 0".into(),
-            ));
+            return Err(ModelError::InvalidParameter("ik: a_3 and a_4 must be > 0".into()));
         }
         Ok(g)
     }
@@ -117,11 +112,7 @@ struct Arm<'a> {
 impl Arm<'_> {
     /// Steps 4 and 5 for a given q7: push the elbow branches into `out`, or report why the arm
     /// triangle does not close, as (distance joint 3 - joint 5 (m), q1 (rad), too far).
-    fn elbow_branches(
-        &self,
-        q7: f64,
-        out: &mut Vec<Vec7>,
-    ) -> Result<Result<(), (f64, f64, bool)>, ModelError> {
+    fn elbow_branches(&self, q7: f64, out: &mut Vec<Vec7>) -> Result<Result<(), (f64, f64, bool)>, ModelError> {
         let (g, r, k) = (self.g, self.r, Vec3::z());
         let (q1, q2, q6) = (self.q1, self.q2, self.q6);
         let (s2, c2) = q2.sin_cos();
@@ -177,12 +168,7 @@ pub fn solve_all(model: &Model, target: &Iso3, q2: f64) -> Result<Vec<Vec7>, Mod
 }
 
 /// [`solve_all`] writing into a caller's buffer (cleared first), to avoid allocation in loops.
-pub fn solve_all_into(
-    model: &Model,
-    target: &Iso3,
-    q2: f64,
-    out: &mut Vec<Vec7>,
-) -> Result<(), ModelError> {
+pub fn solve_all_into(model: &Model, target: &Iso3, q2: f64, out: &mut Vec<Vec7>) -> Result<(), ModelError> {
     out.clear();
     let g = Geometry::of(model)?;
     if !q2.is_finite() {
@@ -205,11 +191,7 @@ pub fn solve_all_into(
     // Step 1: wrist point and q1 (Eq. 3, first line).
     let w = p - a * g.d7;
     let wh = w.x.hypot(w.y);
-    let q1_base = if wh < SHOULDER_SINGULAR_M {
-        0.0
-    } else {
-        w.y.atan2(w.x)
-    };
+    let q1_base = if wh < SHOULDER_SINGULAR_M { 0.0 } else { w.y.atan2(w.x) };
     let mut worst_reach: Option<(f64, f64, bool)> = None; // (rho (m), q1 (rad), too far)
 
     for q1 in [q1_base, q1_base + PI] {

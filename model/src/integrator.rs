@@ -7,7 +7,12 @@ use crate::Vec7;
 /// One classical RK4 step of size `h` (s) from (q, dq), applied to the first-order system
 /// (q, dq). `accel(q, dq)` returns ddq; its error aborts the step (the caller keeps its state).
 #[inline]
-pub fn rk4_step<E>(q: &Vec7, dq: &Vec7, h: f64, mut accel: impl FnMut(&Vec7, &Vec7) -> Result<Vec7, E>) -> Result<(Vec7, Vec7), E> {
+pub fn rk4_step<E>(
+    q: &Vec7,
+    dq: &Vec7,
+    h: f64,
+    mut accel: impl FnMut(&Vec7, &Vec7) -> Result<Vec7, E>,
+) -> Result<(Vec7, Vec7), E> {
     let k1v = accel(q, dq)?;
     let k1q = *dq;
     let q2 = q + k1q * (0.5 * h);
@@ -52,7 +57,12 @@ pub enum Position {
 /// ([`Position`]) when it may keep what depends on q only and use it once more. Its error
 /// aborts the step (the caller keeps its state).
 #[inline]
-pub fn rkn4_step<E>(q: &Vec7, dq: &Vec7, h: f64, mut accel: impl FnMut(Position, &Vec7, &Vec7) -> Result<Vec7, E>) -> Result<(Vec7, Vec7), E> {
+pub fn rkn4_step<E>(
+    q: &Vec7,
+    dq: &Vec7,
+    h: f64,
+    mut accel: impl FnMut(Position, &Vec7, &Vec7) -> Result<Vec7, E>,
+) -> Result<(Vec7, Vec7), E> {
     let (hh, h2) = (0.5 * h, h * h);
     let f1 = accel(Position::Once, q, dq)?;
     let q2 = q + dq * hh + f1 * (h2 / 8.0);
@@ -130,7 +140,10 @@ mod tests {
                     Ok(-q * (w * w) - v * (2.0 * zeta * w))
                 })
                 .unwrap();
-                assert_eq!(seen, [Position::Once, Position::Shared, Position::Again, Position::Once]);
+                assert_eq!(
+                    seen,
+                    [Position::Once, Position::Shared, Position::Again, Position::Once]
+                );
                 r
             };
             let order = order_of(step, exact);
@@ -142,7 +155,9 @@ mod tests {
     /// converge to the same solution at fourth order: RKN4 at h against RK4 at h / 16.
     #[test]
     fn rkn4_matches_rk4_on_a_nonlinear_problem() {
-        let f = |q: &Vec7, v: &Vec7| Vec7::from_fn(|i, _| -9.81 * q[i].sin() - 0.4 * v[i] - 0.2 * v[i].powi(3) + 0.1 * i as f64);
+        let f = |q: &Vec7, v: &Vec7| {
+            Vec7::from_fn(|i, _| -9.81 * q[i].sin() - 0.4 * v[i] - 0.2 * v[i].powi(3) + 0.1 * i as f64)
+        };
         let run_rkn = |h: f64, n: usize| {
             let (mut q, mut v) = (Vec7::repeat(1.2), Vec7::repeat(-0.5));
             for _ in 0..n {

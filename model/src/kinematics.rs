@@ -87,9 +87,7 @@ pub fn sigma_min(j: &Jacobian) -> f64 {
 /// `tol` (or not finite); `NonFinite` for a non-finite q.
 pub fn jacobian_checked(model: &Model, q: &Vec7, tol: f64) -> Result<Jacobian, ModelError> {
     if !q.iter().all(|x| x.is_finite()) {
-        return Err(ModelError::NonFinite {
-            what: "joint angles q",
-        });
+        return Err(ModelError::NonFinite { what: "joint angles q" });
     }
     let j = jacobian(model, q);
     // Fast path: J J^T - tol^2 I positive definite <=> sigma_min > tol (rounding of J J^T is
@@ -195,12 +193,7 @@ mod tests {
         let p = tool_pose(&m, &q).translation.vector * 1e3;
         let want = crate::params::PAPER_WAYPOINT1_TOOL_MM;
         for k in 0..3 {
-            assert!(
-                (p[k] - want[k]).abs() < 0.5,
-                "axis {k}: {} mm vs {} mm",
-                p[k],
-                want[k]
-            );
+            assert!((p[k] - want[k]).abs() < 0.5, "axis {k}: {} mm vs {} mm", p[k], want[k]);
         }
     }
 }

@@ -5,18 +5,18 @@
 //!
 //! Units: SI throughout (m, kg, s, rad, N, N m) unless a name says otherwise.
 
-pub mod params;
-pub mod error;
-pub mod kinematics;
-pub mod ik;
-pub mod dynamics;
-pub mod friction;
-pub mod vmath;
 pub mod cylinders;
+pub mod dynamics;
+pub mod error;
+pub mod friction;
+pub mod ik;
 pub mod integrator;
+pub mod kinematics;
+pub mod metrics;
+pub mod params;
 pub mod plant;
 pub mod trajectory;
-pub mod metrics;
+pub mod vmath;
 
 pub use error::ModelError;
 pub use params::Model;

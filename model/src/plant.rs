@@ -107,7 +107,9 @@ impl PlantConfig {
     pub fn validate(&self) -> Result<(), ModelError> {
         for (name, h) in [("h_max", self.h_max), ("h_contact", self.h_contact)] {
             if !(h.is_finite() && h > 0.0) {
-                return Err(ModelError::InvalidParameter(format!("{name} must be finite and > 0, got {h}")));
+                return Err(ModelError::InvalidParameter(format!(
+                    "{name} must be finite and > 0, got {h}"
+                )));
             }
         }
         let mut ok = true;
@@ -229,7 +231,12 @@ pub fn torques(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &Pl
 }
 
 /// Joint acceleration ddq (rad/s^2) at `state` with `inputs` (forward dynamics of the net torque).
-pub fn acceleration(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &PlantInputs) -> Result<Vec7, ModelError> {
+pub fn acceleration(
+    model: &Model,
+    cfg: &PlantConfig,
+    state: &PlantState,
+    inputs: &PlantInputs,
+) -> Result<Vec7, ModelError> {
     acceleration_under(model, state, &torques(model, cfg, state, inputs))
 }
 
@@ -271,7 +278,12 @@ pub struct PlantOutputs {
 }
 
 /// The outputs at `state` with `inputs`.
-pub fn outputs(model: &Model, cfg: &PlantConfig, state: &PlantState, inputs: &PlantInputs) -> Result<PlantOutputs, ModelError> {
+pub fn outputs(
+    model: &Model,
+    cfg: &PlantConfig,
+    state: &PlantState,
+    inputs: &PlantInputs,
+) -> Result<PlantOutputs, ModelError> {
     let t = torques(model, cfg, state, inputs);
     Ok(PlantOutputs {
         ddq: acceleration_under(model, state, &t)?,
@@ -359,7 +371,11 @@ impl Slots {
         let n = substeps(h, cfg.h_max);
         let dt = h / n as f64;
         // Sub-steps of a slot in which a stop acts; 1: every slot is one unchecked RKN4 step.
-        let k = if cfg.end_stops_on { substeps(dt, cfg.h_contact) } else { 1 };
+        let k = if cfg.end_stops_on {
+            substeps(dt, cfg.h_contact)
+        } else {
+            1
+        };
         Slots {
             key: Slots::key(cfg, h),
             n,
@@ -371,7 +387,10 @@ impl Slots {
 
     #[inline(always)]
     fn key(cfg: &PlantConfig, h: f64) -> ([u64; 3], bool) {
-        ([h.to_bits(), cfg.h_max.to_bits(), cfg.h_contact.to_bits()], cfg.end_stops_on)
+        (
+            [h.to_bits(), cfg.h_max.to_bits(), cfg.h_contact.to_bits()],
+            cfg.end_stops_on,
+        )
     }
 }
 
@@ -406,7 +425,13 @@ impl Prepared {
 
 /// Advance `state` by `h` seconds with inputs held, by the step-size rule of the module docs.
 /// On error (h <= 0, bad config, non-finite input or state) `state` is left unchanged.
-pub fn advance(model: &Model, cfg: &PlantConfig, state: &mut PlantState, inputs: &PlantInputs, h: f64) -> Result<(), ModelError> {
+pub fn advance(
+    model: &Model,
+    cfg: &PlantConfig,
+    state: &mut PlantState,
+    inputs: &PlantInputs,
+    h: f64,
+) -> Result<(), ModelError> {
     advance_observed(model, cfg, state, inputs, h, |_, _| {}).map(|_| ())
 }
 
@@ -422,7 +447,16 @@ pub fn advance_observed(
     observe: impl FnMut(f64, &PlantState),
 ) -> Result<AdvanceStats, ModelError> {
     let mut observe = observe;
-    advance_prepared(model, cfg, &mut Prepared::new(model, cfg), state, inputs, h, None, |t, s, _| observe(t, s))
+    advance_prepared(
+        model,
+        cfg,
+        &mut Prepared::new(model, cfg),
+        state,
+        inputs,
+        h,
+        None,
+        |t, s, _| observe(t, s),
+    )
 }
 
 /// [`advance_observed`] with `prep` = `Prepared::new(model, cfg)` kept by the caller (the same
@@ -498,7 +532,11 @@ pub fn advance_prepared(
                 return Err(ModelError::NonFinite { what: "plant state" });
             }
             st.steps += 1;
-            observe((j * k + i + 1) as f64 * ds, &s, cfg.end_stops_on && beyond_any_stop(model, &s.q));
+            observe(
+                (j * k + i + 1) as f64 * ds,
+                &s,
+                cfg.end_stops_on && beyond_any_stop(model, &s.q),
+            );
         }
     }
     *state = s;
@@ -523,7 +561,12 @@ struct Held<'a> {
 
 impl<'a> Held<'a> {
     #[inline(always)]
-    fn new(model: &'a Model, cfg: &'a PlantConfig, friction: &'a friction::FrictionTerms, inputs: &'a PlantInputs) -> Self {
+    fn new(
+        model: &'a Model,
+        cfg: &'a PlantConfig,
+        friction: &'a friction::FrictionTerms,
+        inputs: &'a PlantInputs,
+    ) -> Self {
         let applied = inputs.tau + inputs.tau_ext;
         Held {
             model,
@@ -560,7 +603,11 @@ impl<'a> Held<'a> {
         } else {
             self.applied_no_cylinders
         };
-        let stop = if stops { stop_torque(model, cfg, q, dq) } else { Vec7::zeros() };
+        let stop = if stops {
+            stop_torque(model, cfg, q, dq)
+        } else {
+            Vec7::zeros()
+        };
         let friction = match friction {
             Some(f) => *f,
             None if cfg.friction_on => friction::friction_torque_terms(self.friction, dq),
@@ -590,17 +637,30 @@ pub fn beyond_any_stop(model: &Model, q: &Vec7) -> bool {
 /// everything stays finite; `None` (at the first stage beyond a stop, before its forward
 /// dynamics) otherwise.
 #[inline]
-fn free_step(held: &Held, kept: &mut aba::Linked, s: &PlantState, dt: f64, start_friction: Option<&Vec7>, stages: &mut usize) -> Option<PlantState> {
+fn free_step(
+    held: &Held,
+    kept: &mut aba::Linked,
+    s: &PlantState,
+    dt: f64,
+    start_friction: Option<&Vec7>,
+    stages: &mut usize,
+) -> Option<PlantState> {
     let model = held.model;
     let mut first = start_friction;
-    let (q, dq) = rkn4_step(&s.q, &s.dq, dt, #[inline(always)] |at, q, dq| {
-        // (Stage 3 is at stage 2's position, already checked.)
-        if at != Position::Again && beyond_any_stop(model, q) {
-            return Err(());
-        }
-        *stages += 1;
-        held.acceleration(at, kept, q, dq, false, first.take()).map_err(|_| ())
-    })
+    let (q, dq) = rkn4_step(
+        &s.q,
+        &s.dq,
+        dt,
+        #[inline(always)]
+        |at, q, dq| {
+            // (Stage 3 is at stage 2's position, already checked.)
+            if at != Position::Again && beyond_any_stop(model, q) {
+                return Err(());
+            }
+            *stages += 1;
+            held.acceleration(at, kept, q, dq, false, first.take()).map_err(|_| ())
+        },
+    )
     .ok()?;
     let next = PlantState { q, dq };
     (next.is_finite() && !beyond_any_stop(model, &next.q)).then_some(next)
@@ -645,16 +705,26 @@ mod tests {
                     let got = held.acceleration(at, &mut kept, &q, &dq, true, None).unwrap();
                     assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, {at:?}");
                     let got = held.acceleration(at, &mut kept, &q, &dq, true, Some(&f)).unwrap();
-                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, {at:?}, friction given");
+                    assert_eq!(
+                        got.map(f64::to_bits),
+                        want.map(f64::to_bits),
+                        "state {k}, {at:?}, friction given"
+                    );
                     if free {
                         let got = held.acceleration(at, &mut kept, &q, &dq, false, None).unwrap();
-                        assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, {at:?}, no stop");
+                        assert_eq!(
+                            got.map(f64::to_bits),
+                            want.map(f64::to_bits),
+                            "state {k}, {at:?}, no stop"
+                        );
                     }
                 }
                 // Again at the kept q, with other rates: as evaluated afresh.
                 let dq2 = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
                 let want2 = acceleration(&model, &cfg, &PlantState { q, dq: dq2 }, &inputs).unwrap();
-                let got = held.acceleration(Position::Again, &mut kept, &q, &dq2, true, None).unwrap();
+                let got = held
+                    .acceleration(Position::Again, &mut kept, &q, &dq2, true, None)
+                    .unwrap();
                 assert_eq!(got.map(f64::to_bits), want2.map(f64::to_bits), "state {k}, again");
             }
         }
@@ -693,7 +763,17 @@ mod tests {
             assert_eq!(got.q.map(f64::to_bits), want.q.map(f64::to_bits), "state {k}");
             assert_eq!(got.dq.map(f64::to_bits), want.dq.map(f64::to_bits), "state {k}");
             let off = f + Vec7::repeat(1.0);
-            advance_prepared(&model, &cfg, &mut prep, &mut wrong, &inputs, h, Some(&off), |_, _, _| {}).unwrap();
+            advance_prepared(
+                &model,
+                &cfg,
+                &mut prep,
+                &mut wrong,
+                &inputs,
+                h,
+                Some(&off),
+                |_, _, _| {},
+            )
+            .unwrap();
             assert_ne!(wrong.dq, want.dq, "state {k}: the given friction is not used");
         }
         assert!(contact_seen, "no slot was redone for a stop");
@@ -708,11 +788,32 @@ mod tests {
         };
         let mut prep = Prepared::new(&m, &bad);
         let mut s = PlantState::at_rest(crate::params::paper_waypoints()[0]);
-        let e = advance_prepared(&m, &bad, &mut prep, &mut s, &PlantInputs::default(), 1e-3, None, |_, _, _| {});
+        let e = advance_prepared(
+            &m,
+            &bad,
+            &mut prep,
+            &mut s,
+            &PlantInputs::default(),
+            1e-3,
+            None,
+            |_, _, _| {},
+        );
         assert_eq!(e.unwrap_err(), bad.validate().unwrap_err());
         // The step size is checked first, as by `advance`.
-        let e = advance_prepared(&m, &bad, &mut prep, &mut s, &PlantInputs::default(), -1.0, None, |_, _, _| {});
-        assert_eq!(e, advance_observed(&m, &bad, &mut s, &PlantInputs::default(), -1.0, |_, _| {}));
+        let e = advance_prepared(
+            &m,
+            &bad,
+            &mut prep,
+            &mut s,
+            &PlantInputs::default(),
+            -1.0,
+            None,
+            |_, _, _| {},
+        );
+        assert_eq!(
+            e,
+            advance_observed(&m, &bad, &mut s, &PlantInputs::default(), -1.0, |_, _| {})
+        );
         let stiff = PlantConfig {
             stop_damping: Vec7::from_fn(|i, _| if i == 3 { -1.0 } else { 0.0 }),
             ..PlantConfig::default()

@@ -49,7 +49,9 @@ impl Septic {
     /// General solution with arbitrary boundary values (Eq. 25): solves the 8x8 linear system.
     pub fn new(start: Boundary, end: Boundary, duration: f64) -> Result<Self, ModelError> {
         if !(duration.is_finite() && duration > 0.0) {
-            return Err(ModelError::InvalidParameter(format!("segment time must be > 0, got {duration}")));
+            return Err(ModelError::InvalidParameter(format!(
+                "segment time must be > 0, got {duration}"
+            )));
         }
         let t = duration;
         // c0..c3 follow from the start values directly.
@@ -72,19 +74,36 @@ impl Septic {
             end.ddq - (2.0 * c2 + 6.0 * c3 * t),
             end.dddq - 6.0 * c3,
         );
-        let x = a.lu().solve(&rhs).ok_or_else(|| ModelError::InvalidParameter("singular septic system".into()))?;
-        Ok(Septic { c: [c0, c1, c2, c3, x[0], x[1], x[2], x[3]], duration })
+        let x = a
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| ModelError::InvalidParameter("singular septic system".into()))?;
+        Ok(Septic {
+            c: [c0, c1, c2, c3, x[0], x[1], x[2], x[3]],
+            duration,
+        })
     }
 
     /// Rest-to-rest segment (zero velocity, acceleration and jerk at both ends).
     pub fn rest_to_rest(q0: f64, qf: f64, duration: f64) -> Result<Self, ModelError> {
         if !(duration.is_finite() && duration > 0.0) {
-            return Err(ModelError::InvalidParameter(format!("segment time must be > 0, got {duration}")));
+            return Err(ModelError::InvalidParameter(format!(
+                "segment time must be > 0, got {duration}"
+            )));
         }
         let dq = qf - q0;
         let t = duration;
         Ok(Septic {
-            c: [q0, 0.0, 0.0, 0.0, 35.0 * dq / t.powi(4), -84.0 * dq / t.powi(5), 70.0 * dq / t.powi(6), -20.0 * dq / t.powi(7)],
+            c: [
+                q0,
+                0.0,
+                0.0,
+                0.0,
+                35.0 * dq / t.powi(4),
+                -84.0 * dq / t.powi(5),
+                70.0 * dq / t.powi(6),
+                -20.0 * dq / t.powi(7),
+            ],
             duration,
         })
     }
@@ -152,7 +171,10 @@ impl Trajectory {
         let mut t0 = 0.0;
         breaks.push(t0);
         for (s, &ts) in times.iter().enumerate() {
-            let mut seg = [Septic { c: [0.0; 8], duration: 1.0 }; N];
+            let mut seg = [Septic {
+                c: [0.0; 8],
+                duration: 1.0,
+            }; N];
             for j in 0..N {
                 seg[j] = Septic::rest_to_rest(waypoints[s][j], waypoints[s + 1][j], ts)?;
             }
@@ -173,7 +195,6 @@ impl Trajectory {
     pub fn duration(&self) -> f64 {
         *self.breaks.last().unwrap_or(&0.0)
     }
-
 
     /// Sample at absolute time t (s); before 0 the first waypoint, after the end the last one
     /// (at rest).
@@ -308,7 +329,18 @@ mod tests {
 
     #[test]
     fn general_solution_matches_rest_to_rest() {
-        let a = Septic::new(Boundary { q: 0.3, ..Default::default() }, Boundary { q: -0.7, ..Default::default() }, 1.7).unwrap();
+        let a = Septic::new(
+            Boundary {
+                q: 0.3,
+                ..Default::default()
+            },
+            Boundary {
+                q: -0.7,
+                ..Default::default()
+            },
+            1.7,
+        )
+        .unwrap();
         let b = Septic::rest_to_rest(0.3, -0.7, 1.7).unwrap();
         for k in 0..8 {
             assert!((a.c[k] - b.c[k]).abs() < 1e-10, "c{k}: {} vs {}", a.c[k], b.c[k]);
@@ -317,8 +349,18 @@ mod tests {
 
     #[test]
     fn general_solution_meets_nonzero_boundaries() {
-        let s = Boundary { q: 0.1, dq: 0.2, ddq: -0.3, dddq: 0.4 };
-        let e = Boundary { q: 1.1, dq: -0.5, ddq: 0.6, dddq: -0.7 };
+        let s = Boundary {
+            q: 0.1,
+            dq: 0.2,
+            ddq: -0.3,
+            dddq: 0.4,
+        };
+        let e = Boundary {
+            q: 1.1,
+            dq: -0.5,
+            ddq: 0.6,
+            dddq: -0.7,
+        };
         let p = Septic::new(s, e, 2.3).unwrap();
         let a = p.eval(0.0);
         let b = p.eval(2.3);
@@ -349,7 +391,11 @@ mod tests {
         let bits = |r: &Reference| [r.q, r.dq, r.ddq].map(|v| v.map(f64::to_bits));
         let sample = |tr: &Trajectory, t: f64| {
             let s = tr.sample(t);
-            Reference { q: s.q, dq: s.dq, ddq: s.ddq }
+            Reference {
+                q: s.q,
+                dq: s.dq,
+                ddq: s.ddq,
+            }
         };
         let w = crate::params::paper_waypoints();
         let uneven = Trajectory::through_waypoints(&w, &[1.3, 0.7, 2.9, 1.1, 0.45, 3.3, 1.9]).unwrap();
@@ -363,7 +409,10 @@ mod tests {
                 assert_eq!(bits(&table.reference(*t)), bits(&sample(&tr, *t)), "t = {t}");
             }
         }
-        let empty = Trajectory { segments: vec![], breaks: vec![0.0] };
+        let empty = Trajectory {
+            segments: vec![],
+            breaks: vec![0.0],
+        };
         assert_eq!(ReferenceTable::new(&empty).reference(1.0), Reference::default());
     }
 

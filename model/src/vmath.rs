@@ -131,7 +131,19 @@ mod tests {
     /// all_finite is "every entry is_finite" for every mix of special values in any position.
     #[test]
     fn all_finite_is_every_entry_finite() {
-        let specials = [0.0, -0.0, 1.0, -3.5e300, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        let specials = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.5e300,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
         for n in [1, 2, 7, 14] {
             for (k, &a) in specials.iter().enumerate() {
                 for &b in &specials[k..] {
@@ -158,9 +170,28 @@ mod tests {
     #[allow(clippy::approx_constant)]
     fn tanh_is_libm_tanh_to_4_ulp() {
         let mut worst = (0, 0.0);
-        let mut xs: Vec<f64> = (0..200_000).map(|k| 10f64.powf(-30.0 + 31.5 * k as f64 / 200_000.0)).collect();
+        let mut xs: Vec<f64> = (0..200_000)
+            .map(|k| 10f64.powf(-30.0 + 31.5 * k as f64 / 200_000.0))
+            .collect();
         xs.extend((0..200_000).map(|k| 6.0 * k as f64 / 200_000.0));
-        xs.extend([0.0, 5e-324, 1e-310, f64::MIN_POSITIVE, 0.3465, 0.3466, 0.6931, 19.0, 19.1, 20.0, 20.1, 40.0, 1e10, 1e300, f64::MAX, f64::INFINITY]);
+        xs.extend([
+            0.0,
+            5e-324,
+            1e-310,
+            f64::MIN_POSITIVE,
+            0.3465,
+            0.3466,
+            0.6931,
+            19.0,
+            19.1,
+            20.0,
+            20.1,
+            40.0,
+            1e10,
+            1e300,
+            f64::MAX,
+            f64::INFINITY,
+        ]);
         for &x in &xs {
             for x in [x, -x] {
                 let (got, want) = (tanh(x), x.tanh());
@@ -193,7 +224,11 @@ mod tests {
             s ^= s >> 7;
             s ^= s << 17;
             let u = (s >> 11) as f64 / (1u64 << 53) as f64;
-            let x = if k % 2 == 0 { -708.0 + 1417.0 * u } else { -40.0 + 80.0 * u };
+            let x = if k % 2 == 0 {
+                -708.0 + 1417.0 * u
+            } else {
+                -40.0 + 80.0 * u
+            };
             worst = worst.max(ulps(exp(x), x.exp()));
         }
         println!("largest difference to libm exp: {worst} ulp");

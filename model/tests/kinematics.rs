@@ -13,9 +13,7 @@ fn random_q(m: &Model, rng: &mut StdRng) -> Vec7 {
 }
 
 fn max_wrapped_diff(a: &Vec7, b: &Vec7) -> f64 {
-    (0..N)
-        .map(|i| wrap_angle(a[i] - b[i]).abs())
-        .fold(0.0, f64::max)
+    (0..N).map(|i| wrap_angle(a[i] - b[i]).abs()).fold(0.0, f64::max)
 }
 
 #[test]
@@ -48,11 +46,7 @@ fn paper_angles_of_waypoint1_match_table3() {
         );
     }
     // and the angles rebuild the rotation
-    let r = kinematics::rotation_from_paper_angles(
-        got[0].to_radians(),
-        got[1].to_radians(),
-        got[2].to_radians(),
-    );
+    let r = kinematics::rotation_from_paper_angles(got[0].to_radians(), got[1].to_radians(), got[2].to_radians());
     assert!((r * pose.rotation.inverse()).angle() < 1e-12);
 }
 
@@ -65,10 +59,7 @@ fn rpy_round_trip() {
             rng.gen_range(-1.5..1.5),
             rng.gen_range(-3.1..3.1),
         );
-        let pose = Iso3::from_parts(
-            Translation3::identity(),
-            kinematics::rotation_from_rpy(r, p, y),
-        );
+        let pose = Iso3::from_parts(Translation3::identity(), kinematics::rotation_from_rpy(r, p, y));
         let got = kinematics::rpy(&pose);
         let want = [r, p, y];
         for k in 0..3 {
@@ -170,10 +161,7 @@ fn select_prefers_nearest_feasible_branch() {
     // a branch outside the limits alone is rejected
     let mut bad = q;
     bad[5] = -q[5];
-    assert_eq!(
-        ik::select(&m, &[bad], &q),
-        Err(ModelError::NoFeasibleBranch)
-    );
+    assert_eq!(ik::select(&m, &[bad], &q), Err(ModelError::NoFeasibleBranch));
     // nearest of two feasible candidates
     let mut near = q;
     near[0] += 0.01;
@@ -271,10 +259,7 @@ fn singular_configurations_are_reported() {
 #[test]
 fn unreachable_and_non_finite_targets_are_errors() {
     let m = Model::paper();
-    let far = Iso3::from_parts(
-        Translation3::new(10.0, 0.0, 1.0),
-        UnitQuaternion::identity(),
-    );
+    let far = Iso3::from_parts(Translation3::new(10.0, 0.0, 1.0), UnitQuaternion::identity());
     assert!(matches!(
         ik::solve_all(&m, &far, -1.2),
         Err(ModelError::Unreachable { .. })
@@ -283,10 +268,7 @@ fn unreachable_and_non_finite_targets_are_errors() {
         ik::solve_redundant(&m, &far, &paper_waypoints()[0]),
         Err(ModelError::Unreachable { .. })
     ));
-    let nan = Iso3::from_parts(
-        Translation3::new(f64::NAN, 0.0, 1.0),
-        UnitQuaternion::identity(),
-    );
+    let nan = Iso3::from_parts(Translation3::new(f64::NAN, 0.0, 1.0), UnitQuaternion::identity());
     assert!(matches!(
         ik::solve_all(&m, &nan, -1.2),
         Err(ModelError::NonFinite { .. })
@@ -344,8 +326,7 @@ fn solve_redundant_recovers_when_given_q2_is_infeasible() {
         if ik::solve(&m, &target, q2_bad, &q_ref).is_ok() {
             continue; // that q2 happens to be feasible: not the case under test
         }
-        let sol =
-            ik::solve_redundant(&m, &target, &q_ref).expect("q itself is a feasible solution");
+        let sol = ik::solve_redundant(&m, &target, &q_ref).expect("q itself is a feasible solution");
         let (dp, dr) = pose_error(&m, &sol, &target);
         assert!(dp < 1e-9 && dr < 1e-9, "{dp:e} m {dr:e} rad");
         for i in 0..N {
@@ -358,10 +339,7 @@ fn solve_redundant_recovers_when_given_q2_is_infeasible() {
             break;
         }
     }
-    assert!(
-        recovered >= 20,
-        "only {recovered} cases with an infeasible q2 found"
-    );
+    assert!(recovered >= 20, "only {recovered} cases with an infeasible q2 found");
 }
 
 #[test]
@@ -384,10 +362,7 @@ fn jacobian_checked_agrees_with_svd_threshold() {
         if s < 1e-5 {
             continue;
         }
-        assert!(
-            kinematics::jacobian_checked(&m, &q, s * 0.999).is_ok(),
-            "sigma_min {s}"
-        );
+        assert!(kinematics::jacobian_checked(&m, &q, s * 0.999).is_ok(), "sigma_min {s}");
         match kinematics::jacobian_checked(&m, &q, s * 1.001) {
             Err(ModelError::SingularJacobian { sigma_min }) => {
                 assert!((sigma_min - s).abs() < 1e-12 * s.max(1.0))
@@ -496,16 +471,12 @@ fn dh_transform_is_the_product_of_its_four_factors() {
         let want = f(
             Translation3::identity(),
             UnitQuaternion::from_axis_angle(&Vec3::x_axis(), row.alpha_prev),
-        ) * f(
-            Translation3::new(row.a_prev, 0.0, 0.0),
-            UnitQuaternion::identity(),
-        ) * f(
-            Translation3::identity(),
-            UnitQuaternion::from_axis_angle(&Vec3::z_axis(), q),
-        ) * f(
-            Translation3::new(0.0, 0.0, row.d),
-            UnitQuaternion::identity(),
-        );
+        ) * f(Translation3::new(row.a_prev, 0.0, 0.0), UnitQuaternion::identity())
+            * f(
+                Translation3::identity(),
+                UnitQuaternion::from_axis_angle(&Vec3::z_axis(), q),
+            )
+            * f(Translation3::new(0.0, 0.0, row.d), UnitQuaternion::identity());
         let got = kinematics::dh_transform(&row, q);
         assert!((got.translation.vector - want.translation.vector).norm() < 1e-14);
         assert!((got.rotation * want.rotation.inverse()).angle() < 1e-14);

@@ -16,10 +16,7 @@ use serde_json::Value;
 const REL_TOL: f64 = 1e-9;
 
 fn reference() -> Value {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../tools/bench/pinocchio_reference.json"
-    );
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tools/bench/pinocchio_reference.json");
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path} is not JSON: {e}"))
 }
@@ -57,11 +54,7 @@ fn mismatches<const R: usize, const C: usize>(
                 out.push(format!(
                     "[{}{}] ours {a:.12e} pinocchio {b:.12e} (|diff|/max|ref| = {:.2e})",
                     r + 1,
-                    if C > 1 {
-                        format!(",{}", c + 1)
-                    } else {
-                        String::new()
-                    },
+                    if C > 1 { format!(",{}", c + 1) } else { String::new() },
                     err / scale
                 ));
             }
@@ -176,12 +169,7 @@ fn dynamics_match_pinocchio() {
             &dynamics::inverse_dynamics(&model, &q, &dq, &ddq),
             &tau_ref,
         );
-        check(
-            &mut failures,
-            &f("gravity"),
-            &dynamics::gravity(&model, &q),
-            &g_ref,
-        );
+        check(&mut failures, &f("gravity"), &dynamics::gravity(&model, &q), &g_ref);
         check(
             &mut failures,
             &f("coriolis_matrix"),
@@ -189,12 +177,7 @@ fn dynamics_match_pinocchio() {
             &h_ref,
         );
         match dynamics::forward_dynamics(&model, &q, &dq, &tau_ref) {
-            Ok(ddq_ours) => check(
-                &mut failures,
-                &f("forward_dynamics(tau_ref) vs ddq"),
-                &ddq_ours,
-                &ddq,
-            ),
+            Ok(ddq_ours) => check(&mut failures, &f("forward_dynamics(tau_ref) vs ddq"), &ddq_ours, &ddq),
             Err(e) => failures.push(f(&format!("forward_dynamics failed: {e}"))),
         }
 

@@ -179,7 +179,12 @@ fn rkn4_converges_like_rk4_on_the_plant() {
     let (n2, n1, k1) = (err(run(rkn4, 2e-3)), err(run(rkn4, 1e-3)), err(run(rk4, 1e-3)));
     let k2 = err(run(rk4, 2e-3));
     println!("error vs RK4 at 1/16 ms: RKN4 {n2:.2e} (2 ms) {n1:.2e} (1 ms), RK4 {k2:.2e} (2 ms) {k1:.2e} (1 ms)");
-    assert!(n2 / n1 >= 10.0 && k2 / k1 >= 10.0, "orders: RKN4 {}, RK4 {}", (n2 / n1).log2(), (k2 / k1).log2());
+    assert!(
+        n2 / n1 >= 10.0 && k2 / k1 >= 10.0,
+        "orders: RKN4 {}, RK4 {}",
+        (n2 / n1).log2(),
+        (k2 / k1).log2()
+    );
     assert!(n1 < 4.0 * k1 && k1 < 4.0 * n1, "RKN4 {n1:e} vs RK4 {k1:e}");
     assert!(n1 < 1e-9, "{n1:e}");
 }
@@ -360,12 +365,18 @@ fn end_stop_torque_is_active_only_outside_the_range() {
     let t = plant::stop_torque(&m, &cfg, &q, &Vec7::zeros());
     assert!(t[2] < 0.0 && t[4] > 0.0 && t[0] == 0.0);
     assert!((t[2] + cfg.stop_stiffness[2] * 0.01).abs() < 1e-6 * t[2].abs());
-    assert_eq!(plant::joints_beyond_stops(&m, &q), [false, false, true, false, true, false, false]);
+    assert_eq!(
+        plant::joints_beyond_stops(&m, &q),
+        [false, false, true, false, true, false, false]
+    );
     // Leaving the stop fast: the damper would pull, the contact cannot.
     let mut dq = Vec7::zeros();
     dq[2] = -100.0;
     assert_eq!(plant::stop_torque(&m, &cfg, &q, &dq)[2], 0.0);
-    assert_eq!(plant::stop_torque(&m, &free_config(true, false), &q, &Vec7::zeros()), Vec7::zeros());
+    assert_eq!(
+        plant::stop_torque(&m, &free_config(true, false), &q, &Vec7::zeros()),
+        Vec7::zeros()
+    );
 }
 
 /// Default stops are tuned to the paper model's D_ii at waypoint 1.
@@ -375,7 +386,10 @@ fn default_stops_match_inertia() {
     let a = PlantConfig::default();
     let b = PlantConfig::for_model(&m);
     for i in 0..N {
-        assert!((a.stop_stiffness[i] / b.stop_stiffness[i] - 1.0).abs() < 1e-3, "joint {i}");
+        assert!(
+            (a.stop_stiffness[i] / b.stop_stiffness[i] - 1.0).abs() < 1e-3,
+            "joint {i}"
+        );
         assert!((a.stop_damping[i] / b.stop_damping[i] - 1.0).abs() < 1e-3, "joint {i}");
     }
 }
@@ -409,7 +423,12 @@ fn falling_arm_comes_to_rest_on_its_stops() {
     let beyond = plant::joints_beyond_stops(&m, &s.q);
     for i in [1, 2] {
         assert!(beyond[i], "joint {} should rest on a stop", i + 1);
-        assert!(s.dq[i].abs() < 1e-2, "joint {} still moving at {} rad/s", i + 1, s.dq[i]);
+        assert!(
+            s.dq[i].abs() < 1e-2,
+            "joint {} still moving at {} rad/s",
+            i + 1,
+            s.dq[i]
+        );
     }
     assert!(plant::energy(&m, &cfg, &s) < e0);
 }

@@ -10,13 +10,19 @@ fn main() {
     println!("{} evaluations in {:.3} s", r.ga.evaluations, dt.as_secs_f64());
     println!(
         "times {:?}",
-        r.best.times.iter().map(|t| (t * 1000.0).round() / 1000.0).collect::<Vec<_>>()
+        r.best
+            .times
+            .iter()
+            .map(|t| (t * 1000.0).round() / 1000.0)
+            .collect::<Vec<_>>()
     );
     println!("{:?}", r.best.objectives);
     println!("{:?}", r.best.limits);
     println!("min feasible {:?}", p.min_feasible_times());
     println!(
         "paper {:?}",
-        p.evaluate_times(&hydroarm_model::params::PAPER_SEGMENT_TIMES).unwrap().objectives
+        p.evaluate_times(&hydroarm_model::params::PAPER_SEGMENT_TIMES)
+            .unwrap()
+            .objectives
     );
 }

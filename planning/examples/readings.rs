@@ -17,7 +17,10 @@ fn main() {
         ("3.0 s baseline", [3.0; 7], [6.6975, 23.2836, 9.3051]),
     ];
     let measures = [Measure::MeanAbs, Measure::MeanSquare, Measure::RmsSum, Measure::RmsNorm];
-    println!("{:<16} {:<11} {:>9} {:>9}   paper S2 / S3", "case", "measure", "S2", "S3");
+    println!(
+        "{:<16} {:<11} {:>9} {:>9}   paper S2 / S3",
+        "case", "measure", "S2", "S3"
+    );
     for (name, t, paper) in &cases {
         let tr = Trajectory::through_waypoints(&w, t).unwrap();
         for meas in measures {

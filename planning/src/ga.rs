@@ -189,7 +189,11 @@ fn non_uniform(rng: &mut ChaCha8Rng, x: f64, lo: f64, hi: f64, g: usize, gmax: u
 /// Run the GA. `on_generation` is called after each generation (progress reporting).
 /// Errors: bounds of the wrong length, non-finite, or with lower > upper; probabilities
 /// outside [0, 1].
-pub fn run<P: Problem>(problem: &P, cfg: &GaConfig, mut on_generation: impl FnMut(&GenerationStats)) -> Result<GaResult, ModelError> {
+pub fn run<P: Problem>(
+    problem: &P,
+    cfg: &GaConfig,
+    mut on_generation: impl FnMut(&GenerationStats),
+) -> Result<GaResult, ModelError> {
     let n = problem.dimension();
     let (lo, hi) = problem.bounds();
     if lo.len() != n || hi.len() != n || n == 0 {
@@ -200,7 +204,9 @@ pub fn run<P: Problem>(problem: &P, cfg: &GaConfig, mut on_generation: impl FnMu
         )));
     }
     if (0..n).any(|i| !(lo[i].is_finite() && hi[i].is_finite() && lo[i] <= hi[i])) {
-        return Err(ModelError::InvalidParameter("GA: bounds must be finite with lower <= upper".into()));
+        return Err(ModelError::InvalidParameter(
+            "GA: bounds must be finite with lower <= upper".into(),
+        ));
     }
     if !((0.0..=1.0).contains(&cfg.pc) && (0.0..=1.0).contains(&cfg.pm)) {
         return Err(ModelError::InvalidParameter(format!(
@@ -214,7 +220,11 @@ pub fn run<P: Problem>(problem: &P, cfg: &GaConfig, mut on_generation: impl FnMu
 
     let mut pop: Vec<Vec<f64>> = Vec::with_capacity(np);
     for x in cfg.initial.iter().take(np) {
-        pop.push((0..n).map(|i| x.get(i).copied().unwrap_or(lo[i]).clamp(lo[i], hi[i])).collect());
+        pop.push(
+            (0..n)
+                .map(|i| x.get(i).copied().unwrap_or(lo[i]).clamp(lo[i], hi[i]))
+                .collect(),
+        );
     }
     while pop.len() < np {
         pop.push((0..n).map(|i| rng.gen_range(lo[i]..=hi[i])).collect());

@@ -96,7 +96,10 @@ pub fn solve_waypoints(model: &Model, poses: &[Iso3], q_start: &Vec7, cfg: &GaCo
         let r = ga::run(&prob, &c, |_| {})?;
         if !r.best_eval.feasible() {
             return Err(ModelError::Unreachable {
-                reason: format!("waypoint {}: no q2 in the joint range gives an admissible IK branch", k + 1),
+                reason: format!(
+                    "waypoint {}: no q2 in the joint range gives an admissible IK branch",
+                    k + 1
+                ),
             });
         }
         let q = prob.solve(r.best[0])?;

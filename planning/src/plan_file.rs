@@ -45,7 +45,8 @@ impl PlanFile {
     }
 
     pub fn from_json(s: &str) -> Result<Self, ModelError> {
-        let p: PlanFile = serde_json::from_str(s).map_err(|e| ModelError::InvalidParameter(format!("plan file: {e}")))?;
+        let p: PlanFile =
+            serde_json::from_str(s).map_err(|e| ModelError::InvalidParameter(format!("plan file: {e}")))?;
         p.trajectory()?;
         Ok(p)
     }
@@ -66,7 +67,8 @@ mod tests {
         assert_eq!(p, q);
         assert!(PlanFile::from_json(r#"{"waypoints": [[0,0,0,0,0,0,0]], "t_seg": []}"#).is_err());
         assert!(PlanFile::from_json(r#"{"waypoints": [[0,0,0,0,0,0,0],[1,1,1,1,1,1,1]], "t_seg": [-1]}"#).is_err());
-        let ok = PlanFile::from_json(r#"{"waypoints": [[0,0,0,0,0,0,0],[1,1,1,1,1,1,1]], "t_seg": [2.0], "note": 1}"#).unwrap();
+        let ok = PlanFile::from_json(r#"{"waypoints": [[0,0,0,0,0,0,0],[1,1,1,1,1,1,1]], "t_seg": [2.0], "note": 1}"#)
+            .unwrap();
         assert_eq!(ok.t_seg, vec![2.0]);
     }
 }

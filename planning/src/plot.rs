@@ -54,7 +54,10 @@ pub fn convergence_png(history: &[GenerationStats], title: &str, path: &Path) ->
         .draw()
         .map_err(|e| err(&e))?;
     chart
-        .draw_series(LineSeries::new(mean.iter().copied().filter(|p| p.1 <= hi + pad), &BLUE.mix(0.6)))
+        .draw_series(LineSeries::new(
+            mean.iter().copied().filter(|p| p.1 <= hi + pad),
+            &BLUE.mix(0.6),
+        ))
         .map_err(|e| err(&e))?
         .label("mean of feasible individuals")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.mix(0.6)));

@@ -81,7 +81,13 @@ pub struct PlanResult {
 
 impl TimingProblem {
     /// Problem over `waypoints` (at least 2) with the segment-time box `t_bounds` (s).
-    pub fn new(model: Model, waypoints: Vec<Vec7>, defs: Definitions, weights: Weights, t_bounds: (f64, f64)) -> Result<Self, ModelError> {
+    pub fn new(
+        model: Model,
+        waypoints: Vec<Vec7>,
+        defs: Definitions,
+        weights: Weights,
+        t_bounds: (f64, f64),
+    ) -> Result<Self, ModelError> {
         if waypoints.len() < 2 {
             return Err(ModelError::InvalidParameter(format!(
                 "need at least 2 waypoints, got {}",
@@ -94,7 +100,9 @@ impl TimingProblem {
             )));
         }
         if !(defs.u > 0.0) {
-            return Err(ModelError::InvalidParameter("singularity threshold u must be > 0".into()));
+            return Err(ModelError::InvalidParameter(
+                "singularity threshold u must be > 0".into(),
+            ));
         }
         let unit = Trajectory::through_waypoints(&waypoints, &vec![1.0; waypoints.len() - 1])?;
         let seg_mean_singularity = objectives::singularity_segment_integrals(&model, &unit, &defs);
@@ -130,7 +138,13 @@ impl TimingProblem {
         (0..self.segments())
             .map(|k| {
                 (0..N)
-                    .map(|j| constraints::min_rest_to_rest_time(self.waypoints[k + 1][j] - self.waypoints[k][j], j, &self.model.limits))
+                    .map(|j| {
+                        constraints::min_rest_to_rest_time(
+                            self.waypoints[k + 1][j] - self.waypoints[k][j],
+                            j,
+                            &self.model.limits,
+                        )
+                    })
                     .fold(0.0, f64::max)
             })
             .collect()
@@ -147,7 +161,9 @@ impl TimingProblem {
             )));
         }
         if let Some(t) = times.iter().find(|t| !(t.is_finite() && **t > 0.0)) {
-            return Err(ModelError::InvalidParameter(format!("segment time must be > 0, got {t}")));
+            return Err(ModelError::InvalidParameter(format!(
+                "segment time must be > 0, got {t}"
+            )));
         }
         let c = &self.profile;
         let lim = &self.model.limits;
@@ -211,7 +227,11 @@ impl TimingProblem {
     }
 
     /// Optimise the segment times with the GA; `on_generation` receives every generation.
-    pub fn optimise(&self, cfg: &GaConfig, on_generation: impl FnMut(&GenerationStats)) -> Result<PlanResult, ModelError> {
+    pub fn optimise(
+        &self,
+        cfg: &GaConfig,
+        on_generation: impl FnMut(&GenerationStats),
+    ) -> Result<PlanResult, ModelError> {
         let ga = ga::run(self, cfg, on_generation)?;
         let best = self.evaluate_times_direct(&ga.best)?;
         Ok(PlanResult { best, ga })
@@ -224,7 +244,10 @@ impl Problem for TimingProblem {
     }
 
     fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        (vec![self.t_bounds.0; self.segments()], vec![self.t_bounds.1; self.segments()])
+        (
+            vec![self.t_bounds.0; self.segments()],
+            vec![self.t_bounds.1; self.segments()],
+        )
     }
 
     fn evaluate(&self, x: &[f64]) -> Evaluation {

@@ -42,7 +42,11 @@ fn returned_plan_never_violates_table_2_by_dense_sampling() {
     let (range, ratio) = sampled(&tr, &p.model.limits);
     assert!(range <= 0.0, "range excess {range} rad");
     for (k, x) in ratio.iter().enumerate() {
-        assert!(*x <= 1.0 + 1e-9, "quantity {k}: {x} of the limit (times {:?})", r.best.times);
+        assert!(
+            *x <= 1.0 + 1e-9,
+            "quantity {k}: {x} of the limit (times {:?})",
+            r.best.times
+        );
     }
     // The optimum presses against the jerk limit (the binding constraint on this path).
     assert!(ratio[2] > 0.99, "jerk use {}", ratio[2]);
@@ -61,8 +65,14 @@ fn exact_checker_agrees_with_sampling_and_flags_too_fast_plans() {
         let exact = constraints::usage(tr.segments.iter(), &m.limits);
         let (_, s) = sampled(&tr, &m.limits);
         // Exact peaks are >= sampled peaks and within the grid's resolution of them.
-        for (e, x) in [exact.velocity_ratio, exact.acceleration_ratio, exact.jerk_ratio].iter().zip(s) {
-            assert!(*e >= x - 1e-12 && *e - x < 1e-4 * e.max(1.0), "{times:?}: exact {e} sampled {x}");
+        for (e, x) in [exact.velocity_ratio, exact.acceleration_ratio, exact.jerk_ratio]
+            .iter()
+            .zip(s)
+        {
+            assert!(
+                *e >= x - 1e-12 && *e - x < 1e-4 * e.max(1.0),
+                "{times:?}: exact {e} sampled {x}"
+            );
         }
         assert_eq!(exact.feasible(0.0), s.iter().all(|x| *x <= 1.0), "{times:?}");
     }

@@ -107,14 +107,24 @@ fn same_seed_same_result_on_any_thread_count() {
     let (a, b) = (run_on(1), run_on(2));
     assert_eq!(a.ga.best, b.ga.best);
     assert_eq!(a.ga.history, b.ga.history);
-    let c = p.optimise(&GaConfig { seed: 99, ..cfg.clone() }, |_| {}).unwrap();
+    let c = p
+        .optimise(
+            &GaConfig {
+                seed: 99,
+                ..cfg.clone()
+            },
+            |_| {},
+        )
+        .unwrap();
     assert_ne!(a.ga.best, c.ga.best, "a different seed should explore differently");
 }
 
 #[test]
 fn paper_waypoints_plan_is_feasible_and_beats_the_published_times() {
     let p = TimingProblem::paper();
-    let paper = p.evaluate_times_direct(&hydroarm_model::params::PAPER_SEGMENT_TIMES).unwrap();
+    let paper = p
+        .evaluate_times_direct(&hydroarm_model::params::PAPER_SEGMENT_TIMES)
+        .unwrap();
     let r = p
         .optimise(
             &GaConfig {

@@ -73,13 +73,21 @@ fn s4_is_constant_when_only_the_base_joint_moves() {
     let (w, tr) = one_joint(0, 0.8, 2.0);
     let j = jacobian(&m, &w[0]);
     let det = (j * j.transpose()).determinant();
-    for (sm, val) in [(SingularityMeasure::SqrtDet, det.sqrt()), (SingularityMeasure::Det, det)] {
+    for (sm, val) in [
+        (SingularityMeasure::SqrtDet, det.sqrt()),
+        (SingularityMeasure::Det, det),
+    ] {
         let d = Definitions {
             singularity: sm,
             ..Definitions::default()
         };
         let o = evaluate(&m, &tr, &d, &Weights::default());
-        assert!(rel(o.s4, 1.0 / val.max(0.01)) < 1e-10, "{sm:?}: {} vs {}", o.s4, 1.0 / val);
+        assert!(
+            rel(o.s4, 1.0 / val.max(0.01)) < 1e-10,
+            "{sm:?}: {} vs {}",
+            o.s4,
+            1.0 / val
+        );
     }
     // The threshold u caps S4 at 1/u.
     let d = Definitions {

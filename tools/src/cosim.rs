@@ -16,6 +16,7 @@
 //! Nothing is allocated inside the loop: value-reference arrays, value buffers and the
 //! recorded series are sized before it.
 
+use crate::series::{group, Group, Series};
 use anyhow::{anyhow, bail, Context as _};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
@@ -27,7 +28,6 @@ use hydroarm_model::metrics::is_sample_instant;
 use hydroarm_model::trajectory::Trajectory;
 use hydroarm_model::{Vec7, N};
 use hydroarm_planning::plan_file::PlanFile;
-use crate::series::{group, Group, Series};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

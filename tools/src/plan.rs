@@ -61,7 +61,8 @@ enum Waypoints {
 fn parse_json(text: &str) -> Result<Waypoints> {
     let v: serde_json::Value = serde_json::from_str(text).context("waypoints JSON")?;
     if let Some(p) = v.get("poses") {
-        let poses: Vec<CartesianPose> = serde_json::from_value(p.clone()).context("\"poses\": expected [{xyz_m, rpy_rad}, ...]")?;
+        let poses: Vec<CartesianPose> =
+            serde_json::from_value(p.clone()).context("\"poses\": expected [{xyz_m, rpy_rad}, ...]")?;
         return Ok(Waypoints::Cartesian(poses));
     }
     let rows = v.get("waypoints").cloned().unwrap_or(v);
@@ -88,7 +89,9 @@ fn parse_csv(text: &str) -> Result<Waypoints> {
         }
     }
     match rows.first().map(Vec::len) {
-        Some(7) if rows.iter().all(|r| r.len() == 7) => Ok(Waypoints::Joint(rows.iter().map(|r| Vec7::from_column_slice(r)).collect())),
+        Some(7) if rows.iter().all(|r| r.len() == 7) => Ok(Waypoints::Joint(
+            rows.iter().map(|r| Vec7::from_column_slice(r)).collect(),
+        )),
         Some(6) if rows.iter().all(|r| r.len() == 6) => Ok(Waypoints::Cartesian(
             rows.iter()
                 .map(|r| CartesianPose {
@@ -97,7 +100,9 @@ fn parse_csv(text: &str) -> Result<Waypoints> {
                 })
                 .collect(),
         )),
-        _ => bail!("waypoints CSV: every row needs 7 joint angles (rad) or 6 pose values (x,y,z m, roll,pitch,yaw rad)"),
+        _ => {
+            bail!("waypoints CSV: every row needs 7 joint angles (rad) or 6 pose values (x,y,z m, roll,pitch,yaw rad)")
+        }
     }
 }
 
@@ -159,7 +164,13 @@ pub fn run(args: Args) -> Result<()> {
         None => paper_waypoints().to_vec(),
     };
     let weights = Weights([args.weights[0], args.weights[1], args.weights[2], args.weights[3]]);
-    let problem = TimingProblem::new(model, waypoints.clone(), Definitions::default(), weights, (args.t_min, args.t_max))?;
+    let problem = TimingProblem::new(
+        model,
+        waypoints.clone(),
+        Definitions::default(),
+        weights,
+        (args.t_min, args.t_max),
+    )?;
     let cfg = GaConfig {
         population: args.population,
         generations: args.generations,
@@ -175,8 +186,10 @@ pub fn run(args: Args) -> Result<()> {
         ProgressBar::new(args.generations as u64)
     };
     bar.set_style(
-        ProgressStyle::with_template("GA {bar:40.cyan/blue} {pos}/{len} generations  best f {msg}  [{elapsed_precise}]")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ProgressStyle::with_template(
+            "GA {bar:40.cyan/blue} {pos}/{len} generations  best f {msg}  [{elapsed_precise}]",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let t0 = std::time::Instant::now();
     let result = problem.optimise(&cfg, |s| {
@@ -229,11 +242,18 @@ pub fn run(args: Args) -> Result<()> {
         "paper_times": if default_waypoints { Some(problem.evaluate_times_direct(&PAPER_SEGMENT_TIMES)?) } else { None },
         "baseline_2_5s": problem.evaluate_times_direct(&baseline)?,
     });
-    std::fs::write(&obj_path, serde_json::to_string_pretty(&report)?).with_context(|| format!("writing {}", obj_path.display()))?;
+    std::fs::write(&obj_path, serde_json::to_string_pretty(&report)?)
+        .with_context(|| format!("writing {}", obj_path.display()))?;
 
     let csv_path = args.out.join("convergence.csv");
     let mut w = csv::Writer::from_path(&csv_path).with_context(|| format!("writing {}", csv_path.display()))?;
-    w.write_record(["generation", "best_f", "best_violation", "mean_feasible_f", "feasible_fraction"])?;
+    w.write_record([
+        "generation",
+        "best_f",
+        "best_violation",
+        "mean_feasible_f",
+        "feasible_fraction",
+    ])?;
     for s in &result.ga.history {
         w.write_record([
             s.generation.to_string(),
@@ -245,8 +265,12 @@ pub fn run(args: Args) -> Result<()> {
     }
     w.flush()?;
     let png_path = args.out.join("convergence.png");
-    hydroarm_planning::plot::convergence_png(&result.ga.history, "GA convergence (segment times, Sec. 4.2)", &png_path)
-        .map_err(|e| anyhow::anyhow!("writing {}: {e}", png_path.display()))?;
+    hydroarm_planning::plot::convergence_png(
+        &result.ga.history,
+        "GA convergence (segment times, Sec. 4.2)",
+        &png_path,
+    )
+    .map_err(|e| anyhow::anyhow!("writing {}: {e}", png_path.display()))?;
     println!(
         "wrote {}, {}, {}, {}",
         plan_path.display(),
@@ -293,7 +317,14 @@ mod tests {
         std::fs::write(&plan_path, PlanFile::paper().to_json()).unwrap();
         assert_eq!(load_waypoints(&m, &plan_path, 7).unwrap(), w.to_vec());
         let jcsv = dir.join("joints.csv");
-        std::fs::write(&jcsv, w.iter().map(|q| fmt_vec(q.as_slice(), 6)).collect::<Vec<_>>().join("\n")).unwrap();
+        std::fs::write(
+            &jcsv,
+            w.iter()
+                .map(|q| fmt_vec(q.as_slice(), 6))
+                .collect::<Vec<_>>()
+                .join("\n"),
+        )
+        .unwrap();
         let back = load_waypoints(&m, &jcsv, 7).unwrap();
         assert!(back.iter().zip(&w).all(|(a, b)| (a - b).norm() < 1e-6));
         std::fs::write(&jcsv, "1,2,3\n").unwrap();
@@ -320,14 +351,23 @@ mod tests {
         run(args).unwrap();
         let plan = PlanFile::from_json(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
         assert_eq!((plan.waypoints.len(), plan.t_seg.len(), plan.objectives), (8, 7, None));
-        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
-        assert_eq!(v.as_object().unwrap().len(), 2, "plan.json has exactly waypoints and t_seg");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+        assert_eq!(
+            v.as_object().unwrap().len(),
+            2,
+            "plan.json has exactly waypoints and t_seg"
+        );
         let csv = std::fs::read_to_string(dir.join("convergence.csv")).unwrap();
         assert_eq!(csv.lines().count(), 1 + 41);
         let png = std::fs::read(dir.join("convergence.png")).unwrap();
         assert_eq!(&png[1..4], b"PNG");
-        let o: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("objectives.json")).unwrap()).unwrap();
-        assert!(o["ga_result"]["objectives"]["f"].as_f64().unwrap() <= o["paper_times"]["objectives"]["f"].as_f64().unwrap());
+        let o: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("objectives.json")).unwrap()).unwrap();
+        assert!(
+            o["ga_result"]["objectives"]["f"].as_f64().unwrap()
+                <= o["paper_times"]["objectives"]["f"].as_f64().unwrap()
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

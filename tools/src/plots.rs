@@ -141,7 +141,10 @@ fn line(label: &str, c: RGBColor, dashed: bool, points: Vec<(f64, f64)>) -> Line
 /// Points (t, f(sample)[i]) of a series, thinned to at most ~4000 points.
 fn pts(s: &Series, g: Group, i: usize, scale: f64) -> Vec<(f64, f64)> {
     let every = (s.len() / 4000).max(1);
-    (0..s.len()).step_by(every).map(|k| (s.t(k), scale * s.at(k, g)[i])).collect()
+    (0..s.len())
+        .step_by(every)
+        .map(|k| (s.t(k), scale * s.at(k, g)[i]))
+        .collect()
 }
 
 /// Fig. 9: planned position, velocity, acceleration and jerk of every joint.

@@ -4,7 +4,10 @@
 //! |x| <= x_max fails with fmi2Error and keeps the previous state), input `stop` (the model
 //! ends the simulation: fmi2Discard), `label = "panic"` (do_step panics: the machinery must
 //! catch it).
-use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Category, Context, EnumType, FmuError, FmuModel, ModelInfo, StepOutcome, Variable};
+use hydroarm_fmi_export::{
+    export_fmi2, ByteReader, ByteWriter, Category, Context, EnumType, FmuError, FmuModel, ModelInfo, StepOutcome,
+    Variable,
+};
 
 /// Value references.
 pub mod vr {
@@ -57,7 +60,10 @@ pub struct Oscillator {
 /// label's buffer instead of allocating a new one per step.
 impl Clone for Oscillator {
     fn clone(&self) -> Self {
-        let mut c = Oscillator { label: String::new(), ..*self };
+        let mut c = Oscillator {
+            label: String::new(),
+            ..*self
+        };
         c.label.clone_from(&self.label);
         c
     }
@@ -108,7 +114,10 @@ impl FmuModel for Oscillator {
             enum_types: vec![EnumType {
                 name: "Integrator",
                 description: "fixed-step integration method of the sub-steps",
-                items: vec![("euler", EULER, "explicit Euler"), ("rk4", RK4, "classical Runge-Kutta 4")],
+                items: vec![
+                    ("euler", EULER, "explicit Euler"),
+                    ("rk4", RK4, "classical Runge-Kutta 4"),
+                ],
             }],
         }
     }
@@ -118,8 +127,14 @@ impl FmuModel for Oscillator {
         vec![
             Variable::time(TIME),
             Variable::real(M, "m", "mass").parameter(1.0).unit("kg").min(1e-6),
-            Variable::real(K, "k", "spring stiffness").tunable(4.0).unit("N/m").min(0.0),
-            Variable::real(D, "d", "damping coefficient").tunable(0.4).unit("N.s/m").min(0.0),
+            Variable::real(K, "k", "spring stiffness")
+                .tunable(4.0)
+                .unit("N/m")
+                .min(0.0),
+            Variable::real(D, "d", "damping coefficient")
+                .tunable(0.4)
+                .unit("N.s/m")
+                .min(0.0),
             Variable::real(X0, "x0", "initial position").parameter(1.0).unit("m"),
             Variable::real(V0, "v0", "initial velocity").parameter(0.0).unit("m/s"),
             Variable::real(F, "F", "external force").input(0.0).unit("N"),
@@ -152,7 +167,12 @@ impl FmuModel for Oscillator {
                 .initial_depends_on(&[]),
             Variable::boolean(DAMPING_ON, "damping_on", "damping switch").tunable(true),
             Variable::boolean(STOP, "stop", "true: the model ends the simulation at the next step").input(false),
-            Variable::string(LABEL, "label", "free text (\"panic\" makes doStep panic, for the tests)").parameter("oscillator"),
+            Variable::string(
+                LABEL,
+                "label",
+                "free text (\"panic\" makes doStep panic, for the tests)",
+            )
+            .parameter("oscillator"),
             Variable::enumeration(METHOD, "method", "integration method", "Integrator").tunable(RK4),
         ]
     }
@@ -282,7 +302,10 @@ impl FmuModel for Oscillator {
         self.initialized = true;
         ctx.log_args(
             Category::Events,
-            format_args!("oscillator initialised at t = {time} s: x = {} m, v = {} m/s", self.x, self.v),
+            format_args!(
+                "oscillator initialised at t = {time} s: x = {} m, v = {} m/s",
+                self.x, self.v
+            ),
         );
         Ok(())
     }
@@ -315,7 +338,9 @@ impl FmuModel for Oscillator {
     }
 
     fn serialize(&self, w: &mut ByteWriter) {
-        w.f64s(&[self.m, self.k, self.d, self.x0, self.v0, self.f, self.x, self.v, self.a, self.x_max]);
+        w.f64s(&[
+            self.m, self.k, self.d, self.x0, self.v0, self.f, self.x, self.v, self.a, self.x_max,
+        ]);
         w.i32(self.substeps);
         w.i32(self.steps);
         w.bool(self.damping_on);
@@ -328,7 +353,9 @@ impl FmuModel for Oscillator {
     fn deserialize(&mut self, r: &mut ByteReader) -> Result<(), FmuError> {
         let mut f = [0.0; 10];
         r.f64s(&mut f)?;
-        [self.m, self.k, self.d, self.x0, self.v0, self.f, self.x, self.v, self.a, self.x_max] = f;
+        [
+            self.m, self.k, self.d, self.x0, self.v0, self.f, self.x, self.v, self.a, self.x_max,
+        ] = f;
         self.substeps = r.i32()?;
         self.steps = r.i32()?;
         self.damping_on = r.bool()?;

@@ -8,9 +8,6 @@ use hydroarm_oscillator::vr;
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
 
-
-
-
 struct Fmu {
     c: fmi2Component,
     log: Box<Log>,
@@ -22,7 +19,12 @@ fn guid() -> CString {
 }
 
 impl Fmu {
-    fn try_new(name: Option<&str>, ty: fmi2Type, guid: &CStr, logging: bool) -> (fmi2Component, Box<Log>, Box<fmi2CallbackFunctions>) {
+    fn try_new(
+        name: Option<&str>,
+        ty: fmi2Type,
+        guid: &CStr,
+        logging: bool,
+    ) -> (fmi2Component, Box<Log>, Box<fmi2CallbackFunctions>) {
         let log: Box<Log> = Box::default();
         let cb = callbacks(&log);
         let name = name.map(|n| CString::new(n).unwrap());
@@ -101,7 +103,10 @@ impl Drop for Fmu {
 #[test]
 fn version_and_platform() {
     assert_eq!(unsafe { CStr::from_ptr(fmi2GetVersion()) }.to_str().unwrap(), "2.0");
-    assert_eq!(unsafe { CStr::from_ptr(fmi2GetTypesPlatform()) }.to_str().unwrap(), "default");
+    assert_eq!(
+        unsafe { CStr::from_ptr(fmi2GetTypesPlatform()) }.to_str().unwrap(),
+        "default"
+    );
 }
 
 #[test]
@@ -227,7 +232,11 @@ fn calls_out_of_order_are_errors_naming_call_and_state() {
         ),
     ];
     for (start, call, msg) in cases {
-        let f = if start == "instantiated" { Fmu::new() } else { Fmu::ready() };
+        let f = if start == "instantiated" {
+            Fmu::new()
+        } else {
+            Fmu::ready()
+        };
         if start == "terminated" {
             assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2OK);
         }
@@ -259,7 +268,11 @@ fn rejected_sets_change_nothing() {
             vec![3.0, 1.0],
             "m (vr 1, causality parameter, variability fixed) cannot be set in state StepComplete",
         ),
-        (vec![vr::F, vr::TIME], vec![3.0, 1.0], "time (vr 0, causality independent"),
+        (
+            vec![vr::F, vr::TIME],
+            vec![3.0, 1.0],
+            "time (vr 0, causality independent",
+        ),
     ] {
         let f = Fmu::ready();
         assert_eq!(f.set(vr::F, 2.0), fmi2OK);
@@ -291,7 +304,10 @@ fn integer_boolean_string_enumeration() {
     let f = Fmu::new();
     assert_eq!(unsafe { fmi2SetInteger(f.c, &vr::SUBSTEPS, 1, &0) }, fmi2Error); // min 1
     let f = Fmu::new();
-    assert_eq!(unsafe { fmi2SetInteger(f.c, &vr::METHOD, 1, &hydroarm_oscillator::EULER) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2SetInteger(f.c, &vr::METHOD, 1, &hydroarm_oscillator::EULER) },
+        fmi2OK
+    );
     assert_eq!(unsafe { fmi2SetBoolean(f.c, &vr::DAMPING_ON, 1, &fmi2False) }, fmi2OK);
     assert_eq!(unsafe { fmi2SetString(f.c, &vr::LABEL, 1, &s) }, fmi2OK);
     assert_eq!(f.setup(), fmi2OK);
@@ -339,7 +355,11 @@ fn do_step_argument_checks() {
         (0.0, -f64::MIN_POSITIVE, "must be finite and > 0"),
         (f64::NAN, 0.1, "currentCommunicationPoint NaN does not match"),
         (f64::INFINITY, 0.1, "currentCommunicationPoint inf does not match"),
-        (0.5, 0.1, "currentCommunicationPoint 0.5 does not match the instance time 0"),
+        (
+            0.5,
+            0.1,
+            "currentCommunicationPoint 0.5 does not match the instance time 0",
+        ),
         (0.0, 10.5, "goes past the stop time 10"),
     ] {
         let f = Fmu::ready();
@@ -382,7 +402,8 @@ fn panic_is_caught_logged_and_the_instance_errs() {
     unsafe { fmi2ExitInitializationMode(f.c) };
     assert_eq!(f.step(0.0, 0.1), fmi2Error);
     assert!(
-        f.last_error().contains("fmi2DoStep: internal error (panic: label is \"panic\""),
+        f.last_error()
+            .contains("fmi2DoStep: internal error (panic: label is \"panic\""),
         "{}",
         f.last_error()
     );
@@ -399,7 +420,10 @@ fn model_termination_is_discard_with_status() {
     assert_eq!(unsafe { fmi2GetBooleanStatus(f.c, fmi2Terminated, &mut b) }, fmi2OK);
     assert_eq!(b, fmi2True);
     let mut t = 0.0;
-    assert_eq!(unsafe { fmi2GetRealStatus(f.c, fmi2LastSuccessfulTime, &mut t) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2GetRealStatus(f.c, fmi2LastSuccessfulTime, &mut t) },
+        fmi2OK
+    );
     assert!((t - 0.1).abs() < 1e-15);
     let mut s = 0;
     assert_eq!(unsafe { fmi2GetStatus(f.c, fmi2DoStepStatus, &mut s) }, fmi2Discard);
@@ -420,9 +444,15 @@ fn unsupported_capabilities_are_errors() {
     );
     assert!(f.last_error().contains("providesDirectionalDerivative = false"));
     let f = Fmu::ready();
-    assert_eq!(unsafe { fmi2SetRealInputDerivatives(f.c, &vr::F, 1, &1, &1.0) }, fmi2Error);
+    assert_eq!(
+        unsafe { fmi2SetRealInputDerivatives(f.c, &vr::F, 1, &1, &1.0) },
+        fmi2Error
+    );
     let f = Fmu::ready();
-    assert_eq!(unsafe { fmi2GetRealOutputDerivatives(f.c, &vr::A, 1, &1, &mut dz) }, fmi2Error);
+    assert_eq!(
+        unsafe { fmi2GetRealOutputDerivatives(f.c, &vr::A, 1, &1, &mut dz) },
+        fmi2Error
+    );
 }
 
 #[test]
@@ -465,7 +495,10 @@ fn logging_filter_and_categories() {
     // unknown category: error, logged even though the filter is off for errors
     let h = Fmu::new();
     let bad = [c"logNothing".as_ptr()];
-    assert_eq!(unsafe { fmi2SetDebugLogging(h.c, fmi2True, 1, bad.as_ptr()) }, fmi2Error);
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(h.c, fmi2True, 1, bad.as_ptr()) },
+        fmi2Error
+    );
     assert!(h.last_error().contains("unknown log category \"logNothing\""));
     let h = Fmu::new();
     assert_eq!(unsafe { fmi2SetDebugLogging(h.c, fmi2True, 1, null()) }, fmi2Error);
@@ -499,10 +532,16 @@ fn fmu_state_round_trip_replays_bit_identically() {
     let mut size = 0usize;
     assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) }, fmi2OK);
     let mut bytes = vec![0 as fmi2Byte; size];
-    assert_eq!(unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr(), size) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr(), size) },
+        fmi2OK
+    );
     let g = Fmu::new();
     let mut s2: fmi2FMUstate = null_mut();
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut s2) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut s2) },
+        fmi2OK
+    );
     assert_eq!(unsafe { fmi2SetFMUstate(g.c, s2) }, fmi2OK);
     assert_eq!(run(&g, 0.5, 100), first);
     // Overwriting an existing state object, then freeing both.
@@ -517,7 +556,10 @@ fn fmu_state_round_trip_replays_bit_identically() {
     let mut s3: fmi2FMUstate = null_mut();
     let mut bad = bytes.clone();
     bad[0] ^= 0x7f;
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(h.c, bad.as_ptr(), size, &mut s3) }, fmi2Error);
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(h.c, bad.as_ptr(), size, &mut s3) },
+        fmi2Error
+    );
     assert!(h.last_error().contains("bad magic"));
     let h = Fmu::new();
     assert_eq!(

@@ -76,14 +76,21 @@ const _: () = {
     use hydroarm_fmi_export::types as t;
     assert!(std::mem::size_of::<t::fmi2CallbackFunctions>() == std::mem::size_of::<h::fmi2CallbackFunctions>());
     assert!(std::mem::align_of::<t::fmi2CallbackFunctions>() == std::mem::align_of::<h::fmi2CallbackFunctions>());
-    assert!(t::fmi2OK == h::fmi2Status_fmi2OK && t::fmi2Error == h::fmi2Status_fmi2Error && t::fmi2Discard == h::fmi2Status_fmi2Discard);
+    assert!(
+        t::fmi2OK == h::fmi2Status_fmi2OK
+            && t::fmi2Error == h::fmi2Status_fmi2Error
+            && t::fmi2Discard == h::fmi2Status_fmi2Discard
+    );
     assert!(
         t::fmi2Warning == h::fmi2Status_fmi2Warning
             && t::fmi2Fatal == h::fmi2Status_fmi2Fatal
             && t::fmi2Pending == h::fmi2Status_fmi2Pending
     );
     assert!(t::fmi2CoSimulation == h::fmi2Type_fmi2CoSimulation);
-    assert!(t::fmi2LastSuccessfulTime == h::fmi2StatusKind_fmi2LastSuccessfulTime && t::fmi2Terminated == h::fmi2StatusKind_fmi2Terminated);
+    assert!(
+        t::fmi2LastSuccessfulTime == h::fmi2StatusKind_fmi2LastSuccessfulTime
+            && t::fmi2Terminated == h::fmi2StatusKind_fmi2Terminated
+    );
 };
 
 #[test]

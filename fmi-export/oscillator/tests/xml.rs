@@ -39,7 +39,10 @@ fn elements(xml: &str) -> Vec<(String, HashMap<String, String>)> {
 
 #[test]
 fn table_is_valid() {
-    assert_eq!(check_table(&Oscillator::info(), &Oscillator::variables()), Vec::<String>::new());
+    assert_eq!(
+        check_table(&Oscillator::info(), &Oscillator::variables()),
+        Vec::<String>::new()
+    );
 }
 
 #[test]
@@ -55,7 +58,11 @@ fn xml_is_consistent_with_the_table() {
     assert!(g.len() == 38 && g.starts_with('{') && g.ends_with('}') && g.matches('-').count() == 4);
 
     let vars = Oscillator::variables();
-    let svs: Vec<_> = els.iter().enumerate().filter(|(_, e)| e.0 == "ScalarVariable").collect();
+    let svs: Vec<_> = els
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.0 == "ScalarVariable")
+        .collect();
     assert_eq!(svs.len(), vars.len());
     for ((k, sv), v) in svs.iter().zip(&vars) {
         assert_eq!(sv.1["name"], v.name);
@@ -94,15 +101,29 @@ fn xml_is_consistent_with_the_table() {
     assert!(indices.windows(2).all(|w| w[0] < w[1]), "InitialUnknowns sorted");
 
     // Units declared for every unit used; enumeration type declared.
-    let units: Vec<&str> = els.iter().filter(|e| e.0 == "Unit").map(|e| e.1["name"].as_str()).collect();
+    let units: Vec<&str> = els
+        .iter()
+        .filter(|e| e.0 == "Unit")
+        .map(|e| e.1["name"].as_str())
+        .collect();
     for e in els.iter().filter(|e| e.0 == "Real") {
         if let Some(u) = e.1.get("unit") {
             assert!(units.contains(&u.as_str()), "{u}");
         }
     }
     assert!(els.iter().any(|e| e.0 == "SimpleType" && e.1["name"] == "Integrator"));
-    let cats: Vec<&str> = els.iter().filter(|e| e.0 == "Category").map(|e| e.1["name"].as_str()).collect();
-    for c in ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logAll"] {
+    let cats: Vec<&str> = els
+        .iter()
+        .filter(|e| e.0 == "Category")
+        .map(|e| e.1["name"].as_str())
+        .collect();
+    for c in [
+        "logEvents",
+        "logStatusWarning",
+        "logStatusError",
+        "logStatusFatal",
+        "logAll",
+    ] {
         assert!(cats.contains(&c));
     }
     let cs = els.iter().find(|e| e.0 == "CoSimulation").unwrap();
@@ -160,7 +181,10 @@ fn fmi_schema_reads_it() {
     let md: fmi_schema::fmi2::Fmi2ModelDescription = fmi_schema::deserialize(&xml).expect("fmi-schema parses our XML");
     assert_eq!(md.guid, guid::<Oscillator>().unwrap());
     assert_eq!(md.model_variables.variables.len(), Oscillator::variables().len());
-    let n_out = Oscillator::variables().iter().filter(|v| v.causality == Causality::Output).count();
+    let n_out = Oscillator::variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .count();
     assert_eq!(md.model_structure.outputs.unknowns.len(), n_out);
 }
 

@@ -13,14 +13,8 @@ use hydroarm_model::{Vec7, N};
 use std::ffi::CString;
 use std::ptr::null;
 
-
-
-
 pub fn guid() -> CString {
-    CString::new(
-        hydroarm_fmi_export::description::guid::<hydroarm_controller::ControllerFmu>().unwrap(),
-    )
-    .unwrap()
+    CString::new(hydroarm_fmi_export::description::guid::<hydroarm_controller::ControllerFmu>().unwrap()).unwrap()
 }
 
 pub struct Fmu {
@@ -35,23 +29,10 @@ impl Fmu {
         let log: Box<Log> = Box::default();
         let cb = callbacks(&log);
         let g = guid();
-        let c = unsafe {
-            fmi2Instantiate(
-                c"controller".as_ptr(),
-                fmi2CoSimulation,
-                g.as_ptr(),
-                null(),
-                &*cb,
-                0,
-                1,
-            )
-        };
+        let c = unsafe { fmi2Instantiate(c"controller".as_ptr(), fmi2CoSimulation, g.as_ptr(), null(), &*cb, 0, 1) };
         assert!(!c.is_null());
         let f = Fmu { c, log, _cb: cb };
-        assert_eq!(
-            unsafe { fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0) },
-            fmi2OK
-        );
+        assert_eq!(unsafe { fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0) }, fmi2OK);
         assert_eq!(unsafe { fmi2EnterInitializationMode(f.c) }, fmi2OK);
         f
     }
@@ -109,12 +90,7 @@ impl Fmu {
         unsafe { fmi2SetReal(self.c, &r, 1, &v) }
     }
     pub fn set_ok(&self, r: u32, v: f64) {
-        assert_eq!(
-            self.set(r, v),
-            fmi2OK,
-            "set vr {r} = {v}: {:?}",
-            self.messages()
-        );
+        assert_eq!(self.set(r, v), fmi2OK, "set vr {r} = {v}: {:?}", self.messages());
     }
     pub fn set_int(&self, r: u32, v: i32) -> fmi2Status {
         unsafe { fmi2SetInteger(self.c, &r, 1, &v) }
@@ -198,19 +174,12 @@ pub fn run_with_plant(f: &Fmu, cfg: &ClosedLoopConfig) -> FmuRun {
             tau_ext: cfg.disturbance.at(t),
         };
         plant::advance(&cfg.plant_model, &cfg.plant_cfg, &mut state, &inputs, cfg.h).unwrap();
-        assert_eq!(
-            f.step(t, cfg.h),
-            fmi2OK,
-            "t = {t}: {:?}",
-            f.messages().last()
-        );
+        assert_eq!(f.step(t, cfg.h), fmi2OK, "t = {t}: {:?}", f.messages().last());
     }
     run
 }
 
 /// Bit patterns of a series.
 pub fn bits(v: &[Vec7]) -> Vec<[u64; N]> {
-    v.iter()
-        .map(|x| core::array::from_fn(|i| x[i].to_bits()))
-        .collect()
+    v.iter().map(|x| core::array::from_fn(|i| x[i].to_bits())).collect()
 }

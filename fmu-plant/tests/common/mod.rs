@@ -10,9 +10,6 @@ use hydroarm_plant::vr;
 use std::ffi::CString;
 use std::ptr::null;
 
-
-
-
 pub struct Fmu {
     pub c: fmi2Component,
     pub log: Box<Log>,
@@ -32,13 +29,23 @@ impl Fmu {
         let g = guid();
         let c = unsafe { fmi2Instantiate(c"plant".as_ptr(), fmi2CoSimulation, g.as_ptr(), null(), &*cb, 0, 1) };
         assert!(!c.is_null());
-        let f = Fmu { c, log, _cb: cb, t: 0.0 };
+        let f = Fmu {
+            c,
+            log,
+            _cb: cb,
+            t: 0.0,
+        };
         assert_eq!(unsafe { fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0) }, fmi2OK);
         assert_eq!(unsafe { fmi2EnterInitializationMode(f.c) }, fmi2OK);
         f
     }
     pub fn exit_init(&self) {
-        assert_eq!(unsafe { fmi2ExitInitializationMode(self.c) }, fmi2OK, "{:?}", self.messages());
+        assert_eq!(
+            unsafe { fmi2ExitInitializationMode(self.c) },
+            fmi2OK,
+            "{:?}",
+            self.messages()
+        );
     }
     /// Initialised with the defaults.
     pub fn ready() -> Fmu {

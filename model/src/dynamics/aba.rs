@@ -68,7 +68,9 @@ macro_rules! links {
 
 /// The [`Shape`]s of the D-H rows, link i in bits 8 i .. 8 i + 7.
 fn shape_code(model: &Model, twists: &[Twist; N]) -> u64 {
-    (0..N).fold(0, |code, i| code | (Shape::of(&model.dh[i], twists[i]).0 as u64) << (8 * i))
+    (0..N).fold(0, |code, i| {
+        code | (Shape::of(&model.dh[i], twists[i]).0 as u64) << (8 * i)
+    })
 }
 
 /// Link i's shape in a code of [`shape_code`].
@@ -131,7 +133,13 @@ pub fn forward_dynamics(model: &Model, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Resul
 /// [`forward_dynamics`] with `rigid` = `RigidLinks::new(model)` kept by the caller (bit for
 /// bit the same result).
 #[inline]
-pub fn forward_dynamics_rigid(model: &Model, rigid: &RigidLinks, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Result<Vec7, ModelError> {
+pub fn forward_dynamics_rigid(
+    model: &Model,
+    rigid: &RigidLinks,
+    q: &Vec7,
+    dq: &Vec7,
+    tau: &Vec7,
+) -> Result<Vec7, ModelError> {
     let mut art = Articulated::default();
     art.compute(model, rigid, q)?;
     Ok(forward_dynamics_articulated(rigid, &mut art, dq, tau))
@@ -166,7 +174,15 @@ pub struct Articulated {
 impl Default for Articulated {
     fn default() -> Self {
         Articulated {
-            xs: [LinkTransform::new(&crate::params::DhRow { alpha_prev: 0.0, a_prev: 0.0, d: 0.0 }, 0.0, 1.0); N],
+            xs: [LinkTransform::new(
+                &crate::params::DhRow {
+                    alpha_prev: 0.0,
+                    a_prev: 0.0,
+                    d: 0.0,
+                },
+                0.0,
+                1.0,
+            ); N],
             big_u: [Spatial::ZERO; N],
             inv_d: [0.0; N],
             proj: [PairProjected::default(); N],
@@ -200,7 +216,12 @@ impl Articulated {
     /// ([`Linked::new`] computed them once). `SHAPE`: the links' shapes ([`shape_code`]; 0
     /// knows nothing).
     #[inline(always)]
-    fn pass_2a<const ALL: bool, const BASE: bool, const SHAPE: u64>(&mut self, model: &Model, rigid: &RigidLinks, q: &Vec7) -> Result<(), ModelError> {
+    fn pass_2a<const ALL: bool, const BASE: bool, const SHAPE: u64>(
+        &mut self,
+        model: &Model,
+        rigid: &RigidLinks,
+        q: &Vec7,
+    ) -> Result<(), ModelError> {
         const L: usize = N - 1;
         let (sq, cq) = if BASE {
             super::trig::sin_cos(&q.data.0[0])
@@ -222,7 +243,9 @@ impl Articulated {
             self.proj[L] = rigid.last_proj;
         }
         let mut positive = rigid.last_d > 0.0;
-        let mut ia = self.x(model, L).inertia_to_parent_as(&rigid.last_proj, link_shape(SHAPE, L));
+        let mut ia = self
+            .x(model, L)
+            .inertia_to_parent_as(&rigid.last_proj, link_shape(SHAPE, L));
         links!(i in [5 4 3 2 1] {
             ia.add_rigid(&rigid.terms[i]);
             let ui_col = ia.column_z();
@@ -282,7 +305,10 @@ pub struct Linked {
 impl PartialEq for Linked {
     /// Equal what they were built from (the rotations and the rest of `art` are scratch).
     fn eq(&self, o: &Linked) -> bool {
-        self.rigid == o.rigid && self.rest == o.rest && self.base_fixed == o.base_fixed && (!self.base_fixed || self.art.a0 == o.art.a0)
+        self.rigid == o.rigid
+            && self.rest == o.rest
+            && self.base_fixed == o.base_fixed
+            && (!self.base_fixed || self.art.a0 == o.art.a0)
     }
 }
 
@@ -298,7 +324,12 @@ impl Linked {
         art.proj[N - 1] = rigid.last_proj;
         let base_fixed = rigid.twists[0] == Twist::Zero;
         art.a0 = art.base_acceleration(model);
-        Linked { rigid, rest, base_fixed, art }
+        Linked {
+            rigid,
+            rest,
+            base_fixed,
+            art,
+        }
     }
 
     pub fn rigid(&self) -> &RigidLinks {
@@ -340,7 +371,16 @@ pub fn forward_dynamics_articulated(rigid: &RigidLinks, art: &mut Articulated, d
 #[inline(never)]
 #[allow(unused_assignments)]
 fn rate_passes<const SHAPE: u64>(rigid: &RigidLinks, art: &mut Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
-    let Articulated { xs, big_u, inv_d, proj, a0, u0_a0, c, p } = art;
+    let Articulated {
+        xs,
+        big_u,
+        inv_d,
+        proj,
+        a0,
+        u0_a0,
+        c,
+        p,
+    } = art;
     // Pass 1: link velocities, velocity-product accelerations c_i (x and y pairs; the z
     // components are zero) and bias forces p_i, to which the projected inertia's I^a_i c_i is
     // added (for pass 2b; its angular z component is zero, as I^a_i's angular z row, so u_i
@@ -420,7 +460,10 @@ mod tests {
                 let got = forward_dynamics(&model, &q, &dq, &tau).unwrap();
                 let e = rel(&got, &want);
                 worst = worst.max(e);
-                assert!(e < 1e-10, "state {k}: relative difference {e:e}\nq {q}\ndq {dq}\ntau {tau}");
+                assert!(
+                    e < 1e-10,
+                    "state {k}: relative difference {e:e}\nq {q}\ndq {dq}\ntau {tau}"
+                );
             }
         }
         eprintln!("ABA vs CRBA + Cholesky: worst relative difference {worst:e}");
@@ -503,7 +546,10 @@ mod tests {
         }
         let mut model = Model::paper();
         model.links[3].mass = f64::NAN;
-        assert_eq!(Linked::new(&model).compute(&model, &Vec7::zeros()), Err(ModelError::NotPositiveDefinite));
+        assert_eq!(
+            Linked::new(&model).compute(&model, &Vec7::zeros()),
+            Err(ModelError::NotPositiveDefinite)
+        );
     }
 
     /// The paper's arm (also with payload and mass scale) has the shape code the rate passes

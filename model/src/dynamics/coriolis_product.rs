@@ -166,7 +166,9 @@ fn pass_pair(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &
         let fi = ao.add(&al.cross_v(&rc)).add(&wr.cross_v(&wxrc)).scale(m);
         // c = w x wr: zero in lane 1 (w x w, exactly).
         let c = V2::v_cross(&w, &wr);
-        let ni = V2::mat_mul(ii, &al.sub(&c)).add(&c.scale(0.5 * ii.trace())).sub(&V2::v_cross(&iw, &wr));
+        let ni = V2::mat_mul(ii, &al.sub(&c))
+            .add(&c.scale(0.5 * ii.trace()))
+            .sub(&V2::v_cross(&iw, &wr));
         f[i] = fi;
         n[i] = ni.add(&V2::v_cross(&rc, &fi));
     }
@@ -315,7 +317,11 @@ mod tests {
             let dag = coriolis_product(&model, &p, &dq, &z, &a, 1.0);
             worst_d = worst_d.max(rel(&dag, &(d * a + g)));
             let (full, rn) = with_bias(&model, &p, &dq, &x, &a);
-            assert!(rel(&full, &(d * a + hm * x + g)) < 1e-12, "D a + H x + G: {full} vs {}", d * a + hm * x + g);
+            assert!(
+                rel(&full, &(d * a + hm * x + g)) < 1e-12,
+                "D a + H x + G: {full} vs {}",
+                d * a + hm * x + g
+            );
             worst_r = worst_r.max(rel(&rn, &rnea::rnea(&model, &p, &dq, &z, 1.0)));
         }
         println!("relative: H x {worst_h:.1e}, D a + G {worst_d:.1e}, H dq + G vs RNEA {worst_r:.1e}");

@@ -9,5 +9,7 @@ use crate::{Model, ModelError, Vec7};
 pub fn forward_dynamics(model: &Model, p: &Placements, dq: &Vec7, tau: &Vec7) -> Result<Vec7, ModelError> {
     let d = crba::crba(model, p);
     let rhs = tau - rnea::rnea(model, p, dq, &Vec7::zeros(), 1.0);
-    d.cholesky().map(|c| c.solve(&rhs)).ok_or(ModelError::NotPositiveDefinite)
+    d.cholesky()
+        .map(|c| c.solve(&rhs))
+        .ok_or(ModelError::NotPositiveDefinite)
 }

@@ -131,7 +131,9 @@ impl Sym3 {
 
     #[inline(always)]
     pub fn to_mat(&self) -> Mat3 {
-        Mat3::new(self.xx, self.xy, self.xz, self.xy, self.yy, self.yz, self.xz, self.yz, self.zz)
+        Mat3::new(
+            self.xx, self.xy, self.xz, self.xy, self.yy, self.yz, self.xz, self.yz, self.zz,
+        )
     }
 
     #[inline(always)]
@@ -255,7 +257,10 @@ impl Inertia {
     #[inline(always)]
     pub fn mul(&self, v: &Spatial) -> Spatial {
         let (w, u) = (v.ang(), v.lin());
-        Spatial::new(&(self.a.mul_vec(&w) + self.h * u), &(self.h.tr_mul(&w) + self.m.mul_vec(&u)))
+        Spatial::new(
+            &(self.a.mul_vec(&w) + self.h * u),
+            &(self.h.tr_mul(&w) + self.m.mul_vec(&u)),
+        )
     }
 }
 
@@ -384,7 +389,17 @@ impl PairInertia {
         let (c, h2) = (&self.hc, &self.h2);
         Inertia {
             a: sym(Pair::lo),
-            h: Mat3::new(c[0].lo(), c[1].lo(), c[2].lo(), c[0].hi(), c[1].hi(), c[2].hi(), h2[0], h2[1], h2[2]),
+            h: Mat3::new(
+                c[0].lo(),
+                c[1].lo(),
+                c[2].lo(),
+                c[0].hi(),
+                c[1].hi(),
+                c[2].hi(),
+                h2[0],
+                h2[1],
+                h2[2],
+            ),
             m: sym(Pair::hi),
         }
     }
@@ -477,7 +492,14 @@ impl RigidPairs {
         let (a, m, mc) = (&r.a, r.m, &r.mc);
         let p = Pair::new;
         RigidPairs {
-            am: [p(a.xx, m), p(a.yy, m), p(a.zz, m), p(a.xy, 0.0), p(a.xz, 0.0), p(a.yz, 0.0)],
+            am: [
+                p(a.xx, m),
+                p(a.yy, m),
+                p(a.zz, m),
+                p(a.xy, 0.0),
+                p(a.xz, 0.0),
+                p(a.yz, 0.0),
+            ],
             hc: [p(0.0, mc.z), p(-mc.z, 0.0), p(mc.y, -mc.x)],
             h2: [-mc.y, mc.x, 0.0],
         }
@@ -574,7 +596,11 @@ impl PairProjected {
             xz: self.xy * s,
             yz: -self.yz,
             // H's new row 0 is (H_00, -s H_02, s H_01), row 1 zero, row 2 (s H_10, -H_12, H_11).
-            hc: [h[0] * Pair::new(1.0, 0.0), h[2] * Pair::new(-s, 0.0), h[1] * Pair::new(s, 0.0)],
+            hc: [
+                h[0] * Pair::new(1.0, 0.0),
+                h[2] * Pair::new(-s, 0.0),
+                h[1] * Pair::new(s, 0.0),
+            ],
             h2: [s * h[0].hi(), -h[2].hi(), h[1].hi()],
         }
     }
@@ -600,7 +626,11 @@ pub enum Twist {
     Zero,
     /// +-90 deg, with sin alpha = +-1: `s`, and `(s, s)`, `(-s, -s)` for the vector
     /// transforms' lanes.
-    Half { s: f64, sp: Pair, nsp: Pair },
+    Half {
+        s: f64,
+        sp: Pair,
+        nsp: Pair,
+    },
     Any(Rot),
 }
 
@@ -964,7 +994,11 @@ mod tests {
         let h = core::f64::consts::FRAC_PI_2;
         for alpha in [0.0, h, -h, 0.7] {
             for (a, d) in [(0.0, 0.0), (0.3, 0.0), (0.0, 0.4), (0.3, 0.4)] {
-                let row = DhRow { alpha_prev: alpha, a_prev: a, d };
+                let row = DhRow {
+                    alpha_prev: alpha,
+                    a_prev: a,
+                    d,
+                };
                 let k = Shape::of(&row, Twist::new(alpha));
                 assert_eq!(k.has(Shape::NO_A), a == 0.0);
                 assert_eq!(k.has(Shape::NO_D), d == 0.0);
@@ -1056,10 +1090,12 @@ mod tests {
         let i = m6(&Inertia::rigid(&l));
         let cx = skew(&l.com);
         let mut want = Matrix6::zeros();
-        want.fixed_view_mut::<3, 3>(0, 0).copy_from(&(l.inertia_com + cx * cx.transpose() * l.mass));
+        want.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(l.inertia_com + cx * cx.transpose() * l.mass));
         want.fixed_view_mut::<3, 3>(0, 3).copy_from(&(cx * l.mass));
         want.fixed_view_mut::<3, 3>(3, 0).copy_from(&(cx.transpose() * l.mass));
-        want.fixed_view_mut::<3, 3>(3, 3).copy_from(&(Mat3::identity() * l.mass));
+        want.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Mat3::identity() * l.mass));
         assert!((i - want).abs().max() < 1e-15);
     }
 }

@@ -155,7 +155,13 @@ mod tests {
         let h = core::f64::consts::FRAC_PI_2;
         for m in -8..=8 {
             let m = m as f64;
-            xs.extend([m * h, (m * h).next_up(), (m * h).next_down(), m * h + 1e-9, m * h - 3e-7]);
+            xs.extend([
+                m * h,
+                (m * h).next_up(),
+                (m * h).next_down(),
+                m * h + 1e-9,
+                m * h - 3e-7,
+            ]);
         }
         xs.extend([0.0, -0.0, 5e-324, 1.5708, 3.14, -3.14, 99_999.9, 1e5, 1.0000001e5, 1e22]);
         let mut worst = (0, 0.0);
@@ -166,13 +172,21 @@ mod tests {
             for i in 0..N {
                 let x = a[i];
                 for x in [x, -x] {
-                    let (s, c) = if x == a[i] { (s[i], c[i]) } else { let (s, c) = sin_cos(&[x; 7]); (s[3], c[3]) };
+                    let (s, c) = if x == a[i] {
+                        (s[i], c[i])
+                    } else {
+                        let (s, c) = sin_cos(&[x; 7]);
+                        (s[3], c[3])
+                    };
                     let (ws, wc) = x.sin_cos();
                     let d = ulps(s, ws).max(ulps(c, wc));
                     if d > worst.0 {
                         worst = (d, x);
                     }
-                    assert!(d <= 1, "sin_cos({x:e}) = ({s:e}, {c:e}), libm ({ws:e}, {wc:e}), {d} ulp");
+                    assert!(
+                        d <= 1,
+                        "sin_cos({x:e}) = ({s:e}, {c:e}), libm ({ws:e}, {wc:e}), {d} ulp"
+                    );
                     assert!((s * s + c * c - 1.0).abs() < 4e-16);
                 }
             }
@@ -180,7 +194,10 @@ mod tests {
         eprintln!("sin_cos: worst {} ulp from libm at {:e}", worst.0, worst.1);
         // sin_cos_after_first: the same bits on lanes 1.., the angle 0's on lane 0, also where
         // some lanes take the slow path (and lane 0 would).
-        for chunk in xs.chunks(N).chain([&[f64::NAN, 1e22, 0.3, f64::INFINITY, -2.0, 1e5, 1.0000001e5][..]]) {
+        for chunk in xs
+            .chunks(N)
+            .chain([&[f64::NAN, 1e22, 0.3, f64::INFINITY, -2.0, 1e5, 1.0000001e5][..]])
+        {
             let mut a = [0.0; N];
             a[..chunk.len()].copy_from_slice(chunk);
             for first in [a[0], f64::NAN, 3e7] {
@@ -188,11 +205,23 @@ mod tests {
                 let ((s, c), (s1, c1)) = (sin_cos(&a), sin_cos_after_first(&a));
                 assert_eq!((s1[0].to_bits(), c1[0].to_bits()), (0.0f64.to_bits(), 1.0f64.to_bits()));
                 for i in 1..N {
-                    assert_eq!((s1[i].to_bits(), c1[i].to_bits()), (s[i].to_bits(), c[i].to_bits()), "{a:?} lane {i}");
+                    assert_eq!(
+                        (s1[i].to_bits(), c1[i].to_bits()),
+                        (s[i].to_bits(), c[i].to_bits()),
+                        "{a:?} lane {i}"
+                    );
                 }
             }
         }
-        let (s, c) = sin_cos(&[f64::NAN, f64::INFINITY, -f64::INFINITY, f64::NAN, 1e300, -f64::INFINITY, f64::NAN]);
+        let (s, c) = sin_cos(&[
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+            f64::NAN,
+            1e300,
+            -f64::INFINITY,
+            f64::NAN,
+        ]);
         let (s, c) = (&s[..3], &c[..3]);
         assert!(s.iter().chain(c.iter()).all(|v| v.is_nan()));
     }

@@ -56,7 +56,10 @@ fn fmi_schema_parses_every_model_description() {
         assert_eq!(md.fmi_version, "2.0");
         assert!(!md.guid.is_empty());
         let cs = md.co_simulation.as_ref().expect("a CoSimulation element");
-        assert_eq!(Some(cs.model_identifier.as_str()), fmu.file_stem().and_then(|s| s.to_str()));
+        assert_eq!(
+            Some(cs.model_identifier.as_str()),
+            fmu.file_stem().and_then(|s| s.to_str())
+        );
         // ModelStructure/Outputs lists exactly the outputs (1-based indices into ModelVariables)
         let outputs: Vec<usize> = md
             .model_variables
@@ -66,10 +69,25 @@ fn fmi_schema_parses_every_model_description() {
             .filter(|(_, v)| v.causality == Causality::Output)
             .map(|(i, _)| i + 1)
             .collect();
-        let listed: Vec<usize> = md.model_structure.outputs.unknowns.iter().map(|u| u.index as usize).collect();
+        let listed: Vec<usize> = md
+            .model_structure
+            .outputs
+            .unknowns
+            .iter()
+            .map(|u| u.index as usize)
+            .collect();
         assert_eq!(listed, outputs, "{}: ModelStructure/Outputs", fmu.display());
-        for dep in md.model_structure.outputs.unknowns.iter().flat_map(|u| u.dependencies.iter()) {
-            assert!((1..=md.model_variables.variables.len() as u32).contains(dep), "dependency index {dep} out of range");
+        for dep in md
+            .model_structure
+            .outputs
+            .unknowns
+            .iter()
+            .flat_map(|u| u.dependencies.iter())
+        {
+            assert!(
+                (1..=md.model_variables.variables.len() as u32).contains(dep),
+                "dependency index {dep} out of range"
+            );
         }
         // names are unique (FMI 2.0 sec. 2.2.7)
         let mut names: Vec<&str> = md.model_variables.variables.iter().map(|v| v.name.as_str()).collect();
@@ -100,10 +118,16 @@ fn two_instances_at_once_step_and_read_outputs() {
         let n = 40usize;
 
         let mut a = import.instantiate_cs("a", false, false).expect("instantiate a");
-        let mut b = import.instantiate_cs("b", false, false).expect("instantiate b while a lives");
+        let mut b = import
+            .instantiate_cs("b", false, false)
+            .expect("instantiate b while a lives");
         start(&mut a, t0);
         start(&mut b, t0);
-        let input = |k: usize| -> Vec<f64> { (0..ins.len()).map(|j| 0.1 * (0.37 * k as f64 + 1.3 * j as f64).sin()).collect() };
+        let input = |k: usize| -> Vec<f64> {
+            (0..ins.len())
+                .map(|j| 0.1 * (0.37 * k as f64 + 1.3 * j as f64).sin())
+                .collect()
+        };
 
         // a runs the whole way; b lags half behind, then catches up: the two must not share state
         let mut ya = vec![vec![0.0; outs.len()]; n];
@@ -112,7 +136,8 @@ fn two_instances_at_once_step_and_read_outputs() {
             if !ins.is_empty() {
                 inst.set_real(&ins, &input(k)).expect("setReal inputs");
             }
-            inst.do_step(t0 + k as f64 * h, h, true).unwrap_or_else(|e| panic!("doStep {k}: {e:?}"));
+            inst.do_step(t0 + k as f64 * h, h, true)
+                .unwrap_or_else(|e| panic!("doStep {k}: {e:?}"));
             if !outs.is_empty() {
                 inst.get_real(&outs, y).expect("getReal outputs");
             }
@@ -128,7 +153,11 @@ fn two_instances_at_once_step_and_read_outputs() {
             step(&mut b, kb, &mut yb[kb]);
         }
         for k in 0..n {
-            assert!(ya[k].iter().all(|x| x.is_finite()), "{}: non-finite output at step {k}", fmu.display());
+            assert!(
+                ya[k].iter().all(|x| x.is_finite()),
+                "{}: non-finite output at step {k}",
+                fmu.display()
+            );
             assert_eq!(
                 ya[k].iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
                 yb[k].iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
@@ -146,7 +175,11 @@ fn fmu_state_rollback_replays_identically_through_the_fmi_crate() {
     for fmu in packaged_fmus() {
         let import: Fmi2Import = fmi::import::from_path(&fmu).expect("import");
         let md = import.model_description();
-        if !md.co_simulation.as_ref().is_some_and(|c| c.can_get_and_set_fmu_state == Some(true)) {
+        if !md
+            .co_simulation
+            .as_ref()
+            .is_some_and(|c| c.can_get_and_set_fmu_state == Some(true))
+        {
             continue;
         }
         let outs = real_vrs(md, Causality::Output);
@@ -172,7 +205,9 @@ fn fmu_state_rollback_replays_identically_through_the_fmi_crate() {
         a.set_fmu_state(&saved).ok().expect("setFMUstate");
         assert_eq!(run(&mut a), first, "{}: replay after setFMUstate", fmu.display());
         let restored = a.deserialize_fmu_state(&bytes).expect("deserialize");
-        a.set_fmu_state(&restored).ok().expect("setFMUstate of the deserialized state");
+        a.set_fmu_state(&restored)
+            .ok()
+            .expect("setFMUstate of the deserialized state");
         assert_eq!(run(&mut a), first, "{}: replay after deserialize", fmu.display());
     }
 }

@@ -394,7 +394,9 @@ fn main() {
             "--jsonl" => jsonl = Some(args.next().expect("--jsonl FILE").into()),
             "--repeats" => repeats = args.next().expect("--repeats N").parse().expect("--repeats N"),
             "--h-max" => h_max.h_max = Some(args.next().expect("--h-max S").parse().expect("--h-max S")),
-            "--h-contact" => h_max.h_contact = Some(args.next().expect("--h-contact S").parse().expect("--h-contact S")),
+            "--h-contact" => {
+                h_max.h_contact = Some(args.next().expect("--h-contact S").parse().expect("--h-contact S"))
+            }
             "--profile" => profile = Some(args.next().expect("--profile STEPS").parse().expect("--profile STEPS")),
             "-h" | "--help" => {
                 println!("fmi_step [--dist DIR (dist)] [--repeats N (5)] [--h-max S (plant default)] [--h-contact S (plant default)] [--jsonl FILE]");

@@ -14,11 +14,20 @@ static A: Counting = Counting;
 #[test]
 fn oscillator_steps_without_allocating() {
     let cb = callbacks();
-    let guid = std::ffi::CString::new(
-        hydroarm_fmi_export::description::guid::<hydroarm_oscillator::Oscillator>().unwrap(),
-    )
-    .unwrap();
-    let c = unsafe { fmi2Instantiate(c"osc".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &*cb, 0, 0) };
+    let guid =
+        std::ffi::CString::new(hydroarm_fmi_export::description::guid::<hydroarm_oscillator::Oscillator>().unwrap())
+            .unwrap();
+    let c = unsafe {
+        fmi2Instantiate(
+            c"osc".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &*cb,
+            0,
+            0,
+        )
+    };
     assert!(!c.is_null());
     unsafe {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
