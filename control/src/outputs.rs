@@ -58,6 +58,11 @@ impl ControlOutputs {
     pub fn as_slice(&self) -> &[f64] {
         &self.v
     }
+    /// All outputs in the order of [`range`], to write (an FMU state read back).
+    #[inline(always)]
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.v
+    }
     /// The torque for joints 2..6 as cylinder forces through the current moment arm (N).
     #[inline(always)]
     pub fn cylinder_force(&self) -> [f64; NCYL] {

@@ -1,6 +1,7 @@
 //! The safe trait a model implements to become an FMU, and what it gets from the machinery.
+use crate::bytes::{ByteReader, ByteWriter};
+use crate::declare::Declarations;
 use crate::logging::{Category, Logger};
-use crate::variable::Variable;
 
 /// An error of the model; the machinery logs `.0` and returns fmi2Error.
 #[derive(Debug, Clone, PartialEq)]
@@ -91,9 +92,10 @@ pub struct ModelInfo {
     pub enum_types: Vec<EnumType>,
 }
 
-/// A model exported as an FMI 2.0 Co-Simulation FMU. The machinery has already checked every
-/// value reference, type, causality/variability rule, finiteness and state before calling
-/// `set_*`/`get_*`: implementations only map a value reference to a field.
+/// A model exported as an FMI 2.0 Co-Simulation FMU: its variables, declared once
+/// ([`FmuModel::declare`]), and its behaviour. The machinery reads and writes the variables
+/// through their declarations, after it has checked every value reference, type,
+/// causality/variability rule, finiteness, bound and state: a model has no get or set to write.
 ///
 /// `Clone` is the FMU state (fmi2GetFMUstate) and the rollback of a failed call.
 pub trait FmuModel: Clone + Send + 'static {
@@ -103,91 +105,16 @@ pub trait FmuModel: Clone + Send + 'static {
     const ATOMIC_STEP: bool = false;
 
     fn info() -> ModelInfo;
-    /// The variable table (value references unique; vr of `time` included).
-    fn variables() -> Vec<Variable>;
-    /// A model with every variable at its start value.
+    /// Every variable, in the order of the modelDescription (see [`crate::declare`]).
+    fn declare(v: &mut Declarations<Self>);
+    /// The model before its declared starts are written into it: every variable declared
+    /// without `.start(...)` takes its start from here.
     fn new() -> Self;
 
-    fn get_real(&self, _vr: u32) -> Result<f64, FmuError> {
-        Err(FmuError::new("model has no Real variables"))
-    }
-    /// Optional fast path of fmi2GetReal: the values of value references `vr, vr + 1, ...` as
-    /// one slice, when the model keeps them contiguously (a `Vec7` of joint values, say), so
-    /// that the machinery copies a run of consecutive value references at once instead of
-    /// calling `get_real` per value. Element `j` must be exactly what `get_real(vr + j)`
-    /// returns, for every `j` in the slice (`vr + j` within u32). `None` (the default):
-    /// `get_real` for this `vr`.
-    /// The machinery has checked every value reference it reads through the run.
-    fn real_run(&self, _vr: u32) -> Option<&[f64]> {
-        None
-    }
-    /// Optional fastest path of a kept list of fmi2GetReal (see [`FmuModel::real_block_offset`]):
-    /// the Reals a master reads every step (outputs, say) as one flat array. Empty (the
-    /// default): the kept lists take [`FmuModel::real_run`].
-    #[inline(always)]
-    fn real_block(&self) -> &[f64] {
-        &[]
-    }
-    /// Where value reference `vr` is in [`FmuModel::real_block`]: `Some((offset, len))` if
-    /// element `j < len` of `real_block()[offset..]` is, at any time, exactly what
-    /// `get_real(vr + j)` returns. A function of the model type alone (no `self`): the block's
-    /// layout is fixed, so the offsets of a list resolved once when the machinery keeps it
-    /// are never stale. The machinery checks `offset + len` against the block's length on
-    /// every copy (a shorter block takes [`FmuModel::real_run`]). `None` (the default): not in
-    /// the block.
-    fn real_block_offset(_vr: u32) -> Option<(usize, usize)> {
-        None
-    }
-    /// The mirror of [`FmuModel::real_block`] for fmi2SetReal: the stored Real inputs a master
-    /// writes every step as one flat mutable array. Empty (the default): the kept lists take
-    /// [`FmuModel::real_input_run_mut`].
-    #[inline(always)]
-    fn real_input_block_mut(&mut self) -> &mut [f64] {
-        &mut []
-    }
-    /// Where the Real input `vr` is in [`FmuModel::real_input_block_mut`]: `Some((offset,
-    /// len))` if writing `x` into element `j < len` of the block from `offset` is exactly what
-    /// `set_real(vr + j, x)` does (nothing else changes), every `vr + j` a Real input. A
-    /// function of the type alone, as [`FmuModel::real_block_offset`].
-    fn real_input_block_offset(_vr: u32) -> Option<(usize, usize)> {
-        None
-    }
-    /// Writing an input (causality input) that passed the machinery's checks must not fail:
-    /// inputs are written without a rollback copy of the model (they change every step).
-    fn set_real(&mut self, _vr: u32, _value: f64) -> Result<(), FmuError> {
-        Err(FmuError::new("model has no settable Real variables"))
-    }
-    /// Optional fast path of fmi2SetReal, the mirror of [`FmuModel::real_run`]: the stored
-    /// values of the inputs (causality input) `vr, vr + 1, ...` as one mutable slice, so that
-    /// the machinery copies a run of consecutive value references at once instead of calling
-    /// `set_real` per value. Writing `x` into element `j` must be exactly what
-    /// `set_real(vr + j, x)` does (nothing else changes), for every `j` in the slice, and
-    /// every `vr + j` must be a Real input. `None` (the default): `set_real` for this `vr`.
-    /// The machinery uses it only for a list of inputs it has checked, after every value of
-    /// the call passed the finiteness, bounds and state checks.
-    fn real_input_run_mut(&mut self, _vr: u32) -> Option<&mut [f64]> {
-        None
-    }
-    /// Integers and enumerations.
-    fn get_integer(&self, _vr: u32) -> Result<i32, FmuError> {
-        Err(FmuError::new("model has no Integer variables"))
-    }
-    fn set_integer(&mut self, _vr: u32, _value: i32) -> Result<(), FmuError> {
-        Err(FmuError::new("model has no settable Integer variables"))
-    }
-    fn get_boolean(&self, _vr: u32) -> Result<bool, FmuError> {
-        Err(FmuError::new("model has no Boolean variables"))
-    }
-    fn set_boolean(&mut self, _vr: u32, _value: bool) -> Result<(), FmuError> {
-        Err(FmuError::new("model has no settable Boolean variables"))
-    }
-    fn get_string(&self, _vr: u32) -> Result<String, FmuError> {
-        Err(FmuError::new("model has no String variables"))
-    }
-    fn set_string(&mut self, _vr: u32, _value: &str) -> Result<(), FmuError> {
-        Err(FmuError::new("model has no settable String variables"))
-    }
-
+    /// Called after an fmi2Set* call wrote a parameter (not after inputs), after the starts
+    /// are written into a new model and after a serialized state is read back: derived data
+    /// is stale from here until the model rebuilds it.
+    fn parameters_changed(&mut self) {}
     /// Recompute outputs after inputs/parameters changed (called after initialisation and by
     /// the first fmi2Get* that follows a fmi2Set* or a fmi2DoStep: lazily, so a step followed by
     /// new inputs computes them once). Direct feedthrough lives here. An error is reported by
@@ -211,8 +138,13 @@ pub trait FmuModel: Clone + Send + 'static {
         Ok(())
     }
 
-    /// Append the complete model state to `out` (see [`crate::bytes::ByteWriter`]).
-    fn serialize(&self, out: &mut crate::bytes::ByteWriter);
-    /// Read back what `serialize` wrote.
-    fn deserialize(&mut self, input: &mut crate::bytes::ByteReader) -> Result<(), FmuError>;
+    /// The model's state that is not a stored variable (the machinery serializes those
+    /// itself): internal states, flags. Default: none.
+    fn serialize_state(&self, _out: &mut ByteWriter) {}
+    /// Read back what `serialize_state` wrote, after the stored variables were restored and
+    /// [`FmuModel::parameters_changed`] was called; `Err` if the state is not one the model
+    /// can continue from.
+    fn deserialize_state(&mut self, _input: &mut ByteReader) -> Result<(), FmuError> {
+        Ok(())
+    }
 }

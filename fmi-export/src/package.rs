@@ -63,8 +63,7 @@ pub fn fmu_bytes(f: &FmuFiles) -> std::io::Result<Vec<u8>> {
             .compression_level(Some(6))
             .last_modified_time(zip::DateTime::default());
         for (name, data, mode) in entries {
-            z.start_file(name, opts.unix_permissions(mode))
-                .map_err(std::io::Error::other)?;
+            z.start_file(name, opts.unix_permissions(mode)).map_err(std::io::Error::other)?;
             z.write_all(data)?;
         }
         z.finish().map_err(std::io::Error::other)?;
@@ -101,9 +100,7 @@ mod tests {
         let b = fmu_bytes(&files).unwrap();
         assert_eq!(a, b);
         let mut z = zip::ZipArchive::new(std::io::Cursor::new(a)).unwrap();
-        let names: Vec<String> = (0..z.len())
-            .map(|i| z.by_index(i).unwrap().name().to_string())
-            .collect();
+        let names: Vec<String> = (0..z.len()).map(|i| z.by_index(i).unwrap().name().to_string()).collect();
         assert_eq!(
             names,
             [

@@ -19,14 +19,19 @@
 //! re-anchors the grid at the instance time.
 use hydroarm_control::{ControlOutputs, Controller, ControllerParams, Evaluation, Method};
 use hydroarm_fmi_export::{
-    export_fmi2, ByteReader, ByteWriter, Category, Context, FmuError, FmuModel, ModelInfo, StepOutcome, Variable,
+    export_fmi2, ByteReader, ByteWriter, Category, Context, Declarations, FmuError, FmuModel, ModelInfo, StepOutcome,
 };
 use hydroarm_model::trajectory::Trajectory;
-use hydroarm_model::{params, Model, ModelError, Vec7, N};
+use hydroarm_model::{params, Model, ModelError, Vec7};
 
-pub mod variables;
-use variables::{at, fuzzy_c_of, gain_of, t_seg_of, wp_of};
-pub use variables::{vr, NCYL, NSEG, NWP};
+mod variables;
+
+/// Number of hydraulic cylinders (joints 2..6).
+pub const NCYL: usize = 5;
+/// Waypoints in the table (Tables 5/6); `n_seg` of them minus one segments are used.
+pub const NWP: usize = 8;
+/// Segment times in the table.
+pub const NSEG: usize = NWP - 1;
 
 /// The grid of controller times, see the module docs.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -92,36 +97,7 @@ pub struct ControllerFmu {
     stale: bool,
 }
 
-/// The stored Real behind value reference `$r` (inputs and parameters) as `Option<&f64>`, or
-/// `Option<&mut f64>` with a trailing `mut`: one table for get, set and serialization.
-macro_rules! stored_real {
-    ($s:expr, $r:expr $(, $m:ident)?) => {{
-        let r: u32 = $r;
-        if let Some(i) = at(r, vr::Q, N) {
-            Some(& $($m)? $s.q[i])
-        } else if let Some(i) = at(r, vr::DQ, N) {
-            Some(& $($m)? $s.dq[i])
-        } else if r == vr::PAYLOAD_MASS {
-            Some(& $($m)? $s.payload_mass)
-        } else if r == vr::MASS_SCALE {
-            Some(& $($m)? $s.mass_scale)
-        } else if let Some((g, i)) = gain_of(r) {
-            stored_real!(@gain g, $s, i $(, $m)?)
-        } else if let Some((i, l)) = fuzzy_c_of(r) {
-            Some(& $($m)? $s.params.fuzzy_centres[i][l])
-        } else if let Some((j, i)) = wp_of(r) {
-            Some(& $($m)? $s.waypoints[j][i])
-        } else if let Some(k) = t_seg_of(r) {
-            Some(& $($m)? $s.t_seg[k])
-        } else {
-            None
-        }
-    }};
-    (@gain $g:ident, $s:expr, $i:ident) => { Some(&($g.get)(&$s.params)[$i]) };
-    (@gain $g:ident, $s:expr, $i:ident, mut) => { Some(&mut ($g.get_mut)(&mut $s.params)[$i]) };
-}
-
-fn model_err(what: &str, e: ModelError) -> FmuError {
+pub(crate) fn model_err(what: &str, e: ModelError) -> FmuError {
     FmuError::new(format!("{what}: {e}"))
 }
 
@@ -142,56 +118,12 @@ impl ControllerFmu {
         }
     }
 
-    /// Where output `r` is in the flat outputs ([`ControlOutputs::as_slice`]) and how many
-    /// outputs follow it in its block (itself included), if `r` is an output (the blocks
-    /// 100 ..= 206, disjoint from the stored variables'): element j of the outputs from there
-    /// is the output at `r + j`. A function of the value reference alone (the layout of
-    /// `ControlOutputs` is fixed).
-    #[inline(always)]
-    fn output_offset(r: u32) -> Option<(usize, usize)> {
-        use hydroarm_control::outputs::range;
-        let block = match r.wrapping_sub(r % 10) {
-            vr::TAU => range::TAU,
-            vr::CYL_F => range::CYLINDER_FORCE,
-            vr::Q_D => range::Q_D,
-            vr::DQ_D => range::DQ_D,
-            vr::DDQ_D => range::DDQ_D,
-            vr::E => range::E,
-            vr::S => range::S,
-            vr::F_OBS => range::F_OBS,
-            vr::F_FUZZY => range::F_FUZZY,
-            vr::TAU_UNSAT => range::TAU_UNSAT,
-            vr::F_RL => range::F_RL,
-            _ => return None,
-        };
-        let k = (r % 10) as usize;
-        (k < block.len()).then(|| (block.start + k, block.len() - k))
-    }
-
-    /// The outputs from value reference `r` to the end of its block, if `r` is an output:
-    /// element j is the output at `r + j` ([`FmuModel::real_run`]).
-    #[inline(always)]
-    fn output_run(&self, r: u32) -> Option<&[f64]> {
-        let (off, len) = Self::output_offset(r)?;
-        self.outputs().as_slice().get(off..off + len)
-    }
-
-    /// fmi2GetReal of a stored variable (parameter or input); the gain table is a linear search.
-    #[inline(never)]
-    fn get_stored_real(&self, r: u32) -> Result<f64, FmuError> {
-        match stored_real!(self, r) {
-            Some(x) => Ok(*x),
-            None => Err(FmuError::new(format!("no Real vr {r}"))),
+    /// The outputs, to write them (an FMU state read back).
+    fn outputs_mut(&mut self) -> &mut ControlOutputs {
+        match &mut self.ev {
+            Some(ev) => &mut ev.out,
+            None => &mut self.out,
         }
-    }
-
-    /// fmi2SetReal of a parameter (the controller is rebuilt before its next use).
-    #[inline(never)]
-    fn set_parameter_real(&mut self, r: u32, value: f64) -> Result<(), FmuError> {
-        let slot = stored_real!(self, r, mut).ok_or_else(|| FmuError::new(format!("Real vr {r} is not settable")))?;
-        *slot = value;
-        self.stale = true;
-        Ok(())
     }
 
     /// Build the controller from the parameters: nominal model, gains, trajectory.
@@ -222,40 +154,6 @@ impl ControllerFmu {
         self.stale = false;
         Ok(())
     }
-
-    /// The joint outputs in the serialized order (cylinder forces after them).
-    const SERIAL: [(fn(&ControlOutputs) -> Vec7, fn(&mut ControlOutputs, &Vec7)); 10] = [
-        (ControlOutputs::tau, ControlOutputs::set_tau),
-        (ControlOutputs::tau_unsat, ControlOutputs::set_tau_unsat),
-        (ControlOutputs::q_d, ControlOutputs::set_q_d),
-        (ControlOutputs::dq_d, ControlOutputs::set_dq_d),
-        (ControlOutputs::ddq_d, ControlOutputs::set_ddq_d),
-        (ControlOutputs::e, ControlOutputs::set_e),
-        (ControlOutputs::s, ControlOutputs::set_s),
-        (ControlOutputs::f_obs, ControlOutputs::set_f_obs),
-        (ControlOutputs::f_fuzzy, ControlOutputs::set_f_fuzzy),
-        (ControlOutputs::f_rl, ControlOutputs::set_f_rl),
-    ];
-
-    fn write_outputs(o: &ControlOutputs, w: &mut ByteWriter) {
-        for (get, _) in Self::SERIAL {
-            w.f64s(get(o).as_slice());
-        }
-        w.f64s(&o.cylinder_force());
-    }
-
-    fn read_outputs(r: &mut ByteReader) -> Result<ControlOutputs, FmuError> {
-        let mut o = ControlOutputs::default();
-        for (_, set) in Self::SERIAL {
-            let mut v = Vec7::zeros();
-            r.f64s(v.as_mut_slice())?;
-            set(&mut o, &v);
-        }
-        let mut f = [0.0; NCYL];
-        r.f64s(&mut f)?;
-        o.set_cylinder_force(&f);
-        Ok(o)
-    }
 }
 
 impl FmuModel for ControllerFmu {
@@ -279,19 +177,17 @@ impl FmuModel for ControllerFmu {
         }
     }
 
-    fn variables() -> Vec<Variable> {
-        variables::variables()
+    fn declare(v: &mut Declarations<Self>) {
+        variables::declare(v)
     }
 
     fn new() -> Self {
-        let params = variables::default_params();
+        let params = ControllerParams::paper(Method::Afsmc).expect("the library's default gains are valid");
         let waypoints = params::paper_waypoints();
         let ctrl = Controller::new(Model::paper(), params.clone(), Trajectory::paper())
             .expect("the paper's controller is valid");
         let q = waypoints[0];
-        let out = ctrl
-            .outputs(0.0, &q, &Vec7::zeros())
-            .expect("outputs at the start are finite");
+        let out = ctrl.outputs(0.0, &q, &Vec7::zeros()).expect("outputs at the start are finite");
         ControllerFmu {
             params,
             waypoints,
@@ -310,78 +206,8 @@ impl FmuModel for ControllerFmu {
         }
     }
 
-    /// Outputs first (inlined into the machinery's loop), then the stored variables.
-    #[inline]
-    fn get_real(&self, r: u32) -> Result<f64, FmuError> {
-        match self.output_run(r) {
-            Some(run) => Ok(run[0]),
-            None => self.get_stored_real(r),
-        }
-    }
-
-    /// The output blocks (tau, cylinder forces, references, errors, ...): a master reads them
-    /// in runs of 7.
-    #[inline(always)]
-    fn real_run(&self, r: u32) -> Option<&[f64]> {
-        self.output_run(r)
-    }
-
-    /// All outputs as one array: a master's kept list of output runs is copied from it
-    /// without a lookup per call.
-    #[inline(always)]
-    fn real_block(&self) -> &[f64] {
-        self.outputs().as_slice()
-    }
-
-    fn real_block_offset(r: u32) -> Option<(usize, usize)> {
-        Self::output_offset(r)
-    }
-
-    /// The inputs q, dq as runs: a master writes them in blocks of 7 every step.
-    #[inline]
-    fn real_input_run_mut(&mut self, r: u32) -> Option<&mut [f64]> {
-        let block: &mut [f64] = match r - r % 10 {
-            vr::Q => self.q.as_mut_slice(),
-            vr::DQ => self.dq.as_mut_slice(),
-            _ => return None,
-        };
-        block.get_mut((r % 10) as usize..).filter(|run| !run.is_empty())
-    }
-
-    /// The inputs q, dq first (inlined into the machinery's loop), then the parameters.
-    #[inline]
-    fn set_real(&mut self, r: u32, value: f64) -> Result<(), FmuError> {
-        if let Some(i) = at(r, vr::Q, N) {
-            self.q[i] = value;
-        } else if let Some(i) = at(r, vr::DQ, N) {
-            self.dq[i] = value;
-        } else {
-            return self.set_parameter_real(r, value);
-        }
-        Ok(())
-    }
-
-    fn get_integer(&self, r: u32) -> Result<i32, FmuError> {
-        match r {
-            vr::METHOD => Ok(self.params.method.code()),
-            vr::LESO_SUBSTEPS => Ok(self.params.leso_substeps as i32),
-            vr::N_SEG => Ok(self.n_seg),
-            _ => Err(FmuError::new(format!("no Integer vr {r}"))),
-        }
-    }
-
-    fn set_integer(&mut self, r: u32, value: i32) -> Result<(), FmuError> {
-        match r {
-            vr::METHOD => self.params.method = Method::from_code(value).map_err(|e| model_err("method", e))?,
-            vr::LESO_SUBSTEPS => {
-                self.params.leso_substeps = usize::try_from(value)
-                    .map_err(|_| FmuError::new(format!("leso.substeps = {value} must be >= 1")))?
-            }
-            vr::N_SEG => self.n_seg = value,
-            _ => return Err(FmuError::new(format!("Integer vr {r} is not settable"))),
-        }
+    fn parameters_changed(&mut self) {
         self.stale = true;
-        Ok(())
     }
 
     fn update_outputs(&mut self, _ctx: &Context, time: f64) -> Result<(), FmuError> {
@@ -446,32 +272,18 @@ impl FmuModel for ControllerFmu {
         Ok(StepOutcome::Ok)
     }
 
-    fn serialize(&self, w: &mut ByteWriter) {
-        for r in variables::stored_real_vrs() {
-            w.f64(*stored_real!(self, r).expect("stored vr"));
-        }
-        w.i32(self.params.method.code());
-        w.u64(self.params.leso_substeps as u64);
-        w.i32(self.n_seg);
+    /// Besides the stored variables (the outputs among them): the controller's internal
+    /// state, the clock, and whether a parameter changed since the controller was built.
+    fn serialize_state(&self, w: &mut ByteWriter) {
         w.f64s(&self.ctrl.state_vector());
-        Self::write_outputs(self.outputs(), w);
         w.f64s(&[self.clock.t0, self.clock.h]);
         w.u64(self.clock.n);
         w.bool(self.stale);
     }
 
-    fn deserialize(&mut self, r: &mut ByteReader) -> Result<(), FmuError> {
-        for v in variables::stored_real_vrs() {
-            let x = r.f64()?;
-            *stored_real!(self, v, mut).expect("stored vr") = x;
-        }
-        self.params.method = Method::from_code(r.i32()?).map_err(|e| model_err("method", e))?;
-        self.params.leso_substeps = r.u64()? as usize;
-        self.n_seg = r.i32()?;
+    fn deserialize_state(&mut self, r: &mut ByteReader) -> Result<(), FmuError> {
         let mut state = vec![0.0; hydroarm_control::STATE_LEN];
         r.f64s(&mut state)?;
-        self.out = Self::read_outputs(r)?;
-        self.ev = None;
         let mut th = [0.0; 2];
         r.f64s(&mut th)?;
         self.clock = Clock {
@@ -482,10 +294,9 @@ impl FmuModel for ControllerFmu {
         let stale = r.bool()?;
         // The controller follows from the parameters; its internal state is restored exactly.
         self.ctrl = self.build()?;
+        self.ev = None;
         self.ev_at = None;
-        self.ctrl
-            .set_state_vector(&state)
-            .map_err(|e| model_err("controller state", e))?;
+        self.ctrl.set_state_vector(&state).map_err(|e| model_err("controller state", e))?;
         self.stale = stale;
         Ok(())
     }

@@ -503,9 +503,8 @@ fn controller_error_is_reported_and_recoverable() {
         cylinders::states(&model, &q, &Vec7::zeros())[0].arm
     };
     let n = 3600;
-    let grid: Vec<f64> = (0..=n)
-        .map(|k| -std::f64::consts::PI + 2.0 * std::f64::consts::PI * k as f64 / n as f64)
-        .collect();
+    let grid: Vec<f64> =
+        (0..=n).map(|k| -std::f64::consts::PI + 2.0 * std::f64::consts::PI * k as f64 / n as f64).collect();
     let k = (0..n)
         .find(|&k| arm(grid[k]).signum() != arm(grid[k + 1]).signum())
         .expect("the arm changes sign somewhere");
@@ -572,9 +571,7 @@ fn real_runs_agree_with_get_real() {
     let mut w = hydroarm_fmi_export::ByteWriter::default();
     m.serialize(&mut w);
     let mut restored = ControllerFmu::new();
-    restored
-        .deserialize(&mut hydroarm_fmi_export::ByteReader::new(&w.buf))
-        .unwrap();
+    restored.deserialize(&mut hydroarm_fmi_export::ByteReader::new(&w.buf)).unwrap();
     assert_eq!(restored.outputs(), m.outputs());
     assert_eq!(hydroarm_fmi_export::testing::check_real_block(&restored), outputs);
     assert_eq!(ControllerFmu::real_block_offset(vr::TAU), Some((0, N)));

@@ -26,11 +26,8 @@ fn get_real_in_any_order_equals_one_by_one() {
         .map(|v| v.vr)
         .collect();
     let one: Vec<u64> = reals.iter().map(|&r| f.get(r).to_bits()).collect();
-    let want = |vrs: &[u32]| -> Vec<u64> {
-        vrs.iter()
-            .map(|r| one[reals.iter().position(|x| x == r).unwrap()])
-            .collect()
-    };
+    let want =
+        |vrs: &[u32]| -> Vec<u64> { vrs.iter().map(|r| one[reals.iter().position(|x| x == r).unwrap()]).collect() };
     let mut ascending = reals.clone();
     ascending.sort_unstable();
     let descending: Vec<u32> = ascending.iter().rev().copied().collect();

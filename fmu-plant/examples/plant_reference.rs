@@ -46,10 +46,7 @@ fn main() -> Result<(), String> {
         line.push_str(&format!(",{:e}", plant::energy(&model, &cfg, s)));
         println!("{line}");
     };
-    let head: Vec<String> = (1..=N)
-        .map(|i| format!("q[{i}]"))
-        .chain((1..=N).map(|i| format!("dq[{i}]")))
-        .collect();
+    let head: Vec<String> = (1..=N).map(|i| format!("q[{i}]")).chain((1..=N).map(|i| format!("dq[{i}]"))).collect();
     println!("time,{},energy", head.join(","));
     row(0.0, &s);
     for k in 0..n {

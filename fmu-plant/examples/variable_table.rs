@@ -1,5 +1,4 @@
-//! Print the README's variable table (markdown) from the FMU's variable table:
-//! `cargo run --release -p hydroarm-fmu-plant --example variable_table`.
+//! Print the README's variable table (markdown), generated from the declarations.
 fn main() {
-    print!("{}", hydroarm_plant::variables::markdown_table());
+    print!("{}", hydroarm_plant::markdown_table().expect("valid declarations"));
 }

@@ -55,10 +55,7 @@ fn real_runs_agree_with_get_real() {
         }
     }
     // Everything else is get_real per value.
-    for v in Plant::variables()
-        .iter()
-        .filter(|v| v.kind.base_type() == BaseType::Real)
-    {
+    for v in Plant::variables().iter().filter(|v| v.kind.base_type() == BaseType::Real) {
         let state = [vr::Q, vr::DQ, vr::TAU_F].contains(&(v.vr - v.vr % 10));
         assert_eq!(m.real_run(v.vr).is_some(), state, "{} (vr {})", v.name, v.vr);
     }
@@ -106,10 +103,7 @@ fn every_real_set_is_read_back() {
 fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
     let mut f = Fmu::ready();
     let mut r = Reference::new(PlantConfig::default());
-    let vrs: Vec<u32> = [vr::Q, vr::DQ, vr::TAU_F]
-        .iter()
-        .flat_map(|b| (0..N as u32).map(move |i| b + i))
-        .collect();
+    let vrs: Vec<u32> = [vr::Q, vr::DQ, vr::TAU_F].iter().flat_map(|b| (0..N as u32).map(move |i| b + i)).collect();
     let mut out = [0.0; 3 * N];
     let mut moving = 0;
     for k in 0..400 {

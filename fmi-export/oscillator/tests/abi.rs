@@ -78,11 +78,7 @@ impl Fmu {
     }
     fn last_error(&self) -> String {
         let m = self.messages();
-        let e = m
-            .iter()
-            .rev()
-            .find(|(s, _, _)| *s == fmi2Error)
-            .unwrap_or_else(|| panic!("no error logged: {m:?}"));
+        let e = m.iter().rev().find(|(s, _, _)| *s == fmi2Error).unwrap_or_else(|| panic!("no error logged: {m:?}"));
         assert_eq!(e.1, "logStatusError");
         e.2.clone()
     }
@@ -402,8 +398,7 @@ fn panic_is_caught_logged_and_the_instance_errs() {
     unsafe { fmi2ExitInitializationMode(f.c) };
     assert_eq!(f.step(0.0, 0.1), fmi2Error);
     assert!(
-        f.last_error()
-            .contains("fmi2DoStep: internal error (panic: label is \"panic\""),
+        f.last_error().contains("fmi2DoStep: internal error (panic: label is \"panic\""),
         "{}",
         f.last_error()
     );
@@ -479,8 +474,7 @@ fn logging_filter_and_categories() {
     assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2OK);
     let m = f.messages();
     assert!(
-        m.iter()
-            .any(|(s, c, msg)| *s == fmi2OK && c == "logEvents" && msg.contains("terminated")),
+        m.iter().any(|(s, c, msg)| *s == fmi2OK && c == "logEvents" && msg.contains("terminated")),
         "{m:?}"
     );
     assert!(!m.iter().any(|(_, c, _)| c == "logCalls"));
@@ -488,10 +482,7 @@ fn logging_filter_and_categories() {
     let g = Fmu::new();
     assert_eq!(unsafe { fmi2SetDebugLogging(g.c, fmi2True, 0, null()) }, fmi2OK);
     g.setup();
-    assert!(g
-        .messages()
-        .iter()
-        .any(|(_, c, msg)| c == "logCalls" && msg.contains("fmi2SetupExperiment")));
+    assert!(g.messages().iter().any(|(_, c, msg)| c == "logCalls" && msg.contains("fmi2SetupExperiment")));
     // unknown category: error, logged even though the filter is off for errors
     let h = Fmu::new();
     let bad = [c"logNothing".as_ptr()];

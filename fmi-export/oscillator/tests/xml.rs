@@ -1,6 +1,6 @@
 //! The generated modelDescription.xml: well-formed, consistent with the variable table the C ABI
 //! serves, deterministic, its GUID the one fmi2Instantiate accepts.
-use hydroarm_fmi_export::description::{check_table, documentation_html, guid, model_description_xml};
+use hydroarm_fmi_export::description::{check_table, documentation_html, guid, model_description_xml, variables};
 use hydroarm_fmi_export::{Causality, FmuModel};
 use hydroarm_oscillator::Oscillator;
 use quick_xml::events::Event;
@@ -40,7 +40,7 @@ fn elements(xml: &str) -> Vec<(String, HashMap<String, String>)> {
 #[test]
 fn table_is_valid() {
     assert_eq!(
-        check_table(&Oscillator::info(), &Oscillator::variables()),
+        check_table(&Oscillator::info(), &variables::<Oscillator>().unwrap()),
         Vec::<String>::new()
     );
 }
@@ -57,12 +57,8 @@ fn xml_is_consistent_with_the_table() {
     let g = &root.1["guid"];
     assert!(g.len() == 38 && g.starts_with('{') && g.ends_with('}') && g.matches('-').count() == 4);
 
-    let vars = Oscillator::variables();
-    let svs: Vec<_> = els
-        .iter()
-        .enumerate()
-        .filter(|(_, e)| e.0 == "ScalarVariable")
-        .collect();
+    let vars = variables::<Oscillator>().unwrap();
+    let svs: Vec<_> = els.iter().enumerate().filter(|(_, e)| e.0 == "ScalarVariable").collect();
     assert_eq!(svs.len(), vars.len());
     for ((k, sv), v) in svs.iter().zip(&vars) {
         assert_eq!(sv.1["name"], v.name);
@@ -101,22 +97,14 @@ fn xml_is_consistent_with_the_table() {
     assert!(indices.windows(2).all(|w| w[0] < w[1]), "InitialUnknowns sorted");
 
     // Units declared for every unit used; enumeration type declared.
-    let units: Vec<&str> = els
-        .iter()
-        .filter(|e| e.0 == "Unit")
-        .map(|e| e.1["name"].as_str())
-        .collect();
+    let units: Vec<&str> = els.iter().filter(|e| e.0 == "Unit").map(|e| e.1["name"].as_str()).collect();
     for e in els.iter().filter(|e| e.0 == "Real") {
         if let Some(u) = e.1.get("unit") {
             assert!(units.contains(&u.as_str()), "{u}");
         }
     }
     assert!(els.iter().any(|e| e.0 == "SimpleType" && e.1["name"] == "Integrator"));
-    let cats: Vec<&str> = els
-        .iter()
-        .filter(|e| e.0 == "Category")
-        .map(|e| e.1["name"].as_str())
-        .collect();
+    let cats: Vec<&str> = els.iter().filter(|e| e.0 == "Category").map(|e| e.1["name"].as_str()).collect();
     for c in [
         "logEvents",
         "logStatusWarning",
@@ -137,40 +125,56 @@ fn xml_is_consistent_with_the_table() {
 fn guid_changes_with_the_content() {
     use hydroarm_fmi_export::description::guid_of;
     let info = Oscillator::info();
-    let mut vars = Oscillator::variables();
+    let mut vars = variables::<Oscillator>().unwrap();
     let g0 = guid_of(&info, &vars).unwrap();
     vars[1].description.push('!');
     assert_ne!(guid_of(&info, &vars).unwrap(), g0);
 }
 
+/// A model whose declarations break the rules: every problem is reported (and
+/// fmi2Instantiate would refuse it with them).
+#[derive(Clone, Default)]
+struct Bad {
+    p: f64,
+    y: f64,
+    u: f64,
+    e: i32,
+}
+
+impl FmuModel for Bad {
+    fn info() -> hydroarm_fmi_export::ModelInfo {
+        Oscillator::info()
+    }
+    fn declare(v: &mut hydroarm_fmi_export::Declarations<Self>) {
+        use hydroarm_fmi_export::field;
+        v.time();
+        v.real("p", "", field!(p)).parameter().unit("furlong");
+        v.real("dup", "", field!(y)).output().vr(1);
+        v.real("y", "", field!(y)).output().depends_on(&["p"]);
+        v.real("u", "", field!(u)).input().start(f64::NAN);
+        v.enumeration("e", "", "NoSuchType", field!(e)).parameter().start(1);
+    }
+    fn new() -> Self {
+        Bad::default()
+    }
+    fn do_step(&mut self, _: &hydroarm_fmi_export::Context, _: f64, _: f64) -> Result<hydroarm_fmi_export::StepOutcome, hydroarm_fmi_export::FmuError> {
+        Ok(hydroarm_fmi_export::StepOutcome::Ok)
+    }
+}
+
 #[test]
-fn invalid_tables_are_reported() {
-    use hydroarm_fmi_export::Variable;
-    let info = Oscillator::info();
-    let bad = vec![
-        Variable::time(0),
-        Variable::real(1, "p", "").parameter(1.0).unit("furlong"),
-        Variable::real(1, "dup", "").output(),
-        Variable::real(3, "y", "").output().depends_on(&[1]),
-        Variable::real(4, "u", "").input(f64::NAN),
-        Variable::enumeration(5, "e", "", "NoSuchType").parameter(1),
-    ];
-    let errs = check_table(&info, &bad).join("\n");
-    for m in [
-        "unknown unit furlong",
-        "duplicate value reference 1",
-        "is not an input",
-        "non-finite start",
-        "unknown enumeration type",
-    ] {
+fn invalid_declarations_are_reported() {
+    let errs = variables::<Bad>().err().expect("refused");
+    for m in ["unknown unit furlong", "duplicate value reference 1", "is not an input", "non-finite start", "unknown enumeration type"] {
         assert!(errs.contains(m), "{m} in {errs}");
     }
+    assert!(model_description_xml::<Bad>().is_err());
 }
 
 #[test]
 fn documentation_lists_every_variable() {
     let html = documentation_html::<Oscillator>().unwrap();
-    for v in Oscillator::variables() {
+    for v in variables::<Oscillator>().unwrap() {
         assert!(html.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);
     }
 }
@@ -180,11 +184,8 @@ fn fmi_schema_reads_it() {
     let xml = model_description_xml::<Oscillator>().unwrap();
     let md: fmi_schema::fmi2::Fmi2ModelDescription = fmi_schema::deserialize(&xml).expect("fmi-schema parses our XML");
     assert_eq!(md.guid, guid::<Oscillator>().unwrap());
-    assert_eq!(md.model_variables.variables.len(), Oscillator::variables().len());
-    let n_out = Oscillator::variables()
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .count();
+    assert_eq!(md.model_variables.variables.len(), variables::<Oscillator>().unwrap().len());
+    let n_out = variables::<Oscillator>().unwrap().iter().filter(|v| v.causality == Causality::Output).count();
     assert_eq!(md.model_structure.outputs.unknowns.len(), n_out);
 }
 

@@ -117,11 +117,7 @@ impl Fmu {
     }
     pub fn last_error(&self) -> String {
         let m = self.messages();
-        let e = m
-            .iter()
-            .rev()
-            .find(|x| x.0 == fmi2Error)
-            .unwrap_or_else(|| panic!("no error logged: {m:?}"));
+        let e = m.iter().rev().find(|x| x.0 == fmi2Error).unwrap_or_else(|| panic!("no error logged: {m:?}"));
         assert_eq!(e.1, "logStatusError");
         e.2.clone()
     }

@@ -1,50 +1,26 @@
-//! modelDescription.xml and documentation/index.html generated from the model's variable table
-//! (the same table the C ABI serves), with a GUID derived from the content.
+//! What an FMU says about itself, generated from its declarations (expanded by the same
+//! table the C ABI serves): modelDescription.xml with a GUID derived from its content
+//! (this file), documentation/index.html ([`html`]) and the markdown table of the README
+//! ([`markdown`]); [`units`] holds the SI decomposition of the unit names.
+mod html;
+mod markdown;
+mod units;
+
+pub use html::documentation_html;
+pub use markdown::markdown_table;
+pub use units::si_unit;
+
 use crate::logging::CATEGORIES;
 use crate::model::{FmuModel, ModelInfo};
+use crate::table::Table;
 use crate::variable::{Causality, Initial, Kind, Variable};
 use hydroarm_model_description as md;
 use sha2::{Digest, Sha256};
 
-/// SI decomposition (kg, m, s, rad exponents) of the unit names the models use.
-pub fn si_unit(name: &str) -> Option<md::BaseUnit> {
-    let u = |kg, m, s, rad| md::BaseUnit {
-        kg,
-        m,
-        s,
-        rad,
-        ..Default::default()
-    };
-    Some(match name {
-        "1" => u(0, 0, 0, 0),
-        "m" => u(0, 1, 0, 0),
-        "s" => u(0, 0, 1, 0),
-        "kg" => u(1, 0, 0, 0),
-        "rad" => u(0, 0, 0, 1),
-        "1/s" => u(0, 0, -1, 0),
-        "1/s2" => u(0, 0, -2, 0),
-        "m/s" => u(0, 1, -1, 0),
-        "m/s2" => u(0, 1, -2, 0),
-        "rad/s" => u(0, 0, -1, 1),
-        "rad/s2" => u(0, 0, -2, 1),
-        "rad/s3" => u(0, 0, -3, 1),
-        "N" => u(1, 1, -2, 0),
-        "N.m" => u(1, 2, -2, 0),
-        "N/m" => u(1, 0, -2, 0),
-        "N.s/m" => u(1, 0, -1, 0),
-        "N.m/rad" => u(1, 2, -2, -1),
-        "N.m.s/rad" => u(1, 2, -1, -1),
-        "s/rad" => u(0, 0, 1, -1),
-        "rad/(N.m)" => u(-1, -2, 2, 1),
-        "kg.m2" => u(1, 2, 0, 0),
-        "Pa" => u(1, -1, -2, 0),
-        "m2" => u(0, 2, 0, 0),
-        "m3" => u(0, 3, 0, 0),
-        "m3/s" => u(0, 3, -1, 0),
-        "J" => u(1, 2, -2, 0),
-        "W" => u(1, 2, -3, 0),
-        _ => return None,
-    })
+/// The FMI 2.0 scalar variables of `M` as its modelDescription lists them (its declarations
+/// expanded; every problem of them joined in the error).
+pub fn variables<M: FmuModel>() -> Result<Vec<Variable>, String> {
+    Table::<M>::new().map(|t| t.vars).map_err(|e| e.join("; "))
 }
 
 /// Problems of a variable table: an invalid combination, duplicate vr or name, unknown unit
@@ -268,11 +244,7 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
             step_size: Some(md::fmt_real(info.step_size).map_err(e)?),
         }),
         model_variables: md::ModelVariables {
-            variables: vars
-                .iter()
-                .map(|v| scalar(v, info))
-                .collect::<Result<_, _>>()
-                .map_err(e)?,
+            variables: vars.iter().map(|v| scalar(v, info)).collect::<Result<_, _>>().map_err(e)?,
         },
         model_structure: md::ModelStructure {
             outputs: (!outputs.is_empty()).then_some(md::Unknowns { unknowns: outputs }),
@@ -285,9 +257,7 @@ const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
 
 /// The GUID: SHA-256 of the XML written with a zero GUID, as {8-4-4-4-12} hex.
 pub fn guid_of(info: &ModelInfo, vars: &[Variable]) -> Result<String, String> {
-    let xml = build(info, vars, GUID_PLACEHOLDER)?
-        .to_xml()
-        .map_err(|e| e.to_string())?;
+    let xml = build(info, vars, GUID_PLACEHOLDER)?.to_xml().map_err(|e| e.to_string())?;
     let h = Sha256::digest(xml.as_bytes());
     let x: String = h[..16].iter().map(|b| format!("{b:02x}")).collect();
     Ok(format!(
@@ -302,97 +272,12 @@ pub fn guid_of(info: &ModelInfo, vars: &[Variable]) -> Result<String, String> {
 
 /// The complete modelDescription.xml of model `M`.
 pub fn model_description_xml<M: FmuModel>() -> Result<String, String> {
-    let (info, vars) = (M::info(), M::variables());
+    let (info, vars) = (M::info(), variables::<M>()?);
     let guid = guid_of(&info, &vars)?;
     build(&info, &vars, &guid)?.to_xml().map_err(|e| e.to_string())
 }
 
 /// The GUID of model `M`.
 pub fn guid<M: FmuModel>() -> Result<String, String> {
-    guid_of(&M::info(), &M::variables())
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// documentation/index.html: the model and a table of every variable.
-pub fn documentation_html<M: FmuModel>() -> Result<String, String> {
-    let (info, vars) = (M::info(), M::variables());
-    let guid = guid_of(&info, &vars)?;
-    let mut h = String::new();
-    h.push_str("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>");
-    h.push_str(&esc(info.model_name));
-    h.push_str("</title><style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 6px;font-family:sans-serif;font-size:90%}</style></head><body>\n");
-    h.push_str(&format!(
-        "<h1>{}</h1>\n<p>{}</p>\n<p>FMI 2.0 Co-Simulation, model identifier <code>{}</code>, GUID <code>{}</code>, version {}.</p>\n",
-        esc(info.model_name),
-        esc(info.description),
-        esc(info.model_identifier),
-        esc(&guid),
-        esc(info.version)
-    ));
-    h.push_str(&format!(
-        "<p>Default experiment: start {} s, stop {} s, step {} s. Variable communication step size: {}.</p>\n",
-        info.start_time, info.stop_time, info.step_size, info.can_handle_variable_step
-    ));
-    for t in &info.enum_types {
-        h.push_str(&format!(
-            "<h2>Enumeration {}</h2>\n<p>{}</p>\n<ul>\n",
-            esc(t.name),
-            esc(t.description)
-        ));
-        for (n, v, d) in &t.items {
-            h.push_str(&format!("<li><code>{}</code> = {v}: {}</li>\n", esc(n), esc(d)));
-        }
-        h.push_str("</ul>\n");
-    }
-    h.push_str("<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>initial</th><th>start</th><th>unit</th><th>min</th><th>max</th><th>description</th></tr>\n");
-    for v in &vars {
-        let (ty, start, unit, min, max) = match &v.kind {
-            Kind::Real { start, unit, min, max } => (
-                "Real".to_string(),
-                start.map(|x| x.to_string()),
-                unit.map(str::to_string),
-                min.map(|x| x.to_string()),
-                max.map(|x| x.to_string()),
-            ),
-            Kind::Integer { start, min, max } => (
-                "Integer".into(),
-                start.map(|x| x.to_string()),
-                None,
-                min.map(|x| x.to_string()),
-                max.map(|x| x.to_string()),
-            ),
-            Kind::Boolean { start } => ("Boolean".into(), start.map(|x| x.to_string()), None, None, None),
-            Kind::String { start } => ("String".into(), start.clone(), None, None, None),
-            Kind::Enumeration { declared_type, start } => (
-                format!("Enumeration {declared_type}"),
-                start.map(|x| x.to_string()),
-                None,
-                None,
-                None,
-            ),
-        };
-        let o = |x: Option<String>| esc(&x.unwrap_or_default());
-        h.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            esc(&v.name),
-            v.vr,
-            esc(&ty),
-            v.causality.as_str(),
-            v.variability.as_str(),
-            v.initial.map(|i| i.as_str()).unwrap_or(""),
-            o(start),
-            o(unit),
-            o(min),
-            o(max),
-            esc(&v.description)
-        ));
-    }
-    h.push_str("</table>\n</body></html>\n");
-    Ok(h)
+    guid_of(&M::info(), &variables::<M>()?)
 }

@@ -1,0 +1,126 @@
+//! One FMU instance: the model, its machine state, time and logger, and the checked operations
+//! behind every FMI call, by concept: [`values`] (fmi2Get*/fmi2Set*), [`kept`] (the fast path
+//! of the value lists a master passes every step), [`lifecycle`] (setup, initialisation,
+//! steps, termination, status) and [`snapshot`] (FMU state). Everything here is safe Rust on
+//! slices; [`crate::abi`] turns C pointers into slices and calls these.
+mod finite;
+mod kept;
+mod lifecycle;
+mod snapshot;
+mod values;
+
+pub use snapshot::Snapshot;
+
+use crate::logging::Logger;
+use crate::model::{EnumType, FmuError, FmuModel};
+use crate::state::{Call, MachineState};
+use crate::table::Table;
+use kept::{KeptInputs, KeptList};
+use std::ffi::CString;
+
+pub(crate) const INSTANCE_MAGIC: u64 = 0x4859_4452_4f49_4e53; // "HYDROINS"
+pub(crate) const SNAPSHOT_MAGIC: u64 = 0x4859_4452_4f53_4e50; // "HYDROSNP"
+
+/// The relative/absolute tolerance on `currentCommunicationPoint` and the stop time:
+/// |a - b| <= TIME_TOL * max(1, |b|).
+pub const TIME_TOL: f64 = 1e-9;
+
+/// Lists of value references this long or longer are kept by fmi2GetReal / fmi2SetReal
+/// (`plain_reals`, `real_inputs`); a shorter one is checked per value, which costs less than
+/// comparing it with the kept one (one or two values: the single-value set + get of a master
+/// probing a variable).
+pub const KEPT_LIST_MIN: usize = 8;
+
+/// A result whose error has already been logged: the call returns fmi2Error.
+pub type Res<T = ()> = Result<T, Logged>;
+#[derive(Debug)]
+pub struct Logged;
+
+pub struct Instance<M: FmuModel> {
+    pub(crate) magic: u64,
+    model: M,
+    /// The rollback copy of a call that may fail half-way (a step of a model whose step is not
+    /// atomic, a set of parameters).
+    backup: M,
+    /// The declarations expanded: per value reference what the value calls check and where
+    /// the value lives.
+    table: Table<M>,
+    pub(crate) state: MachineState,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    terminated_by_model: bool,
+    /// Inputs/parameters changed since the outputs were last computed.
+    dirty: bool,
+    pub(crate) logger: Logger,
+    guid: String,
+    step_size: f64,
+    variable_step: bool,
+    enum_types: Vec<EnumType>,
+    /// Strings returned by fmi2GetString, valid until the next call on the instance.
+    pub(crate) strings: Vec<CString>,
+    /// The value references of the last fmi2GetReal of at least [`KEPT_LIST_MIN`] plain Reals:
+    /// the table never changes, so the same list (what a co-simulation master passes every
+    /// step) is known valid by one comparison, and is read run by run.
+    plain_reals: KeptList<M>,
+    /// The last fmi2SetReal of at least [`KEPT_LIST_MIN`] stored inputs.
+    real_inputs: KeptInputs<M>,
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// A new instance of a valid table and a model made by its [`Table::new_model`].
+    pub(crate) fn new(logger: Logger, guid: String, table: Table<M>, model: M) -> Self {
+        let info = M::info();
+        Instance {
+            magic: INSTANCE_MAGIC,
+            backup: model.clone(),
+            model,
+            table,
+            state: MachineState::Instantiated,
+            time: info.start_time,
+            start_time: info.start_time,
+            stop_time: None,
+            terminated_by_model: false,
+            dirty: true,
+            logger,
+            guid,
+            step_size: info.step_size,
+            variable_step: info.can_handle_variable_step,
+            enum_types: info.enum_types,
+            strings: Vec::new(),
+            plain_reals: KeptList::default(),
+            real_inputs: KeptInputs::default(),
+        }
+    }
+
+    /// An instance without the C ABI (for in-process use and tests): the checks of
+    /// fmi2Instantiate on the declarations, the GUID computed, messages to `logger`.
+    pub fn in_process(logger: Logger) -> Result<Self, String> {
+        let table = Table::<M>::new().map_err(|e| e.join("; "))?;
+        let guid = crate::description::guid_of(&M::info(), &table.vars)?;
+        let model = table.new_model().map_err(|e| e.0)?;
+        Ok(Self::new(logger, guid, table, model))
+    }
+
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Log an error naming the call and return `Logged`.
+    pub(crate) fn err<T>(&self, call: Call, msg: impl AsRef<str>) -> Res<T> {
+        self.logger.error(&format!("{}: {}", call.name(), msg.as_ref()));
+        Err(Logged)
+    }
+
+    fn model_err<T>(&self, call: Call, e: FmuError) -> Res<T> {
+        self.err(call, e.0)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod test_model;
+#[cfg(test)]
+mod tests;

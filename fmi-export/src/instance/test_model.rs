@@ -1,0 +1,60 @@
+//! The model of the instance tests: `NU` Real inputs (`u[1]`..`u[NU - 1]` in [-1, 1],
+//! `u_free` without bounds), `y = k sum(u)` a computed output and `k` a tunable parameter.
+//! With `FIELD` the inputs are stored as fields (the fast path copies their runs), without it
+//! they are reached element by element ([`crate::place!`]): both must answer the same, bit for
+//! bit.
+use super::KEPT_LIST_MIN;
+use crate::declare::Declarations;
+use crate::model::{Context, FmuError, FmuModel, ModelInfo, StepOutcome};
+use crate::{field, place};
+
+pub(crate) const NU: usize = KEPT_LIST_MIN;
+/// Value references: u[i] = i, u_free = NU, y, k.
+pub(crate) const Y: u32 = NU as u32 + 1;
+pub(crate) const K: u32 = NU as u32 + 2;
+
+#[derive(Clone, Default, Debug)]
+pub(crate) struct Sum<const FIELD: bool = true> {
+    pub u: [f64; NU],
+    pub k: f64,
+}
+
+impl<const FIELD: bool> FmuModel for Sum<FIELD> {
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "sum",
+            model_name: "sum",
+            description: "",
+            author: "",
+            version: "1",
+            start_time: 0.0,
+            stop_time: 1.0,
+            tolerance: 1e-6,
+            step_size: 1e-3,
+            can_handle_variable_step: true,
+            enum_types: vec![],
+        }
+    }
+    fn declare(v: &mut Declarations<Self>) {
+        v.time();
+        if FIELD {
+            v.reals("u", NU - 1, "input {i}", field!(u[..NU - 1])).input().min(-1.0).max(1.0);
+            v.real("u_free", "input without bounds", field!(u[NU - 1])).input();
+        } else {
+            v.reals("u", NU - 1, "input {i}", place!(|m, i| m.u[i])).input().min(-1.0).max(1.0);
+            v.real("u_free", "input without bounds", place!(|m, i| m.u[NU - 1 + i])).input();
+        }
+        v.real("y", "k sum(u)", |at| {
+            at.computed(|m: &mut Self, _| Ok(m.k * m.u.iter().sum::<f64>()))
+        })
+        .output()
+        .depends_on(&["u", "u_free"]);
+        v.real("k", "gain", field!(k)).tunable().start(1.0);
+    }
+    fn new() -> Self {
+        Sum::default()
+    }
+    fn do_step(&mut self, _: &Context, _: f64, _: f64) -> Result<StepOutcome, FmuError> {
+        Ok(StepOutcome::Ok)
+    }
+}
