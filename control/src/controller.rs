@@ -21,8 +21,8 @@ use crate::reaching_law::{exponential_saturated, FastReaching};
 use crate::sliding::{sliding_state, SlidingState};
 use crate::tsmc_leso::{self, LesoState};
 use hydroarm_model::dynamics::{coriolis_product, crba, placement::Placements, rnea};
+use hydroarm_model::simd::all_finite;
 use hydroarm_model::trajectory::{ReferenceTable, Trajectory};
-use hydroarm_model::vmath::all_finite;
 use hydroarm_model::{cylinders, Mat7, Model, ModelError, Vec7, N};
 use std::sync::Arc;
 

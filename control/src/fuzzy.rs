@@ -8,7 +8,7 @@
 //! `d eta_i / dt = -(1/rho_i) s_i xi(dq_i)` (Eq. 37; the minus sign follows from the Lyapunov
 //! derivative Eq. 45 with our sign convention `D ds/dt = ... + F_fuzzy - (F - F_hat)`).
 
-use hydroarm_model::dynamics::pair::Pair;
+use hydroarm_model::simd::Pair;
 use hydroarm_model::{Vec7, N};
 
 /// Number of fuzzy sets per joint.
@@ -84,7 +84,7 @@ impl FuzzyBasis {
     #[inline]
     pub fn eval(&self, x: f64) -> [f64; NSETS] {
         match self.nearest(x) {
-            Some((m, a)) => self.normalised(m, hydroarm_model::vmath::exp(a)),
+            Some((m, a)) => self.normalised(m, hydroarm_model::simd::exp(a)),
             None => basis(&self.sets, x),
         }
     }
@@ -138,7 +138,7 @@ impl FuzzyBasis {
 
 /// The memberships of every joint with [`FuzzyBasis`] (what [`bases`] computes, see there):
 /// the nearest centres and exponents of all joints first, then their seven `exp` in one loop
-/// that the compiler vectorises ([`hydroarm_model::vmath::exp`]), then the normalised powers per joint.
+/// that the compiler vectorises ([`hydroarm_model::simd::exp`]), then the normalised powers per joint.
 #[inline]
 pub fn bases_with(basis: &[FuzzyBasis; N], dq: &Vec7) -> FuzzyWeights {
     let mut m = [0usize; N];
@@ -156,7 +156,7 @@ pub fn bases_with(basis: &[FuzzyBasis; N], dq: &Vec7) -> FuzzyWeights {
         return core::array::from_fn(|i| basis[i].eval(dq[i]));
     }
     for x in e.iter_mut() {
-        *x = hydroarm_model::vmath::exp(*x);
+        *x = hydroarm_model::simd::exp(*x);
     }
     // A plain loop, not array::from_fn: its closure is not always inlined.
     let mut xi = [[0.0; NSETS]; N];
@@ -434,7 +434,7 @@ mod tests {
             for k in 0..=30_000 {
                 let x = lo - span + 3.0 * span * k as f64 / 30_000.0;
                 let (m, a) = fb.nearest(x).unwrap();
-                let e = hydroarm_model::vmath::exp(a);
+                let e = hydroarm_model::simd::exp(a);
                 assert_eq!(bits(fb.normalised(m, e)), bits(normalised_former(&q, m, e)), "x = {x}");
             }
             for m in 0..NSETS {

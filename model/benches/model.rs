@@ -111,7 +111,7 @@ fn part_benches(c: &mut Criterion) {
         b.iter(|| black_box(&d).cholesky().map(|c| c.solve(black_box(&dq))))
     });
     c.bench_function("part/trig_sin_cos_x7", |b| {
-        b.iter(|| dynamics::trig::sin_cos(black_box(&q.into())))
+        b.iter(|| hydroarm_model::simd::sin_cos(black_box(&q.into())))
     });
     c.bench_function("part/friction_torque", |b| {
         b.iter(|| hydroarm_model::friction::friction_torque(black_box(&m.friction), black_box(&dq)))

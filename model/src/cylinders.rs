@@ -223,14 +223,14 @@ impl CylinderArms {
     }
 
     /// [`forces_from_torques`] with these arms: the same errors, forces equal to rounding
-    /// (sin and cos of all joints at once by [`crate::dynamics::trig::sin_cos`]).
+    /// (sin and cos of all joints at once by [`crate::simd::sin_cos`]).
     pub fn forces_from_torques(&self, q: &Vec7, tau: &Vec7) -> Result<[f64; 5], ModelError> {
-        let (sin_q, cos_q) = crate::dynamics::trig::sin_cos(&(*q).into());
+        let (sin_q, cos_q) = crate::simd::sin_cos(&(*q).into());
         self.forces_from_sin_cos(&sin_q, &cos_q, tau)
     }
 
     /// [`CylinderArms::forces_from_torques`] from the sine and cosine of the joint angles as
-    /// [`crate::dynamics::trig::sin_cos`] gives them (e.g. kept by
+    /// [`crate::simd::sin_cos`] gives them (e.g. kept by
     /// [`crate::dynamics::placement::Placements`]): bit for bit the same result.
     #[inline]
     pub fn forces_from_sin_cos(

@@ -1,11 +1,11 @@
 //! Joint friction, Eq. 47: `Ff(dq) = a1 (tanh(b1 dq) - tanh(b2 dq)) + a2 tanh(b3 dq) + a3 dq`.
 //!
-//! The 21 tanh of one evaluation use [`crate::vmath::tanh`], a branch-free
+//! The 21 tanh of one evaluation use [`crate::simd::tanh`], a branch-free
 //! `expm1(2|x|) / (expm1(2|x|) + 2)` that the compiler vectorises (libm's tanh is a call per
 //! value with the same expm1 inside).
 
 use crate::params::FrictionParams;
-use crate::vmath::tanh;
+use crate::simd::tanh;
 use crate::{Vec7, N};
 
 /// Friction torque of one joint (N m) at velocity `dq` (rad/s). Eq. 47.

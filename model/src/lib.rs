@@ -15,8 +15,8 @@ pub mod kinematics;
 pub mod metrics;
 pub mod params;
 pub mod plant;
+pub mod simd;
 pub mod trajectory;
-pub mod vmath;
 
 pub use error::ModelError;
 pub use params::Model;

@@ -55,7 +55,7 @@
 
 use crate::dynamics::{self, aba};
 use crate::integrator::{rkn4_step, substeps, Position};
-use crate::vmath::all_finite;
+use crate::simd::all_finite;
 use crate::{cylinders, friction, Model, ModelError, Vec7, N};
 
 /// Natural frequency (rad/s) and damping ratio of the default end stops.

@@ -5,7 +5,7 @@
 //! jerk at every waypoint (the paper's case) it reduces to
 //! `q = q0 + (qf - q0)(35u^4 - 84u^5 + 70u^6 - 20u^7)`, u = t/T.
 
-use crate::dynamics::pair::Pair;
+use crate::simd::Pair;
 use crate::{ModelError, Vec7, N};
 use nalgebra::{SMatrix, SVector};
 

@@ -20,7 +20,7 @@
 //! Passes 1, 2b and 3 ([`forward_dynamics_articulated`]) reuse 2a's results for any (dq, tau)
 //! at the same q.
 //!
-//! The arithmetic is in two-lane pairs ([`super::pair`], [`super::spatial`]): the angular
+//! The arithmetic is in two-lane pairs ([`crate::simd::Pair`], [`super::spatial`]): the angular
 //! and linear parts of a spatial vector, and the A and M blocks of an inertia, rotate alike.
 //!
 //! `D_i > 0` for all i exactly when D(q) is positive definite (the D_i are the pivots of a
@@ -28,8 +28,8 @@
 //! factorisation of [`super::forward`]; non-finite rates or torques give a non-finite ddq, as
 //! there (the plant checks it).
 
-use super::pair::Pair;
 use super::spatial::{BiasTerms, LinkTransform, PairInertia, PairProjected, RigidPairs, Rot, Shape, Spatial, Twist};
+use crate::simd::Pair;
 use crate::{Model, ModelError, Vec7, N};
 
 /// What the algorithm needs of the links' inertial data, constant for a model: computed once
@@ -224,9 +224,9 @@ impl Articulated {
     ) -> Result<(), ModelError> {
         const L: usize = N - 1;
         let (sq, cq) = if BASE {
-            super::trig::sin_cos(&q.data.0[0])
+            crate::simd::sin_cos(&q.data.0[0])
         } else {
-            super::trig::sin_cos_after_first(&q.data.0[0])
+            crate::simd::sin_cos_after_first(&q.data.0[0])
         };
         for i in (if BASE { 0 } else { 1 })..N {
             if ALL {

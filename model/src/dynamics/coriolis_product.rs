@@ -27,8 +27,8 @@
 //! two lanes of one [`V2`] (a 3-vector of [`Pair`]s, packed SSE2 operations on x86-64), with
 //! what they share (w, w x r, w x z, w x rc, I w) computed once.
 
-use super::pair::Pair;
 use super::placement::Placements;
+use crate::simd::Pair;
 use crate::{Mat3, Model, Vec3, Vec7, N};
 
 /// A 3-vector per lane: `x.lo()` is the x component of lane 0, `x.hi()` of lane 1 (lane 0:

@@ -7,9 +7,9 @@
 //! `L = I z_k`, so `D_jk = z_j . (L + (o_k - o_j) x p)` for j <= k, evaluated as
 //! `z_j . (L + o_k x p) + (o_j x z_j) . p`.
 
-use super::pair::Pair;
 use super::placement::Placements;
 use super::spatial::Sym3;
+use crate::simd::Pair;
 use crate::{Mat7, Model, Vec3, N};
 
 /// Inertia matrix D(q) (kg m^2) from the placements of q.

@@ -13,11 +13,9 @@ pub mod crba;
 pub mod energy;
 pub mod forward;
 pub mod lagrange;
-pub mod pair;
 pub mod placement;
 pub mod rnea;
 pub mod spatial;
-pub mod trig;
 
 use crate::{Mat7, Model, ModelError, Vec7};
 use placement::Placements;

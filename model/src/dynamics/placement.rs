@@ -3,7 +3,7 @@
 //! shared by the recursive algorithms (RNEA, CRBA, Coriolis matrix, energies), computed with
 //! rotation matrices directly from the modified D-H rows (no quaternions), on the stack.
 
-use super::pair::Pair;
+use crate::simd::Pair;
 use crate::{Mat3, Model, Vec3, Vec7, N};
 
 /// Link placements in frame {0}.
@@ -24,7 +24,7 @@ pub struct Placements {
     /// Inertia tensor about c_i in world axes, R_0i I_c R_0i^T (kg m^2).
     pub inertia: [Mat3; N],
     /// sin q_i and cos q_i of the joint angles the placements were computed for (by
-    /// [`super::trig::sin_cos`]), for a caller that needs them too (e.g. cylinder moment arms).
+    /// [`crate::simd::sin_cos`]), for a caller that needs them too (e.g. cylinder moment arms).
     pub sin_q: [f64; N],
     pub cos_q: [f64; N],
 }
@@ -78,7 +78,7 @@ impl Placements {
     #[inline(always)]
     pub fn update(&mut self, model: &Model, q: &Vec7) {
         let p = self;
-        let (sin_q, cos_q) = super::trig::sin_cos(&(*q).into());
+        let (sin_q, cos_q) = crate::simd::sin_cos(&(*q).into());
         (p.sin_q, p.cos_q) = (sin_q, cos_q);
         let (mut x, mut y, mut z) = (Vec3::x(), Vec3::y(), Vec3::z());
         let mut o = Vec3::zeros();

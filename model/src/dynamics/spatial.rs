@@ -25,8 +25,8 @@
 //! more than their products) unless the link's [`Shape`] is known ahead (a constant, so that
 //! no branch is left); an inertia's are skipped there (about 25 flops each).
 
-use super::pair::Pair;
 use crate::params::{DhRow, LinkInertia};
+use crate::simd::Pair;
 use crate::{Mat3, Vec3};
 
 /// A motion or force vector (see the module docs for which part is which), one [`Pair`]

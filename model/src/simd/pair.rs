@@ -1,5 +1,5 @@
 //! Two f64 lanes operated on together: the angular and linear part of one coordinate of a
-//! spatial vector ([`super::spatial::Spatial`]), or an entry of an inertia's A and M blocks,
+//! spatial vector ([`crate::dynamics::spatial::Spatial`]), or an entry of an inertia's A and M blocks,
 //! which the link rotations transform alike.
 //!
 //! On x86-64 a [`Pair`] is an SSE2 register (`__m128d`, baseline on every x86-64 CPU) and each

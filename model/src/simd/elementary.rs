@@ -1,6 +1,6 @@
-//! Branch-free elementary functions that the compiler vectorises when they are applied in a
-//! plain loop over several arguments (libm is one call per value): `exp` (the seven fuzzy
-//! memberships of the controller) and `tanh` (the 21 of the friction of Eq. 47).
+//! Branch-free `exp` and `tanh` that the compiler vectorises when they are applied in a plain
+//! loop over several arguments (libm is one call per value): the seven fuzzy memberships of
+//! the controller and the 21 tanh of the friction of Eq. 47.
 //!
 //! Both rest on one kernel: `u = k ln2 + r` (k = round(u / ln2), Cody-Waite two-part ln2,
 //! |r| <= ln2 / 2), `expm1(r) = r + r^2 P(r)` with the Taylor series to r^13 (truncation below
@@ -102,62 +102,9 @@ pub fn tanh(x: f64) -> f64 {
     (t / (t + 2.0)).copysign(x)
 }
 
-/// Every entry finite: `x - x` is +0 for a finite x and NaN otherwise (inf - inf, NaN - NaN),
-/// so the sum of the `x - x` is 0 exactly when every entry is finite (a sum with a NaN term is
-/// NaN; +0 + +0 = +0). Summed in two lanes (pairs of entries, one SSE2 [`Pair`](crate::dynamics::pair::Pair)) and compared
-/// once, so that the caller's test is one branch, not one per lane pair. The plant's and the
-/// controller's finiteness checks of every step.
-#[inline(always)]
-#[allow(clippy::eq_op)]
-pub fn all_finite(v: &[f64]) -> bool {
-    use crate::dynamics::pair::Pair;
-    let (pairs, rest) = v.as_chunks::<2>();
-    let mut s = Pair::ZERO;
-    for p in pairs {
-        let p = Pair::new(p[0], p[1]);
-        s += p - p;
-    }
-    let mut r = 0.0;
-    for &x in rest {
-        r += x - x;
-    }
-    s.sum() + r == 0.0
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// all_finite is "every entry is_finite" for every mix of special values in any position.
-    #[test]
-    fn all_finite_is_every_entry_finite() {
-        let specials = [
-            0.0,
-            -0.0,
-            1.0,
-            -3.5e300,
-            f64::MAX,
-            f64::MIN,
-            f64::MIN_POSITIVE,
-            5e-324,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NAN,
-        ];
-        for n in [1, 2, 7, 14] {
-            for (k, &a) in specials.iter().enumerate() {
-                for &b in &specials[k..] {
-                    for pos in 0..n {
-                        let mut v: Vec<f64> = (0..n).map(|i| 0.25 * i as f64 - 1.0).collect();
-                        v[pos] = a;
-                        v[(pos + 3) % n] = b;
-                        assert_eq!(all_finite(&v), v.iter().all(|x| x.is_finite()), "{v:?}");
-                    }
-                }
-            }
-        }
-        assert!(all_finite(&[f64::MAX; 7]) && all_finite(&[]));
-    }
 
     fn ulps_same_sign(a: f64, b: f64) -> u64 {
         assert_eq!(a.is_sign_negative(), b.is_sign_negative(), "{a} {b}");
