@@ -8,7 +8,6 @@
 //! `d eta_i / dt = -(1/rho_i) s_i xi(dq_i)` (Eq. 37; the minus sign follows from the Lyapunov
 //! derivative Eq. 45 with our sign convention `D ds/dt = ... + F_fuzzy - (F - F_hat)`).
 
-use hydroarm_model::simd::Pair;
 use hydroarm_model::{Vec7, N};
 
 /// Number of fuzzy sets per joint.
@@ -115,19 +114,16 @@ impl FuzzyBasis {
             Some((_, q)) => q,
             None => return [f64::NAN; NSETS],
         };
-        // mu_(m+k) = E^k Q_k and mu_(m-k) = E^-k Q_k as the two lanes of one Pair, the powers
-        // by repeated products (E^k = E^(k-1) E) as before, into a row indexed by l - m; then
-        // each set takes its own (branch-free, bit for bit the former per-set selection).
+        // mu_(m+k) / mu_m = E^k Q_k and mu_(m-k) / mu_m = E^-k Q_k, the powers by repeated
+        // products, into a row indexed by l - m.
         let mut row = [0.0; 2 * NSETS - 1];
-        // mu_m = 1 Q_0 = 1 exactly.
         row[NSETS - 1] = q[0];
-        let step = Pair::new(e, 1.0 / e);
-        let mut pw = step;
+        let (e_inv, mut up, mut down) = (1.0 / e, e, 1.0 / e);
         for k in 1..NSETS {
-            let mu = pw * q[k];
-            row[NSETS - 1 + k] = mu.lo();
-            row[NSETS - 1 - k] = mu.hi();
-            pw = pw * step;
+            row[NSETS - 1 + k] = up * q[k];
+            row[NSETS - 1 - k] = down * q[k];
+            up *= e;
+            down *= e_inv;
         }
         // mu_l = row[NSETS - 1 + l - m] (m < NSETS): one bounds check for the six.
         let mu: [f64; NSETS] = row[NSETS - 1 - m..][..NSETS].try_into().unwrap_or([f64::NAN; NSETS]);
