@@ -2,7 +2,7 @@
 //! Run: `cargo bench -p hydroarm-model --bench model -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use hydroarm_model::dynamics::{self, aba, lagrange};
+use hydroarm_model::dynamics::{self, aba, reference::lagrange};
 use hydroarm_model::params::paper_waypoints;
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
 use hydroarm_model::{Model, Vec7};

@@ -1,7 +1,7 @@
 //! Recursive fast path against the Lagrange reference (Eqs. 9-15), skew-symmetry of
 //! dD/dt - 2H, energies, the paper's D_ii and EC cross-checks.
 
-use hydroarm_model::dynamics::{self, lagrange};
+use hydroarm_model::dynamics::{self, reference::lagrange};
 use hydroarm_model::metrics::{is_sample_instant, PaperMetrics};
 use hydroarm_model::params::paper_waypoints;
 use hydroarm_model::trajectory::Trajectory;

@@ -9,7 +9,10 @@
 //!    Lagrange reference) agree with Pinocchio to 1e-9, relative to the largest entry of each
 //!    quantity (at least 1 in its SI unit), at every state of the file.
 
-use hydroarm_model::dynamics::{self, lagrange};
+use hydroarm_model::dynamics::{
+    self,
+    reference::{aba, crba, lagrange, rnea},
+};
 use hydroarm_model::{Mat7, Model, Vec7, N};
 use serde_json::Value;
 
@@ -179,6 +182,24 @@ fn dynamics_match_pinocchio() {
         match dynamics::forward_dynamics(&model, &q, &dq, &tau_ref) {
             Ok(ddq_ours) => check(&mut failures, &f("forward_dynamics(tau_ref) vs ddq"), &ddq_ours, &ddq),
             Err(e) => failures.push(f(&format!("forward_dynamics failed: {e}"))),
+        }
+
+        // Featherstone's algorithms with 6x6 spatial matrices (the references of the fast path).
+        check(
+            &mut failures,
+            &f("reference crba"),
+            &crba::mass_matrix(&model, &q),
+            &d_ref,
+        );
+        check(
+            &mut failures,
+            &f("reference rnea"),
+            &rnea::inverse_dynamics(&model, &q, &dq, &ddq),
+            &tau_ref,
+        );
+        match aba::forward_dynamics(&model, &q, &dq, &tau_ref) {
+            Ok(a) => check(&mut failures, &f("reference aba(tau_ref) vs ddq"), &a, &ddq),
+            Err(e) => failures.push(f(&format!("reference aba failed: {e}"))),
         }
 
         // Lagrange reference (Eqs. 9-15).

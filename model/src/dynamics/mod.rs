@@ -12,8 +12,8 @@ pub mod coriolis_product;
 pub mod crba;
 pub mod energy;
 pub mod forward;
-pub mod lagrange;
 pub mod placement;
+pub mod reference;
 pub mod rnea;
 pub mod spatial;
 

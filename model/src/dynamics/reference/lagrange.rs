@@ -1,5 +1,5 @@
 //! Reference Lagrange formulation of the paper (Sec. 3, Eqs. 9-15), written for clarity, not
-//! speed (O(n^4) 4x4 products). The recursive fast path of [`super`] is tested against it.
+//! speed (O(n^4) 4x4 products). The fast paths of [`crate::dynamics`] are tested against it.
 //!
 //! With `T_0i` the homogeneous pose of frame {i} and `Q` the generator of a rotation about the
 //! local Z axis, the modified D-H chain gives
