@@ -1,12 +1,12 @@
 //! The plant FMU: the 7-DOF hydraulic manipulator as an FMI 2.0 Co-Simulation slave.
 //!
 //! All physics is [`hydroarm_model::plant`]: this file only maps value references to fields,
-//! builds the `Model` and `PlantConfig` from the parameters, calls [`plant::advance`] with the
+//! builds the `Model` and `PlantConfig` from the parameters, calls [`plant::Plant::advance`] with the
 //! inputs held over each communication step, and recomputes the outputs from the library
 //! (acceleration, friction, cylinder states, tool pose, energy). The result is bit-identical
 //! to an in-process simulation that calls `plant::advance` with the same steps.
 //!
-//! Each doStep of size h is one `plant::advance_observed(h)` call (the library's step-size rule:
+//! Each doStep of size h is one `plant::Plant::advance(h)` call (the library's step-size rule:
 //! slots of at most `h_max`, one RKN4 step each away from the end stops, `h_contact` sub-steps
 //! where a stop acts); the state after every accepted RKN4 step is checked for entry into an
 //! end stop: it is logged once per entry (category logStatusWarning) and that doStep returns
@@ -41,9 +41,10 @@ pub struct Plant {
     /// parameters; `model.links` follows from them (rebuilt when `stale`).
     model: Model,
     cfg: PlantConfig,
-    /// `plant::Prepared::new(&model, &cfg)`: the config's validation and the links' rigid
-    /// inertias, rebuilt with `model.links` (every parameter change sets `stale`).
-    prep: plant::Prepared,
+    /// `plant::Plant::new(&model, &cfg)`, rebuilt with `model.links` (every parameter change
+    /// sets `stale`), and the work space of its steps.
+    plant: plant::Plant,
+    ws: plant::Workspace,
     q0: Vec7,
     dq0: Vec7,
     inputs: PlantInputs,
@@ -57,10 +58,6 @@ pub struct Plant {
     /// Friction torque Ff(dq) (N m) at `state`, computed by `update_outputs` (what the master
     /// reads every step, so not left to `outputs`); equal to `outputs().tau_f` at that state.
     tau_f: Vec7,
-    /// `tau_f` was computed by `update_outputs` at the current state, and no parameter has
-    /// been set since (`stale` false): the next step's first stage takes it instead of
-    /// evaluating the friction again (`plant::advance_prepared`'s `start_friction`).
-    tau_f_current: bool,
     /// Joints beyond a stop at the last sub-step (a warning is logged on entry).
     in_stop: [bool; N],
     initialized: bool,
@@ -225,7 +222,7 @@ impl Plant {
             .clone()
             .with_uncertainty(payload, scale)
             .map_err(|e| model_err("payload_mass / mass_scale", e))?;
-        self.prep = plant::Prepared::new(&self.model, &self.cfg);
+        self.plant = plant::Plant::new(&self.model, &self.cfg);
         self.stale = false;
         Ok(())
     }
@@ -234,7 +231,7 @@ impl Plant {
 /// Log a warning for each joint that is beyond a stop at `q` (time `t`, s) and was not in
 /// `in_stop`; update `in_stop`. True if a joint entered. Called after every accepted RKN4 step
 /// with `stopped` = `cfg.end_stops_on && plant::beyond_any_stop(model, q)` (which
-/// `plant::advance_prepared` knows without a test after a free step): the messages are out of
+/// `plant::Plant::advance` knows without a test after a free step): the messages are out of
 /// line.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -296,7 +293,7 @@ fn log_stop_entries(model: &Model, before: &[bool; N], now: &[bool; N], ctx: &Co
 }
 
 impl FmuModel for Plant {
-    /// `do_step` leaves the state unchanged on error (`advance_prepared` does) and restores
+    /// `do_step` leaves the state unchanged on error (`Plant::advance` does) and restores
     /// `in_stop`.
     const ATOMIC_STEP: bool = true;
 
@@ -324,7 +321,8 @@ impl FmuModel for Plant {
         let q0 = params::paper_waypoints()[0];
         let (model, cfg) = (Model::paper(), PlantConfig::default());
         Plant {
-            prep: plant::Prepared::new(&model, &cfg),
+            plant: plant::Plant::new(&model, &cfg),
+            ws: plant::Workspace::default(),
             model,
             cfg,
             q0,
@@ -334,7 +332,6 @@ impl FmuModel for Plant {
             out: Cell::new(Outputs::default()),
             complete: Cell::new(false),
             tau_f: Vec7::zeros(),
-            tau_f_current: false,
             in_stop: [false; N],
             initialized: false,
             stale: true,
@@ -401,7 +398,7 @@ impl FmuModel for Plant {
             vr::END_STOPS_ON => self.cfg.end_stops_on = value,
             _ => return Err(FmuError::new(format!("Boolean vr {r} is not settable"))),
         }
-        // `prep` does not depend on the switches; still, every parameter goes through `stale`.
+        // Every parameter goes through `stale`.
         self.stale = true;
         Ok(())
     }
@@ -415,8 +412,8 @@ impl FmuModel for Plant {
             };
         }
         // The other outputs (`outputs`, friction included) follow when first read.
-        self.tau_f = self.prep.friction_torque(&self.cfg, &self.state.dq);
-        self.tau_f_current = true;
+        // Remembered in `ws`: the next step from this state takes it.
+        self.tau_f = self.plant.friction_torque_in(&mut self.ws, &self.state.dq);
         self.complete.set(false);
         Ok(())
     }
@@ -434,7 +431,6 @@ impl FmuModel for Plant {
             dq: self.dq0,
         };
         self.in_stop = [false; N];
-        self.tau_f_current = false;
         let q = self.state.q;
         let stopped = self.cfg.end_stops_on && plant::beyond_any_stop(&self.model, &q);
         note_stops(&self.model, &self.cfg, &mut self.in_stop, ctx, &q, time, stopped);
@@ -451,26 +447,17 @@ impl FmuModel for Plant {
     }
 
     fn do_step(&mut self, ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError> {
-        let friction_known = self.tau_f_current && !self.stale;
         self.rebuild()?;
-        let start_friction = friction_known.then_some(&self.tau_f);
         let (mut warned, mut done, mut t_done) = (false, 0usize, 0.0);
         let in_stop = self.in_stop;
         let (model, cfg, now) = (&self.model, &self.cfg, &mut self.in_stop);
-        // In place: on error `advance_prepared` leaves the state unchanged.
-        let r = plant::advance_prepared(
-            model,
-            cfg,
-            &mut self.prep,
-            &mut self.state,
-            &self.inputs,
-            step,
-            start_friction,
-            |t, s, stopped| {
+        // In place: on error `advance` leaves the state unchanged.
+        let r = self
+            .plant
+            .advance(&mut self.ws, &mut self.state, &self.inputs, step, |t, s, stopped| {
                 warned |= note_stops(model, cfg, now, ctx, &s.q, time + t, stopped);
                 (done, t_done) = (done + 1, t);
-            },
-        );
+            });
         if let Err(e) = r {
             self.in_stop = in_stop;
             return Err(model_err(
@@ -482,7 +469,6 @@ impl FmuModel for Plant {
                 e,
             ));
         }
-        self.tau_f_current = false;
         Ok(if warned { StepOutcome::Warning } else { StepOutcome::Ok })
     }
 
@@ -549,7 +535,6 @@ impl FmuModel for Plant {
             self.in_stop[i] = r.bool()?;
         }
         self.tau_f = out.tau_f;
-        self.tau_f_current = false;
         self.out.set(out);
         self.complete.set(true);
         self.initialized = r.bool()?;

@@ -2,10 +2,11 @@
 //! Run: `cargo bench -p hydroarm-model --bench model -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use hydroarm_model::dynamics::{self, aba, reference::lagrange};
+use hydroarm_model::dynamics::reference::{self, lagrange};
+use hydroarm_model::dynamics::{self, aba};
 use hydroarm_model::params::paper_waypoints;
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
-use hydroarm_model::{Model, Vec7};
+use hydroarm_model::{Derived, Model, Vec7};
 
 fn state() -> (Vec7, Vec7, Vec7) {
     let q = paper_waypoints()[2];
@@ -14,40 +15,37 @@ fn state() -> (Vec7, Vec7, Vec7) {
     (q, dq, ddq)
 }
 
-/// `aba::forward_dynamics_rigid` as one call (not inlined into the benchmark loop), so that
-/// callgrind counts its instructions per call (tools/bench/run.sh --callgrind).
+/// The fast forward dynamics with the model's derived data and the work space kept, as one
+/// call (not inlined into the benchmark loop), so that callgrind counts its instructions per
+/// call (tools/bench/run.sh --callgrind).
 #[inline(never)]
-fn forward_dynamics_prebuilt(
-    m: &Model,
-    rigid: &aba::RigidLinks,
+fn forward_dynamics_kept(
+    arm: &Derived,
+    ws: &mut aba::Articulated,
     q: &Vec7,
     dq: &Vec7,
     tau: &Vec7,
 ) -> Result<Vec7, hydroarm_model::ModelError> {
-    aba::forward_dynamics_rigid(m, rigid, q, dq, tau)
+    ws.compute(arm, q)?;
+    Ok(ws.acceleration(arm, dq, tau))
 }
 
 fn dynamics_benches(c: &mut Criterion) {
     let m = Model::paper();
     let (q, dq, ddq) = state();
     let tau = dynamics::inverse_dynamics(&m, &q, &dq, &ddq);
-    // The links' rigid spatial inertias are part of the model's constant description, built
-    // once (the plant keeps them in `plant::Prepared`; Pinocchio's Model holds its inertias
-    // the same way): the row compared with Pinocchio's ABA.
-    let rigid = aba::RigidLinks::new(&m);
+    // What follows from the model is built once (the plant keeps it; Pinocchio's Model holds
+    // its inertias the same way): the row compared with Pinocchio's ABA.
+    let arm = Derived::new(&m);
+    let mut ws = aba::Articulated::default();
     c.bench_function("forward_dynamics", |b| {
-        b.iter(|| {
-            forward_dynamics_prebuilt(
-                black_box(&m),
-                black_box(&rigid),
-                black_box(&q),
-                black_box(&dq),
-                black_box(&tau),
-            )
-        })
+        b.iter(|| forward_dynamics_kept(black_box(&arm), &mut ws, black_box(&q), black_box(&dq), black_box(&tau)))
     });
-    c.bench_function("forward_dynamics (RigidLinks built per call)", |b| {
+    c.bench_function("forward_dynamics (Derived built per call)", |b| {
         b.iter(|| dynamics::forward_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&tau)))
+    });
+    c.bench_function("forward_dynamics_reference_aba (reference)", |b| {
+        b.iter(|| reference::aba::forward_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&tau)))
     });
     c.bench_function("forward_dynamics_crba_cholesky (reference)", |b| {
         b.iter(|| {
@@ -82,10 +80,14 @@ fn plant_benches(c: &mut Criterion) {
         cylinder_force: [1e4, 5e3, 2e3, 500.0, 100.0],
         tau_ext: Vec7::zeros(),
     };
-    c.bench_function("plant_rk4_step (h = h_max = 0.5 ms)", |b| {
+    let plant = plant::Plant::new(&m, &cfg);
+    let mut ws = plant::Workspace::default();
+    c.bench_function("plant_rkn4_step (h = h_max = 0.5 ms)", |b| {
         b.iter(|| {
             let mut s = s0;
-            plant::advance(black_box(&m), black_box(&cfg), &mut s, black_box(&inputs), 5e-4).unwrap();
+            plant
+                .advance(&mut ws, &mut s, black_box(&inputs), 5e-4, |_, _, _| {})
+                .unwrap();
             s
         })
     });

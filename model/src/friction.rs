@@ -21,12 +21,10 @@ pub fn friction_torque(p: &FrictionParams, dq: &Vec7) -> Vec7 {
     friction_torque_terms(&FrictionTerms::new(p), dq)
 }
 
-/// Eq. 47's coefficients term by term (`b[k][i]` is joint i's `b_{k+1}`, `a` alike), the
-/// layout of [`friction_torque_terms`]'s lanes: built once per parameter set (the plant keeps
-/// it), so that an evaluation loads them as whole pairs instead of gathering them from the
-/// joint-by-joint rows of [`FrictionParams`].
+/// Eq. 47's coefficients term by term (`b[k][i]` is joint i's `b_{k+1}`, `a` alike), with the
+/// joints as the lanes of [`friction_torque_terms`]; part of [`crate::Derived`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrictionTerms {
+pub(crate) struct FrictionTerms {
     /// b (s/rad).
     b: [[f64; N]; 3],
     /// a1, a2 (N m), a3 (N m s/rad).
@@ -35,7 +33,7 @@ pub struct FrictionTerms {
 
 impl FrictionTerms {
     #[inline(always)]
-    pub fn new(p: &FrictionParams) -> Self {
+    pub(crate) fn new(p: &FrictionParams) -> Self {
         FrictionTerms {
             b: core::array::from_fn(|k| core::array::from_fn(|i| p.b[i][k])),
             a: core::array::from_fn(|k| core::array::from_fn(|i| p.a[i][k])),
@@ -46,7 +44,7 @@ impl FrictionTerms {
 /// [`friction_torque`] from the coefficients laid out by [`FrictionTerms::new`] (the same
 /// operations in the same order, bit for bit).
 #[inline]
-pub fn friction_torque_terms(f: &FrictionTerms, dq: &Vec7) -> Vec7 {
+pub(crate) fn friction_torque_terms(f: &FrictionTerms, dq: &Vec7) -> Vec7 {
     // The 21 tanh in one loop (vectorised), then Eq. 47 per joint. Term by term (t[k][i] is
     // the k-th tanh of joint i), so that the joints are lanes in both loops.
     let mut t = [[0.0; N]; 3];

@@ -6,6 +6,7 @@
 //! Units: SI throughout (m, kg, s, rad, N, N m) unless a name says otherwise.
 
 pub mod cylinders;
+pub mod derived;
 pub mod dynamics;
 pub mod error;
 pub mod friction;
@@ -18,6 +19,7 @@ pub mod plant;
 pub mod simd;
 pub mod trajectory;
 
+pub use derived::Derived;
 pub use error::ModelError;
 pub use params::Model;
 

@@ -106,7 +106,7 @@ fn advance_is_substepped_rkn4() {
         dq: Vec7::repeat(0.1),
     };
     let mut a = s0;
-    let st = plant::advance_observed(&m, &cfg, &mut a, &inputs, 1.2e-3, |_, _| {}).unwrap();
+    let st = plant::advance(&m, &cfg, &mut a, &inputs, 1.2e-3).unwrap();
     assert_eq!(
         st,
         AdvanceStats {
@@ -212,7 +212,18 @@ fn one_rkn4_step_per_millisecond_away_from_the_stops_two_in_contact() {
     for k in 0..1000 {
         let s0 = s;
         let mut seen = Vec::new();
-        let st = plant::advance_observed(&m, &cfg, &mut s, &inputs, 1e-3, |t, x| seen.push((t, *x))).unwrap();
+        let st = plant::Plant::new(&m, &cfg)
+            .advance(
+                &mut plant::Workspace::default(),
+                &mut s,
+                &inputs,
+                1e-3,
+                |t, x, stopped| {
+                    assert_eq!(stopped, plant::beyond_any_stop(&m, &x.q), "step {k}");
+                    seen.push((t, *x))
+                },
+            )
+            .unwrap();
         assert_eq!((st.slots, st.steps), (1, 1 + st.contact_slots), "step {k}");
         if st.contact_slots == 0 {
             free += 1;
@@ -243,7 +254,7 @@ fn one_rkn4_step_per_millisecond_away_from_the_stops_two_in_contact() {
     probe.q[1] = m.limits.q_max[1] + 1e-5;
     probe.dq[1] = 0.05;
     let mut a = probe;
-    let st = plant::advance_observed(&m, &cfg, &mut a, &inputs, 1e-3, |_, _| {}).unwrap();
+    let st = plant::advance(&m, &cfg, &mut a, &inputs, 1e-3).unwrap();
     // Starting beyond the stop: straight to the sub-steps, no forward dynamics wasted.
     assert_eq!(
         st,
@@ -261,7 +272,7 @@ fn one_rkn4_step_per_millisecond_away_from_the_stops_two_in_contact() {
     // Entering within the step: the single attempt stops at the first stage beyond the stop.
     probe.q[1] = m.limits.q_max[1] - 2e-5;
     let mut b = probe;
-    let st = plant::advance_observed(&m, &cfg, &mut b, &inputs, 1e-3, |_, _| {}).unwrap();
+    let st = plant::advance(&m, &cfg, &mut b, &inputs, 1e-3).unwrap();
     assert_eq!((st.contact_slots, st.steps, st.stages), (1, 2, 9), "{st:?}");
     let mut old = probe;
     plant::advance(&m, &fixed_half_ms(), &mut old, &inputs, 1e-3).unwrap();
@@ -278,7 +289,7 @@ fn without_stops_or_refinement_it_is_fixed_step_rkn4() {
     s0.dq[1] = 0.05;
     let off = free_config(true, false);
     let mut a = s0;
-    let st = plant::advance_observed(&m, &off, &mut a, &inputs, 1e-3, |_, _| {}).unwrap();
+    let st = plant::advance(&m, &off, &mut a, &inputs, 1e-3).unwrap();
     assert_eq!((st.contact_slots, st.steps, st.stages), (0, 1, 4));
     assert_eq!(a, rkn4(&m, &off, &s0, &inputs, 1e-3));
     let same = PlantConfig {
@@ -286,12 +297,12 @@ fn without_stops_or_refinement_it_is_fixed_step_rkn4() {
         ..PlantConfig::default()
     };
     let mut b = s0;
-    let st = plant::advance_observed(&m, &same, &mut b, &inputs, 1e-3, |_, _| {}).unwrap();
+    let st = plant::advance(&m, &same, &mut b, &inputs, 1e-3).unwrap();
     assert_eq!((st.contact_slots, st.steps, st.stages), (0, 1, 4));
     assert_eq!(b, rkn4(&m, &same, &s0, &inputs, 1e-3));
     // h_max = h_contact = 0.5 ms: two unchecked 0.5 ms steps, in the stop as well.
     let mut c = s0;
-    let st = plant::advance_observed(&m, &fixed_half_ms(), &mut c, &inputs, 1e-3, |_, _| {}).unwrap();
+    let st = plant::advance(&m, &fixed_half_ms(), &mut c, &inputs, 1e-3).unwrap();
     assert_eq!((st.slots, st.contact_slots, st.steps, st.stages), (2, 0, 2, 8));
     let half = rkn4(&m, &same, &s0, &inputs, 5e-4);
     assert_eq!(c, rkn4(&m, &same, &half, &inputs, 5e-4));

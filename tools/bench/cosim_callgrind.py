@@ -18,9 +18,9 @@ import subprocess
 FUNCTIONS = {
     "plant doStep (model part)": "<hydroarm_plant::Plant as hydroarm_fmi_export::model::FmuModel>::do_step",
     # pass 2a at the 3 positions of an RKN4 step + passes 1, 2b, 3 at its 4 stages (out of line
-    # in `rate_passes`, which `forward_dynamics_articulated` calls inlined)
+    # in `rate_passes`, which `Articulated::acceleration` calls inlined)
     "plant forward dynamics (ABA, all RKN4 stages)": (
-        "hydroarm_model::dynamics::aba::Linked::compute",
+        "hydroarm_model::dynamics::aba::Articulated::compute",
         "hydroarm_model::dynamics::aba::rate_passes",
     ),
     "plant friction of Eq. 47 (all stages + tau_f output)": "hydroarm_model::friction::friction_torque_terms",

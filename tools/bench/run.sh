@@ -139,7 +139,7 @@ for line in sys.stdin:
               "$BENCH_BIN" --bench --profile-time 1 "^${fn}\$" >/dev/null 2>&1); then
           # forward dynamics: the ABA with the links' inertias built once (the bench's row)
           sym="hydroarm_model::dynamics::${fn}"
-          [ "$fn" = forward_dynamics ] && sym="model::forward_dynamics_prebuilt"
+          [ "$fn" = forward_dynamics ] && sym="model::forward_dynamics_kept"
           "$PY" "$HERE/callgrind_calls.py" "$out" "$sym" \
             --label "ours:$fn" >> "$BUILD/callgrind.jsonl"
         else

@@ -1,10 +1,21 @@
 //! Rigid-body dynamics `D(q) ddq + H(q, dq) dq + G(q) = tau` (Sec. 3, Eq. 9).
 //!
-//! The public functions use the recursive fast path (all on the stack, static sizes):
-//! [`placement`] (forward kinematics in world axes), [`rnea`] (inverse dynamics, H dq, G),
-//! [`crba`] (D), [`forward`] (CRBA + Cholesky), [`coriolis`] (the matrix H, Christoffel-consistent), [`energy`];
-//! [`aba`] (forward dynamics in link frames, with the spatial algebra of [`spatial`]).
-//! [`lagrange`] is the paper's formulation (Eqs. 9-15), the reference they are tested against.
+//! The fast paths (static sizes, on the stack, no allocation), each beside its readable
+//! reference in [`reference`]:
+//!
+//! | module | computes | reference |
+//! |---|---|---|
+//! | [`placement`] | link origins, axes, CoMs, inertias in world axes at q | |
+//! | [`rnea`] | inverse dynamics, `H dq`, `G` (Newton-Euler, world axes) | [`reference::rnea`] |
+//! | [`crba`] | D(q) (composite rigid bodies, world axes) | [`reference::crba`] |
+//! | [`coriolis`] | the Christoffel-consistent matrix H(q, dq) | [`reference::lagrange`] |
+//! | [`coriolis_product`] | `D a + H x + G` and `H dq + G` in one pass | [`reference::crba`], [`reference::lagrange`], [`reference::rnea`] |
+//! | [`aba`] | forward dynamics in link frames ([`spatial`] algebra) | [`reference::aba`] |
+//! | [`forward`] | forward dynamics by CRBA + Cholesky | [`reference::aba`] |
+//! | [`energy`] | kinetic and potential energy | [`reference::crba`], [`reference::lagrange`] |
+//!
+//! The functions below are the convenience wrappers: each computes what it needs from the
+//! model afresh.
 
 pub mod aba;
 pub mod coriolis;
@@ -17,7 +28,7 @@ pub mod reference;
 pub mod rnea;
 pub mod spatial;
 
-use crate::{Mat7, Model, ModelError, Vec7};
+use crate::{Derived, Mat7, Model, ModelError, Vec7};
 use placement::Placements;
 
 /// Inertia matrix D(q) (kg m^2).
@@ -47,9 +58,13 @@ pub fn inverse_dynamics(model: &Model, q: &Vec7, dq: &Vec7, ddq: &Vec7) -> Vec7 
 }
 
 /// Forward dynamics ddq = D^-1 (tau - H dq - G) (rad/s^2), by the articulated-body algorithm
-/// in link frames ([`aba`]; [`forward`] is CRBA + Cholesky, the same to ~1e-13 relative).
+/// in link frames ([`aba`]; [`forward`] is CRBA + Cholesky, the same to ~1e-13 relative). For
+/// many evaluations keep a [`Derived`] and an [`aba::Articulated`] work space instead.
 pub fn forward_dynamics(model: &Model, q: &Vec7, dq: &Vec7, tau: &Vec7) -> Result<Vec7, ModelError> {
-    aba::forward_dynamics(model, q, dq, tau)
+    let arm = Derived::new(model);
+    let mut ws = aba::Articulated::default();
+    ws.compute(&arm, q)?;
+    Ok(ws.acceleration(&arm, dq, tau))
 }
 
 /// Kinetic energy 1/2 dq^T D dq (J).

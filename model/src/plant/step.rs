@@ -1,0 +1,377 @@
+//! The plant's integration over one communication step: the step-size rule, the contact
+//! refinement and the observer of every accepted sub-step.
+//!
+//! A communication step h is cut into `n = ceil(h / h_max - 1e-9)` equal slots of `h / n`
+//! (`h_max` default 1 ms). A slot is one RKN4 step if none of its four stage evaluations and
+//! not its end state has a joint beyond a stop: then `tau_stop` is exactly zero in every
+//! evaluation, the step is an RKN4 step of the smooth stop-free ODE, whose 1 ms accuracy on
+//! the paper scenario equals 0.5 ms's. Otherwise (a stage or the end
+//! beyond a stop, checked before each forward dynamics so an abort costs nothing further, or
+//! a non-finite value) the slot is thrown away and redone from its start as
+//! `ceil(slot / h_contact - 1e-9)` equal RKN4 sub-steps (`h_contact` default 0.5 ms): every
+//! slot in which a stop acts is integrated exactly as the fixed 0.5 ms integrator does, with
+//! `w h = 0.05`, inside RKN4's stability region (for this critically damped contact
+//! `w h < 1.33`; RK4's bound is 2.79) by a factor 27, and still by 2.7 where the effective
+//! inertia of a joint is ten times smaller than D_ii (w then sqrt(10) times larger, damping
+//! ratio 3.2, bound `w h < 0.44`); at 1 ms the contact is under-resolved (a boom resting on
+//! its stops keeps creeping at 1e-2 rad/s). The decision is per slot from the slot's own
+//! start state, so the result is deterministic and does not depend on the communication step
+//! as long as the slots coincide (1, 5, 20 ms steps with the defaults give bit-identical
+//! results, contacts included). A grazing contact that starts and ends between two stage
+//! points of a slot (0.5 ms apart) is not seen; fixed 0.5 ms steps had the same blind spot,
+//! 0.25 ms wide.
+//!
+//! `h_contact >= h_max` (or end stops off) makes every slot a single RKN4 step without any
+//! check: the fixed-step integrator with step <= h_max (so `h_max = h_contact = 5e-4` is
+//! fixed 0.5 ms steps, and `h_max` alone below 5e-4 gives a fine reference).
+//!
+//! # Why RKN4
+//!
+//! Runge-Kutta-Nystrom of order 4 has RK4's order, velocity stages and weights, but evaluates
+//! stages 2 and 3 at one position, so the forward dynamics' q-only half (pass 2a of the ABA:
+//! transforms and articulated inertias, [`aba::Articulated::compute`]) is computed 3 times per step, not
+//! 4. On the paper scenario at 1 ms it changes CE and EC by less than their printed digits
+//! against RK4, except tsmc_leso's nominal EC, which RK4 at 1 ms had 9e-5 off the converged
+//! value and RKN4 matches to 5e-9; its stability bound for stiff
+//! critically damped contact is about half RK4's, which `h_contact` leaves a wide margin to.
+
+#[cfg(test)]
+use super::ode::friction_torque;
+use super::ode::{beyond_any_stop, HeldInputs};
+use super::{Plant, PlantConfig, PlantInputs, PlantState};
+use crate::dynamics::aba;
+use crate::integrator::{rkn4_step, substeps, Position};
+use crate::simd::all_finite;
+use crate::{Model, ModelError, Vec7};
+
+/// How [`Plant::advance`] covered one communication step (cost counters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct AdvanceStats {
+    /// Slots of `h / ceil(h / h_max)` (module docs, step-size rule).
+    pub slots: usize,
+    /// Slots redone with `h_contact` sub-steps because a stop acted.
+    pub contact_slots: usize,
+    /// Accepted RKN4 steps.
+    pub steps: usize,
+    /// Forward-dynamics evaluations, including those of rejected single-step attempts.
+    pub stages: usize,
+}
+
+/// How a communication step of `h` is cut (module docs, step-size rule): `n` slots of `dt`,
+/// a slot in which a stop acts into `k` sub-steps of `ds` (s). A function of the four keys
+/// only, so kept for the next step with the same keys (the same integers and sizes, bit for
+/// bit, without the two `ceil`s).
+#[derive(Debug, Clone, Copy)]
+struct Slots {
+    /// Bits of h, h_max, h_contact (NaN before the first step: never a valid h) and end stops on.
+    key: ([u64; 3], bool),
+    n: usize,
+    dt: f64,
+    k: usize,
+    ds: f64,
+}
+
+impl Slots {
+    const NONE: Slots = Slots {
+        key: ([u64::MAX; 3], false),
+        n: 0,
+        dt: 0.0,
+        k: 0,
+        ds: 0.0,
+    };
+
+    /// For a step of `h` (s) under `cfg`.
+    #[cold]
+    #[inline(never)]
+    fn new(cfg: &PlantConfig, h: f64) -> Slots {
+        let n = substeps(h, cfg.h_max);
+        let dt = h / n as f64;
+        // Sub-steps of a slot in which a stop acts; 1: every slot is one unchecked RKN4 step.
+        let k = if cfg.end_stops_on {
+            substeps(dt, cfg.h_contact)
+        } else {
+            1
+        };
+        Slots {
+            key: Slots::key(cfg, h),
+            n,
+            dt,
+            k,
+            ds: dt / k as f64,
+        }
+    }
+
+    #[inline(always)]
+    fn key(cfg: &PlantConfig, h: f64) -> ([u64; 3], bool) {
+        (
+            [h.to_bits(), cfg.h_max.to_bits(), cfg.h_contact.to_bits()],
+            cfg.end_stops_on,
+        )
+    }
+}
+
+/// The scratch space of [`Plant::advance`], kept by a caller that steps at every
+/// communication step (the plant FMU): the q-only half of the forward dynamics (written at a
+/// stage before it is read), the cut of the last step (a function of its size and the config,
+/// [`Slots`]), and the friction the plant last reported at a state
+/// ([`Plant::friction_torque_in`]), which the first stage of a step from a state with those
+/// rates takes instead of evaluating Eq. 47 again. What it remembers is keyed by what it is a
+/// function of, so one work space serves any plant and any step.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    aba: aba::Articulated,
+    slots: Slots,
+    /// (the plant's id, dq, Ff(dq)).
+    friction: Option<(u64, Vec7, Vec7)>,
+}
+
+impl Default for Workspace {
+    fn default() -> Self {
+        Workspace {
+            aba: aba::Articulated::default(),
+            slots: Slots::NONE,
+            friction: None,
+        }
+    }
+}
+
+impl PartialEq for Workspace {
+    /// Work spaces are interchangeable: what one remembers only saves work.
+    fn eq(&self, _: &Workspace) -> bool {
+        true
+    }
+}
+
+/// The friction `friction` remembers for `plant` at joint rates `dq`, if any.
+#[inline(always)]
+fn remembered<'a>(friction: &'a Option<(u64, Vec7, Vec7)>, plant: &Plant, dq: &Vec7) -> Option<&'a Vec7> {
+    match friction {
+        Some((id, at, f)) if *id == plant.id && at.map(f64::to_bits) == dq.map(f64::to_bits) => Some(f),
+        _ => None,
+    }
+}
+
+impl Plant {
+    /// [`Plant::friction_torque`] at `dq` (rad/s), remembered in `ws` for the next step from a
+    /// state with these rates.
+    #[inline]
+    pub fn friction_torque_in(&self, ws: &mut Workspace, dq: &Vec7) -> Vec7 {
+        let f = self.friction_torque(dq);
+        ws.friction = Some((self.id, *dq, f));
+        f
+    }
+
+    /// Advance `state` by `h` seconds with `inputs` held, by the step-size rule of the module
+    /// docs, calling `observe(t, state, stopped)` after every accepted RKN4 step with the time
+    /// `t` (s) since the start of the step and whether a stop acts at `state` (`stopped` is
+    /// `end_stops_on && beyond_any_stop(model, &state.q)`, known without a test after a slot
+    /// taken as one RKN4 step, which never ends beyond a stop). On error (h not finite and
+    /// > 0, a bad config, a non-finite input or state, a non-positive-definite inertia) `state`
+    /// is left unchanged.
+    pub fn advance(
+        &self,
+        ws: &mut Workspace,
+        state: &mut PlantState,
+        inputs: &PlantInputs,
+        h: f64,
+        mut observe: impl FnMut(f64, &PlantState, bool),
+    ) -> Result<AdvanceStats, ModelError> {
+        // (`0 < h <= MAX` is `h` finite and > 0, NaN excluded.)
+        if !(h > 0.0 && h <= f64::MAX) {
+            return Err(ModelError::InvalidParameter(format!(
+                "communication step must be finite and > 0, got {h}"
+            )));
+        }
+        if let Err(e) = &self.checked {
+            return Err(e.clone());
+        }
+        if !state.is_finite() {
+            return Err(ModelError::NonFinite { what: "plant state" });
+        }
+        let inputs_finite = all_finite(inputs.tau.as_slice())
+            & all_finite(inputs.tau_ext.as_slice())
+            & all_finite(&inputs.cylinder_force);
+        if !inputs_finite {
+            return Err(ModelError::NonFinite { what: "plant inputs" });
+        }
+        let (model, cfg) = (self.model(), &self.cfg);
+        let Workspace { aba, slots, friction } = ws;
+        if slots.key != Slots::key(cfg, h) {
+            *slots = Slots::new(cfg, h);
+        }
+        let Slots { n, dt, k, ds, .. } = *slots;
+        // The friction at the start state, if remembered.
+        let start_friction = remembered(friction, self, &state.dq);
+        let held = HeldInputs::new(self, inputs);
+        let mut st = AdvanceStats {
+            slots: n,
+            ..Default::default()
+        };
+        let mut s = *state;
+        for j in 0..n {
+            // Friction at this slot's start state if known (only at the step's start).
+            let start = if j == 0 { start_friction } else { None };
+            if k > 1 {
+                if let Some(next) = free_step(&held, aba, &s, dt, start, &mut st.stages) {
+                    s = next;
+                    st.steps += 1;
+                    observe((j + 1) as f64 * dt, &s, false);
+                    continue;
+                }
+                st.contact_slots += 1;
+            }
+            for i in 0..k {
+                let mut first = if i == 0 { start } else { None };
+                let (q, dq) = rkn4_step(&s.q, &s.dq, ds, |at, q, dq| {
+                    st.stages += 1;
+                    held.acceleration(at, aba, q, dq, true, first.take())
+                })?;
+                s = PlantState { q, dq };
+                if !s.is_finite() {
+                    return Err(ModelError::NonFinite { what: "plant state" });
+                }
+                st.steps += 1;
+                observe(
+                    (j * k + i + 1) as f64 * ds,
+                    &s,
+                    cfg.end_stops_on && beyond_any_stop(model, &s.q),
+                );
+            }
+        }
+        *state = s;
+        Ok(st)
+    }
+}
+
+/// Advance `state` by `h` seconds with inputs held ([`Plant::advance`], the plant and its
+/// work space built for this call). On error `state` is left unchanged.
+pub fn advance(
+    model: &Model,
+    cfg: &PlantConfig,
+    state: &mut PlantState,
+    inputs: &PlantInputs,
+    h: f64,
+) -> Result<AdvanceStats, ModelError> {
+    Plant::new(model, cfg).advance(&mut Workspace::default(), state, inputs, h, |_, _, _| {})
+}
+
+/// One RKN4 step of `dt` from `s` if no stage and not the end has a joint beyond a stop and
+/// everything stays finite; `None` (at the first stage beyond a stop, before its forward
+/// dynamics) otherwise.
+#[inline]
+fn free_step(
+    held: &HeldInputs,
+    aba: &mut aba::Articulated,
+    s: &PlantState,
+    dt: f64,
+    start_friction: Option<&Vec7>,
+    stages: &mut usize,
+) -> Option<PlantState> {
+    let model = held.plant.model();
+    let mut first = start_friction;
+    let (q, dq) = rkn4_step(
+        &s.q,
+        &s.dq,
+        dt,
+        #[inline(always)]
+        |at, q, dq| {
+            // (Stage 3 is at stage 2's position, already checked.)
+            if at != Position::Again && beyond_any_stop(model, q) {
+                return Err(());
+            }
+            *stages += 1;
+            held.acceleration(at, aba, q, dq, false, first.take()).map_err(|_| ())
+        },
+    )
+    .ok()?;
+    let next = PlantState { q, dq };
+    (next.is_finite() && !beyond_any_stop(model, &next.q)).then_some(next)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The friction remembered at the start state gives the same step bit for bit as
+    /// evaluating it (one slot, several slots, a slot redone because a stop acts); it is used
+    /// where it belongs (a wrong value remembered would change the step), and only for the
+    /// plant and the rates it was computed for.
+    #[test]
+    fn remembered_friction_gives_the_same_step() {
+        let model = Model::paper();
+        let cfg = PlantConfig::default();
+        let plant = Plant::new(&model, &cfg);
+        let mut other = model.clone();
+        other.friction.a[2][0] *= 2.0;
+        let other = Plant::new(&other, &cfg);
+        let lim = model.limits;
+        let mut r = rand::rngs::SmallRng::seed_from_u64(0xf51c);
+        let mut contact_seen = false;
+        for k in 0..60 {
+            // Every third state starts beyond joint 4's upper stop, moving outwards.
+            let mut q = Vec7::from_fn(|i, _| r.gen_range(lim.q_min[i] + 0.1..lim.q_max[i] - 0.1));
+            let mut dq = Vec7::from_fn(|i, _| r.gen_range(-lim.dq_max[i]..lim.dq_max[i]));
+            if k % 3 == 0 {
+                q[3] = lim.q_max[3] + 1e-3;
+                dq[3] = 0.5;
+            }
+            let inputs = PlantInputs {
+                tau: Vec7::from_fn(|i, _| r.gen_range(-0.3 * lim.tau_max[i]..0.3 * lim.tau_max[i])),
+                ..Default::default()
+            };
+            let h = [1e-3, 5e-3, 2.5e-3][k % 3];
+            let s0 = PlantState { q, dq };
+            let step = |ws: &mut Workspace| {
+                let mut s = s0;
+                let st = plant.advance(ws, &mut s, &inputs, h, |_, _, _| {}).unwrap();
+                (s, st)
+            };
+            let bits = |s: &PlantState| (s.q.map(f64::to_bits), s.dq.map(f64::to_bits));
+            let (want, st) = step(&mut Workspace::default());
+            contact_seen |= st.contact_slots > 0;
+            let mut ws = Workspace::default();
+            assert_eq!(
+                plant.friction_torque_in(&mut ws, &dq),
+                friction_torque(&model, &cfg, &dq)
+            );
+            assert_eq!(bits(&step(&mut ws).0), bits(&want), "state {k}");
+            // Another plant's friction at these rates, or this plant's at other rates: not used.
+            other.friction_torque_in(&mut ws, &dq);
+            assert_eq!(bits(&step(&mut ws).0), bits(&want), "state {k}, other plant");
+            plant.friction_torque_in(&mut ws, &(dq * 0.5));
+            assert_eq!(bits(&step(&mut ws).0), bits(&want), "state {k}, other rates");
+            ws.friction = Some((plant.id, dq, friction_torque(&model, &cfg, &dq) + Vec7::repeat(1.0)));
+            assert_ne!(
+                step(&mut ws).0.dq,
+                want.dq,
+                "state {k}: the remembered friction is not used"
+            );
+        }
+        assert!(contact_seen, "no slot was redone for a stop");
+    }
+
+    #[test]
+    fn plant_keeps_the_config_error() {
+        let m = Model::paper();
+        let bad = PlantConfig {
+            h_contact: f64::NAN,
+            ..PlantConfig::default()
+        };
+        let plant = Plant::new(&m, &bad);
+        let mut ws = Workspace::default();
+        let mut s = PlantState::at_rest(crate::params::paper_waypoints()[0]);
+        let s0 = s;
+        let e = plant.advance(&mut ws, &mut s, &PlantInputs::default(), 1e-3, |_, _, _| {});
+        assert_eq!(e.unwrap_err(), bad.validate().unwrap_err());
+        assert_eq!(s, s0);
+        // The step size is checked first.
+        let e = plant.advance(&mut ws, &mut s, &PlantInputs::default(), -1.0, |_, _, _| {});
+        assert!(matches!(e, Err(ModelError::InvalidParameter(m)) if m.contains("communication step")));
+        let stiff = PlantConfig {
+            stop_damping: Vec7::from_fn(|i, _| if i == 3 { -1.0 } else { 0.0 }),
+            ..PlantConfig::default()
+        };
+        assert!(matches!(stiff.validate(), Err(ModelError::InvalidParameter(_))));
+    }
+}
