@@ -37,9 +37,13 @@ struct Outputs {
 /// One plant instance: parameters (held in `model` and `cfg`), inputs, state and outputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plant {
-    /// Gravity, friction, cylinder pins, stop positions, payload and mass scale are the
-    /// parameters; `model.links` follows from them (rebuilt when `stale`).
+    /// Gravity, friction, cylinder pins and stop positions are the parameters; `model.links`
+    /// follows from the paper's links, `payload_mass` and `mass_scale` (rebuilt when `stale`).
     model: Model,
+    /// Payload point mass at the origin of frame {7} (kg) and the factor on every link's mass
+    /// and inertia.
+    payload_mass: f64,
+    mass_scale: f64,
     cfg: PlantConfig,
     /// `plant::Plant::new(&model, &cfg)`, rebuilt with `model.links` (every parameter change
     /// sets `stale`), and the work space of its steps.
@@ -86,8 +90,8 @@ macro_rules! stored_real {
             DQ0 if i < N => Some(& $($m)? $s.dq0[i]),
             SCALARS => match r {
                 G => Some(& $($m)? $s.model.gravity),
-                PAYLOAD_MASS => Some(& $($m)? $s.model.payload_mass),
-                MASS_SCALE => Some(& $($m)? $s.model.mass_scale),
+                PAYLOAD_MASS => Some(& $($m)? $s.payload_mass),
+                MASS_SCALE => Some(& $($m)? $s.mass_scale),
                 H_MAX => Some(& $($m)? $s.cfg.h_max),
                 H_CONTACT => Some(& $($m)? $s.cfg.h_contact),
                 _ => None,
@@ -216,7 +220,7 @@ impl Plant {
                 self.model.limits.q_max[i]
             )));
         }
-        let (payload, scale) = (self.model.payload_mass, self.model.mass_scale);
+        let (payload, scale) = (self.payload_mass, self.mass_scale);
         self.model = self
             .model
             .clone()
@@ -324,6 +328,8 @@ impl FmuModel for Plant {
             plant: plant::Plant::new(&model, &cfg),
             ws: plant::Workspace::default(),
             model,
+            payload_mass: 0.0,
+            mass_scale: 1.0,
             cfg,
             q0,
             dq0: Vec7::zeros(),
@@ -438,8 +444,8 @@ impl FmuModel for Plant {
         ctx.event(&format!(
             "plant initialised at t = {time} s: q0 = {:?} rad, payload {} kg, mass scale {}, friction {}, end stops {}",
             q.as_slice(),
-            self.model.payload_mass,
-            self.model.mass_scale,
+            self.payload_mass,
+            self.mass_scale,
             self.cfg.friction_on,
             self.cfg.end_stops_on
         ));

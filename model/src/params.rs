@@ -59,11 +59,12 @@ pub struct FrictionParams {
     pub b: [[f64; 3]; N],
 }
 
-/// Constant description of the manipulator (the "Model" of Pinocchio's Model/Data split).
+/// The parameters of the manipulator (the "Model" of Pinocchio's Model/Data split; what
+/// follows from them is [`crate::Derived`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Model {
     pub dh: [DhRow; N],
-    /// Effective link inertias (after payload and mass scale are applied).
+    /// Link inertial data, a payload included ([`Model::with_uncertainty`]).
     pub links: [LinkInertia; N],
     /// Gravitational acceleration (m/s^2), acting along -Z0.
     pub gravity: f64,
@@ -71,10 +72,6 @@ pub struct Model {
     pub friction: FrictionParams,
     /// Cylinder pins of joints 2..6 (index 0 is joint 2).
     pub cylinders: [CylinderPins; 5],
-    /// Payload point mass at the origin of frame {7} (kg), already folded into `links[6]`.
-    pub payload_mass: f64,
-    /// Factor applied to every link mass and inertia, already folded into `links`.
-    pub mass_scale: f64,
 }
 
 fn deg(x: f64) -> f64 {
@@ -213,13 +210,12 @@ impl Model {
             limits: paper_limits(),
             friction: paper_friction(),
             cylinders: crate::cylinders::default_pins(),
-            payload_mass: 0.0,
-            mass_scale: 1.0,
         }
     }
 
-    /// Rebuild `links` from the paper's data with a mass scale (every link's mass and inertia
-    /// multiplied by `mass_scale`) and a payload point mass (kg) at the origin of frame {7}.
+    /// `links` rebuilt from the paper's data (Table A1) with a mass scale (every link's mass and
+    /// inertia multiplied by `mass_scale`) and a payload point mass (kg) at the origin of frame
+    /// {7}; the other parameters kept.
     pub fn with_uncertainty(mut self, payload_mass: f64, mass_scale: f64) -> Result<Self, crate::ModelError> {
         if !(mass_scale.is_finite() && mass_scale > 0.0) {
             return Err(crate::ModelError::InvalidParameter(format!(
@@ -250,8 +246,6 @@ impl Model {
             };
         }
         self.links = links;
-        self.payload_mass = payload_mass;
-        self.mass_scale = mass_scale;
         Ok(self)
     }
 }
