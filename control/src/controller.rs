@@ -32,25 +32,64 @@ pub const STATE_LEN: usize = 2 * N + N * NSETS + 3 * N;
 
 pub use crate::outputs::ControlOutputs;
 
-/// Everything the controller computes at one instant for given inputs: the outputs and the
-/// intermediate values the state advance needs ([`Controller::evaluate`]). A pure function of
-/// the controller's internal state and (t, q, dq), so a caller may keep it and hand it back to
-/// [`Controller::advance_evaluated`] instead of computing it twice (the controller FMU does:
-/// its outputs at t and the step from t see the same inputs).
+/// The controller's work space: everything it computes at one instant for given inputs
+/// ([`Controller::evaluate_into`]), the outputs and the intermediate values the state advance
+/// needs, and what they are of (the controller's internal state and (t, q, dq)). A caller that
+/// keeps it reads the outputs from it and hands it to [`Controller::advance_from`], which takes
+/// it instead of evaluating again where it is of the same state and inputs (the controller
+/// FMU's outputs at t and its step from t see the same inputs).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Evaluation {
-    pub out: ControlOutputs,
+    out: ControlOutputs,
     sl: SlidingState,
     /// Nominal acceleration D^-1 (tau - H dq - G) with the saturated tau (rad/s^2).
     a_nom: Vec7,
     /// Fuzzy memberships of dq (afsmc only, else zero): the output and the adaptation share them.
     xi: FuzzyWeights,
     /// The link placements of q, D(q)'s Cholesky factor (lower triangle; D above it) and the
-    /// Newton-Euler pass's link forces: work space written over at every evaluation, kept here
-    /// so that an evaluation kept in place does not zero-fill them (2.2 kB) per call.
+    /// Newton-Euler pass's link forces: written over at every evaluation.
     pl: Placements,
     d: Mat7,
-    bias: coriolis_product::BiasWork,
+    wrenches: coriolis_product::LinkWrenches,
+    /// What the values above are of; `None` unless they are of a successful evaluation.
+    of: Option<EvaluatedAt>,
+}
+
+/// The internal state (its revision) and the inputs of an evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct EvaluatedAt {
+    revision: u64,
+    t: f64,
+    q: Vec7,
+    dq: Vec7,
+}
+
+impl EvaluatedAt {
+    /// The same revision and the same inputs, bit for bit.
+    #[inline(always)]
+    fn is(&self, revision: u64, t: f64, q: &Vec7, dq: &Vec7) -> bool {
+        let bits = |v: &Vec7| v.map(f64::to_bits);
+        self.revision == revision
+            && self.t.to_bits() == t.to_bits()
+            && bits(&self.q) == bits(q)
+            && bits(&self.dq) == bits(dq)
+    }
+}
+
+impl Evaluation {
+    /// The outputs of the last successful evaluation (the defaults before the first).
+    #[inline(always)]
+    pub fn outputs(&self) -> &ControlOutputs {
+        &self.out
+    }
+}
+
+/// A revision no controller state has had: every change of a controller's internal state takes
+/// a new one, so an [`Evaluation`] is recognised as of the current state by it.
+fn new_revision() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
 /// The controller of Sec. 5 and its comparison methods.
@@ -76,6 +115,8 @@ pub struct Controller {
     obs_gain: (f64, Vec7, Vec7),
     eta: FuzzyWeights,
     leso: LesoState,
+    /// The revision of the internal state (see [`new_revision`]).
+    revision: u64,
 }
 
 /// `(D a, D b)` in one pass over D, each summed as nalgebra's `D * v` (column by column): the
@@ -136,6 +177,7 @@ impl Controller {
             obs_gain: (f64::NAN, Vec7::zeros(), Vec7::zeros()),
             eta: [[0.0; NSETS]; N],
             leso: LesoState::default(),
+            revision: 0,
         };
         c.reset();
         Ok(c)
@@ -157,6 +199,7 @@ impl Controller {
             x2: s0.dq,
             x3: Vec7::zeros(),
         };
+        self.revision = new_revision();
     }
 
     pub fn params(&self) -> &ControllerParams {
@@ -173,18 +216,10 @@ impl Controller {
     }
 
     /// The outputs and intermediate values at time `t` (s) for the inputs `q` (rad), `dq`
-    /// (rad/s); see [`Controller::outputs`] for the errors.
-    pub fn evaluate(&self, t: f64, q: &Vec7, dq: &Vec7) -> Result<Evaluation, ModelError> {
-        let mut ev = Evaluation::default();
-        self.evaluate_into(t, q, dq, &mut ev)?;
-        Ok(ev)
-    }
-
-    /// [`Controller::evaluate`] written into `ev` (a caller that keeps its evaluation avoids
-    /// moving the ~3 kB struct per step and zero-filling its work space); on error `ev.out` is
-    /// unchanged, its other values may not be (an evaluation that failed is not one to
-    /// [`Controller::advance_evaluated`] from).
+    /// (rad/s), written into `ev`; see [`Controller::outputs`] for the errors. On error the
+    /// outputs in `ev` are unchanged and `ev` is of no evaluation.
     pub fn evaluate_into(&self, t: f64, q: &Vec7, dq: &Vec7, ev: &mut Evaluation) -> Result<(), ModelError> {
+        ev.of = None;
         if !inputs_finite(t, q, dq) {
             if !t.is_finite() {
                 return Err(ModelError::NonFinite {
@@ -196,7 +231,6 @@ impl Controller {
         }
         let p = &self.params;
         let r = self.reference.reference(t); // Trajectory::sample (q, dq, ddq) bit for bit
-                                             // Into the evaluation directly (no 0.3 kB copy at the end).
         ev.sl = sliding_state(&p.c, q, dq, &r.q, &r.dq, &r.ddq);
         let sl = &ev.sl;
         // D, and the products with H and G, from one set of link placements. H = H(q, dq) is
@@ -211,7 +245,7 @@ impl Controller {
         crba::crba_into(&self.model, pl, d);
         let sliding_law = p.method != Method::TsmcLeso;
         let (law, h_dq_g) = if sliding_law {
-            coriolis_product::with_bias_in(&mut ev.bias, &self.model, pl, dq, &sl.dq_r, &sl.ddq_r)
+            coriolis_product::with_bias_in(&mut ev.wrenches, &self.model, pl, dq, &sl.dq_r, &sl.ddq_r)
         } else {
             (Vec7::zeros(), rnea::rnea(&self.model, pl, dq, &Vec7::zeros(), 1.0))
         };
@@ -292,6 +326,12 @@ impl Controller {
         o.set_f_fuzzy(&f_fuzzy);
         o.set_f_rl(&f_rl);
         ev.a_nom = a_nom;
+        ev.of = Some(EvaluatedAt {
+            revision: self.revision,
+            t,
+            q: *q,
+            dq: *dq,
+        });
         Ok(())
     }
 
@@ -299,7 +339,9 @@ impl Controller {
     /// (rad/s): a pure function of the internal state and these inputs. Error on non-finite
     /// input, non-positive-definite D, or a cylinder at dead centre.
     pub fn outputs(&self, t: f64, q: &Vec7, dq: &Vec7) -> Result<ControlOutputs, ModelError> {
-        self.evaluate(t, q, dq).map(|e| e.out)
+        let mut ev = Evaluation::default();
+        self.evaluate_into(t, q, dq, &mut ev)?;
+        Ok(ev.out)
     }
 
     /// Advance the internal states (observer z and u_eq, fuzzy weights, LESO) from `t` to
@@ -311,13 +353,22 @@ impl Controller {
                 "step h must be finite and > 0, got {h}"
             )));
         }
-        let ev = self.evaluate(t, q, dq)?;
-        self.advance_evaluated(&ev, h, q, dq)
+        let mut ev = Evaluation::default();
+        self.evaluate_into(t, q, dq, &mut ev)?;
+        self.step(&ev, h, q, dq)
     }
 
-    /// [`Controller::advance`] with `ev = self.evaluate(t, q, dq)` already computed (for the
-    /// same internal state: no advance in between). Error only on a bad `h`.
-    pub fn advance_evaluated(&mut self, ev: &Evaluation, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
+    /// [`Controller::advance`], taking `kept` instead of evaluating again where it is the
+    /// evaluation at (t, q, dq) of the current internal state (the same numbers).
+    pub fn advance_from(&mut self, kept: &Evaluation, t: f64, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
+        match &kept.of {
+            Some(at) if at.is(self.revision, t, q, dq) => self.step(kept, h, q, dq),
+            _ => self.advance(t, h, q, dq),
+        }
+    }
+
+    /// The advance from `ev`, the evaluation at the current state and (t, q, dq).
+    fn step(&mut self, ev: &Evaluation, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(ModelError::InvalidParameter(format!(
                 "step h must be finite and > 0, got {h}"
@@ -363,6 +414,7 @@ impl Controller {
                 tsmc_leso::leso_step(&mut self.leso, &p.leso_omega, q, dq, &ev.a_nom, h, p.leso_substeps);
             }
         }
+        self.revision = new_revision();
         Ok(())
     }
 
@@ -408,6 +460,7 @@ impl Controller {
         self.leso.x1 = take2(0);
         self.leso.x2 = take2(1);
         self.leso.x3 = take2(2);
+        self.revision = new_revision();
         Ok(())
     }
 }

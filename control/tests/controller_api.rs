@@ -202,3 +202,53 @@ fn observer_sees_the_saturated_torque() {
         );
     }
 }
+
+/// `advance_from` takes a kept evaluation exactly where it is of the current state and the
+/// same (t, q, dq), giving `advance`'s state bit for bit; an evaluation of other inputs, of an
+/// earlier state or a failed one is not taken.
+#[test]
+fn advance_from_takes_only_an_evaluation_of_the_same_state_and_inputs() {
+    use hydroarm_control::Evaluation;
+    for m in Method::ALL {
+        let c0 = Controller::paper(m).unwrap();
+        let (q, dq) = off_reference(0.5, &c0);
+        let (t, h) = (0.5, 1e-3);
+        let after = |mut c: Controller, kept: &Evaluation| {
+            c.advance_from(kept, t, h, &q, &dq).unwrap();
+            c.state_vector()
+        };
+        let mut want = c0.clone();
+        want.advance(t, h, &q, &dq).unwrap();
+        let want = want.state_vector();
+        let mut ev = Evaluation::default();
+        c0.evaluate_into(t, &q, &dq, &mut ev).unwrap();
+        assert_eq!(ev.outputs(), &c0.outputs(t, &q, &dq).unwrap(), "{m}");
+        assert_eq!(after(c0.clone(), &ev), want, "{m}: the kept evaluation");
+        // Evaluations that would change the step if they were taken.
+        let mut other = Evaluation::default();
+        c0.evaluate_into(t, &(q * 1.01), &dq, &mut other).unwrap();
+        assert_eq!(after(c0.clone(), &other), want, "{m}: other inputs");
+        c0.evaluate_into(t + 0.1, &q, &dq, &mut other).unwrap();
+        assert_eq!(after(c0.clone(), &other), want, "{m}: another time");
+        let mut moved = c0.clone();
+        moved.advance(t - h, h, &q, &dq).unwrap();
+        let mut earlier = Evaluation::default();
+        c0.evaluate_into(t, &q, &dq, &mut earlier).unwrap();
+        let mut want_moved = moved.clone();
+        want_moved.advance(t, h, &q, &dq).unwrap();
+        moved.advance_from(&earlier, t, h, &q, &dq).unwrap();
+        assert_eq!(moved.state_vector(), want_moved.state_vector(), "{m}: an earlier state");
+        // An evaluation that fails late (the torque is not finite) keeps the last outputs and
+        // is not stepped from: the step evaluates afresh and fails too.
+        let mut failed = ev;
+        let wild = Vec7::repeat(f64::MAX);
+        let r = c0.evaluate_into(t, &q, &wild, &mut failed);
+        assert!(r.is_err(), "{m}: {:?}", failed.outputs().tau_unsat());
+        assert_eq!(
+            failed.outputs(),
+            ev.outputs(),
+            "{m}: a failed evaluation keeps the outputs"
+        );
+        assert!(c0.clone().advance_from(&failed, t, h, &q, &wild).is_err(), "{m}");
+    }
+}

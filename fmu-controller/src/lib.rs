@@ -4,8 +4,8 @@
 //! All control maths is [`hydroarm_control::Controller`]: this file only maps value references
 //! to fields, builds the controller (its own nominal `Model::paper()`, the gains, the reference
 //! trajectory through the waypoint parameters) when the parameters are final, computes the
-//! outputs with `Controller::outputs` from the current inputs (direct feedthrough, in
-//! `update_outputs`) and advances the internal states with `Controller::advance` over each
+//! outputs with `Controller::evaluate_into` from the current inputs (direct feedthrough, in
+//! `update_outputs`) and advances the internal states with `Controller::advance_from` over each
 //! communication step with the inputs held. A run against the library plant is bit-identical
 //! to `hydroarm_control::closed_loop::simulate` (tested).
 //!
@@ -77,16 +77,12 @@ pub struct ControllerFmu {
     q: Vec7,
     dq: Vec7,
     ctrl: Controller,
-    /// The evaluation of the last `update_outputs`: its `out` are the outputs. Kept in place
-    /// (the outputs are read from it, not copied out of it).
+    /// The evaluation of the last `update_outputs`: its outputs are the outputs. Kept in place
+    /// (the outputs are read from it, not copied out of it); the step from the same
+    /// (t, q, dq) and state takes it instead of evaluating again (`Controller::advance_from`).
     ev: Option<Evaluation>,
     /// The outputs while there is no `ev` (restored by `deserialize`).
     out: ControlOutputs,
-    /// (controller time, q, dq) of `ev` while `ev` is valid for `ctrl`'s current internal
-    /// state (cleared whenever that changes). The step from the same (t, q, dq) reuses `ev`
-    /// instead of evaluating again: `Controller::advance` is exactly `evaluate` +
-    /// `advance_evaluated`.
-    ev_at: Option<(f64, Vec7, Vec7)>,
     clock: Clock,
     /// A parameter changed since `ctrl` was built.
     stale: bool,
@@ -137,7 +133,7 @@ impl ControllerFmu {
     #[inline]
     pub fn outputs(&self) -> &ControlOutputs {
         match &self.ev {
-            Some(ev) => &ev.out,
+            Some(ev) => ev.outputs(),
             None => &self.out,
         }
     }
@@ -218,7 +214,6 @@ impl ControllerFmu {
     #[inline(never)]
     fn rebuild_now(&mut self) -> Result<(), FmuError> {
         self.ctrl = self.build()?;
-        self.ev_at = None;
         self.stale = false;
         Ok(())
     }
@@ -260,7 +255,7 @@ impl ControllerFmu {
 
 impl FmuModel for ControllerFmu {
     /// `Controller::advance` leaves the state unchanged on error; a rebuild before it only
-    /// anticipates the one the next call would do, and `ev_at` only keys a cache.
+    /// anticipates the one the next call would do, and the kept evaluation is only read.
     const ATOMIC_STEP: bool = true;
 
     fn info() -> ModelInfo {
@@ -304,7 +299,6 @@ impl FmuModel for ControllerFmu {
             ctrl,
             ev: None,
             out,
-            ev_at: None,
             clock: Clock::start(0.0),
             stale: false,
         }
@@ -388,16 +382,11 @@ impl FmuModel for ControllerFmu {
         self.rebuild()?;
         let t = self.clock.at(time);
         // In place: no move of the evaluation per step; on error its outputs stay (the last
-        // ones) but not its other values, so it is not kept for the step.
-        self.ev_at = None;
-        let r = match &mut self.ev {
-            Some(ev) => self.ctrl.evaluate_into(t, &self.q, &self.dq, ev),
-            None => self.ctrl.evaluate(t, &self.q, &self.dq).map(|ev| self.ev = Some(ev)),
-        };
-        if let Err(e) = r {
+        // ones).
+        let ev = self.ev.get_or_insert_with(Evaluation::default);
+        if let Err(e) = self.ctrl.evaluate_into(t, &self.q, &self.dq, ev) {
             return Err(model_err(&format!("controller outputs at t = {t} s"), e));
         }
-        self.ev_at = Some((t, self.q, self.dq));
         Ok(())
     }
 
@@ -429,18 +418,10 @@ impl FmuModel for ControllerFmu {
     fn do_step(&mut self, _ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError> {
         self.rebuild()?;
         let t = self.clock.at(time);
-        let bits = |v: &Vec7| v.map(f64::to_bits);
-        let r = match (&self.ev_at, &self.ev) {
-            // Same time and inputs, bit for bit, and no state change since: the evaluation
-            // `advance` would compute is this one.
-            (Some((t0, q0, dq0)), Some(ev))
-                if t0.to_bits() == t.to_bits() && bits(q0) == bits(&self.q) && bits(dq0) == bits(&self.dq) =>
-            {
-                self.ctrl.advance_evaluated(ev, step, &self.q, &self.dq)
-            }
-            _ => self.ctrl.advance(t, step, &self.q, &self.dq),
+        let r = match &self.ev {
+            Some(ev) => self.ctrl.advance_from(ev, t, step, &self.q, &self.dq),
+            None => self.ctrl.advance(t, step, &self.q, &self.dq),
         };
-        self.ev_at = None;
         r.map_err(|e| model_err(&format!("controller step from t = {t} s (h = {step} s)"), e))?;
         self.clock.stepped(t, step);
         Ok(StepOutcome::Ok)
@@ -482,7 +463,6 @@ impl FmuModel for ControllerFmu {
         let stale = r.bool()?;
         // The controller follows from the parameters; its internal state is restored exactly.
         self.ctrl = self.build()?;
-        self.ev_at = None;
         self.ctrl
             .set_state_vector(&state)
             .map_err(|e| model_err("controller state", e))?;

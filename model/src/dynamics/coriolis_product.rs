@@ -124,19 +124,19 @@ fn mat_vec(m: &Mat3, v: &Vec3) -> Vec3 {
 }
 
 /// The outward pass's per-link force f_i (N) and moment n_i + (c_i - o_i) x f_i about o_i
-/// (N m) of [`with_bias_in`], both chains, for the inward pass: work space that a caller
-/// evaluating at every step keeps (every entry written over at each call, so no zero fill).
+/// (N m) of [`with_bias_in`], both chains, for the inward pass: the pass's work space (every
+/// entry written before it is read).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct BiasWork {
+pub struct LinkWrenches {
     f: [V2; N],
     n: [V2; N],
 }
 
 /// [`with_bias`]: the chain of (x, a) in lane 0, the chain of (dq, 0) in lane 1.
 #[inline(always)]
-fn pass_pair(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
+fn pass_pair(work: &mut LinkWrenches, model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
     // Per link, for the inward pass: force f_i and moment n_i + (c_i - o_i) x f_i about o_i.
-    let BiasWork { f, n } = work;
+    let LinkWrenches { f, n } = work;
     // Actual angular velocity w (of link i-1 at the top of the loop, then of link i).
     let mut w = Vec3::zeros();
     // Reference angular velocity (lane 1: w itself), alpha (lane 1: dw), acceleration of the
@@ -262,13 +262,20 @@ pub fn coriolis_product(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &
 /// `(D(q) a + H(q, dq) x + G(q), H(q, dq) dq + G(q))` (N m) in one pass.
 #[inline]
 pub fn with_bias(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
-    with_bias_in(&mut BiasWork::default(), model, p, dq, x, a)
+    with_bias_in(&mut LinkWrenches::default(), model, p, dq, x, a)
 }
 
-/// [`with_bias`] with its work space `work` (kept by the caller, see [`BiasWork`]): the same
+/// [`with_bias`] with its work space `work` (kept by the caller, see [`LinkWrenches`]): the same
 /// numbers bit for bit.
 #[inline]
-pub fn with_bias_in(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
+pub fn with_bias_in(
+    work: &mut LinkWrenches,
+    model: &Model,
+    p: &Placements,
+    dq: &Vec7,
+    x: &Vec7,
+    a: &Vec7,
+) -> (Vec7, Vec7) {
     pass_pair(work, model, p, dq, x, a)
 }
 
