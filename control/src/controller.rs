@@ -312,7 +312,8 @@ impl Controller {
             return Err(ModelError::NotPositiveDefinite);
         }
         // The arms from the sin and cos of q that the placements computed (as forces_from_torques).
-        let cylinder_force = self.arms.forces_from_sin_cos(&pl.sin_q, &pl.cos_q, &tau)?;
+        let (sin_q, cos_q) = pl.sin_cos_q();
+        let cylinder_force = self.arms.forces_from_sin_cos(sin_q, cos_q, &tau)?;
         let o = &mut ev.out;
         o.set_tau(&tau);
         o.set_cylinder_force(&cylinder_force);

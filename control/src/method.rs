@@ -60,16 +60,6 @@ impl Method {
             .find(|m| m.name() == name)
             .ok_or_else(|| ModelError::InvalidParameter(format!("unknown method name {name:?}")))
     }
-
-    /// True for the methods that use the sliding mode disturbance observer (all but TsmcLeso).
-    pub fn uses_smdo(self) -> bool {
-        !matches!(self, Method::TsmcLeso)
-    }
-
-    /// True for the method with the adaptive fuzzy estimator.
-    pub fn uses_fuzzy(self) -> bool {
-        matches!(self, Method::Afsmc)
-    }
 }
 
 impl std::fmt::Display for Method {

@@ -257,41 +257,41 @@ impl CylinderArms {
     }
 }
 
-/// Torque of cylinder `k` about its joint axis by the cross product, in frame {0}:
-/// `(r_OB x F u) . z_i` with r_OB from the joint origin to the rod pin, u from A to B (N m).
-/// An independent path (world-frame poses from `kinematics::frames`) used to check
-/// [`torques_from_forces`].
-pub fn torque_by_cross_product(model: &Model, k: usize, q: &Vec7, force: f64) -> Result<f64, ModelError> {
-    let pins = model
-        .cylinders
-        .get(k)
-        .ok_or_else(|| ModelError::InvalidParameter(format!("no cylinder {k}")))?;
-    if !(2..=crate::N).contains(&pins.joint) {
-        return Err(ModelError::InvalidParameter(format!(
-            "cylinder {k} drives joint {}, expected 2..=7",
-            pins.joint
-        )));
-    }
-    let j = pins.joint - 1;
-    let fr = crate::kinematics::frames(model, q);
-    let a = (fr[j - 1] * nalgebra::Point3::from(pins.base)).coords;
-    let b = (fr[j] * nalgebra::Point3::from(pins.rod)).coords;
-    let o = fr[j].translation.vector;
-    let z = fr[j].rotation * Vec3::z();
-    let ab = b - a;
-    let len = ab.norm();
-    if !(len > 0.0) {
-        return Err(ModelError::DeadCentre {
-            joint: pins.joint,
-            arm_m: 0.0,
-        });
-    }
-    Ok((b - o).cross(&(ab * (force / len))).dot(&z))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Torque of cylinder `k` about its joint axis by the cross product, in frame {0}:
+    /// `(r_OB x F u) . z_i` with r_OB from the joint origin to the rod pin, u from A to B (N m).
+    /// An independent path (world-frame poses from `kinematics::frames`) used to check
+    /// [`torques_from_forces`].
+    fn torque_by_cross_product(model: &Model, k: usize, q: &Vec7, force: f64) -> Result<f64, ModelError> {
+        let pins = model
+            .cylinders
+            .get(k)
+            .ok_or_else(|| ModelError::InvalidParameter(format!("no cylinder {k}")))?;
+        if !(2..=crate::N).contains(&pins.joint) {
+            return Err(ModelError::InvalidParameter(format!(
+                "cylinder {k} drives joint {}, expected 2..=7",
+                pins.joint
+            )));
+        }
+        let j = pins.joint - 1;
+        let fr = crate::kinematics::frames(model, q);
+        let a = (fr[j - 1] * nalgebra::Point3::from(pins.base)).coords;
+        let b = (fr[j] * nalgebra::Point3::from(pins.rod)).coords;
+        let o = fr[j].translation.vector;
+        let z = fr[j].rotation * Vec3::z();
+        let ab = b - a;
+        let len = ab.norm();
+        if !(len > 0.0) {
+            return Err(ModelError::DeadCentre {
+                joint: pins.joint,
+                arm_m: 0.0,
+            });
+        }
+        Ok((b - o).cross(&(ab * (force / len))).dot(&z))
+    }
     use crate::Model;
 
     /// Dense grid over each cylinder's joint range, other joints at random-ish values.

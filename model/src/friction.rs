@@ -60,11 +60,6 @@ pub(crate) fn friction_torque_terms(f: &FrictionTerms, dq: &Vec7) -> Vec7 {
     Vec7::from_fn(|i, _| a[0][i] * (t[0][i] - t[1][i]) + a[1][i] * t[2][i] + a[2][i] * dq[i])
 }
 
-/// Friction power dq . Ff (W); non-negative for the paper's coefficients.
-pub fn dissipated_power(p: &FrictionParams, dq: &Vec7) -> f64 {
-    dq.dot(&friction_torque(p, dq))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

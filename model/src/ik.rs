@@ -27,7 +27,7 @@
 //!
 //! All angles are wrapped to (-pi, pi]. No allocation except the returned `Vec`.
 
-use crate::kinematics::{tool_pose, wrap_angle};
+use crate::kinematics::wrap_angle;
 use crate::{Iso3, Model, ModelError, Vec3, Vec7, N};
 use core::f64::consts::PI;
 
@@ -415,12 +415,4 @@ pub fn solve_redundant(model: &Model, target: &Iso3, q_ref: &Vec7) -> Result<Vec
             reason: "no q2 in its range reaches the target".into(),
         })),
     }
-}
-
-/// Position (m) and rotation (rad) error of `tool_pose(q)` against `target`.
-pub fn pose_error(model: &Model, q: &Vec7, target: &Iso3) -> (f64, f64) {
-    let t = tool_pose(model, q);
-    let dp = (t.translation.vector - target.translation.vector).norm();
-    let dr = (t.rotation * target.rotation.inverse()).angle();
-    (dp, dr)
 }

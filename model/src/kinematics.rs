@@ -128,13 +128,6 @@ pub fn rpy(pose: &Iso3) -> [f64; 3] {
     [roll, pitch, yaw]
 }
 
-/// Rotation from Z-Y-X roll, pitch, yaw (rad), the inverse of [`rpy`].
-pub fn rotation_from_rpy(roll: f64, pitch: f64, yaw: f64) -> UnitQuaternion<f64> {
-    UnitQuaternion::from_axis_angle(&Vec3::z_axis(), yaw)
-        * UnitQuaternion::from_axis_angle(&Vec3::y_axis(), pitch)
-        * UnitQuaternion::from_axis_angle(&Vec3::x_axis(), roll)
-}
-
 /// The orientation angles `[alpha, beta, delta]` (rad) as the paper's Tables 3/4 print them
 /// (in degrees, although labelled rad).
 ///
@@ -161,14 +154,6 @@ pub fn paper_pose_angles(pose: &Iso3) -> [f64; 3] {
         ((-m[(0, 1)]).atan2(m[(0, 0)]), (-m[(1, 2)]).atan2(m[(2, 2)]))
     };
     [a, wrap_angle(b - core::f64::consts::PI), d]
-}
-
-/// Rotation from the paper's `[alpha, beta, delta]` (rad), the inverse of [`paper_pose_angles`]:
-/// `RotX(delta) RotY(beta + pi) RotZ(alpha)`.
-pub fn rotation_from_paper_angles(alpha: f64, beta: f64, delta: f64) -> UnitQuaternion<f64> {
-    UnitQuaternion::from_axis_angle(&Vec3::x_axis(), delta)
-        * UnitQuaternion::from_axis_angle(&Vec3::y_axis(), beta + core::f64::consts::PI)
-        * UnitQuaternion::from_axis_angle(&Vec3::z_axis(), alpha)
 }
 
 /// Angle wrapped to (-pi, pi] (rad).

@@ -49,7 +49,7 @@ fn recursive_matches_lagrange_on_random_states() {
             // The fast H is the Christoffel matrix itself, not only the same product H dq.
             assert!(rel_mat(&h, &h_ref) < 1e-9, "H: {:e}", rel_mat(&h, &h_ref));
             let hdq_ref = h_ref * dq;
-            let hdq = dynamics::coriolis_torque(&model, &q, &dq);
+            let hdq = dynamics::inverse_dynamics(&model, &q, &dq, &Vec7::zeros()) - dynamics::gravity(&model, &q);
             assert!(
                 rel_vec(&hdq, &hdq_ref) < 1e-9,
                 "H dq (RNEA): {:e}",

@@ -1,12 +1,36 @@
 //! Kinematics and inverse kinematics against the paper and against themselves.
 
-use hydroarm_model::ik::{self, pose_error};
+use hydroarm_model::ik;
 use hydroarm_model::kinematics::{self, jacobian, tool_pose, wrap_angle};
 use hydroarm_model::params::{paper_waypoints, PAPER_WAYPOINT1_TOOL_MM};
 use hydroarm_model::{Iso3, Model, ModelError, Vec3, Vec7, N};
 use nalgebra::{Translation3, UnitQuaternion};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+
+/// Rotation from Z-Y-X roll, pitch, yaw (rad), the inverse of `kinematics::rpy`.
+fn rotation_from_rpy(roll: f64, pitch: f64, yaw: f64) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vec3::z_axis(), yaw)
+        * UnitQuaternion::from_axis_angle(&Vec3::y_axis(), pitch)
+        * UnitQuaternion::from_axis_angle(&Vec3::x_axis(), roll)
+}
+
+/// Rotation from the paper's `[alpha, beta, delta]` (rad), the inverse of
+/// `kinematics::paper_pose_angles`:
+/// `RotX(delta) RotY(beta + pi) RotZ(alpha)`.
+fn rotation_from_paper_angles(alpha: f64, beta: f64, delta: f64) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vec3::x_axis(), delta)
+        * UnitQuaternion::from_axis_angle(&Vec3::y_axis(), beta + core::f64::consts::PI)
+        * UnitQuaternion::from_axis_angle(&Vec3::z_axis(), alpha)
+}
+
+/// Position (m) and rotation (rad) error of `tool_pose(q)` against `target`.
+fn pose_error(model: &Model, q: &Vec7, target: &Iso3) -> (f64, f64) {
+    let t = kinematics::tool_pose(model, q);
+    let dp = (t.translation.vector - target.translation.vector).norm();
+    let dr = (t.rotation * target.rotation.inverse()).angle();
+    (dp, dr)
+}
 
 fn random_q(m: &Model, rng: &mut StdRng) -> Vec7 {
     Vec7::from_fn(|i, _| rng.gen_range(m.limits.q_min[i]..m.limits.q_max[i]))
@@ -46,7 +70,7 @@ fn paper_angles_of_waypoint1_match_table3() {
         );
     }
     // and the angles rebuild the rotation
-    let r = kinematics::rotation_from_paper_angles(got[0].to_radians(), got[1].to_radians(), got[2].to_radians());
+    let r = rotation_from_paper_angles(got[0].to_radians(), got[1].to_radians(), got[2].to_radians());
     assert!((r * pose.rotation.inverse()).angle() < 1e-12);
 }
 
@@ -59,7 +83,7 @@ fn rpy_round_trip() {
             rng.gen_range(-1.5..1.5),
             rng.gen_range(-3.1..3.1),
         );
-        let pose = Iso3::from_parts(Translation3::identity(), kinematics::rotation_from_rpy(r, p, y));
+        let pose = Iso3::from_parts(Translation3::identity(), rotation_from_rpy(r, p, y));
         let got = kinematics::rpy(&pose);
         let want = [r, p, y];
         for k in 0..3 {
@@ -442,7 +466,7 @@ fn ik_of_table3_pose1_gives_table5_column1() {
     let d = |x: f64| x.to_radians();
     let target = Iso3::from_parts(
         Translation3::new(3.94213, 0.13197, 0.211427),
-        kinematics::rotation_from_paper_angles(d(-96.933), d(-145.6), d(-167.85)),
+        rotation_from_paper_angles(d(-96.933), d(-145.6), d(-167.85)),
     );
     let want = paper_waypoints()[0];
     let q = ik::solve(&m, &target, want[1], &want).unwrap();

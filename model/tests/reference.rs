@@ -119,18 +119,11 @@ fn inverse_dynamics_and_mass_matrix_equal_the_references() {
     let g = worst(300, |m, (q, ..)| {
         rel_vec(&dynamics::gravity(m, q), &rnea::inverse_dynamics(m, q, &z, &z))
     });
-    let hdq = worst(300, |m, (q, dq, ..)| {
-        let want = rnea::inverse_dynamics(m, q, dq, &z) - rnea::inverse_dynamics(m, q, &z, &z);
-        rel_vec(&dynamics::coriolis_torque(m, q, dq), &want)
-    });
     let d = worst(300, |m, (q, ..)| {
         rel_mat(&dynamics::mass_matrix(m, q), &crba::mass_matrix(m, q))
     });
-    eprintln!("against the references: RNEA {id:e}, G {g:e}, H dq {hdq:e}, CRBA {d:e}");
-    assert!(
-        id < TOL && g < TOL && hdq < TOL && d < TOL,
-        "{id:e} {g:e} {hdq:e} {d:e}"
-    );
+    eprintln!("against the references: RNEA {id:e}, G {g:e}, CRBA {d:e}");
+    assert!(id < TOL && g < TOL && d < TOL, "{id:e} {g:e} {d:e}");
 }
 
 /// The Coriolis matrix and its products with a second vector against the Christoffel matrix

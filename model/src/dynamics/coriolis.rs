@@ -18,9 +18,9 @@ use crate::{Mat7, Model, Vec3, Vec7, N};
 /// Angular velocity w_i, origin velocity vo_i and CoM velocity vc_i of every link.
 #[derive(Debug, Clone, Copy)]
 pub struct Velocities {
-    pub w: [Vec3; N],
-    pub vo: [Vec3; N],
-    pub vc: [Vec3; N],
+    pub(crate) w: [Vec3; N],
+    pub(crate) vo: [Vec3; N],
+    pub(crate) vc: [Vec3; N],
 }
 
 impl Velocities {

@@ -186,8 +186,9 @@ fn pass_pair(work: &mut LinkWrenches, model: &Model, p: &Placements, dq: &Vec7, 
     (t, tb)
 }
 
-/// The outward and inward passes; `BIAS` adds the chain of x = dq, a = 0, gravity on.
-#[inline(always)]
+/// The outward and inward passes; `BIAS` adds the chain of x = dq, a = 0, gravity on: the
+/// scalar form of [`pass_pair`], its reference (the same operations, tested bit for bit).
+#[cfg(test)]
 fn pass<const BIAS: bool>(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7, g_scale: f64) -> (Vec7, Vec7) {
     // Per link, for the inward pass: force f_i (N) and moment about o_i of the link's own
     // force and moment, n_i + (c_i - o_i) x f_i (N m); chain of x and chain of dq.
@@ -255,7 +256,8 @@ fn pass<const BIAS: bool>(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a:
 }
 
 /// `D(q) a + H(q, dq) x + g_scale G(q)` (N m), H the Christoffel-consistent Coriolis matrix.
-pub fn coriolis_product(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7, g_scale: f64) -> Vec7 {
+#[cfg(test)]
+fn coriolis_product(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7, g_scale: f64) -> Vec7 {
     pass::<false>(model, p, dq, x, a, g_scale).0
 }
 

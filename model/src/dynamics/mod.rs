@@ -47,11 +47,6 @@ pub fn gravity(model: &Model, q: &Vec7) -> Vec7 {
     rnea::rnea(model, &Placements::new(model, q), &Vec7::zeros(), &Vec7::zeros(), 1.0)
 }
 
-/// Velocity torques H(q, dq) dq (N m), without forming H.
-pub fn coriolis_torque(model: &Model, q: &Vec7, dq: &Vec7) -> Vec7 {
-    rnea::rnea(model, &Placements::new(model, q), dq, &Vec7::zeros(), 0.0)
-}
-
 /// Inverse dynamics tau = D ddq + H dq + G (N m), by recursive Newton-Euler.
 pub fn inverse_dynamics(model: &Model, q: &Vec7, dq: &Vec7, ddq: &Vec7) -> Vec7 {
     rnea::rnea(model, &Placements::new(model, q), dq, ddq, 1.0)

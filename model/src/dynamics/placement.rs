@@ -6,27 +6,28 @@
 use crate::simd::Pair;
 use crate::{Mat3, Model, Vec3, Vec7, N};
 
-/// Link placements in frame {0}.
+/// Link placements in frame {0} at one configuration, built by [`Placements::new`] or
+/// [`Placements::update`] (every field a function of the model and q).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Placements {
     /// Origin o_i of frame {i} (index i-1) (m).
-    pub origin: [Vec3; N],
+    pub(crate) origin: [Vec3; N],
     /// `o_i - o_(i-1)` (m), `o_0` for i = 0: the link's step from its parent's origin, as the
     /// recursions would compute it from `origin` (the same subtraction, done once here).
-    pub origin_step: [Vec3; N],
+    pub(crate) origin_step: [Vec3; N],
     /// Joint axis z_i (unit), the third column of R_0i.
-    pub axis: [Vec3; N],
+    pub(crate) axis: [Vec3; N],
     /// Centre of mass c_i (m).
-    pub com: [Vec3; N],
+    pub(crate) com: [Vec3; N],
     /// `c_i - o_i` (m), world axes: the CoM's arm about the joint origin, as the recursions
     /// would compute it from `com` and `origin` (the same subtraction, done once here).
-    pub com_arm: [Vec3; N],
+    pub(crate) com_arm: [Vec3; N],
     /// Inertia tensor about c_i in world axes, R_0i I_c R_0i^T (kg m^2).
-    pub inertia: [Mat3; N],
+    pub(crate) inertia: [Mat3; N],
     /// sin q_i and cos q_i of the joint angles the placements were computed for (by
     /// [`crate::simd::sin_cos`]), for a caller that needs them too (e.g. cylinder moment arms).
-    pub sin_q: [f64; N],
-    pub cos_q: [f64; N],
+    pub(crate) sin_q: [f64; N],
+    pub(crate) cos_q: [f64; N],
 }
 
 /// sin and cos of a D-H twist, exact for the common multiples of 90 deg.
@@ -65,6 +66,12 @@ pub fn rotate_symmetric(r: &Mat3, s: &Mat3) -> Mat3 {
 }
 
 impl Placements {
+    /// sin q_i and cos q_i (rad) of the joint angles the placements are of.
+    #[inline(always)]
+    pub fn sin_cos_q(&self) -> (&[f64; N], &[f64; N]) {
+        (&self.sin_q, &self.cos_q)
+    }
+
     /// Forward kinematics `T(i-1,i) = RotX(alpha) TransX(a) RotZ(q) TransZ(d)` (Sec. 2.1).
     #[inline]
     pub fn new(model: &Model, q: &Vec7) -> Self {
@@ -73,8 +80,8 @@ impl Placements {
         p
     }
 
-    /// [`Placements::new`] written over `self` (every field): a caller that keeps its
-    /// placements between calls avoids their zero fill (1.1 kB).
+    /// [`Placements::new`] written over `self` (every field), for a caller that keeps its
+    /// placements in a work space.
     #[inline(always)]
     pub fn update(&mut self, model: &Model, q: &Vec7) {
         let p = self;

@@ -2,7 +2,9 @@
 //! the CRBA's composite second moment).
 
 use super::transform::Rot;
-use crate::{Mat3, Vec3};
+#[cfg(test)]
+use crate::Mat3;
+use crate::Vec3;
 
 /// Symmetric 3x3 matrix, its six distinct entries.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -17,7 +19,7 @@ pub struct Sym3 {
 
 impl Sym3 {
     /// The symmetric part's entries of `m` (m assumed symmetric).
-    #[inline(always)]
+    #[cfg(test)]
     pub fn from_mat(m: &Mat3) -> Sym3 {
         Sym3 {
             xx: m[(0, 0)],
@@ -29,7 +31,7 @@ impl Sym3 {
         }
     }
 
-    #[inline(always)]
+    #[cfg(test)]
     pub fn to_mat(&self) -> Mat3 {
         Mat3::new(
             self.xx, self.xy, self.xz, self.xy, self.yy, self.yz, self.xz, self.yz, self.zz,
