@@ -2,20 +2,18 @@
 //! symmetric positive-definite inertia matrix D(q): Cholesky factor `D = L L^T` written over D's
 //! lower triangle, the forward substitution `L y = b` fused into the factorisation (step j needs
 //! only column j of L), then the back substitution `L^T x = y`. The same operations in the same
-//! order as nalgebra's `d.cholesky()` and `solve_mut` (tested bit for bit), without the copy of D
-//! into the factor, the `Option` of it and the two out-of-line triangular solves.
+//! order as nalgebra's `d.cholesky()` and `solve_mut` (tested bit for bit), in place over D.
 
 use hydroarm_model::{Mat7, Vec7, N};
 
 /// Solve `D x = b` (x in the units of b over kg m^2), D from its lower triangle: L overwrites
 /// that triangle (the strict upper triangle is not touched) and x overwrites b. `None` if D is
 /// not positive definite (a pivot zero, negative or NaN, where nalgebra's `cholesky` is `None`);
-/// then D and b are partly overwritten. Out of line: inlined into the controller's evaluation
-/// it cost ~190 instructions more there (spills around it) than its call.
+/// then D and b are partly overwritten.
 #[inline(never)]
 pub fn solve_in_place(d: &mut Mat7, b: &mut Vec7) -> Option<()> {
     // One call per column and row with the index a constant, so that every loop has constant
-    // bounds and is unrolled (a loop over j left the inner loops rolled, ~2.4x the instructions).
+    // bounds.
     column::<0>(d, b)?;
     column::<1>(d, b)?;
     column::<2>(d, b)?;
@@ -41,7 +39,7 @@ fn column<const J: usize>(d: &mut Mat7, b: &mut Vec7) -> Option<()> {
     for k in 0..J {
         let f = -d[(J, k)];
         for i in J..N {
-            d[(i, J)] = f * d[(i, k)] + d[(i, J)];
+            d[(i, J)] += f * d[(i, k)];
         }
     }
     let pivot = d[(J, J)];
@@ -58,7 +56,7 @@ fn column<const J: usize>(d: &mut Mat7, b: &mut Vec7) -> Option<()> {
     let y = b[J] / r;
     b[J] = y;
     for i in J + 1..N {
-        b[i] = -y * d[(i, J)] + b[i];
+        b[i] += -y * d[(i, J)];
     }
     Some(())
 }

@@ -14,6 +14,7 @@
 //!    step;
 //! 5. `plant::advance(plant_model, plant_cfg, state, inputs, h)`;
 //! 6. `controller.advance(t_k, h, q, dq)` with the (q, dq) read in step 1.
+//!
 //! Nothing is random; the result is bit-reproducible on one machine.
 
 use crate::controller::{ControlOutputs, Controller};

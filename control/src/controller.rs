@@ -8,6 +8,7 @@
 //! - afsmc_nofuzzy: the same without F_fuzzy;
 //! - smc_exp: `T = D ddq_r + H dq_r + G + F_hat + D rl_exp(s)`, `rl_exp = -k_sw sat(s/phi) - k s`;
 //! - tsmc_leso: see [`crate::tsmc_leso`].
+//!
 //! with D = D(q), H = H(q, dq), G = G(q) of the controller's own (nominal) model, then
 //! `tau = clamp(T, -tau_max, tau_max)` (Eq. 41 with the torque limits of Sec. 5.3). The observer
 //! and the LESO see the saturated torque.
@@ -240,7 +241,6 @@ impl Controller {
         let pl = &mut ev.pl;
         pl.update(&self.model, q);
         let pl = &ev.pl;
-        // Written in place: a returned D was copied (0.4 kB).
         let d = &mut ev.d;
         crba::crba_into(&self.model, pl, d);
         let sliding_law = p.method != Method::TsmcLeso;
@@ -254,7 +254,6 @@ impl Controller {
         let mut f_fuzzy = Vec7::zeros();
         let mut f_rl = Vec7::zeros();
         let mut s_out = sl.s;
-        // Into the evaluation directly (no 0.3 kB copy).
         let xi = &mut ev.xi;
         let tau_unsat = match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
@@ -306,7 +305,7 @@ impl Controller {
                 x
             }
         });
-        // D is not needed after this: its Cholesky factor is written over it (no copy).
+        // D is not needed after this: its Cholesky factor is written over it.
         let mut a_nom = tau - h_dq_g;
         if cholesky::solve_in_place(d, &mut a_nom).is_none() {
             return Err(ModelError::NotPositiveDefinite);

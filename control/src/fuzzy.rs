@@ -154,7 +154,6 @@ pub fn bases_with(basis: &[FuzzyBasis; N], dq: &Vec7) -> FuzzyWeights {
     for x in e.iter_mut() {
         *x = hydroarm_model::simd::exp(*x);
     }
-    // A plain loop, not array::from_fn: its closure is not always inlined.
     let mut xi = [[0.0; NSETS]; N];
     for i in 0..N {
         xi[i] = basis[i].normalised(m[i], e[i]);

@@ -9,6 +9,9 @@
 //! - [`method`], [`params`], [`controller`]: the sampled controller (Eq. 41) used by the FMU;
 //! - [`closed_loop`]: in-process plant + controller co-simulation and the paper's metrics.
 
+// `!(x > 0.0)` and the like are how a NaN fails a test: every such comparison is meant.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod cholesky;
 pub mod closed_loop;
 pub mod controller;

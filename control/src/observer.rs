@@ -65,6 +65,7 @@ pub fn estimate(d: &hydroarm_model::Mat7, st: &ObserverState) -> Vec7 {
 /// Advance the observer over one held step of `h` seconds, given the sliding variable s, the
 /// nominal acceleration a_nom and the reference acceleration ddq_r at the start of the step.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn step(
     st: &mut ObserverState,
     eps: &Vec7,
@@ -104,6 +105,7 @@ pub fn effective_layer(eps: &Vec7, layer: &Vec7, h: f64) -> Vec7 {
 /// [`step`] with `layer = effective_layer(eps, layer, h)` and `alpha = filter_gain(gamma, h)`
 /// computed by the caller (once per step size).
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn step_with_layer(
     st: &mut ObserverState,
     eps: &Vec7,

@@ -137,11 +137,11 @@ pub fn states(model: &Model, q: &Vec7, dq: &Vec7) -> [CylinderState; 5] {
 /// `tau_i = F dL/dq_i` on the cylinder's joint, zero on joints 1 and 7.
 pub fn torques_from_forces(model: &Model, q: &Vec7, f: &[f64; 5]) -> Vec7 {
     let mut tau = Vec7::zeros();
-    for k in 0..5 {
-        if f[k] != 0.0 {
+    for (k, &fk) in f.iter().enumerate() {
+        if fk != 0.0 {
             let j = model.cylinders[k].joint.wrapping_sub(1);
             if j < crate::N {
-                tau[j] += f[k] * state(model, k, q, &Vec7::zeros()).arm;
+                tau[j] += fk * state(model, k, q, &Vec7::zeros()).arm;
             }
         }
     }
@@ -150,6 +150,7 @@ pub fn torques_from_forces(model: &Model, q: &Vec7, f: &[f64; 5]) -> Vec7 {
 
 /// Cylinder forces (N) that produce the joint torques of joints 2..6 (`F = tau / (dL/dq)`);
 /// `ModelError::DeadCentre` if a moment arm is below [`DEAD_CENTRE_ARM`].
+#[allow(clippy::needless_range_loop)]
 pub fn forces_from_torques(model: &Model, q: &Vec7, tau: &Vec7) -> Result<[f64; 5], ModelError> {
     let mut f = [0.0; 5];
     for k in 0..5 {
@@ -233,6 +234,7 @@ impl CylinderArms {
     /// [`crate::simd::sin_cos`] gives them (e.g. kept by
     /// [`crate::dynamics::placement::Placements`]): bit for bit the same result.
     #[inline]
+    #[allow(clippy::needless_range_loop)]
     pub fn forces_from_sin_cos(
         &self,
         sin_q: &[f64; crate::N],
@@ -396,6 +398,7 @@ mod tests {
     /// The closed-form arms of CylinderArms equal state()'s over each range and a full turn,
     /// and its forces_from_torques gives the same forces and the same errors.
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn closed_form_arms_equal_state() {
         let m = Model::paper();
         let arms = CylinderArms::new(&m);

@@ -307,7 +307,7 @@ pub fn select(model: &Model, branches: &[Vec7], q_ref: &Vec7) -> Result<Vec7, Mo
         }
         if let Some(q) = within_limits(model, b, q_ref) {
             let d = joint_distance(&q, q_ref);
-            if best.map_or(true, |(bd, _)| d < bd) {
+            if best.is_none_or(|(bd, _)| d < bd) {
                 best = Some((d, q));
             }
         }
@@ -362,7 +362,7 @@ pub fn solve_redundant(model: &Model, target: &Iso3, q_ref: &Vec7) -> Result<Vec
         match best_for_q2(model, target, q2, q_ref, &mut buf) {
             Ok((d, q)) => {
                 reached = true;
-                if best.as_ref().map_or(true, |b| d < b.0) {
+                if best.as_ref().is_none_or(|b| d < b.0) {
                     *best = Some((d, q2, q));
                 }
                 d
@@ -407,7 +407,6 @@ pub fn solve_redundant(model: &Model, target: &Iso3, q_ref: &Vec7) -> Result<Vec
             }
         }
     }
-    drop(eval);
     match best {
         Some((_, _, q)) => Ok(q),
         None if reached => Err(ModelError::NoFeasibleBranch),

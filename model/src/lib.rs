@@ -5,6 +5,9 @@
 //!
 //! Units: SI throughout (m, kg, s, rad, N, N m) unless a name says otherwise.
 
+// `!(x > 0.0)` and the like are how a NaN fails a test: every such comparison is meant.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod cylinders;
 pub mod derived;
 pub mod dynamics;

@@ -9,6 +9,9 @@
 //!    Lagrange reference) agree with Pinocchio to 1e-9, relative to the largest entry of each
 //!    quantity (at least 1 in its SI unit), at every state of the file.
 
+// `!(err <= tol)` makes a NaN a mismatch; the loops index two tables at once.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 use hydroarm_model::dynamics::{
     self,
     reference::{aba, crba, lagrange, rnea},

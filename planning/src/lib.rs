@@ -7,6 +7,9 @@
 //! [`ik_waypoints`] (Cartesian waypoints), [`plan_file`] (the JSON parameter file), `plot`
 //! (convergence PNG, feature `plot`).
 
+// `!(x > 0.0)` and the like are how a NaN fails a test: every such comparison is meant.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod constraints;
 pub mod ga;
 pub mod ik_waypoints;

@@ -152,6 +152,7 @@ impl TimingProblem {
 
     /// S1..S4, f and limit usage for segment times `times` (s), by the profile scaling laws
     /// of [`ProfileConstants`] (O(K N) flops, no allocation but the returned vector).
+    #[allow(clippy::needless_range_loop)]
     pub fn evaluate_times(&self, times: &[f64]) -> Result<TimingEvaluation, ModelError> {
         let k = self.segments();
         if times.len() != k {

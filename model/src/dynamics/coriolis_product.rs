@@ -114,7 +114,7 @@ impl V2 {
 }
 
 /// `M v` as nalgebra's `M * v` (columns 0, 1, 2 summed in order, bit for bit), rows 0 and 1
-/// as one [`Pair`]: nalgebra's generic product took ~50 instructions here.
+/// as one [`Pair`].
 #[inline(always)]
 fn mat_vec(m: &Mat3, v: &Vec3) -> Vec3 {
     let col01 = |j: usize| Pair::new(m[(0, j)], m[(1, j)]);

@@ -20,7 +20,7 @@ pub fn crba(model: &Model, p: &Placements) -> Mat7 {
     d
 }
 
-/// [`crba`] written into `d` (every entry; a caller that keeps D avoids a copy of it).
+/// [`crba`] written into `d` (every entry), for a caller that keeps D in a work space.
 #[inline]
 pub fn crba_into(model: &Model, p: &Placements, d: &mut Mat7) {
     // v_j = o_j x z_j: with a = L + o_k x p (angular momentum about the world origin),

@@ -1,5 +1,5 @@
 //! Forward dynamics by CRBA + Cholesky: `D(q) ddq = tau - (H dq + G)`, with the bias by RNEA.
-//! nalgebra's static 7x7 Cholesky (on the stack; measured faster than a hand-written loop).
+//! nalgebra's static 7x7 Cholesky (on the stack).
 
 use super::placement::Placements;
 use super::{crba, rnea};

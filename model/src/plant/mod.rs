@@ -149,8 +149,6 @@ impl PlantState {
     }
 }
 
-/// The torques acting at one state (N m), each with its sign in the equation of motion:
-
 /// The plant built from its parameters: the [`Derived`] model and the config, with the
 /// config's check ([`PlantConfig::validate`]) kept for the steps, which report it. It owns its
 /// parameters, so it cannot go stale: after a parameter change build a new one.

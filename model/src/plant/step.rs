@@ -165,9 +165,9 @@ impl Plant {
     /// docs, calling `observe(t, state, stopped)` after every accepted RKN4 step with the time
     /// `t` (s) since the start of the step and whether a stop acts at `state` (`stopped` is
     /// `end_stops_on && beyond_any_stop(model, &state.q)`, known without a test after a slot
-    /// taken as one RKN4 step, which never ends beyond a stop). On error (h not finite and
-    /// > 0, a bad config, a non-finite input or state, a non-positive-definite inertia) `state`
-    /// is left unchanged.
+    /// taken as one RKN4 step, which never ends beyond a stop). On error (h not finite or not
+    /// positive, a bad config, a non-finite input or state, a non-positive-definite inertia)
+    /// `state` is left unchanged.
     pub fn advance(
         &self,
         ws: &mut Workspace,

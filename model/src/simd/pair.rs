@@ -5,8 +5,8 @@
 //! On x86-64 a [`Pair`] is an SSE2 register (`__m128d`, baseline on every x86-64 CPU) and each
 //! operator one packed instruction. A plain `[f64; 2]` with element-wise operators (the
 //! portable version, used on every other target, e.g. aarch64) gives the same results bit for
-//! bit, but LLVM splits such arrays into scalars and packs them again only here and there:
-//! measured on the ABA, 4,454 instructions per call with the intrinsics against 4,892.
+//! bit (tested), but LLVM splits such arrays into scalars and packs them again only here and
+//! there.
 
 #[cfg(target_arch = "x86_64")]
 pub use sse2::Pair;

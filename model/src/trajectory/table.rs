@@ -99,7 +99,7 @@ impl ReferenceTable {
                 }
             }
         }
-        let lane = |x: &[Pair; PAIRS], j: usize| if j % 2 == 0 { x[j / 2].lo() } else { x[j / 2].hi() };
+        let lane = |x: &[Pair; PAIRS], j: usize| if j & 1 == 0 { x[j / 2].lo() } else { x[j / 2].hi() };
         for j in 0..N {
             out.q[j] = lane(&p, j);
             if local >= 0.0 && local <= seg.duration[j] {

@@ -40,7 +40,7 @@ impl ArticulatedInertia {
         }
     }
 
-    pub(super) fn to_inertia(&self) -> Inertia {
+    pub(super) fn to_inertia(self) -> Inertia {
         let sym = |f: fn(Pair) -> f64| Sym3 {
             xx: f(self.xx),
             yy: f(self.yy),

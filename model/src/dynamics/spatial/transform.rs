@@ -312,8 +312,8 @@ impl LinkFrame {
     }
 }
 
-/// The full inertia of `o`, rotated by RotX(r) for a general twist (out of line: no arm in this
-/// repository's arms, and it would crowd the registers of the others).
+/// The full inertia of `o`, rotated by RotX(r) for a general twist (out of line: none of this
+/// repository's arms has one).
 #[cold]
 #[inline(never)]
 fn rot_x_any(o: &ProjectedInertia, r: &Rot) -> ArticulatedInertia {
