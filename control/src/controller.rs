@@ -418,8 +418,8 @@ impl Controller {
         Ok(())
     }
 
-    /// Flat copy of the internal state, layout: z[7], u_eq[7], eta[7][6] (joint-major),
-    /// LESO x1[7], x2[7], x3[7]; length [`STATE_LEN`].
+    /// Flat copy of the internal state, layout: `z[7]`, `u_eq[7]`, `eta[7][6]` (joint-major),
+    /// LESO `x1[7]`, `x2[7]`, `x3[7]`; length [`STATE_LEN`].
     pub fn state_vector(&self) -> Vec<f64> {
         let mut v = Vec::with_capacity(STATE_LEN);
         v.extend(self.obs.z.iter());

@@ -4,7 +4,7 @@
 //! - [`observer`]: sliding mode disturbance observer (Eqs. 32-36);
 //! - [`fuzzy`]: adaptive fuzzy estimator of the observer residual (Eqs. 37-39);
 //! - [`reaching_law`]: fast reaching law (Eq. 40), exponential law with saturation;
-//! - [`tsmc_leso`]: the existing method [9] (terminal SMC + linear ESO);
+//! - [`tsmc_leso`]: the existing method \[9\] (terminal SMC + linear ESO);
 //! - [`cholesky`]: the solve with D(q) for the nominal acceleration;
 //! - [`method`], [`params`], [`controller`]: the sampled controller (Eq. 41) used by the FMU;
 //! - [`closed_loop`]: in-process plant + controller co-simulation and the paper's metrics.

@@ -14,7 +14,7 @@ pub enum Method {
     /// Traditional SMC: same observer, exponential reaching law with saturation, no fuzzy.
     /// Code 3, name "smc_exp".
     SmcExp,
-    /// Existing method [9]: nonsingular fast terminal sliding mode + linear extended state
+    /// Existing method \[9\]: nonsingular fast terminal sliding mode + linear extended state
     /// observer (see [`crate::tsmc_leso`]). Code 4, name "tsmc_leso".
     TsmcLeso,
 }

@@ -1,6 +1,6 @@
 //! Reaching laws: the prescribed ds/dt (rad/s^2) as a function of s (rad/s). The fast reaching
 //! law of Eq. 40 (proposed method, Eq. 41 term `F_RL = D rl(s)`), and the exponential reaching
-//! law with a saturation function of the traditional SMC of Sec. 5.3 (Ref. [22]).
+//! law with a saturation function of the traditional SMC of Sec. 5.3 (Ref. \[22\]).
 //!
 //! Sign convention: `rl = -(k1 |s|^a + k2 |s|^b) sign(s) - k3 s` drives s to zero.
 
@@ -96,7 +96,7 @@ fn pow(a: f64, p: f64) -> f64 {
 }
 
 /// Exponential reaching law with saturation (rad/s^2): `rl = -k_sw sat(s / phi) - k s`, where
-/// `sat(x) = clamp(x, -1, 1)` replaces sign (Ref. [22]); phi (rad/s) is the boundary layer.
+/// `sat(x) = clamp(x, -1, 1)` replaces sign (Ref. \[22\]); phi (rad/s) is the boundary layer.
 #[inline]
 pub fn exponential_saturated(k_sw: f64, k: f64, phi: f64, s: f64) -> f64 {
     -k_sw * sat(s / phi) - k * s

@@ -1,4 +1,4 @@
-//! The "existing method" [9] (Tran et al.: terminal sliding mode control with a linear extended
+//! The "existing method" \[9\] (Tran et al.: terminal sliding mode control with a linear extended
 //! state observer), in the form implemented here (the paper gives no equations for it):
 //!
 //! Nonsingular fast terminal sliding surface per joint (e = q - q_d, de = dq - dq_d):

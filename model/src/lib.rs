@@ -1,7 +1,9 @@
 //! The 7-DOF redundant hydraulic manipulator of Wang, Su & Li (Appl. Sci. 2026, 16, 6373).
 //!
-//! `Model` (constant description, [`params`]) is kept apart from scratch data; each algorithm
-//! lives in its own module and is a short loop over the joints.
+//! [`Model`] holds the parameters ([`params`]); [`Derived`] what follows from them, built once
+//! by [`Derived::new`]; each consumer keeps its own work space (e.g. [`plant::Workspace`]).
+//! Each algorithm lives in its own module, its fast path tested against a readable reference
+//! ([`dynamics::reference`]). The crate's map is model/README.md.
 //!
 //! Units: SI throughout (m, kg, s, rad, N, N m) unless a name says otherwise.
 

@@ -24,7 +24,7 @@
 //! `D ddq_r + H dq_r + G` (its control law) and `H dq + G` (its nominal acceleration). The two
 //! chains do the same operations on different vectors (the bias chain is the chain of x = dq,
 //! a = 0, where wr = w, alpha = dw and c = w x w = 0 exactly), so [`with_bias`] runs them as the
-//! two lanes of one [`V2`] (a 3-vector of [`Pair`]s, packed SSE2 operations on x86-64), with
+//! two lanes of one `V2` (a 3-vector of [`Pair`]s, packed SSE2 operations on x86-64), with
 //! what they share (w, w x r, w x z, w x rc, I w) computed once.
 
 use super::placement::Placements;

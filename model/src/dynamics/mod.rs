@@ -1,7 +1,7 @@
 //! Rigid-body dynamics `D(q) ddq + H(q, dq) dq + G(q) = tau` (Sec. 3, Eq. 9).
 //!
 //! The fast paths (static sizes, on the stack, no allocation), each beside its readable
-//! reference in [`reference`]:
+//! reference in [`mod@reference`]:
 //!
 //! | module | computes | reference |
 //! |---|---|---|

@@ -113,7 +113,7 @@ impl Slots {
 /// The scratch space of [`Plant::advance`], kept by a caller that steps at every
 /// communication step (the plant FMU): the q-only half of the forward dynamics (written at a
 /// stage before it is read), the cut of the last step (a function of its size and the config,
-/// [`Slots`]), and the friction the plant last reported at a state
+/// `Slots`), and the friction the plant last reported at a state
 /// ([`Plant::friction_torque_in`]), which the first stage of a step from a state with those
 /// rates takes instead of evaluating Eq. 47 again. What it remembers is keyed by what it is a
 /// function of, so one work space serves any plant and any step.

@@ -89,7 +89,7 @@ pub fn exp(x: f64) -> f64 {
 
 /// tanh(x) to 2.3 ulp (libm: 2.0 ulp; the two differ by at most 4), exactly odd, NaN for NaN:
 /// `tanh x = sign(x) t / (t + 2)` with `t = expm1(2|x|) = 2^k expm1(r) + (2^k - 1)`; `2|x|`
-/// is capped at 40, where tanh rounds to 1. expm1(r) by [`expm1_short`] (against 40-digit
+/// is capped at 40, where tanh rounds to 1. expm1(r) by `expm1_short` (against 40-digit
 /// mpmath on 6e4 points in [1e-8, 20]: worst 2.29 ulp, as with the Taylor kernel of `exp`).
 #[inline(always)]
 pub fn tanh(x: f64) -> f64 {

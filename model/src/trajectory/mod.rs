@@ -137,7 +137,7 @@ impl Septic {
 /// A joint trajectory: one septic per joint per segment, holding the last waypoint afterwards.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
-    /// segments[s][j]: segment s of joint j.
+    /// `segments[s][j]`: segment s of joint j.
     pub segments: Vec<[Septic; N]>,
     /// Start time of each segment (s), plus the end time as last element.
     pub breaks: Vec<f64>,
