@@ -338,11 +338,11 @@ mod tests {
         }
     }
 
-    /// The nearest centre by counting is the former clamped `(u + 0.5) as i32`, for x swept
+    /// The nearest centre by counting is the clamped rounding `(u + 0.5) as i32`, for x swept
     /// over and beyond the sets, at the midpoints between centres (and one ulp either side),
     /// and for infinities and NaN.
     #[test]
-    fn nearest_is_the_former_rounding() {
+    fn nearest_is_the_clamped_rounding() {
         for sets in [
             FuzzySets::evenly_spaced(-0.5, 0.5, 0.2),
             FuzzySets::evenly_spaced(-2.0, 3.0, 0.35),
@@ -350,7 +350,7 @@ mod tests {
             let fb = FuzzyBasis::new(sets);
             let (s, _) = fb.even.unwrap();
             let c = &sets.centres;
-            let former = |x: f64| {
+            let rounded = |x: f64| {
                 let u = (x - c[0]) / (s * sets.width);
                 let m = if u >= (NSETS - 1) as f64 {
                     NSETS - 1
@@ -386,14 +386,15 @@ mod tests {
                 -1e300,
             ]);
             for x in xs {
-                let (got, want) = (fb.nearest(x).unwrap(), former(x));
+                let (got, want) = (fb.nearest(x).unwrap(), rounded(x));
                 assert_eq!((got.0, got.1.to_bits()), (want.0, want.1.to_bits()), "x = {x}");
             }
         }
     }
 
-    /// The former per-set selection of the normalised powers (the reference of the test below).
-    fn normalised_former(q: &[f64; NSETS], m: usize, e: f64) -> [f64; NSETS] {
+    /// The normalised powers selected set by set, `E^(l-m) Q_(l-m)` or `E^-(m-l) Q_(m-l)`: the
+    /// readable form of `normalised` (the reference of the test below).
+    fn normalised_by_set(q: &[f64; NSETS], m: usize, e: f64) -> [f64; NSETS] {
         let mut up = [1.0; NSETS];
         let mut down = [1.0; NSETS];
         let e_inv = 1.0 / e;
@@ -413,10 +414,10 @@ mod tests {
         core::array::from_fn(|l| mu[l] / sum)
     }
 
-    /// `normalised` (paired powers, one row indexed by l - m) is the former per-set selection
+    /// `normalised` (the powers by repeated products, one row indexed by l - m) is the set-by-set selection
     /// bit for bit: along x for three set shapes, and for every m with arbitrary E.
     #[test]
-    fn normalised_is_the_former_selection_bit_for_bit() {
+    fn normalised_is_the_set_by_set_selection_bit_for_bit() {
         let bits = |v: [f64; NSETS]| v.map(f64::to_bits);
         for sets in [
             FuzzySets::evenly_spaced(-0.5, 0.5, 0.2),
@@ -430,14 +431,14 @@ mod tests {
                 let x = lo - span + 3.0 * span * k as f64 / 30_000.0;
                 let (m, a) = fb.nearest(x).unwrap();
                 let e = hydroarm_model::simd::exp(a);
-                assert_eq!(bits(fb.normalised(m, e)), bits(normalised_former(&q, m, e)), "x = {x}");
+                assert_eq!(bits(fb.normalised(m, e)), bits(normalised_by_set(&q, m, e)), "x = {x}");
             }
             for m in 0..NSETS {
                 for k in -2000..=2000 {
                     let e = (k as f64 * 1e-3).exp();
                     assert_eq!(
                         bits(fb.normalised(m, e)),
-                        bits(normalised_former(&q, m, e)),
+                        bits(normalised_by_set(&q, m, e)),
                         "m = {m}, E = {e}"
                     );
                 }

@@ -109,8 +109,8 @@ fn composites(model: &Model, p: &Placements, mut column: impl FnMut(usize, f64, 
 mod tests {
     use super::*;
 
-    /// The column loop of [`crba`] with one row at a time, as it was written before the rows
-    /// were paired: the reference for the bit-for-bit test.
+    /// The column loop of [`crba`] with one row at a time: the reference of the paired rows'
+    /// bit-for-bit test.
     fn crba_rows_one_by_one(model: &Model, p: &Placements) -> Mat7 {
         let mut d = Mat7::zeros();
         let v: [Vec3; N] = core::array::from_fn(|j| p.origin[j].cross(&p.axis[j]));
