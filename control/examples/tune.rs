@@ -19,10 +19,7 @@ fn run(label: &str, p: ControllerParams, traj: &Trajectory) {
             scenario.name(),
             m.paper.ce,
             m.paper.ec,
-            [0, 1, 2, 3, 4, 6]
-                .iter()
-                .map(|&i| m.error.max_abs[i])
-                .fold(0.0, f64::max),
+            [0, 1, 2, 3, 4, 6].iter().map(|&i| m.error.max_abs[i]).fold(0.0, f64::max),
             m.error.max_abs[5],
             [0, 1, 2, 3, 4, 6].iter().map(|&i| rel[i]).fold(0.0, f64::max),
         );
@@ -42,10 +39,7 @@ fn main() {
                     "h = {h:e} s: CE {:.4} EC {:.5e} max|e| {:.2e} (joint 6 {:.2e})",
                     r.metrics.paper.ce,
                     r.metrics.paper.ec,
-                    [0, 1, 2, 3, 4, 6]
-                        .iter()
-                        .map(|&i| r.metrics.error.max_abs[i])
-                        .fold(0.0, f64::max),
+                    [0, 1, 2, 3, 4, 6].iter().map(|&i| r.metrics.error.max_abs[i]).fold(0.0, f64::max),
                     r.metrics.error.max_abs[5]
                 ),
                 Err(e) => println!("h = {h:e} s: error {e}"),

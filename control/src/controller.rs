@@ -8,6 +8,7 @@
 //! - afsmc_nofuzzy: the same without F_fuzzy;
 //! - smc_exp: `T = D ddq_r + H dq_r + G + F_hat + D rl_exp(s)`, `rl_exp = -k_sw sat(s/phi) - k s`;
 //! - tsmc_leso: see [`crate::tsmc_leso`].
+//!
 //! with D = D(q), H = H(q, dq), G = G(q) of the controller's own (nominal) model, then
 //! `tau = clamp(T, -tau_max, tau_max)` (Eq. 41 with the torque limits of Sec. 5.3). The observer
 //! and the LESO see the saturated torque.
@@ -21,8 +22,8 @@ use crate::reaching_law::{exponential_saturated, FastReaching};
 use crate::sliding::{sliding_state, SlidingState};
 use crate::tsmc_leso::{self, LesoState};
 use hydroarm_model::dynamics::{coriolis_product, crba, placement::Placements, rnea};
+use hydroarm_model::simd::all_finite;
 use hydroarm_model::trajectory::{ReferenceTable, Trajectory};
-use hydroarm_model::vmath::all_finite;
 use hydroarm_model::{cylinders, Mat7, Model, ModelError, Vec7, N};
 use std::sync::Arc;
 
@@ -32,25 +33,46 @@ pub const STATE_LEN: usize = 2 * N + N * NSETS + 3 * N;
 
 pub use crate::outputs::ControlOutputs;
 
-/// Everything the controller computes at one instant for given inputs: the outputs and the
-/// intermediate values the state advance needs ([`Controller::evaluate`]). A pure function of
-/// the controller's internal state and (t, q, dq), so a caller may keep it and hand it back to
-/// [`Controller::advance_evaluated`] instead of computing it twice (the controller FMU does:
-/// its outputs at t and the step from t see the same inputs).
+/// The controller's work space: everything it computes at one instant for given inputs
+/// ([`Controller::evaluate_into`]), the outputs and the intermediate values the state advance
+/// needs, and the inputs (t, q, dq) they are of. [`Sampled`] keeps one with its controller, so
+/// that the step from an instant takes the evaluation of the outputs read there.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Evaluation {
-    pub out: ControlOutputs,
+    out: ControlOutputs,
     sl: SlidingState,
     /// Nominal acceleration D^-1 (tau - H dq - G) with the saturated tau (rad/s^2).
     a_nom: Vec7,
     /// Fuzzy memberships of dq (afsmc only, else zero): the output and the adaptation share them.
     xi: FuzzyWeights,
     /// The link placements of q, D(q)'s Cholesky factor (lower triangle; D above it) and the
-    /// Newton-Euler pass's link forces: work space written over at every evaluation, kept here
-    /// so that an evaluation kept in place does not zero-fill them (2.2 kB) per call.
+    /// Newton-Euler pass's link forces: written over at every evaluation.
     pl: Placements,
     d: Mat7,
-    bias: coriolis_product::BiasWork,
+    wrenches: coriolis_product::LinkWrenches,
+    /// The inputs (t, q, dq) the values above are of; `None` unless they are of a successful
+    /// evaluation.
+    of: Option<(f64, Vec7, Vec7)>,
+}
+
+impl Evaluation {
+    /// Of a successful evaluation at these inputs, bit for bit.
+    #[inline(always)]
+    fn is_at(&self, t: f64, q: &Vec7, dq: &Vec7) -> bool {
+        let bits = |v: &Vec7| v.map(f64::to_bits);
+        match &self.of {
+            Some((t0, q0, dq0)) => t0.to_bits() == t.to_bits() && bits(q0) == bits(q) && bits(dq0) == bits(dq),
+            None => false,
+        }
+    }
+}
+
+impl Evaluation {
+    /// The outputs of the last successful evaluation (the defaults before the first).
+    #[inline(always)]
+    pub fn outputs(&self) -> &ControlOutputs {
+        &self.out
+    }
 }
 
 /// The controller of Sec. 5 and its comparison methods.
@@ -173,18 +195,10 @@ impl Controller {
     }
 
     /// The outputs and intermediate values at time `t` (s) for the inputs `q` (rad), `dq`
-    /// (rad/s); see [`Controller::outputs`] for the errors.
-    pub fn evaluate(&self, t: f64, q: &Vec7, dq: &Vec7) -> Result<Evaluation, ModelError> {
-        let mut ev = Evaluation::default();
-        self.evaluate_into(t, q, dq, &mut ev)?;
-        Ok(ev)
-    }
-
-    /// [`Controller::evaluate`] written into `ev` (a caller that keeps its evaluation avoids
-    /// moving the ~3 kB struct per step and zero-filling its work space); on error `ev.out` is
-    /// unchanged, its other values may not be (an evaluation that failed is not one to
-    /// [`Controller::advance_evaluated`] from).
+    /// (rad/s), written into `ev`; see [`Controller::outputs`] for the errors. On error the
+    /// outputs in `ev` are unchanged and `ev` is of no evaluation.
     pub fn evaluate_into(&self, t: f64, q: &Vec7, dq: &Vec7, ev: &mut Evaluation) -> Result<(), ModelError> {
+        ev.of = None;
         if !inputs_finite(t, q, dq) {
             if !t.is_finite() {
                 return Err(ModelError::NonFinite {
@@ -196,7 +210,6 @@ impl Controller {
         }
         let p = &self.params;
         let r = self.reference.reference(t); // Trajectory::sample (q, dq, ddq) bit for bit
-                                             // Into the evaluation directly (no 0.3 kB copy at the end).
         ev.sl = sliding_state(&p.c, q, dq, &r.q, &r.dq, &r.ddq);
         let sl = &ev.sl;
         // D, and the products with H and G, from one set of link placements. H = H(q, dq) is
@@ -206,12 +219,11 @@ impl Controller {
         let pl = &mut ev.pl;
         pl.update(&self.model, q);
         let pl = &ev.pl;
-        // Written in place: a returned D was copied (0.4 kB).
         let d = &mut ev.d;
         crba::crba_into(&self.model, pl, d);
         let sliding_law = p.method != Method::TsmcLeso;
         let (law, h_dq_g) = if sliding_law {
-            coriolis_product::with_bias_in(&mut ev.bias, &self.model, pl, dq, &sl.dq_r, &sl.ddq_r)
+            coriolis_product::with_bias_in(&mut ev.wrenches, &self.model, pl, dq, &sl.dq_r, &sl.ddq_r)
         } else {
             (Vec7::zeros(), rnea::rnea(&self.model, pl, dq, &Vec7::zeros(), 1.0))
         };
@@ -220,7 +232,6 @@ impl Controller {
         let mut f_fuzzy = Vec7::zeros();
         let mut f_rl = Vec7::zeros();
         let mut s_out = sl.s;
-        // Into the evaluation directly (no 0.3 kB copy).
         let xi = &mut ev.xi;
         let tau_unsat = match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
@@ -272,13 +283,14 @@ impl Controller {
                 x
             }
         });
-        // D is not needed after this: its Cholesky factor is written over it (no copy).
+        // D is not needed after this: its Cholesky factor is written over it.
         let mut a_nom = tau - h_dq_g;
         if cholesky::solve_in_place(d, &mut a_nom).is_none() {
             return Err(ModelError::NotPositiveDefinite);
         }
         // The arms from the sin and cos of q that the placements computed (as forces_from_torques).
-        let cylinder_force = self.arms.forces_from_sin_cos(&pl.sin_q, &pl.cos_q, &tau)?;
+        let (sin_q, cos_q) = pl.sin_cos_q();
+        let cylinder_force = self.arms.forces_from_sin_cos(sin_q, cos_q, &tau)?;
         let o = &mut ev.out;
         o.set_tau(&tau);
         o.set_cylinder_force(&cylinder_force);
@@ -292,6 +304,7 @@ impl Controller {
         o.set_f_fuzzy(&f_fuzzy);
         o.set_f_rl(&f_rl);
         ev.a_nom = a_nom;
+        ev.of = Some((t, *q, *dq));
         Ok(())
     }
 
@@ -299,7 +312,9 @@ impl Controller {
     /// (rad/s): a pure function of the internal state and these inputs. Error on non-finite
     /// input, non-positive-definite D, or a cylinder at dead centre.
     pub fn outputs(&self, t: f64, q: &Vec7, dq: &Vec7) -> Result<ControlOutputs, ModelError> {
-        self.evaluate(t, q, dq).map(|e| e.out)
+        let mut ev = Evaluation::default();
+        self.evaluate_into(t, q, dq, &mut ev)?;
+        Ok(ev.out)
     }
 
     /// Advance the internal states (observer z and u_eq, fuzzy weights, LESO) from `t` to
@@ -311,13 +326,13 @@ impl Controller {
                 "step h must be finite and > 0, got {h}"
             )));
         }
-        let ev = self.evaluate(t, q, dq)?;
-        self.advance_evaluated(&ev, h, q, dq)
+        let mut ev = Evaluation::default();
+        self.evaluate_into(t, q, dq, &mut ev)?;
+        self.step(&ev, h, q, dq)
     }
 
-    /// [`Controller::advance`] with `ev = self.evaluate(t, q, dq)` already computed (for the
-    /// same internal state: no advance in between). Error only on a bad `h`.
-    pub fn advance_evaluated(&mut self, ev: &Evaluation, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
+    /// The advance from `ev`, the evaluation at the current state and (t, q, dq).
+    fn step(&mut self, ev: &Evaluation, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(ModelError::InvalidParameter(format!(
                 "step h must be finite and > 0, got {h}"
@@ -366,8 +381,8 @@ impl Controller {
         Ok(())
     }
 
-    /// Flat copy of the internal state, layout: z[7], u_eq[7], eta[7][6] (joint-major),
-    /// LESO x1[7], x2[7], x3[7]; length [`STATE_LEN`].
+    /// Flat copy of the internal state, layout: `z[7]`, `u_eq[7]`, `eta[7][6]` (joint-major),
+    /// LESO `x1[7]`, `x2[7]`, `x3[7]`; length [`STATE_LEN`].
     pub fn state_vector(&self) -> Vec<f64> {
         let mut v = Vec::with_capacity(STATE_LEN);
         v.extend(self.obs.z.iter());
@@ -409,6 +424,79 @@ impl Controller {
         self.leso.x2 = take2(1);
         self.leso.x3 = take2(2);
         Ok(())
+    }
+}
+
+/// A controller sampled by a host: at each instant the host reads the outputs at (t, q, dq),
+/// then advances over the step with those inputs held. The evaluation of the outputs is kept
+/// with the controller, and the step from the same instant and inputs takes it instead of
+/// evaluating again (the same numbers): it is taken only while no state change came between,
+/// because the evaluation and the state it is of are kept together.
+#[derive(Debug, Clone)]
+pub struct Sampled {
+    ctrl: Controller,
+    ev: Evaluation,
+    /// `ev` is of `ctrl`'s current internal state (set by a successful evaluation, cleared by
+    /// every change of the state).
+    current: bool,
+}
+
+impl Sampled {
+    pub fn new(ctrl: Controller) -> Self {
+        Sampled {
+            ctrl,
+            ev: Evaluation::default(),
+            current: false,
+        }
+    }
+
+    pub fn controller(&self) -> &Controller {
+        &self.ctrl
+    }
+
+    /// The outputs at time `t` (s) for the inputs `q` (rad), `dq` (rad/s), kept for the step
+    /// (see [`Controller::outputs`] for the errors; on error the outputs are unchanged).
+    pub fn evaluate(&mut self, t: f64, q: &Vec7, dq: &Vec7) -> Result<&ControlOutputs, ModelError> {
+        self.current = false;
+        self.ctrl.evaluate_into(t, q, dq, &mut self.ev)?;
+        self.current = true;
+        Ok(&self.ev.out)
+    }
+
+    /// The outputs of the last evaluation (or those written through [`Sampled::outputs_mut`]).
+    #[inline(always)]
+    pub fn outputs(&self) -> &ControlOutputs {
+        &self.ev.out
+    }
+
+    /// The outputs to write, e.g. those of a restored FMU state: reported until the next
+    /// evaluation, never stepped from.
+    pub fn outputs_mut(&mut self) -> &mut ControlOutputs {
+        self.current = false;
+        &mut self.ev.out
+    }
+
+    /// [`Controller::advance`] from `t` over `h` with `q`, `dq` held, taking the kept evaluation
+    /// if it is of the current state at these inputs. On error the state is unchanged.
+    pub fn advance(&mut self, t: f64, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
+        if self.current && self.ev.is_at(t, q, dq) {
+            self.ctrl.step(&self.ev, h, q, dq)?;
+        } else {
+            self.ctrl.advance(t, h, q, dq)?;
+        }
+        self.current = false;
+        Ok(())
+    }
+
+    /// [`Controller::state_vector`].
+    pub fn state_vector(&self) -> Vec<f64> {
+        self.ctrl.state_vector()
+    }
+
+    /// [`Controller::set_state_vector`]; the kept evaluation is then of no state.
+    pub fn set_state_vector(&mut self, v: &[f64]) -> Result<(), ModelError> {
+        self.current = false;
+        self.ctrl.set_state_vector(v)
     }
 }
 

@@ -8,7 +8,6 @@
 //! `d eta_i / dt = -(1/rho_i) s_i xi(dq_i)` (Eq. 37; the minus sign follows from the Lyapunov
 //! derivative Eq. 45 with our sign convention `D ds/dt = ... + F_fuzzy - (F - F_hat)`).
 
-use hydroarm_model::dynamics::pair::Pair;
 use hydroarm_model::{Vec7, N};
 
 /// Number of fuzzy sets per joint.
@@ -84,7 +83,7 @@ impl FuzzyBasis {
     #[inline]
     pub fn eval(&self, x: f64) -> [f64; NSETS] {
         match self.nearest(x) {
-            Some((m, a)) => self.normalised(m, hydroarm_model::vmath::exp(a)),
+            Some((m, a)) => self.normalised(m, hydroarm_model::simd::exp(a)),
             None => basis(&self.sets, x),
         }
     }
@@ -115,19 +114,16 @@ impl FuzzyBasis {
             Some((_, q)) => q,
             None => return [f64::NAN; NSETS],
         };
-        // mu_(m+k) = E^k Q_k and mu_(m-k) = E^-k Q_k as the two lanes of one Pair, the powers
-        // by repeated products (E^k = E^(k-1) E) as before, into a row indexed by l - m; then
-        // each set takes its own (branch-free, bit for bit the former per-set selection).
+        // mu_(m+k) / mu_m = E^k Q_k and mu_(m-k) / mu_m = E^-k Q_k, the powers by repeated
+        // products, into a row indexed by l - m.
         let mut row = [0.0; 2 * NSETS - 1];
-        // mu_m = 1 Q_0 = 1 exactly.
         row[NSETS - 1] = q[0];
-        let step = Pair::new(e, 1.0 / e);
-        let mut pw = step;
+        let (e_inv, mut up, mut down) = (1.0 / e, e, 1.0 / e);
         for k in 1..NSETS {
-            let mu = pw * q[k];
-            row[NSETS - 1 + k] = mu.lo();
-            row[NSETS - 1 - k] = mu.hi();
-            pw = pw * step;
+            row[NSETS - 1 + k] = up * q[k];
+            row[NSETS - 1 - k] = down * q[k];
+            up *= e;
+            down *= e_inv;
         }
         // mu_l = row[NSETS - 1 + l - m] (m < NSETS): one bounds check for the six.
         let mu: [f64; NSETS] = row[NSETS - 1 - m..][..NSETS].try_into().unwrap_or([f64::NAN; NSETS]);
@@ -138,7 +134,7 @@ impl FuzzyBasis {
 
 /// The memberships of every joint with [`FuzzyBasis`] (what [`bases`] computes, see there):
 /// the nearest centres and exponents of all joints first, then their seven `exp` in one loop
-/// that the compiler vectorises ([`hydroarm_model::vmath::exp`]), then the normalised powers per joint.
+/// that the compiler vectorises ([`hydroarm_model::simd::exp`]), then the normalised powers per joint.
 #[inline]
 pub fn bases_with(basis: &[FuzzyBasis; N], dq: &Vec7) -> FuzzyWeights {
     let mut m = [0usize; N];
@@ -156,9 +152,8 @@ pub fn bases_with(basis: &[FuzzyBasis; N], dq: &Vec7) -> FuzzyWeights {
         return core::array::from_fn(|i| basis[i].eval(dq[i]));
     }
     for x in e.iter_mut() {
-        *x = hydroarm_model::vmath::exp(*x);
+        *x = hydroarm_model::simd::exp(*x);
     }
-    // A plain loop, not array::from_fn: its closure is not always inlined.
     let mut xi = [[0.0; NSETS]; N];
     for i in 0..N {
         xi[i] = basis[i].normalised(m[i], e[i]);
@@ -263,9 +258,7 @@ mod tests {
             two_sum(p, h.mul_add(h, -p) + 2.0 * h * l)
         };
         let u: [(f64, f64); NSETS] = core::array::from_fn(|l| two_sum(x, -sets.centres[l]));
-        let m = (0..NSETS)
-            .min_by(|&a, &b| u[a].0.abs().total_cmp(&u[b].0.abs()))
-            .unwrap();
+        let m = (0..NSETS).min_by(|&a, &b| u[a].0.abs().total_cmp(&u[b].0.abs())).unwrap();
         let w2 = {
             let p = sets.width * sets.width;
             (2.0 * p, 2.0 * sets.width.mul_add(sets.width, -p))
@@ -343,11 +336,11 @@ mod tests {
         }
     }
 
-    /// The nearest centre by counting is the former clamped `(u + 0.5) as i32`, for x swept
+    /// The nearest centre by counting is the clamped rounding `(u + 0.5) as i32`, for x swept
     /// over and beyond the sets, at the midpoints between centres (and one ulp either side),
     /// and for infinities and NaN.
     #[test]
-    fn nearest_is_the_former_rounding() {
+    fn nearest_is_the_clamped_rounding() {
         for sets in [
             FuzzySets::evenly_spaced(-0.5, 0.5, 0.2),
             FuzzySets::evenly_spaced(-2.0, 3.0, 0.35),
@@ -355,7 +348,7 @@ mod tests {
             let fb = FuzzyBasis::new(sets);
             let (s, _) = fb.even.unwrap();
             let c = &sets.centres;
-            let former = |x: f64| {
+            let rounded = |x: f64| {
                 let u = (x - c[0]) / (s * sets.width);
                 let m = if u >= (NSETS - 1) as f64 {
                     NSETS - 1
@@ -366,9 +359,8 @@ mod tests {
                 };
                 (m, s * ((x - c[m]) / sets.width))
             };
-            let mut xs: Vec<f64> = (0..=40_000)
-                .map(|k| c[0] - 2.0 + (c[5] - c[0] + 4.0) * k as f64 / 40_000.0)
-                .collect();
+            let mut xs: Vec<f64> =
+                (0..=40_000).map(|k| c[0] - 2.0 + (c[5] - c[0] + 4.0) * k as f64 / 40_000.0).collect();
             for l in 0..NSETS - 1 {
                 let mid = 0.5 * (c[l] + c[l + 1]);
                 xs.extend([
@@ -391,14 +383,15 @@ mod tests {
                 -1e300,
             ]);
             for x in xs {
-                let (got, want) = (fb.nearest(x).unwrap(), former(x));
+                let (got, want) = (fb.nearest(x).unwrap(), rounded(x));
                 assert_eq!((got.0, got.1.to_bits()), (want.0, want.1.to_bits()), "x = {x}");
             }
         }
     }
 
-    /// The former per-set selection of the normalised powers (the reference of the test below).
-    fn normalised_former(q: &[f64; NSETS], m: usize, e: f64) -> [f64; NSETS] {
+    /// The normalised powers selected set by set, `E^(l-m) Q_(l-m)` or `E^-(m-l) Q_(m-l)`: the
+    /// readable form of `normalised` (the reference of the test below).
+    fn normalised_by_set(q: &[f64; NSETS], m: usize, e: f64) -> [f64; NSETS] {
         let mut up = [1.0; NSETS];
         let mut down = [1.0; NSETS];
         let e_inv = 1.0 / e;
@@ -418,10 +411,10 @@ mod tests {
         core::array::from_fn(|l| mu[l] / sum)
     }
 
-    /// `normalised` (paired powers, one row indexed by l - m) is the former per-set selection
+    /// `normalised` (the powers by repeated products, one row indexed by l - m) is the set-by-set selection
     /// bit for bit: along x for three set shapes, and for every m with arbitrary E.
     #[test]
-    fn normalised_is_the_former_selection_bit_for_bit() {
+    fn normalised_is_the_set_by_set_selection_bit_for_bit() {
         let bits = |v: [f64; NSETS]| v.map(f64::to_bits);
         for sets in [
             FuzzySets::evenly_spaced(-0.5, 0.5, 0.2),
@@ -434,15 +427,15 @@ mod tests {
             for k in 0..=30_000 {
                 let x = lo - span + 3.0 * span * k as f64 / 30_000.0;
                 let (m, a) = fb.nearest(x).unwrap();
-                let e = hydroarm_model::vmath::exp(a);
-                assert_eq!(bits(fb.normalised(m, e)), bits(normalised_former(&q, m, e)), "x = {x}");
+                let e = hydroarm_model::simd::exp(a);
+                assert_eq!(bits(fb.normalised(m, e)), bits(normalised_by_set(&q, m, e)), "x = {x}");
             }
             for m in 0..NSETS {
                 for k in -2000..=2000 {
                     let e = (k as f64 * 1e-3).exp();
                     assert_eq!(
                         bits(fb.normalised(m, e)),
-                        bits(normalised_former(&q, m, e)),
+                        bits(normalised_by_set(&q, m, e)),
                         "m = {m}, E = {e}"
                     );
                 }

@@ -14,7 +14,7 @@ pub enum Method {
     /// Traditional SMC: same observer, exponential reaching law with saturation, no fuzzy.
     /// Code 3, name "smc_exp".
     SmcExp,
-    /// Existing method [9]: nonsingular fast terminal sliding mode + linear extended state
+    /// Existing method \[9\]: nonsingular fast terminal sliding mode + linear extended state
     /// observer (see [`crate::tsmc_leso`]). Code 4, name "tsmc_leso".
     TsmcLeso,
 }
@@ -59,16 +59,6 @@ impl Method {
             .copied()
             .find(|m| m.name() == name)
             .ok_or_else(|| ModelError::InvalidParameter(format!("unknown method name {name:?}")))
-    }
-
-    /// True for the methods that use the sliding mode disturbance observer (all but TsmcLeso).
-    pub fn uses_smdo(self) -> bool {
-        !matches!(self, Method::TsmcLeso)
-    }
-
-    /// True for the method with the adaptive fuzzy estimator.
-    pub fn uses_fuzzy(self) -> bool {
-        matches!(self, Method::Afsmc)
     }
 }
 

@@ -89,8 +89,7 @@ fn observer_converges_to_lumped_disturbance() {
     println!("  relative to |tau_ext|:     {}", fmt7(&rel));
     println!("  max |e| after 0.2 s:       {}", fmt7(&m.error.max_abs));
     if let Ok(dir) = std::env::var("HYDROARM_CSV_DIR") {
-        r.write_csv(&std::path::Path::new(&dir).join("observer_check.csv"))
-            .unwrap();
+        r.write_csv(&std::path::Path::new(&dir).join("observer_check.csv")).unwrap();
     }
     for i in [0, 1, 2, 3, 4, 6] {
         assert!(rel[i] < 0.2, "joint {}: rms error {:.3} of |tau_ext|", i + 1, rel[i]);

@@ -202,3 +202,69 @@ fn observer_sees_the_saturated_torque() {
         );
     }
 }
+
+/// `Sampled` steps from its kept evaluation exactly where it is of the current state and the
+/// same (t, q, dq), giving `Controller::advance`'s state bit for bit; after an evaluation at
+/// other inputs or time, after a step (a state change) or a failed evaluation it evaluates
+/// afresh, with the same result as a controller that kept nothing.
+#[test]
+fn sampled_steps_from_its_evaluation_only_where_it_is_current() {
+    use hydroarm_control::Sampled;
+    for m in Method::ALL {
+        let c0 = Controller::paper(m).unwrap();
+        let (q, dq) = off_reference(0.5, &c0);
+        let (t, h) = (0.5, 1e-3);
+        let fresh = |c: &Controller, t: f64, q: &Vec7, dq: &Vec7| {
+            let mut c = c.clone();
+            c.advance(t, h, q, dq).unwrap();
+            c.state_vector()
+        };
+        let want = fresh(&c0, t, &q, &dq);
+        let mut s = Sampled::new(c0.clone());
+        assert_eq!(s.evaluate(t, &q, &dq).unwrap(), &c0.outputs(t, &q, &dq).unwrap(), "{m}");
+        s.clone().advance(t, h, &q, &dq).unwrap();
+        let mut kept = s.clone();
+        kept.advance(t, h, &q, &dq).unwrap();
+        assert_eq!(kept.state_vector(), want, "{m}: the kept evaluation");
+        // Evaluations that would change the step if they were taken.
+        for (t1, q1) in [(t, q * 1.01), (t + 0.1, q)] {
+            let mut other = s.clone();
+            other.evaluate(t1, &q1, &dq).unwrap();
+            other.advance(t, h, &q, &dq).unwrap();
+            assert_eq!(other.state_vector(), want, "{m}: an evaluation at other inputs");
+        }
+        // After a step the state has changed: the evaluation before it is not taken again.
+        let mut twice = s.clone();
+        twice.advance(t, h, &q, &dq).unwrap();
+        let after_one = twice.controller().clone();
+        twice.advance(t, h, &q, &dq).unwrap();
+        assert_eq!(
+            twice.state_vector(),
+            fresh(&after_one, t, &q, &dq),
+            "{m}: an earlier state"
+        );
+        // A state restored from a vector: not stepped from the evaluation of the state before.
+        let mut restored = s.clone();
+        let moved = Controller::paper(m).unwrap();
+        let mut moved_state = moved.clone();
+        moved_state.advance(t - h, h, &q, &dq).unwrap();
+        restored.set_state_vector(&moved_state.state_vector()).unwrap();
+        restored.advance(t, h, &q, &dq).unwrap();
+        assert_eq!(
+            restored.state_vector(),
+            fresh(&moved_state, t, &q, &dq),
+            "{m}: a restored state"
+        );
+        // An evaluation that fails late (the torque is not finite) keeps the last outputs and
+        // is not stepped from: the step evaluates afresh and fails too.
+        let mut failed = s.clone();
+        let wild = Vec7::repeat(f64::MAX);
+        assert!(failed.evaluate(t, &q, &wild).is_err(), "{m}");
+        assert_eq!(
+            failed.outputs(),
+            s.outputs(),
+            "{m}: a failed evaluation keeps the outputs"
+        );
+        assert!(failed.advance(t, h, &q, &wild).is_err(), "{m}");
+    }
+}

@@ -1,13 +1,14 @@
 //! The controller FMU: the paper's trajectory-tracking controller (Sec. 5) and its comparison
 //! methods as an FMI 2.0 Co-Simulation slave.
 //!
-//! All control maths is [`hydroarm_control::Controller`]: this file only maps value references
-//! to fields, builds the controller (its own nominal `Model::paper()`, the gains, the reference
-//! trajectory through the waypoint parameters) when the parameters are final, computes the
-//! outputs with `Controller::outputs` from the current inputs (direct feedthrough, in
-//! `update_outputs`) and advances the internal states with `Controller::advance` over each
-//! communication step with the inputs held. A run against the library plant is bit-identical
-//! to `hydroarm_control::closed_loop::simulate` (tested).
+//! All control maths is [`hydroarm_control::Controller`]: this crate declares the variables
+//! ([`variables`]), builds the controller (its own nominal `Model::paper()`, the gains, the
+//! reference trajectory through the waypoint parameters) when the parameters are final,
+//! evaluates the outputs from the current inputs (direct feedthrough, in `update_outputs`) and
+//! advances the internal states over each communication step with the inputs held
+//! ([`hydroarm_control::Sampled`], which steps from the evaluation of the outputs). A run
+//! against the library plant is bit-identical to `hydroarm_control::closed_loop::simulate`
+//! (tested).
 //!
 //! # Controller time
 //!
@@ -17,7 +18,7 @@
 //! accumulates; the two differ by rounding only (the value is used only when it agrees with
 //! the instance time to 1e-9 relative, the machinery's own tolerance). Any other step
 //! re-anchors the grid at the instance time.
-use hydroarm_control::{ControlOutputs, Controller, ControllerParams, Evaluation, Method};
+use hydroarm_control::{ControlOutputs, Controller, ControllerParams, Method, Sampled};
 use hydroarm_fmi_export::{
     export_fmi2, ByteReader, ByteWriter, Category, Context, Declarations, FmuError, FmuModel, ModelInfo, StepOutcome,
 };
@@ -81,17 +82,8 @@ pub struct ControllerFmu {
     /// Inputs: measured joint angles (rad) and velocities (rad/s).
     q: Vec7,
     dq: Vec7,
-    ctrl: Controller,
-    /// The evaluation of the last `update_outputs`: its `out` are the outputs. Kept in place
-    /// (the outputs are read from it, not copied out of it).
-    ev: Option<Evaluation>,
-    /// The outputs while there is no `ev` (restored by `deserialize`).
-    out: ControlOutputs,
-    /// (controller time, q, dq) of `ev` while `ev` is valid for `ctrl`'s current internal
-    /// state (cleared whenever that changes). The step from the same (t, q, dq) reuses `ev`
-    /// instead of evaluating again: `Controller::advance` is exactly `evaluate` +
-    /// `advance_evaluated`.
-    ev_at: Option<(f64, Vec7, Vec7)>,
+    /// The controller with its last evaluation, whose outputs are the FMU's.
+    ctrl: Sampled,
     clock: Clock,
     /// A parameter changed since `ctrl` was built.
     stale: bool,
@@ -102,28 +94,22 @@ pub(crate) fn model_err(what: &str, e: ModelError) -> FmuError {
 }
 
 impl ControllerFmu {
-    /// The library controller as currently built.
-    pub fn controller(&self) -> &Controller {
-        &self.ctrl
-    }
-    pub fn params(&self) -> &ControllerParams {
-        &self.params
-    }
     /// The outputs of the last evaluation.
     #[inline]
-    pub fn outputs(&self) -> &ControlOutputs {
-        match &self.ev {
-            Some(ev) => &ev.out,
-            None => &self.out,
-        }
+    fn outputs(&self) -> &ControlOutputs {
+        self.ctrl.outputs()
     }
 
     /// The outputs, to write them (an FMU state read back).
     fn outputs_mut(&mut self) -> &mut ControlOutputs {
-        match &mut self.ev {
-            Some(ev) => &mut ev.out,
-            None => &mut self.out,
-        }
+        self.ctrl.outputs_mut()
+    }
+
+    /// A newly built controller, with the last outputs reported until it is evaluated.
+    fn replace(&mut self, c: Controller) {
+        let out = *self.outputs();
+        self.ctrl = Sampled::new(c);
+        *self.ctrl.outputs_mut() = out;
     }
 
     /// Build the controller from the parameters: nominal model, gains, trajectory.
@@ -149,16 +135,16 @@ impl ControllerFmu {
     #[cold]
     #[inline(never)]
     fn rebuild_now(&mut self) -> Result<(), FmuError> {
-        self.ctrl = self.build()?;
-        self.ev_at = None;
+        let c = self.build()?;
+        self.replace(c);
         self.stale = false;
         Ok(())
     }
 }
 
 impl FmuModel for ControllerFmu {
-    /// `Controller::advance` leaves the state unchanged on error; a rebuild before it only
-    /// anticipates the one the next call would do, and `ev_at` only keys a cache.
+    /// `Sampled::advance` leaves the state unchanged on error; a rebuild before it only
+    /// anticipates the one the next call would do.
     const ATOMIC_STEP: bool = true;
 
     fn info() -> ModelInfo {
@@ -184,10 +170,11 @@ impl FmuModel for ControllerFmu {
     fn new() -> Self {
         let params = ControllerParams::paper(Method::Afsmc).expect("the library's default gains are valid");
         let waypoints = params::paper_waypoints();
-        let ctrl = Controller::new(Model::paper(), params.clone(), Trajectory::paper())
+        let c = Controller::new(Model::paper(), params.clone(), Trajectory::paper())
             .expect("the paper's controller is valid");
         let q = waypoints[0];
-        let out = ctrl.outputs(0.0, &q, &Vec7::zeros()).expect("outputs at the start are finite");
+        let mut ctrl = Sampled::new(c);
+        ctrl.evaluate(0.0, &q, &Vec7::zeros()).expect("outputs at the start are finite");
         ControllerFmu {
             params,
             waypoints,
@@ -198,9 +185,6 @@ impl FmuModel for ControllerFmu {
             q,
             dq: Vec7::zeros(),
             ctrl,
-            ev: None,
-            out,
-            ev_at: None,
             clock: Clock::start(0.0),
             stale: false,
         }
@@ -213,18 +197,11 @@ impl FmuModel for ControllerFmu {
     fn update_outputs(&mut self, _ctx: &Context, time: f64) -> Result<(), FmuError> {
         self.rebuild()?;
         let t = self.clock.at(time);
-        // In place: no move of the evaluation per step; on error its outputs stay (the last
-        // ones) but not its other values, so it is not kept for the step.
-        self.ev_at = None;
-        let r = match &mut self.ev {
-            Some(ev) => self.ctrl.evaluate_into(t, &self.q, &self.dq, ev),
-            None => self.ctrl.evaluate(t, &self.q, &self.dq).map(|ev| self.ev = Some(ev)),
-        };
-        if let Err(e) = r {
-            return Err(model_err(&format!("controller outputs at t = {t} s"), e));
+        // On error the outputs stay the last ones.
+        match self.ctrl.evaluate(t, &self.q, &self.dq) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(model_err(&format!("controller outputs at t = {t} s"), e)),
         }
-        self.ev_at = Some((t, self.q, self.dq));
-        Ok(())
     }
 
     fn enter_initialization(&mut self, _ctx: &Context, start_time: f64) -> Result<(), FmuError> {
@@ -237,7 +214,7 @@ impl FmuModel for ControllerFmu {
         self.stale = true;
         self.rebuild()?;
         self.clock = Clock::start(time);
-        let tr = self.ctrl.trajectory();
+        let tr = self.ctrl.controller().trajectory();
         ctx.log_args(
             Category::Events,
             format_args!(
@@ -255,18 +232,7 @@ impl FmuModel for ControllerFmu {
     fn do_step(&mut self, _ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError> {
         self.rebuild()?;
         let t = self.clock.at(time);
-        let bits = |v: &Vec7| v.map(f64::to_bits);
-        let r = match (&self.ev_at, &self.ev) {
-            // Same time and inputs, bit for bit, and no state change since: the evaluation
-            // `advance` would compute is this one.
-            (Some((t0, q0, dq0)), Some(ev))
-                if t0.to_bits() == t.to_bits() && bits(q0) == bits(&self.q) && bits(dq0) == bits(&self.dq) =>
-            {
-                self.ctrl.advance_evaluated(ev, step, &self.q, &self.dq)
-            }
-            _ => self.ctrl.advance(t, step, &self.q, &self.dq),
-        };
-        self.ev_at = None;
+        let r = self.ctrl.advance(t, step, &self.q, &self.dq);
         r.map_err(|e| model_err(&format!("controller step from t = {t} s (h = {step} s)"), e))?;
         self.clock.stepped(t, step);
         Ok(StepOutcome::Ok)
@@ -292,10 +258,10 @@ impl FmuModel for ControllerFmu {
             n: r.u64()?,
         };
         let stale = r.bool()?;
-        // The controller follows from the parameters; its internal state is restored exactly.
-        self.ctrl = self.build()?;
-        self.ev = None;
-        self.ev_at = None;
+        // The controller follows from the parameters; its internal state is restored exactly,
+        // the outputs read back are reported until the next evaluation.
+        let c = self.build()?;
+        self.replace(c);
         self.ctrl.set_state_vector(&state).map_err(|e| model_err("controller state", e))?;
         self.stale = stale;
         Ok(())

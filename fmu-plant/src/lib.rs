@@ -2,7 +2,7 @@
 //!
 //! All physics is [`hydroarm_model::plant`]: this crate declares the variables
 //! ([`variables`]) and steps the library's plant with the inputs held over each
-//! communication step. Each doStep of size h is one `plant::advance_prepared(h)` call (the
+//! communication step. Each doStep of size h is one `plant::Plant::advance(h)` call (the
 //! library's step-size rule: slots of at most `h_max`, one RKN4 step each away from the end
 //! stops, `h_contact` sub-steps where a stop acts); the state after every accepted RKN4 step is
 //! checked for entry into an end stop: it is logged once per entry (category
@@ -32,28 +32,29 @@ struct Outputs {
 /// One plant instance: parameters (held in `model` and `cfg`), inputs, state and outputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plant {
-    /// Gravity, friction, cylinder pins, stop positions, payload and mass scale are the
-    /// parameters; `model.links` and `prep` follow from them (rebuilt when `stale`).
+    /// Gravity, friction, cylinder pins and stop positions are parameters here; the links
+    /// follow from the paper's, `payload_mass` and `mass_scale`.
     model: Model,
+    payload_mass: f64,
+    mass_scale: f64,
     cfg: PlantConfig,
-    prep: plant::Prepared,
+    /// The plant built from the parameters (rebuilt when `stale`) and its work space.
+    plant: plant::Plant,
+    ws: plant::Workspace,
     q0: Vec7,
     dq0: Vec7,
     inputs: PlantInputs,
     state: PlantState,
     /// Friction torque Ff(dq) (N m) at `state`, computed by `update_outputs` (what a master
-    /// reads every step).
+    /// reads every step; the work space remembers it for the next step's first stage).
     tau_f: Vec7,
-    /// `tau_f` is the friction at the current state under the current parameters: the next
-    /// step's first stage takes it instead of evaluating the friction again.
-    tau_f_current: bool,
     /// The other outputs at `state` and `inputs`, valid while `complete`.
     out: Outputs,
     complete: bool,
     /// Joints beyond a stop at the last sub-step (a warning is logged on entry).
     in_stop: [bool; N],
     initialized: bool,
-    /// A parameter changed since `model.links` and `prep` were built.
+    /// A parameter changed since `plant` was built.
     stale: bool,
 }
 
@@ -82,7 +83,7 @@ impl Plant {
         Ok(&self.out)
     }
 
-    /// Rebuild `model.links` and `prep` from the parameters if one changed.
+    /// Rebuild `plant` from the parameters if one changed.
     #[inline]
     fn rebuild(&mut self) -> Result<(), FmuError> {
         if self.stale {
@@ -102,13 +103,13 @@ impl Plant {
                 "stop.q_min[{j}] = {lo} rad must be below stop.q_max[{j}] = {hi} rad"
             )));
         }
-        let (payload, scale) = (self.model.payload_mass, self.model.mass_scale);
+        let (payload, scale) = (self.payload_mass, self.mass_scale);
         self.model = self
             .model
             .clone()
             .with_uncertainty(payload, scale)
             .map_err(|e| model_err("payload_mass / mass_scale", e))?;
-        self.prep = plant::Prepared::new(&self.model, &self.cfg);
+        self.plant = plant::Plant::new(&self.model, &self.cfg);
         self.stale = false;
         Ok(())
     }
@@ -164,7 +165,7 @@ impl Plant {
 }
 
 impl FmuModel for Plant {
-    /// `do_step` leaves the state unchanged on error (`advance_prepared` does) and restores
+    /// `do_step` leaves the state unchanged on error (`Plant::advance` does) and restores
     /// `in_stop`.
     const ATOMIC_STEP: bool = true;
 
@@ -194,15 +195,17 @@ impl FmuModel for Plant {
         let q0 = params::paper_waypoints()[0];
         let (model, cfg) = (Model::paper(), PlantConfig::default());
         Plant {
-            prep: plant::Prepared::new(&model, &cfg),
+            plant: plant::Plant::new(&model, &cfg),
+            ws: plant::Workspace::default(),
             model,
+            payload_mass: 0.0,
+            mass_scale: 1.0,
             cfg,
             q0,
             dq0: Vec7::zeros(),
             inputs: PlantInputs::default(),
             state: PlantState::at_rest(q0),
             tau_f: Vec7::zeros(),
-            tau_f_current: false,
             out: Outputs::default(),
             complete: false,
             in_stop: [false; N],
@@ -224,8 +227,7 @@ impl FmuModel for Plant {
             };
         }
         // The other outputs follow when first read.
-        self.tau_f = self.prep.friction_torque(&self.cfg, &self.state.dq);
-        self.tau_f_current = true;
+        self.tau_f = self.plant.friction_torque_in(&mut self.ws, &self.state.dq);
         self.complete = false;
         Ok(())
     }
@@ -243,44 +245,30 @@ impl FmuModel for Plant {
             dq: self.dq0,
         };
         self.in_stop = [false; N];
-        self.tau_f_current = false;
         let q = self.state.q;
         let stopped = self.cfg.end_stops_on && plant::beyond_any_stop(&self.model, &q);
         Self::note_stops(&self.model, &self.cfg, &mut self.in_stop, ctx, &q, time, stopped);
         self.initialized = true;
-        let (m, c) = (&self.model, &self.cfg);
+        let (payload, scale, c) = (self.payload_mass, self.mass_scale, &self.cfg);
+        let (friction, stops) = (c.friction_on, c.end_stops_on);
         ctx.event(&format!(
-            "plant initialised at t = {time} s: q0 = {:?} rad, payload {} kg, mass scale {}, friction {}, end stops {}",
-            q.as_slice(),
-            m.payload_mass,
-            m.mass_scale,
-            c.friction_on,
-            c.end_stops_on
+            "plant initialised at t = {time} s: q0 = {:?} rad, payload {payload} kg, mass scale {scale}, friction {friction}, end stops {stops}",
+            q.as_slice()
         ));
         Ok(())
     }
 
     fn do_step(&mut self, ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError> {
-        let friction_known = self.tau_f_current && !self.stale;
         self.rebuild()?;
-        let start_friction = friction_known.then_some(&self.tau_f);
         let (mut warned, mut done, mut t_done) = (false, 0usize, 0.0);
         let in_stop = self.in_stop;
-        let (model, cfg, now) = (&self.model, &self.cfg, &mut self.in_stop);
-        // In place: on error `advance_prepared` leaves the state unchanged.
-        let r = plant::advance_prepared(
-            model,
-            cfg,
-            &mut self.prep,
-            &mut self.state,
-            &self.inputs,
-            step,
-            start_friction,
-            |t, s, stopped| {
-                warned |= Self::note_stops(model, cfg, now, ctx, &s.q, time + t, stopped);
-                (done, t_done) = (done + 1, t);
-            },
-        );
+        let (p, now) = (&self.plant, &mut self.in_stop);
+        let (model, cfg) = (p.model(), p.config());
+        // In place: on error `advance` leaves the state unchanged.
+        let r = p.advance(&mut self.ws, &mut self.state, &self.inputs, step, |t, s, stopped| {
+            warned |= Self::note_stops(model, cfg, now, ctx, &s.q, time + t, stopped);
+            (done, t_done) = (done + 1, t);
+        });
         if let Err(e) = r {
             self.in_stop = in_stop;
             let (k, t0) = (done + 1, time + t_done);
@@ -289,7 +277,6 @@ impl FmuModel for Plant {
                 e,
             ));
         }
-        self.tau_f_current = false;
         Ok(if warned { StepOutcome::Warning } else { StepOutcome::Ok })
     }
 
@@ -304,7 +291,6 @@ impl FmuModel for Plant {
             *b = r.bool()?;
         }
         self.initialized = r.bool()?;
-        self.tau_f_current = false;
         self.complete = false;
         self.rebuild()
     }

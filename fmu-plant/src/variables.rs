@@ -168,9 +168,9 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     .unit("m/s2")
     .min(0.0);
     let payload = "payload point mass at the origin of frame {7} (model uncertainty)";
-    v.real("payload_mass", payload, field!(model.payload_mass)).tunable().unit("kg").min(0.0);
+    v.real("payload_mass", payload, field!(payload_mass)).tunable().unit("kg").min(0.0);
     let scale = "factor on every link mass and inertia (model uncertainty)";
-    v.real("mass_scale", scale, field!(model.mass_scale)).tunable().unit("1").min(1e-3).max(1e3);
+    v.real("mass_scale", scale, field!(mass_scale)).tunable().unit("1").min(1e-3).max(1e3);
     let h_max = "largest internal step of the RKN4 integrator (Runge-Kutta-Nystrom, 4th order): each doStep of size h is cut into ceil(h / h_max) equal slots, each one RKN4 step while no joint is beyond an end stop";
     v.real("h_max", h_max, field!(cfg.h_max)).tunable().unit("s").min(1e-7).max(0.1);
     let h_contact = "largest internal RKN4 step where an end stop acts: a slot in which a joint is beyond a stop (at an RKN4 stage or its end) is redone with ceil(slot / h_contact) equal sub-steps; >= h_max: no refinement";

@@ -137,11 +137,11 @@ pub fn states(model: &Model, q: &Vec7, dq: &Vec7) -> [CylinderState; 5] {
 /// `tau_i = F dL/dq_i` on the cylinder's joint, zero on joints 1 and 7.
 pub fn torques_from_forces(model: &Model, q: &Vec7, f: &[f64; 5]) -> Vec7 {
     let mut tau = Vec7::zeros();
-    for k in 0..5 {
-        if f[k] != 0.0 {
+    for (k, &fk) in f.iter().enumerate() {
+        if fk != 0.0 {
             let j = model.cylinders[k].joint.wrapping_sub(1);
             if j < crate::N {
-                tau[j] += f[k] * state(model, k, q, &Vec7::zeros()).arm;
+                tau[j] += fk * state(model, k, q, &Vec7::zeros()).arm;
             }
         }
     }
@@ -150,6 +150,7 @@ pub fn torques_from_forces(model: &Model, q: &Vec7, f: &[f64; 5]) -> Vec7 {
 
 /// Cylinder forces (N) that produce the joint torques of joints 2..6 (`F = tau / (dL/dq)`);
 /// `ModelError::DeadCentre` if a moment arm is below [`DEAD_CENTRE_ARM`].
+#[allow(clippy::needless_range_loop)]
 pub fn forces_from_torques(model: &Model, q: &Vec7, tau: &Vec7) -> Result<[f64; 5], ModelError> {
     let mut f = [0.0; 5];
     for k in 0..5 {
@@ -223,16 +224,17 @@ impl CylinderArms {
     }
 
     /// [`forces_from_torques`] with these arms: the same errors, forces equal to rounding
-    /// (sin and cos of all joints at once by [`crate::dynamics::trig::sin_cos`]).
+    /// (sin and cos of all joints at once by [`crate::simd::sin_cos`]).
     pub fn forces_from_torques(&self, q: &Vec7, tau: &Vec7) -> Result<[f64; 5], ModelError> {
-        let (sin_q, cos_q) = crate::dynamics::trig::sin_cos(&(*q).into());
+        let (sin_q, cos_q) = crate::simd::sin_cos(&(*q).into());
         self.forces_from_sin_cos(&sin_q, &cos_q, tau)
     }
 
     /// [`CylinderArms::forces_from_torques`] from the sine and cosine of the joint angles as
-    /// [`crate::dynamics::trig::sin_cos`] gives them (e.g. kept by
+    /// [`crate::simd::sin_cos`] gives them (e.g. kept by
     /// [`crate::dynamics::placement::Placements`]): bit for bit the same result.
     #[inline]
+    #[allow(clippy::needless_range_loop)]
     pub fn forces_from_sin_cos(
         &self,
         sin_q: &[f64; crate::N],
@@ -257,41 +259,38 @@ impl CylinderArms {
     }
 }
 
-/// Torque of cylinder `k` about its joint axis by the cross product, in frame {0}:
-/// `(r_OB x F u) . z_i` with r_OB from the joint origin to the rod pin, u from A to B (N m).
-/// An independent path (world-frame poses from `kinematics::frames`) used to check
-/// [`torques_from_forces`].
-pub fn torque_by_cross_product(model: &Model, k: usize, q: &Vec7, force: f64) -> Result<f64, ModelError> {
-    let pins = model
-        .cylinders
-        .get(k)
-        .ok_or_else(|| ModelError::InvalidParameter(format!("no cylinder {k}")))?;
-    if !(2..=crate::N).contains(&pins.joint) {
-        return Err(ModelError::InvalidParameter(format!(
-            "cylinder {k} drives joint {}, expected 2..=7",
-            pins.joint
-        )));
-    }
-    let j = pins.joint - 1;
-    let fr = crate::kinematics::frames(model, q);
-    let a = (fr[j - 1] * nalgebra::Point3::from(pins.base)).coords;
-    let b = (fr[j] * nalgebra::Point3::from(pins.rod)).coords;
-    let o = fr[j].translation.vector;
-    let z = fr[j].rotation * Vec3::z();
-    let ab = b - a;
-    let len = ab.norm();
-    if !(len > 0.0) {
-        return Err(ModelError::DeadCentre {
-            joint: pins.joint,
-            arm_m: 0.0,
-        });
-    }
-    Ok((b - o).cross(&(ab * (force / len))).dot(&z))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Torque of cylinder `k` about its joint axis by the cross product, in frame {0}:
+    /// `(r_OB x F u) . z_i` with r_OB from the joint origin to the rod pin, u from A to B (N m).
+    /// An independent path (world-frame poses from `kinematics::frames`) used to check
+    /// [`torques_from_forces`].
+    fn torque_by_cross_product(model: &Model, k: usize, q: &Vec7, force: f64) -> Result<f64, ModelError> {
+        let pins = model.cylinders.get(k).ok_or_else(|| ModelError::InvalidParameter(format!("no cylinder {k}")))?;
+        if !(2..=crate::N).contains(&pins.joint) {
+            return Err(ModelError::InvalidParameter(format!(
+                "cylinder {k} drives joint {}, expected 2..=7",
+                pins.joint
+            )));
+        }
+        let j = pins.joint - 1;
+        let fr = crate::kinematics::frames(model, q);
+        let a = (fr[j - 1] * nalgebra::Point3::from(pins.base)).coords;
+        let b = (fr[j] * nalgebra::Point3::from(pins.rod)).coords;
+        let o = fr[j].translation.vector;
+        let z = fr[j].rotation * Vec3::z();
+        let ab = b - a;
+        let len = ab.norm();
+        if !(len > 0.0) {
+            return Err(ModelError::DeadCentre {
+                joint: pins.joint,
+                arm_m: 0.0,
+            });
+        }
+        Ok((b - o).cross(&(ab * (force / len))).dot(&z))
+    }
     use crate::Model;
 
     /// Dense grid over each cylinder's joint range, other joints at random-ish values.
@@ -396,6 +395,7 @@ mod tests {
     /// The closed-form arms of CylinderArms equal state()'s over each range and a full turn,
     /// and its forces_from_torques gives the same forces and the same errors.
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn closed_form_arms_equal_state() {
         let m = Model::paper();
         let arms = CylinderArms::new(&m);

@@ -1,11 +1,11 @@
 //! Joint friction, Eq. 47: `Ff(dq) = a1 (tanh(b1 dq) - tanh(b2 dq)) + a2 tanh(b3 dq) + a3 dq`.
 //!
-//! The 21 tanh of one evaluation use [`crate::vmath::tanh`], a branch-free
+//! The 21 tanh of one evaluation use [`crate::simd::tanh`], a branch-free
 //! `expm1(2|x|) / (expm1(2|x|) + 2)` that the compiler vectorises (libm's tanh is a call per
 //! value with the same expm1 inside).
 
 use crate::params::FrictionParams;
-use crate::vmath::tanh;
+use crate::simd::tanh;
 use crate::{Vec7, N};
 
 /// Friction torque of one joint (N m) at velocity `dq` (rad/s). Eq. 47.
@@ -21,12 +21,10 @@ pub fn friction_torque(p: &FrictionParams, dq: &Vec7) -> Vec7 {
     friction_torque_terms(&FrictionTerms::new(p), dq)
 }
 
-/// Eq. 47's coefficients term by term (`b[k][i]` is joint i's `b_{k+1}`, `a` alike), the
-/// layout of [`friction_torque_terms`]'s lanes: built once per parameter set (the plant keeps
-/// it), so that an evaluation loads them as whole pairs instead of gathering them from the
-/// joint-by-joint rows of [`FrictionParams`].
+/// Eq. 47's coefficients term by term (`b[k][i]` is joint i's `b_{k+1}`, `a` alike), with the
+/// joints as the lanes of [`friction_torque_terms`]; part of [`crate::Derived`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrictionTerms {
+pub(crate) struct FrictionTerms {
     /// b (s/rad).
     b: [[f64; N]; 3],
     /// a1, a2 (N m), a3 (N m s/rad).
@@ -34,8 +32,20 @@ pub struct FrictionTerms {
 }
 
 impl FrictionTerms {
+    /// The same coefficients, bit for bit (so the same friction function).
+    #[inline]
+    pub(crate) fn same_bits(&self, o: &FrictionTerms) -> bool {
+        let same = |x: &[[f64; N]; 3], y: &[[f64; N]; 3]| {
+            x.as_flattened()
+                .iter()
+                .zip(y.as_flattened())
+                .fold(true, |s, (a, b)| s & (a.to_bits() == b.to_bits()))
+        };
+        same(&self.a, &o.a) & same(&self.b, &o.b)
+    }
+
     #[inline(always)]
-    pub fn new(p: &FrictionParams) -> Self {
+    pub(crate) fn new(p: &FrictionParams) -> Self {
         FrictionTerms {
             b: core::array::from_fn(|k| core::array::from_fn(|i| p.b[i][k])),
             a: core::array::from_fn(|k| core::array::from_fn(|i| p.a[i][k])),
@@ -46,7 +56,7 @@ impl FrictionTerms {
 /// [`friction_torque`] from the coefficients laid out by [`FrictionTerms::new`] (the same
 /// operations in the same order, bit for bit).
 #[inline]
-pub fn friction_torque_terms(f: &FrictionTerms, dq: &Vec7) -> Vec7 {
+pub(crate) fn friction_torque_terms(f: &FrictionTerms, dq: &Vec7) -> Vec7 {
     // The 21 tanh in one loop (vectorised), then Eq. 47 per joint. Term by term (t[k][i] is
     // the k-th tanh of joint i), so that the joints are lanes in both loops.
     let mut t = [[0.0; N]; 3];
@@ -60,11 +70,6 @@ pub fn friction_torque_terms(f: &FrictionTerms, dq: &Vec7) -> Vec7 {
     }
     let a = &f.a;
     Vec7::from_fn(|i, _| a[0][i] * (t[0][i] - t[1][i]) + a[1][i] * t[2][i] + a[2][i] * dq[i])
-}
-
-/// Friction power dq . Ff (W); non-negative for the paper's coefficients.
-pub fn dissipated_power(p: &FrictionParams, dq: &Vec7) -> f64 {
-    dq.dot(&friction_torque(p, dq))
 }
 
 #[cfg(test)]

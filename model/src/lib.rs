@@ -1,11 +1,17 @@
 //! The 7-DOF redundant hydraulic manipulator of Wang, Su & Li (Appl. Sci. 2026, 16, 6373).
 //!
-//! `Model` (constant description, [`params`]) is kept apart from scratch data; each algorithm
-//! lives in its own module and is a short loop over the joints.
+//! [`Model`] holds the parameters ([`params`]); [`Derived`] what follows from them, built once
+//! by [`Derived::new`]; each consumer keeps its own work space (e.g. [`plant::Workspace`]).
+//! Each algorithm lives in its own module, its fast path tested against a readable reference
+//! ([`dynamics::reference`]). The crate's map is model/README.md.
 //!
 //! Units: SI throughout (m, kg, s, rad, N, N m) unless a name says otherwise.
 
+// `!(x > 0.0)` and the like are how a NaN fails a test: every such comparison is meant.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod cylinders;
+pub mod derived;
 pub mod dynamics;
 pub mod error;
 pub mod friction;
@@ -15,9 +21,10 @@ pub mod kinematics;
 pub mod metrics;
 pub mod params;
 pub mod plant;
+pub mod simd;
 pub mod trajectory;
-pub mod vmath;
 
+pub use derived::Derived;
 pub use error::ModelError;
 pub use params::Model;
 

@@ -24,11 +24,11 @@
 //! `D ddq_r + H dq_r + G` (its control law) and `H dq + G` (its nominal acceleration). The two
 //! chains do the same operations on different vectors (the bias chain is the chain of x = dq,
 //! a = 0, where wr = w, alpha = dw and c = w x w = 0 exactly), so [`with_bias`] runs them as the
-//! two lanes of one [`V2`] (a 3-vector of [`Pair`]s, packed SSE2 operations on x86-64), with
+//! two lanes of one `V2` (a 3-vector of [`Pair`]s, packed SSE2 operations on x86-64), with
 //! what they share (w, w x r, w x z, w x rc, I w) computed once.
 
-use super::pair::Pair;
 use super::placement::Placements;
+use crate::simd::Pair;
 use crate::{Mat3, Model, Vec3, Vec7, N};
 
 /// A 3-vector per lane: `x.lo()` is the x component of lane 0, `x.hi()` of lane 1 (lane 0:
@@ -114,7 +114,7 @@ impl V2 {
 }
 
 /// `M v` as nalgebra's `M * v` (columns 0, 1, 2 summed in order, bit for bit), rows 0 and 1
-/// as one [`Pair`]: nalgebra's generic product took ~50 instructions here.
+/// as one [`Pair`].
 #[inline(always)]
 fn mat_vec(m: &Mat3, v: &Vec3) -> Vec3 {
     let col01 = |j: usize| Pair::new(m[(0, j)], m[(1, j)]);
@@ -124,19 +124,19 @@ fn mat_vec(m: &Mat3, v: &Vec3) -> Vec3 {
 }
 
 /// The outward pass's per-link force f_i (N) and moment n_i + (c_i - o_i) x f_i about o_i
-/// (N m) of [`with_bias_in`], both chains, for the inward pass: work space that a caller
-/// evaluating at every step keeps (every entry written over at each call, so no zero fill).
+/// (N m) of [`with_bias_in`], both chains, for the inward pass: the pass's work space (every
+/// entry written before it is read).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct BiasWork {
+pub struct LinkWrenches {
     f: [V2; N],
     n: [V2; N],
 }
 
 /// [`with_bias`]: the chain of (x, a) in lane 0, the chain of (dq, 0) in lane 1.
 #[inline(always)]
-fn pass_pair(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
+fn pass_pair(work: &mut LinkWrenches, model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
     // Per link, for the inward pass: force f_i and moment n_i + (c_i - o_i) x f_i about o_i.
-    let BiasWork { f, n } = work;
+    let LinkWrenches { f, n } = work;
     // Actual angular velocity w (of link i-1 at the top of the loop, then of link i).
     let mut w = Vec3::zeros();
     // Reference angular velocity (lane 1: w itself), alpha (lane 1: dw), acceleration of the
@@ -166,9 +166,7 @@ fn pass_pair(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &
         let fi = ao.add(&al.cross_v(&rc)).add(&wr.cross_v(&wxrc)).scale(m);
         // c = w x wr: zero in lane 1 (w x w, exactly).
         let c = V2::v_cross(&w, &wr);
-        let ni = V2::mat_mul(ii, &al.sub(&c))
-            .add(&c.scale(0.5 * ii.trace()))
-            .sub(&V2::v_cross(&iw, &wr));
+        let ni = V2::mat_mul(ii, &al.sub(&c)).add(&c.scale(0.5 * ii.trace())).sub(&V2::v_cross(&iw, &wr));
         f[i] = fi;
         n[i] = ni.add(&V2::v_cross(&rc, &fi));
     }
@@ -186,8 +184,9 @@ fn pass_pair(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &
     (t, tb)
 }
 
-/// The outward and inward passes; `BIAS` adds the chain of x = dq, a = 0, gravity on.
-#[inline(always)]
+/// The outward and inward passes; `BIAS` adds the chain of x = dq, a = 0, gravity on: the
+/// scalar form of [`pass_pair`], its reference (the same operations, tested bit for bit).
+#[cfg(test)]
 fn pass<const BIAS: bool>(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7, g_scale: f64) -> (Vec7, Vec7) {
     // Per link, for the inward pass: force f_i (N) and moment about o_i of the link's own
     // force and moment, n_i + (c_i - o_i) x f_i (N m); chain of x and chain of dq.
@@ -255,20 +254,28 @@ fn pass<const BIAS: bool>(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a:
 }
 
 /// `D(q) a + H(q, dq) x + g_scale G(q)` (N m), H the Christoffel-consistent Coriolis matrix.
-pub fn coriolis_product(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7, g_scale: f64) -> Vec7 {
+#[cfg(test)]
+fn coriolis_product(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7, g_scale: f64) -> Vec7 {
     pass::<false>(model, p, dq, x, a, g_scale).0
 }
 
 /// `(D(q) a + H(q, dq) x + G(q), H(q, dq) dq + G(q))` (N m) in one pass.
 #[inline]
 pub fn with_bias(model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
-    with_bias_in(&mut BiasWork::default(), model, p, dq, x, a)
+    with_bias_in(&mut LinkWrenches::default(), model, p, dq, x, a)
 }
 
-/// [`with_bias`] with its work space `work` (kept by the caller, see [`BiasWork`]): the same
+/// [`with_bias`] with its work space `work` (kept by the caller, see [`LinkWrenches`]): the same
 /// numbers bit for bit.
 #[inline]
-pub fn with_bias_in(work: &mut BiasWork, model: &Model, p: &Placements, dq: &Vec7, x: &Vec7, a: &Vec7) -> (Vec7, Vec7) {
+pub fn with_bias_in(
+    work: &mut LinkWrenches,
+    model: &Model,
+    p: &Placements,
+    dq: &Vec7,
+    x: &Vec7,
+    a: &Vec7,
+) -> (Vec7, Vec7) {
     pass_pair(work, model, p, dq, x, a)
 }
 

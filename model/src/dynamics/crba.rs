@@ -7,9 +7,9 @@
 //! `L = I z_k`, so `D_jk = z_j . (L + (o_k - o_j) x p)` for j <= k, evaluated as
 //! `z_j . (L + o_k x p) + (o_j x z_j) . p`.
 
-use super::pair::Pair;
 use super::placement::Placements;
 use super::spatial::Sym3;
+use crate::simd::Pair;
 use crate::{Mat7, Model, Vec3, N};
 
 /// Inertia matrix D(q) (kg m^2) from the placements of q.
@@ -20,7 +20,7 @@ pub fn crba(model: &Model, p: &Placements) -> Mat7 {
     d
 }
 
-/// [`crba`] written into `d` (every entry; a caller that keeps D avoids a copy of it).
+/// [`crba`] written into `d` (every entry), for a caller that keeps D in a work space.
 #[inline]
 pub fn crba_into(model: &Model, p: &Placements, d: &mut Mat7) {
     // v_j = o_j x z_j: with a = L + o_k x p (angular momentum about the world origin),
@@ -109,8 +109,8 @@ fn composites(model: &Model, p: &Placements, mut column: impl FnMut(usize, f64, 
 mod tests {
     use super::*;
 
-    /// The column loop of [`crba`] with one row at a time, as it was written before the rows
-    /// were paired: the reference for the bit-for-bit test.
+    /// The column loop of [`crba`] with one row at a time: the reference of the paired rows'
+    /// bit-for-bit test.
     fn crba_rows_one_by_one(model: &Model, p: &Placements) -> Mat7 {
         let mut d = Mat7::zeros();
         let v: [Vec3; N] = core::array::from_fn(|j| p.origin[j].cross(&p.axis[j]));

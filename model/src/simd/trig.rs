@@ -194,10 +194,7 @@ mod tests {
         eprintln!("sin_cos: worst {} ulp from libm at {:e}", worst.0, worst.1);
         // sin_cos_after_first: the same bits on lanes 1.., the angle 0's on lane 0, also where
         // some lanes take the slow path (and lane 0 would).
-        for chunk in xs
-            .chunks(N)
-            .chain([&[f64::NAN, 1e22, 0.3, f64::INFINITY, -2.0, 1e5, 1.0000001e5][..]])
-        {
+        for chunk in xs.chunks(N).chain([&[f64::NAN, 1e22, 0.3, f64::INFINITY, -2.0, 1e5, 1.0000001e5][..]]) {
             let mut a = [0.0; N];
             a[..chunk.len()].copy_from_slice(chunk);
             for first in [a[0], f64::NAN, 3e7] {
