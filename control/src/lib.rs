@@ -6,13 +6,15 @@
 //! - [`reaching_law`]: fast reaching law (Eq. 40), exponential law with saturation;
 //! - [`tsmc_leso`]: the existing method \[9\] (terminal SMC + linear ESO);
 //! - [`cholesky`]: the solve with D(q) for the nominal acceleration;
-//! - [`method`], [`params`], [`controller`]: the sampled controller (Eq. 41) used by the FMU;
+//! - [`method`], [`params`], [`controller`]: the sampled controller (Eq. 41) used by the FMU
+//!   ([`controller::Sampled`]), [`clock`]: its time when a host steps it;
 //! - [`closed_loop`]: in-process plant + controller co-simulation and the paper's metrics.
 
 // `!(x > 0.0)` and the like are how a NaN fails a test: every such comparison is meant.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod cholesky;
+pub mod clock;
 pub mod closed_loop;
 pub mod controller;
 pub mod fuzzy;

@@ -69,6 +69,60 @@ pub struct ControllerParams {
     pub tau_max: Vec7,
 }
 
+/// One per-joint gain of [`ControllerParams`] as a host names it (the controller FMU's
+/// parameter arrays, `--set` of the command line): name, unit (an SI unit name, `None` where
+/// the unit depends on an exponent), description and the field.
+pub struct Gain {
+    pub name: &'static str,
+    pub unit: Option<&'static str>,
+    pub description: &'static str,
+    pub get: fn(&ControllerParams) -> &Vec7,
+    pub get_mut: fn(&mut ControllerParams) -> &mut Vec7,
+}
+
+macro_rules! gain {
+    ($name:literal, $unit:expr, $desc:literal, $field:ident) => {
+        Gain {
+            name: $name,
+            unit: $unit,
+            description: $desc,
+            get: |p| &p.$field,
+            get_mut: |p| &mut p.$field,
+        }
+    };
+}
+
+/// Every per-joint gain of [`ControllerParams`].
+#[rustfmt::skip]
+pub const GAINS: [Gain; 26] = [
+    gain!("C", Some("1/s"), "sliding surface slope C in s = de + C e (Eq. 31)", c),
+    gain!("k1", None, "fast reaching law (Eq. 40) gain k1 of |s|^lambda sign(s), unit rad/s2 per (rad/s)^lambda (torque = D(q) times it); k1 > k2", k1),
+    gain!("k2", None, "fast reaching law (Eq. 40) gain k2 of |s|^mu sign(s), unit rad/s2 per (rad/s)^mu", k2),
+    gain!("k3", Some("1/s"), "fast reaching law (Eq. 40) linear gain k3 of s", k3),
+    gain!("lambda1", Some("1"), "fast reaching law exponent lambda for |s| >= 1 (lambda1 > mu1 > 1)", lambda1),
+    gain!("mu1", Some("1"), "fast reaching law exponent mu for |s| >= 1", mu1),
+    gain!("lambda2", Some("1"), "fast reaching law exponent lambda for |s| < 1 (0 < lambda2 < mu2 < 1)", lambda2),
+    gain!("mu2", Some("1"), "fast reaching law exponent mu for |s| < 1", mu2),
+    gain!("rl_layer", Some("rad/s"), "fast reaching law linear layer for the sampled implementation (|s| below it: linear law); 0 = Eq. 40 exactly", rl_layer),
+    gain!("eps", Some("rad/s2"), "sliding mode observer injection gain eps, u = -eps sign(sigma) (Eq. 34)", eps),
+    gain!("eps_layer", Some("rad/s"), "observer boundary layer: sign(sigma) replaced by sat(sigma/eps_layer); 0 = pure sign", eps_layer),
+    gain!("gamma", Some("s"), "observer low-pass time constant gamma of the equivalent control (Eq. 35)", gamma),
+    gain!("fuzzy.width", Some("rad/s"), "width of the Gaussian fuzzy sets on the joint velocity (Eq. 39)", fuzzy_width),
+    gain!("rho", Some("rad/(N.m)"), "fuzzy adaptation constant rho of d eta/dt = -s xi / rho (Eq. 37)", fuzzy_rho),
+    gain!("smc_exp.k_sw", Some("rad/s2"), "smc_exp reaching law ds/dt = -k_sw sat(s/phi) - k s: switching gain k_sw", exp_k_sw),
+    gain!("smc_exp.k", Some("1/s"), "smc_exp reaching law linear gain k", exp_k),
+    gain!("smc_exp.phi", Some("rad/s"), "smc_exp boundary layer phi", exp_phi),
+    gain!("tsmc.a", None, "tsmc_leso surface s_t = e + a sig(e)^p + b sig(de)^r: a (rad^(1-p))", tsmc_a),
+    gain!("tsmc.p", Some("1"), "tsmc_leso surface exponent p (p > r)", tsmc_p),
+    gain!("tsmc.b", None, "tsmc_leso surface coefficient b (rad^(1-r) s^r)", tsmc_b),
+    gain!("tsmc.r", Some("1"), "tsmc_leso surface exponent r (1 < r < 2)", tsmc_r),
+    gain!("tsmc.ks", Some("1/s2"), "tsmc_leso reaching v = -ks s_t - kt sig(s_t)^kappa: linear gain ks", tsmc_ks),
+    gain!("tsmc.kt", None, "tsmc_leso reaching power gain kt (rad^(1-kappa)/s2)", tsmc_kt),
+    gain!("tsmc.kappa", Some("1"), "tsmc_leso reaching exponent kappa (> 0)", tsmc_kappa),
+    gain!("leso.omega", Some("1/s"), "linear extended state observer bandwidth omega_o, gains (3 w, 3 w^2, w^3)", leso_omega),
+    gain!("tau_max", Some("N.m"), "torque limit |tau| <= tau_max, applied before the observers see the torque (default Table 2 / SPEC.md)", tau_max),
+];
+
 impl ControllerParams {
     /// Defaults for `method` (control/README.md): SPEC.md's gains; D(q_ref) (waypoint 1 for
     /// the paper's trajectory) scales the fuzzy adaptation rate per joint.

@@ -10,14 +10,8 @@
 //! against the library plant is bit-identical to `hydroarm_control::closed_loop::simulate`
 //! (tested).
 //!
-//! # Controller time
-//!
-//! The reference is sampled at the controller time. While the master steps with one constant
-//! step h from t0, the controller time after n steps is `t0 + n h` (a product, as the
-//! in-process closed loop and fmpy compute it), not the rounded sum the instance time
-//! accumulates; the two differ by rounding only (the value is used only when it agrees with
-//! the instance time to 1e-9 relative, the machinery's own tolerance). Any other step
-//! re-anchors the grid at the instance time.
+//! The reference is sampled at the controller time ([`hydroarm_control::clock`]).
+use hydroarm_control::clock::SampleClock;
 use hydroarm_control::{ControlOutputs, Controller, ControllerParams, Method, Sampled};
 use hydroarm_fmi_export::{
     export_fmi2, ByteReader, ByteWriter, Category, Context, Declarations, FmuError, FmuModel, ModelInfo, StepOutcome,
@@ -34,41 +28,6 @@ pub const NWP: usize = 8;
 /// Segment times in the table.
 pub const NSEG: usize = NWP - 1;
 
-/// The grid of controller times, see the module docs.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct Clock {
-    t0: f64,
-    h: f64,
-    /// Steps of size h taken since t0 (0: no grid yet).
-    n: u64,
-}
-
-impl Clock {
-    fn start(t0: f64) -> Self {
-        Clock { t0, h: 0.0, n: 0 }
-    }
-    fn grid(&self) -> f64 {
-        self.t0 + self.n as f64 * self.h
-    }
-    /// Controller time for the instance time `t` (s).
-    fn at(&self, t: f64) -> f64 {
-        let g = self.grid();
-        if self.n > 0 && (g - t).abs() <= 1e-9 * t.abs().max(1.0) {
-            g
-        } else {
-            t
-        }
-    }
-    /// A step of `h` from the controller time `t` was taken.
-    fn stepped(&mut self, t: f64, h: f64) {
-        if self.n > 0 && h == self.h && t == self.grid() {
-            self.n += 1;
-        } else {
-            *self = Clock { t0: t, h, n: 1 };
-        }
-    }
-}
-
 /// One controller instance: parameters, inputs, the library controller and its outputs.
 #[derive(Debug, Clone)]
 pub struct ControllerFmu {
@@ -84,7 +43,7 @@ pub struct ControllerFmu {
     dq: Vec7,
     /// The controller with its last evaluation, whose outputs are the FMU's.
     ctrl: Sampled,
-    clock: Clock,
+    clock: SampleClock,
     /// A parameter changed since `ctrl` was built.
     stale: bool,
 }
@@ -185,7 +144,7 @@ impl FmuModel for ControllerFmu {
             q,
             dq: Vec7::zeros(),
             ctrl,
-            clock: Clock::start(0.0),
+            clock: SampleClock::start(0.0),
             stale: false,
         }
     }
@@ -205,7 +164,7 @@ impl FmuModel for ControllerFmu {
     }
 
     fn enter_initialization(&mut self, _ctx: &Context, start_time: f64) -> Result<(), FmuError> {
-        self.clock = Clock::start(start_time);
+        self.clock = SampleClock::start(start_time);
         self.stale = true;
         Ok(())
     }
@@ -213,7 +172,7 @@ impl FmuModel for ControllerFmu {
     fn exit_initialization(&mut self, ctx: &Context, time: f64) -> Result<(), FmuError> {
         self.stale = true;
         self.rebuild()?;
-        self.clock = Clock::start(time);
+        self.clock = SampleClock::start(time);
         let tr = self.ctrl.controller().trajectory();
         ctx.log_args(
             Category::Events,
@@ -252,7 +211,7 @@ impl FmuModel for ControllerFmu {
         r.f64s(&mut state)?;
         let mut th = [0.0; 2];
         r.f64s(&mut th)?;
-        self.clock = Clock {
+        self.clock = SampleClock {
             t0: th[0],
             h: th[1],
             n: r.u64()?,

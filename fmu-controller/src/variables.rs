@@ -6,67 +6,18 @@
 use crate::{model_err, ControllerFmu, NCYL, NSEG, NWP};
 use hydroarm_control::fuzzy::NSETS;
 use hydroarm_control::outputs::range;
-use hydroarm_control::{ControllerParams, Method};
+use hydroarm_control::params::GAINS;
+use hydroarm_control::Method;
 use hydroarm_fmi_export::{field, Access, At, Declarations, EnumType, FmuError};
-use hydroarm_model::{Vec7, N};
+use hydroarm_model::N;
 use std::ops::Range;
 
 /// Name of the enumeration type of `method`.
 pub const METHOD_TYPE: &str = "Method";
 
-/// One per-joint Real gain of [`ControllerParams`]: value reference, FMI name, unit,
-/// description, field.
-struct Gain {
-    vr: u32,
-    name: &'static str,
-    unit: Option<&'static str>,
-    description: &'static str,
-    get: fn(&ControllerParams) -> &Vec7,
-    get_mut: fn(&mut ControllerParams) -> &mut Vec7,
-}
-
-macro_rules! gain {
-    ($k:expr, $name:literal, $unit:expr, $desc:literal, $field:ident) => {
-        Gain {
-            vr: 400 + 10 * $k,
-            name: $name,
-            unit: $unit,
-            description: $desc,
-            get: |p| &p.$field,
-            get_mut: |p| &mut p.$field,
-        }
-    };
-}
-
-/// Every per-joint Real gain of [`ControllerParams`], in table order.
-#[rustfmt::skip]
-const GAINS: [Gain; 26] = [
-    gain!(0, "C", Some("1/s"), "sliding surface slope C in s = de + C e (Eq. 31)", c),
-    gain!(1, "k1", None, "fast reaching law (Eq. 40) gain k1 of |s|^lambda sign(s), unit rad/s2 per (rad/s)^lambda (torque = D(q) times it); k1 > k2", k1),
-    gain!(2, "k2", None, "fast reaching law (Eq. 40) gain k2 of |s|^mu sign(s), unit rad/s2 per (rad/s)^mu", k2),
-    gain!(3, "k3", Some("1/s"), "fast reaching law (Eq. 40) linear gain k3 of s", k3),
-    gain!(4, "lambda1", Some("1"), "fast reaching law exponent lambda for |s| >= 1 (lambda1 > mu1 > 1)", lambda1),
-    gain!(5, "mu1", Some("1"), "fast reaching law exponent mu for |s| >= 1", mu1),
-    gain!(6, "lambda2", Some("1"), "fast reaching law exponent lambda for |s| < 1 (0 < lambda2 < mu2 < 1)", lambda2),
-    gain!(7, "mu2", Some("1"), "fast reaching law exponent mu for |s| < 1", mu2),
-    gain!(25, "rl_layer", Some("rad/s"), "fast reaching law linear layer for the sampled implementation (|s| below it: linear law); 0 = Eq. 40 exactly", rl_layer),
-    gain!(8, "eps", Some("rad/s2"), "sliding mode observer injection gain eps, u = -eps sign(sigma) (Eq. 34)", eps),
-    gain!(9, "eps_layer", Some("rad/s"), "observer boundary layer: sign(sigma) replaced by sat(sigma/eps_layer); 0 = pure sign", eps_layer),
-    gain!(10, "gamma", Some("s"), "observer low-pass time constant gamma of the equivalent control (Eq. 35)", gamma),
-    gain!(11, "fuzzy.width", Some("rad/s"), "width of the Gaussian fuzzy sets on the joint velocity (Eq. 39)", fuzzy_width),
-    gain!(12, "rho", Some("rad/(N.m)"), "fuzzy adaptation constant rho of d eta/dt = -s xi / rho (Eq. 37)", fuzzy_rho),
-    gain!(13, "smc_exp.k_sw", Some("rad/s2"), "smc_exp reaching law ds/dt = -k_sw sat(s/phi) - k s: switching gain k_sw", exp_k_sw),
-    gain!(14, "smc_exp.k", Some("1/s"), "smc_exp reaching law linear gain k", exp_k),
-    gain!(15, "smc_exp.phi", Some("rad/s"), "smc_exp boundary layer phi", exp_phi),
-    gain!(16, "tsmc.a", None, "tsmc_leso surface s_t = e + a sig(e)^p + b sig(de)^r: a (rad^(1-p))", tsmc_a),
-    gain!(17, "tsmc.p", Some("1"), "tsmc_leso surface exponent p (p > r)", tsmc_p),
-    gain!(18, "tsmc.b", None, "tsmc_leso surface coefficient b (rad^(1-r) s^r)", tsmc_b),
-    gain!(19, "tsmc.r", Some("1"), "tsmc_leso surface exponent r (1 < r < 2)", tsmc_r),
-    gain!(20, "tsmc.ks", Some("1/s2"), "tsmc_leso reaching v = -ks s_t - kt sig(s_t)^kappa: linear gain ks", tsmc_ks),
-    gain!(21, "tsmc.kt", None, "tsmc_leso reaching power gain kt (rad^(1-kappa)/s2)", tsmc_kt),
-    gain!(22, "tsmc.kappa", Some("1"), "tsmc_leso reaching exponent kappa (> 0)", tsmc_kappa),
-    gain!(23, "leso.omega", Some("1/s"), "linear extended state observer bandwidth omega_o, gains (3 w, 3 w^2, w^3)", leso_omega),
-    gain!(24, "tau_max", Some("N.m"), "torque limit |tau| <= tau_max, applied before the observers see the torque (default Table 2 / SPEC.md)", tau_max),
+/// The block of value references of `GAINS[k]`: `400 + 10 GAIN_BLOCK[k]` (rl_layer came last).
+const GAIN_BLOCK: [u32; 26] = [
+    0, 1, 2, 3, 4, 5, 6, 7, 25, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24,
 ];
 
 /// The enumeration type `Method`: the codes and names of [`Method`].
@@ -206,18 +157,15 @@ pub(crate) fn declare(v: &mut Declarations<ControllerFmu>) {
     v.real("nominal.payload_mass", payload, field!(payload_mass)).parameter().unit("kg").min(0.0);
     let scale = "factor on every link mass and inertia of the controller's nominal model";
     v.real("nominal.mass_scale", scale, field!(mass_scale)).parameter().unit("1").min(1e-3).max(1e3);
-    for g in GAINS.iter() {
+    for (g, block) in GAINS.iter().zip(GAIN_BLOCK) {
         let access = move |at: At<ControllerFmu, f64>| {
             at.field(
                 move |c| (g.get)(&c.params).as_slice(),
                 move |c| (g.get_mut)(&mut c.params).as_mut_slice(),
             )
         };
-        let d = v
-            .reals(g.name, N, &format!("{} (joint {{i}})", g.description), access)
-            .vr(g.vr)
-            .parameter()
-            .min(0.0);
+        let d = v.reals(g.name, N, &format!("{} (joint {{i}})", g.description), access);
+        let d = d.vr(400 + 10 * block).parameter().min(0.0);
         if let Some(u) = g.unit {
             d.unit(u);
         }

@@ -1,35 +1,21 @@
 //! The plant FMU: the 7-DOF hydraulic manipulator as an FMI 2.0 Co-Simulation slave.
 //!
-//! All physics is [`hydroarm_model::plant`]: this crate declares the variables
-//! ([`variables`]) and steps the library's plant with the inputs held over each
-//! communication step. Each doStep of size h is one `plant::Plant::advance(h)` call (the
-//! library's step-size rule: slots of at most `h_max`, one RKN4 step each away from the end
-//! stops, `h_contact` sub-steps where a stop acts); the state after every accepted RKN4 step is
-//! checked for entry into an end stop: it is logged once per entry (category
-//! logStatusWarning) and that doStep returns fmi2Warning. The result is bit-identical to an
-//! in-process simulation that calls the library with the same steps.
+//! All physics is [`hydroarm_model::plant`]: this crate declares the variables ([`variables`])
+//! and steps the library's plant with the inputs held over each communication step, one
+//! `Plant::advance(h)` per doStep (slots of at most `h_max`, one RKN4 step each away from the
+//! end stops, `h_contact` sub-steps where a stop acts). A joint entering an end stop is logged
+//! once per entry (logStatusWarning) and that doStep returns fmi2Warning. The result is bit
+//! for bit an in-process simulation that calls the library with the same steps.
 use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome};
-use hydroarm_model::cylinders::CylinderState;
-use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
-use hydroarm_model::{kinematics, params, Model, ModelError, Vec7, N};
+use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantOutputs, PlantState, StopContacts};
+use hydroarm_model::{params, Model, ModelError, Vec7, N};
 
 mod variables;
 
 /// Number of hydraulic cylinders (joints 2..6).
 pub const NCYL: usize = 5;
 
-/// The outputs other than q, dq and tau_f, computed when first read after a change.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct Outputs {
-    ddq: Vec7,
-    cyl: [CylinderState; NCYL],
-    /// x, y, z (m), roll, pitch, yaw (rad), qw, qx, qy, qz.
-    ee: [f64; 10],
-    energy: f64,
-    stop_active: [bool; N],
-}
-
-/// One plant instance: parameters (held in `model` and `cfg`), inputs, state and outputs.
+/// One plant instance: parameters, inputs, state and outputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plant {
     /// Gravity, friction, cylinder pins and stop positions are parameters here; the links
@@ -45,14 +31,13 @@ pub struct Plant {
     dq0: Vec7,
     inputs: PlantInputs,
     state: PlantState,
-    /// Friction torque Ff(dq) (N m) at `state`, computed by `update_outputs` (what a master
-    /// reads every step; the work space remembers it for the next step's first stage).
+    /// Friction torque Ff(dq) (N m) at `state`: what a master reads every step, computed by
+    /// `update_outputs` (and remembered by `plant` for the next step's first stage).
     tau_f: Vec7,
-    /// The other outputs at `state` and `inputs`, valid while `complete`.
-    out: Outputs,
-    complete: bool,
-    /// Joints beyond a stop at the last sub-step (a warning is logged on entry).
-    in_stop: [bool; N],
+    /// The other outputs at `state` and `inputs`, computed when first read (`None` until then).
+    out: Option<PlantOutputs>,
+    /// Joints beyond a stop at the last sub-step.
+    contacts: StopContacts,
     initialized: bool,
     /// A parameter changed since `plant` was built.
     stale: bool,
@@ -64,23 +49,12 @@ fn model_err(what: &str, e: ModelError) -> FmuError {
 
 impl Plant {
     /// The outputs at the current state and inputs (computed now if not yet).
-    fn outputs(&mut self) -> Result<&Outputs, FmuError> {
-        if !self.complete {
-            let (m, c, s) = (&self.model, &self.cfg, &self.state);
-            let o = plant::outputs(m, c, s, &self.inputs).map_err(|e| model_err("plant outputs", e))?;
-            let pose = kinematics::tool_pose(m, &s.q);
-            let [roll, pitch, yaw] = kinematics::rpy(&pose);
-            let (t, r) = (pose.translation.vector, pose.rotation.quaternion());
-            self.out = Outputs {
-                ddq: o.ddq,
-                cyl: o.cylinders,
-                ee: [t.x, t.y, t.z, roll, pitch, yaw, r.w, r.i, r.j, r.k],
-                energy: plant::energy(m, c, s),
-                stop_active: o.beyond_stops.map(|b| b && c.end_stops_on),
-            };
-            self.complete = true;
+    fn outputs(&mut self) -> Result<&PlantOutputs, FmuError> {
+        if self.out.is_none() {
+            let o = plant::outputs(&self.model, &self.cfg, &self.state, &self.inputs);
+            self.out = Some(o.map_err(|e| model_err("plant outputs", e))?);
         }
-        Ok(&self.out)
+        Ok(self.out.as_ref().expect("just computed"))
     }
 
     /// Rebuild `plant` from the parameters if one changed.
@@ -97,76 +71,41 @@ impl Plant {
     fn rebuild_now(&mut self) -> Result<(), FmuError> {
         let lim = &self.model.limits;
         if let Some(i) = (0..N).find(|&i| !(lim.q_min[i] < lim.q_max[i])) {
-            let (lo, hi) = (lim.q_min[i], lim.q_max[i]);
-            let j = i + 1;
+            let (j, lo, hi) = (i + 1, lim.q_min[i], lim.q_max[i]);
             return Err(FmuError::new(format!(
                 "stop.q_min[{j}] = {lo} rad must be below stop.q_max[{j}] = {hi} rad"
             )));
         }
-        let (payload, scale) = (self.payload_mass, self.mass_scale);
-        self.model = self
-            .model
-            .clone()
-            .with_uncertainty(payload, scale)
-            .map_err(|e| model_err("payload_mass / mass_scale", e))?;
+        let m = self.model.clone().with_uncertainty(self.payload_mass, self.mass_scale);
+        self.model = m.map_err(|e| model_err("payload_mass / mass_scale", e))?;
         self.plant = plant::Plant::new(&self.model, &self.cfg);
         self.stale = false;
         Ok(())
     }
 
-    /// Log a warning for each joint beyond a stop at `q` (time `t`, s) that was not in
-    /// `in_stop`; update `in_stop`. True if a joint entered. `stopped` is whether any joint is
-    /// beyond an active stop (what the library's step knows without a test after a free step).
+    /// Note the joints that entered a stop at `q` (time `t`, s), one warning each.
     #[inline(always)]
     fn note_stops(
-        model: &Model,
-        cfg: &PlantConfig,
-        in_stop: &mut [bool; N],
+        p: &plant::Plant,
+        contacts: &mut StopContacts,
         ctx: &Context,
         q: &Vec7,
         t: f64,
         stopped: bool,
     ) -> bool {
-        if !stopped {
-            *in_stop = [false; N];
-            return false;
-        }
-        Self::note_stops_beyond(model, cfg, in_stop, ctx, q, t)
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn note_stops_beyond(
-        model: &Model,
-        cfg: &PlantConfig,
-        in_stop: &mut [bool; N],
-        ctx: &Context,
-        q: &Vec7,
-        t: f64,
-    ) -> bool {
-        let now = if cfg.end_stops_on {
-            plant::joints_beyond_stops(model, q)
-        } else {
-            [false; N]
-        };
-        let mut entered = false;
-        for i in (0..N).filter(|&i| now[i] && !in_stop[i]) {
-            let (lo, hi) = (model.limits.q_min[i], model.limits.q_max[i]);
-            let (side, lim) = if q[i] > hi { ("upper", hi) } else { ("lower", lo) };
-            let (j, qi) = (i + 1, q[i]);
+        contacts.update(p.model(), p.config(), q, stopped, |e| {
+            let side = if e.upper { "upper" } else { "lower" };
+            let (j, q, lim) = (e.joint, e.q, e.limit);
             ctx.warning(&format!(
-                "joint {j} hit its {side} end stop at t = {t:.6} s (q = {qi:.6} rad, stop at {lim} rad)"
+                "joint {j} hit its {side} end stop at t = {t:.6} s (q = {q:.6} rad, stop at {lim} rad)"
             ));
-            entered = true;
-        }
-        *in_stop = now;
-        entered
+        })
     }
 }
 
 impl FmuModel for Plant {
-    /// `do_step` leaves the state unchanged on error (`Plant::advance` does) and restores
-    /// `in_stop`.
+    /// `do_step` leaves the state unchanged on error (`Plant::advance` does) and restores the
+    /// stop contacts.
     const ATOMIC_STEP: bool = true;
 
     fn info() -> ModelInfo {
@@ -206,9 +145,8 @@ impl FmuModel for Plant {
             inputs: PlantInputs::default(),
             state: PlantState::at_rest(q0),
             tau_f: Vec7::zeros(),
-            out: Outputs::default(),
-            complete: false,
-            in_stop: [false; N],
+            out: None,
+            contacts: StopContacts::default(),
             initialized: false,
             stale: true,
         }
@@ -226,9 +164,8 @@ impl FmuModel for Plant {
                 dq: self.dq0,
             };
         }
-        // The other outputs follow when first read.
-        self.tau_f = self.plant.friction_torque_in(&mut self.ws, &self.state.dq);
-        self.complete = false;
+        self.tau_f = self.plant.remember_friction_torque(&self.state.dq);
+        self.out = None;
         Ok(())
     }
 
@@ -244,13 +181,17 @@ impl FmuModel for Plant {
             q: self.q0,
             dq: self.dq0,
         };
-        self.in_stop = [false; N];
+        self.contacts = StopContacts::default();
         let q = self.state.q;
         let stopped = self.cfg.end_stops_on && plant::beyond_any_stop(&self.model, &q);
-        Self::note_stops(&self.model, &self.cfg, &mut self.in_stop, ctx, &q, time, stopped);
+        Self::note_stops(&self.plant, &mut self.contacts, ctx, &q, time, stopped);
         self.initialized = true;
-        let (payload, scale, c) = (self.payload_mass, self.mass_scale, &self.cfg);
-        let (friction, stops) = (c.friction_on, c.end_stops_on);
+        let (payload, scale, friction, stops) = (
+            self.payload_mass,
+            self.mass_scale,
+            self.cfg.friction_on,
+            self.cfg.end_stops_on,
+        );
         ctx.event(&format!(
             "plant initialised at t = {time} s: q0 = {:?} rad, payload {payload} kg, mass scale {scale}, friction {friction}, end stops {stops}",
             q.as_slice()
@@ -261,16 +202,15 @@ impl FmuModel for Plant {
     fn do_step(&mut self, ctx: &Context, time: f64, step: f64) -> Result<StepOutcome, FmuError> {
         self.rebuild()?;
         let (mut warned, mut done, mut t_done) = (false, 0usize, 0.0);
-        let in_stop = self.in_stop;
-        let (p, now) = (&self.plant, &mut self.in_stop);
-        let (model, cfg) = (p.model(), p.config());
+        let before = self.contacts;
+        let (p, contacts) = (&self.plant, &mut self.contacts);
         // In place: on error `advance` leaves the state unchanged.
         let r = p.advance(&mut self.ws, &mut self.state, &self.inputs, step, |t, s, stopped| {
-            warned |= Self::note_stops(model, cfg, now, ctx, &s.q, time + t, stopped);
+            warned |= Self::note_stops(p, contacts, ctx, &s.q, time + t, stopped);
             (done, t_done) = (done + 1, t);
         });
         if let Err(e) = r {
-            self.in_stop = in_stop;
+            self.contacts = before;
             let (k, t0) = (done + 1, time + t_done);
             return Err(model_err(
                 &format!("plant step from t = {time} s (h = {step} s), RKN4 sub-step {k} (from t = {t0} s)"),
@@ -282,16 +222,16 @@ impl FmuModel for Plant {
 
     /// Besides the stored variables: which joints are in a stop, and whether initialised.
     fn serialize_state(&self, w: &mut ByteWriter) {
-        self.in_stop.iter().for_each(|&b| w.bool(b));
+        self.contacts.inside.iter().for_each(|&b| w.bool(b));
         w.bool(self.initialized);
     }
 
     fn deserialize_state(&mut self, r: &mut ByteReader) -> Result<(), FmuError> {
-        for b in self.in_stop.iter_mut() {
+        for b in self.contacts.inside.iter_mut() {
             *b = r.bool()?;
         }
         self.initialized = r.bool()?;
-        self.complete = false;
+        self.out = None;
         self.rebuild()
     }
 }

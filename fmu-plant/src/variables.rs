@@ -3,7 +3,18 @@
 //! `Plant::new()` holds them (`Model::paper()`, `PlantConfig::default()`, waypoint 1 at rest).
 use crate::{Plant, NCYL};
 use hydroarm_fmi_export::{field, place, Declarations};
+use hydroarm_model::kinematics::ToolPose;
 use hydroarm_model::N;
+
+/// Component `k` of the tool pose as the `ee.*` outputs list it: x, y, z (m), roll, pitch, yaw
+/// (rad), qw, qx, qy, qz.
+fn pose(t: &ToolPose, k: usize) -> f64 {
+    match k {
+        0..3 => t.position[k],
+        3..6 => t.rpy[k - 3],
+        _ => t.quaternion[k - 6],
+    }
+}
 
 /// Dependencies of cylinder `j`'s (joint number) outputs on its pins and the joint's `q0`.
 fn pins_and_q0(j: usize) -> Vec<String> {
@@ -71,7 +82,7 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
             d
         });
     v.reals("cyl{i}.L", NCYL, "cylinder pin-to-pin length L (joint {i})", |at| {
-        at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cyl[k].length))
+        at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cylinders[k].length))
     })
     .vr(140)
     .first(2)
@@ -81,7 +92,7 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     .depends_on(&[])
     .initial_depends_on_each(pins_and_q0);
     v.reals("cyl{i}.v", NCYL, "cylinder extension rate dL/dt (joint {i})", |at| {
-        at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cyl[k].velocity))
+        at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cylinders[k].velocity))
     })
     .vr(150)
     .first(2)
@@ -91,7 +102,7 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     .initial_depends_on_each(|j| [pins_and_q0(j), vec![format!("dq0[{j}]")]].concat());
     let arm = "cylinder moment arm dL/dq (m per rad = N.m per N) (joint {i})";
     v.reals("cyl{i}.arm", NCYL, arm, |at| {
-        at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cyl[k].arm))
+        at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cylinders[k].arm))
     })
     .vr(160)
     .first(2)
@@ -113,7 +124,7 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     ];
     for (k, (name, unit, description)) in ee.into_iter().enumerate() {
         v.real(&format!("ee.{name}"), description, move |at| {
-            at.computed(move |p: &mut Plant, _| Ok(p.outputs()?.ee[k]))
+            at.computed(move |p: &mut Plant, _| Ok(pose(&p.outputs()?.tool, k)))
         })
         .vr(170 + k as u32)
         .output()
@@ -130,7 +141,10 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     .depends_on(&[]);
     let stop = "joint {i} is beyond an end stop (end_stops_on and q outside [stop.q_min, stop.q_max])";
     v.booleans("stop_active", N, stop, |at| {
-        at.computed(|p: &mut Plant, i| Ok(p.outputs()?.stop_active[i]))
+        at.computed(|p: &mut Plant, i| {
+            let on = p.cfg.end_stops_on;
+            Ok(p.outputs()?.beyond_stops[i] && on)
+        })
     })
     .vr(190)
     .output()

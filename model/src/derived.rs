@@ -28,12 +28,6 @@ impl Derived {
         }
     }
 
-    /// The friction coefficients as kept term by term.
-    #[inline(always)]
-    pub(crate) fn friction_terms(&self) -> &FrictionTerms {
-        &self.friction
-    }
-
     /// The parameters this was built from.
     #[inline(always)]
     pub fn model(&self) -> &Model {

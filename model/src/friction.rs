@@ -32,18 +32,6 @@ pub(crate) struct FrictionTerms {
 }
 
 impl FrictionTerms {
-    /// The same coefficients, bit for bit (so the same friction function).
-    #[inline]
-    pub(crate) fn same_bits(&self, o: &FrictionTerms) -> bool {
-        let same = |x: &[[f64; N]; 3], y: &[[f64; N]; 3]| {
-            x.as_flattened()
-                .iter()
-                .zip(y.as_flattened())
-                .fold(true, |s, (a, b)| s & (a.to_bits() == b.to_bits()))
-        };
-        same(&self.a, &o.a) & same(&self.b, &o.b)
-    }
-
     #[inline(always)]
     pub(crate) fn new(p: &FrictionParams) -> Self {
         FrictionTerms {

@@ -107,6 +107,28 @@ pub fn jacobian_checked(model: &Model, q: &Vec7, tol: f64) -> Result<Jacobian, M
 /// Default singularity threshold on the smallest singular value of J for [`jacobian_checked`].
 pub const SINGULAR_TOL: f64 = 1e-6;
 
+/// The tool frame {7} in the base frame {0}: position (m), roll-pitch-yaw angles (rad, see
+/// [`rpy`]) and the unit quaternion (w, x, y, z) of the rotation R_07.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ToolPose {
+    pub position: Vec3,
+    pub rpy: [f64; 3],
+    pub quaternion: [f64; 4],
+}
+
+impl ToolPose {
+    /// The tool pose at joint angles `q` (rad).
+    pub fn at(model: &Model, q: &Vec7) -> ToolPose {
+        let pose = tool_pose(model, q);
+        let r = pose.rotation.quaternion();
+        ToolPose {
+            position: pose.translation.vector,
+            rpy: rpy(&pose),
+            quaternion: [r.w, r.i, r.j, r.k],
+        }
+    }
+}
+
 /// Roll, pitch, yaw (rad) in the Z-Y-X convention: `R = RotZ(yaw) RotY(pitch) RotX(roll)`
 /// (rotations about the fixed axes X, then Y, then Z). Returns `[roll, pitch, yaw]`, with
 /// pitch in [-pi/2, pi/2]; at pitch = +-pi/2 (gimbal lock) roll is set to 0.

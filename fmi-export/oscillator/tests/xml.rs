@@ -157,7 +157,12 @@ impl FmuModel for Bad {
     fn new() -> Self {
         Bad::default()
     }
-    fn do_step(&mut self, _: &hydroarm_fmi_export::Context, _: f64, _: f64) -> Result<hydroarm_fmi_export::StepOutcome, hydroarm_fmi_export::FmuError> {
+    fn do_step(
+        &mut self,
+        _: &hydroarm_fmi_export::Context,
+        _: f64,
+        _: f64,
+    ) -> Result<hydroarm_fmi_export::StepOutcome, hydroarm_fmi_export::FmuError> {
         Ok(hydroarm_fmi_export::StepOutcome::Ok)
     }
 }
@@ -165,7 +170,13 @@ impl FmuModel for Bad {
 #[test]
 fn invalid_declarations_are_reported() {
     let errs = variables::<Bad>().err().expect("refused");
-    for m in ["unknown unit furlong", "duplicate value reference 1", "is not an input", "non-finite start", "unknown enumeration type"] {
+    for m in [
+        "unknown unit furlong",
+        "duplicate value reference 1",
+        "is not an input",
+        "non-finite start",
+        "unknown enumeration type",
+    ] {
         assert!(errs.contains(m), "{m} in {errs}");
     }
     assert!(model_description_xml::<Bad>().is_err());
@@ -184,7 +195,10 @@ fn fmi_schema_reads_it() {
     let xml = model_description_xml::<Oscillator>().unwrap();
     let md: fmi_schema::fmi2::Fmi2ModelDescription = fmi_schema::deserialize(&xml).expect("fmi-schema parses our XML");
     assert_eq!(md.guid, guid::<Oscillator>().unwrap());
-    assert_eq!(md.model_variables.variables.len(), variables::<Oscillator>().unwrap().len());
+    assert_eq!(
+        md.model_variables.variables.len(),
+        variables::<Oscillator>().unwrap().len()
+    );
     let n_out = variables::<Oscillator>().unwrap().iter().filter(|v| v.causality == Causality::Output).count();
     assert_eq!(md.model_structure.outputs.unknowns.len(), n_out);
 }

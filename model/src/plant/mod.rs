@@ -1,7 +1,8 @@
 //! The plant: dynamics + friction + cylinder forces + external torque + end stops as an ODE
 //! ([`ode`]), and its integration over a communication step with sub-steps of the
 //! fourth-order Runge-Kutta-Nystrom method ([`step`]: the step-size rule and the contact
-//! refinement). The plant FMU and every in-process simulation call exactly this.
+//! refinement); [`stops`] tells when a joint enters an end stop. The plant FMU and every
+//! in-process simulation call exactly this.
 //!
 //! `D(q) ddq + H(q, dq) dq + G(q) = tau + tau_cyl + tau_ext - Ff(dq) + tau_stop(q, dq)` with
 //! `tau_cyl = F dL/dq` (joints 2..6), Ff of Eq. 47 (if `friction_on`) and the end-stop torque
@@ -26,12 +27,14 @@
 
 pub mod ode;
 pub mod step;
+pub mod stops;
 
 pub use ode::{
     acceleration, beyond_any_stop, energy, friction_torque, joints_beyond_stops, outputs, stop_torque, torques,
     PlantOutputs, PlantTorques,
 };
 pub use step::{advance, AdvanceStats, Workspace};
+pub use stops::{StopContacts, StopEntry};
 
 use crate::simd::all_finite;
 use crate::{dynamics, Derived, Model, ModelError, Vec7, N};
@@ -157,6 +160,8 @@ pub struct Plant {
     arm: Derived,
     cfg: PlantConfig,
     checked: Result<(), ModelError>,
+    /// (dq, Ff(dq)): the friction this plant last reported ([`Plant::remember_friction_torque`]).
+    remembered: Option<(Vec7, Vec7)>,
 }
 
 impl Plant {
@@ -165,6 +170,7 @@ impl Plant {
             arm: Derived::new(model),
             cfg: *cfg,
             checked: cfg.validate(),
+            remembered: None,
         }
     }
 

@@ -5,7 +5,7 @@ use super::{Plant, PlantConfig, PlantInputs, PlantState};
 use crate::dynamics::{self, aba};
 use crate::integrator::Position;
 use crate::simd::all_finite;
-use crate::{cylinders, friction, Model, ModelError, Vec7, N};
+use crate::{cylinders, friction, kinematics, Model, ModelError, Vec7, N};
 
 /// The torques acting at one state (N m), each with its sign in the equation of motion:
 /// `D ddq + H dq + G = applied + cylinder - friction + stop`.
@@ -101,7 +101,7 @@ pub fn joints_beyond_stops(model: &Model, q: &Vec7) -> [bool; N] {
     core::array::from_fn(|i| (q[i] > model.limits.q_max[i]) | (q[i] < model.limits.q_min[i]))
 }
 
-/// What the plant reports at one instant (the FMU's outputs besides q, dq and the pose).
+/// What the plant reports at one instant (the FMU's outputs besides q and dq).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlantOutputs {
     /// Joint acceleration (rad/s^2); depends directly on the inputs.
@@ -112,6 +112,10 @@ pub struct PlantOutputs {
     pub cylinders: [cylinders::CylinderState; 5],
     /// Joints beyond an end stop.
     pub beyond_stops: [bool; N],
+    /// The tool frame {7} in the base frame.
+    pub tool: kinematics::ToolPose,
+    /// Total mechanical energy (J), [`energy`].
+    pub energy: f64,
 }
 
 /// The outputs at `state` with `inputs`.
@@ -127,6 +131,8 @@ pub fn outputs(
         torques: t,
         cylinders: cylinders::states(model, &state.q, &state.dq),
         beyond_stops: joints_beyond_stops(model, &state.q),
+        tool: kinematics::ToolPose::at(model, &state.q),
+        energy: energy(model, cfg, state),
     })
 }
 

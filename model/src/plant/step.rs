@@ -40,7 +40,6 @@ use super::ode::friction_torque;
 use super::ode::{beyond_any_stop, HeldInputs};
 use super::{Plant, PlantConfig, PlantInputs, PlantState};
 use crate::dynamics::aba;
-use crate::friction::FrictionTerms;
 use crate::integrator::{rkn4_step, substeps, Position};
 use crate::simd::all_finite;
 use crate::{Model, ModelError, Vec7};
@@ -114,16 +113,12 @@ impl Slots {
 /// The scratch space of [`Plant::advance`], kept by a caller that steps at every
 /// communication step (the plant FMU): the q-only half of the forward dynamics (written at a
 /// stage before it is read), the cut of the last step (a function of its size and the config,
-/// `Slots`), and the friction the plant last reported at a state
-/// ([`Plant::friction_torque_in`]), which the first stage of a step from a state with those
-/// rates takes instead of evaluating Eq. 47 again. What it remembers is kept with what it is a
-/// function of (the friction coefficients, the switch, the rates), so one work space serves any
-/// plant and any step.
+/// `Slots`). What it keeps is a function of its key (the step size and the config), so one
+/// work space serves any plant and any step.
 #[derive(Debug, Clone)]
 pub struct Workspace {
     aba: aba::Articulated,
     slots: Slots,
-    friction: Option<Remembered>,
 }
 
 impl Default for Workspace {
@@ -131,7 +126,6 @@ impl Default for Workspace {
         Workspace {
             aba: aba::Articulated::default(),
             slots: Slots::NONE,
-            friction: None,
         }
     }
 }
@@ -143,40 +137,24 @@ impl PartialEq for Workspace {
     }
 }
 
-/// The friction `f` (N m) a plant reported at joint rates `dq`, with what it is a function of.
-#[derive(Debug, Clone)]
-struct Remembered {
-    on: bool,
-    terms: FrictionTerms,
-    dq: Vec7,
-    f: Vec7,
-}
-
-/// The friction `friction` remembers for `plant` at joint rates `dq`, if any: one computed
-/// with the same coefficients and switch at the same rates, bit for bit.
-#[inline(always)]
-fn remembered<'a>(friction: &'a Option<Remembered>, plant: &Plant, dq: &Vec7) -> Option<&'a Vec7> {
-    match friction {
-        Some(r)
-            if r.on == plant.cfg.friction_on
-                && r.dq.map(f64::to_bits) == dq.map(f64::to_bits)
-                && r.terms.same_bits(plant.arm.friction_terms()) =>
-        {
-            Some(&r.f)
-        }
-        _ => None,
-    }
-}
-
 impl Plant {
-    /// [`Plant::friction_torque`] at `dq` (rad/s), remembered in `ws` for the next step from a
-    /// state with these rates.
+    /// [`Plant::friction_torque`] at `dq` (rad/s), remembered by the plant: the first stage of
+    /// the next step from a state with these rates takes it instead of evaluating Eq. 47 again.
+    /// (A plant's parameters never change, so what it remembers is of its own friction.)
     #[inline]
-    pub fn friction_torque_in(&self, ws: &mut Workspace, dq: &Vec7) -> Vec7 {
+    pub fn remember_friction_torque(&mut self, dq: &Vec7) -> Vec7 {
         let f = self.friction_torque(dq);
-        let (on, terms) = (self.cfg.friction_on, *self.arm.friction_terms());
-        ws.friction = Some(Remembered { on, terms, dq: *dq, f });
+        self.remembered = Some((*dq, f));
         f
+    }
+
+    /// The friction remembered at joint rates `dq` (bit for bit), if any.
+    #[inline(always)]
+    fn remembered_at(&self, dq: &Vec7) -> Option<&Vec7> {
+        match &self.remembered {
+            Some((at, f)) if at.map(f64::to_bits) == dq.map(f64::to_bits) => Some(f),
+            _ => None,
+        }
     }
 
     /// Advance `state` by `h` seconds with `inputs` held, by the step-size rule of the module
@@ -213,13 +191,13 @@ impl Plant {
             return Err(ModelError::NonFinite { what: "plant inputs" });
         }
         let (model, cfg) = (self.model(), &self.cfg);
-        let Workspace { aba, slots, friction } = ws;
+        let Workspace { aba, slots } = ws;
         if slots.key != Slots::key(cfg, h) {
             *slots = Slots::new(cfg, h);
         }
         let Slots { n, dt, k, ds, .. } = *slots;
         // The friction at the start state, if remembered.
-        let start_friction = remembered(friction, self, &state.dq);
+        let start_friction = self.remembered_at(&state.dq);
         let held = HeldInputs::new(self, inputs);
         let mut st = AdvanceStats {
             slots: n,
@@ -314,15 +292,12 @@ mod tests {
     /// The friction remembered at the start state gives the same step bit for bit as
     /// evaluating it (one slot, several slots, a slot redone because a stop acts); it is used
     /// where it belongs (a wrong value remembered would change the step), and only for the
-    /// plant and the rates it was computed for.
+    /// rates it was computed for.
     #[test]
     fn remembered_friction_gives_the_same_step() {
         let model = Model::paper();
         let cfg = PlantConfig::default();
-        let plant = Plant::new(&model, &cfg);
-        let mut other = model.clone();
-        other.friction.a[2][0] *= 2.0;
-        let other = Plant::new(&other, &cfg);
+        let mut plant = Plant::new(&model, &cfg);
         let lim = model.limits;
         let mut r = rand::rngs::SmallRng::seed_from_u64(0xf51c);
         let mut contact_seen = false;
@@ -340,29 +315,25 @@ mod tests {
             };
             let h = [1e-3, 5e-3, 2.5e-3][k % 3];
             let s0 = PlantState { q, dq };
-            let step = |ws: &mut Workspace| {
+            let step = |plant: &Plant, ws: &mut Workspace| {
                 let mut s = s0;
                 let st = plant.advance(ws, &mut s, &inputs, h, |_, _, _| {}).unwrap();
                 (s, st)
             };
             let bits = |s: &PlantState| (s.q.map(f64::to_bits), s.dq.map(f64::to_bits));
-            let (want, st) = step(&mut Workspace::default());
+            plant.remembered = None;
+            let (want, st) = step(&plant, &mut Workspace::default());
             contact_seen |= st.contact_slots > 0;
             let mut ws = Workspace::default();
-            assert_eq!(
-                plant.friction_torque_in(&mut ws, &dq),
-                friction_torque(&model, &cfg, &dq)
-            );
-            assert_eq!(bits(&step(&mut ws).0), bits(&want), "state {k}");
-            // Another plant's friction at these rates, or this plant's at other rates: not used.
-            other.friction_torque_in(&mut ws, &dq);
-            assert_eq!(bits(&step(&mut ws).0), bits(&want), "state {k}, other plant");
-            plant.friction_torque_in(&mut ws, &(dq * 0.5));
-            assert_eq!(bits(&step(&mut ws).0), bits(&want), "state {k}, other rates");
-            plant.friction_torque_in(&mut ws, &dq);
-            ws.friction.as_mut().unwrap().f += Vec7::repeat(1.0);
+            assert_eq!(plant.remember_friction_torque(&dq), friction_torque(&model, &cfg, &dq));
+            assert_eq!(bits(&step(&plant, &mut ws).0), bits(&want), "state {k}");
+            // This plant's friction at other rates: not used.
+            plant.remember_friction_torque(&(dq * 0.5));
+            assert_eq!(bits(&step(&plant, &mut ws).0), bits(&want), "state {k}, other rates");
+            plant.remember_friction_torque(&dq);
+            plant.remembered.as_mut().unwrap().1 += Vec7::repeat(1.0);
             assert_ne!(
-                step(&mut ws).0.dq,
+                step(&plant, &mut ws).0.dq,
                 want.dq,
                 "state {k}: the remembered friction is not used"
             );
