@@ -1,6 +1,6 @@
 //! The co-simulation master: the plant and controller FMUs loaded from their `.fmu` archives
-//! through the `fmi` crate (fmi-rs importer: unzip, `dlopen`, the real FMI 2.0 C ABI) and
-//! coupled at a fixed communication step h.
+//! through `hydroarm-fmi-host` (unzip, `dlopen`, the real FMI 2.0 C ABI) and coupled at a fixed
+//! communication step h.
 //!
 //! Step sequence (the same as `hydroarm_control::closed_loop::simulate`, which this run must
 //! reproduce), k = 0..=n, n = round(t_stop / h), t_k = k h as a product:
@@ -18,17 +18,13 @@
 
 use crate::series::{group, Group, Series};
 use anyhow::{anyhow, bail, Context as _};
-use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
-use fmi::schema::fmi2::{Causality, ScalarVariableElement};
-use fmi::traits::FmiImport;
 use hydroarm_control::closed_loop::{ClosedLoopConfig, Disturbance, RunMetrics, Scenario};
 use hydroarm_control::Method;
+use hydroarm_fmi_host::{BaseType, Causality, Fmu, Instance, ModelDescription};
 use hydroarm_model::metrics::is_sample_instant;
 use hydroarm_model::trajectory::Trajectory;
 use hydroarm_model::{Vec7, N};
 use hydroarm_planning::plan_file::PlanFile;
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -41,104 +37,53 @@ pub const ROBUSTNESS_MASS_SCALE: f64 = 1.1;
 pub const T_STATS_FROM: f64 = 0.2;
 pub const T_OBSERVER_FROM: f64 = 1.0;
 
-/// Type of an FMI scalar variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    Real,
-    Integer,
-    Boolean,
-    Enumeration,
-    String,
-}
-
-/// One variable of a modelDescription.
-#[derive(Debug, Clone)]
-pub struct Var {
-    pub vr: u32,
-    pub kind: Kind,
-    pub causality: Causality,
-}
-
-/// A loaded FMU and one Co-Simulation instance of it. Field order matters: the instance is
-/// dropped (fmi2FreeInstance) before the import (library and unzipped directory).
+/// One Co-Simulation instance of a loaded FMU (the instance keeps the library and the
+/// unpacked directory alive, and frees itself on drop).
 pub struct Slave {
-    pub inst: InstanceCS,
-    /// Kept alive for the instance (unzipped directory, loaded library).
-    pub _import: Fmi2Import,
+    pub inst: Instance,
     pub label: String,
-    pub vars: HashMap<String, Var>,
 }
 
 impl Slave {
     /// Unzip and load `fmu`, instantiate it for Co-Simulation under `label`.
     pub fn load(fmu: &Path, label: &str) -> anyhow::Result<Self> {
-        let import: Fmi2Import = fmi::import::from_path(fmu)
-            .map_err(|e| anyhow!("{}: the fmi crate cannot import it: {e}", fmu.display()))?;
-        let vars = import
-            .model_description()
-            .model_variables
-            .variables
-            .iter()
-            .map(|v| {
-                let kind = match v.elem {
-                    ScalarVariableElement::Real(_) => Kind::Real,
-                    ScalarVariableElement::Integer(_) => Kind::Integer,
-                    ScalarVariableElement::Boolean(_) => Kind::Boolean,
-                    ScalarVariableElement::Enumeration => Kind::Enumeration,
-                    ScalarVariableElement::String => Kind::String,
-                };
-                (
-                    v.name.clone(),
-                    Var {
-                        vr: v.value_reference,
-                        kind,
-                        causality: v.causality.clone(),
-                    },
-                )
-            })
-            .collect();
-        let inst = import
-            .instantiate_cs(label, false, false)
-            .map_err(|e| anyhow!("{}: fmi2Instantiate failed: {e}", fmu.display()))?;
+        let loaded = Fmu::open(fmu).with_context(|| format!("{}: cannot load it", fmu.display()))?;
+        let inst = loaded.instantiate(label, false)?;
         Ok(Slave {
             inst,
-            _import: import,
             label: label.to_string(),
-            vars,
         })
     }
 
-    pub fn var(&self, name: &str) -> anyhow::Result<&Var> {
-        self.vars
-            .get(name)
-            .ok_or_else(|| anyhow!("{}: no variable named {name:?}", self.label))
+    pub fn description(&self) -> &ModelDescription {
+        self.inst.fmu().description()
+    }
+
+    fn has(&self, name: &str) -> bool {
+        self.description().variable(name).is_some()
     }
 
     /// Value references of the Reals `base[1]..base[7]`.
     pub fn vrs7(&self, base: &str) -> anyhow::Result<[u32; N]> {
         let mut out = [0u32; N];
         for (i, o) in out.iter_mut().enumerate() {
-            let v = self.var(&format!("{base}[{}]", i + 1))?;
-            if v.kind != Kind::Real {
-                bail!("{}: {base}[{}] is not a Real", self.label, i + 1);
-            }
-            *o = v.vr;
+            *o = self
+                .description()
+                .value_reference(&format!("{base}[{}]", i + 1), BaseType::Real)?;
         }
         Ok(out)
     }
 
     pub fn set_real(&mut self, name: &str, value: f64) -> anyhow::Result<()> {
-        let vr = self.var(name)?.vr;
         self.inst
-            .set_real(&[vr], &[value])
-            .map_err(|e| anyhow!("{}: fmi2SetReal({name} = {value}): {e}", self.label))?;
-        Ok(())
+            .set(name, value)
+            .with_context(|| format!("{}: fmi2SetReal({name} = {value})", self.label))
     }
 
     /// Set `name` from text according to its type: Real and Integer as numbers, Boolean as
     /// true/false/1/0, Enumeration as its integer code or, for `method`, a method name.
     pub fn set_text(&mut self, name: &str, value: &str) -> anyhow::Result<()> {
-        let v = self.var(name)?.clone();
+        let v = self.description().find(name)?.clone();
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
             bail!(
                 "{}: {name} has causality {:?}: only parameters and inputs can be set",
@@ -147,45 +92,30 @@ impl Slave {
             );
         }
         let bad = |e: &dyn std::fmt::Display| anyhow!("{}: {name} = {value:?}: {e}", self.label);
-        let res = match v.kind {
-            Kind::Real => {
+        let res = match v.base_type {
+            BaseType::Real => {
                 let x: f64 = value.parse().map_err(|e| bad(&e))?;
-                self.inst.set_real(&[v.vr], &[x])
+                self.inst.set(name, x)
             }
-            Kind::Integer | Kind::Enumeration => {
+            BaseType::Integer | BaseType::Enumeration => {
                 let x: i32 = match value.parse() {
                     Ok(x) => x,
                     Err(_) if name == "method" => Method::from_name(value).map_err(|e| bad(&e))?.code(),
                     Err(e) => return Err(bad(&e)),
                 };
-                self.inst.set_integer(&[v.vr], &[x])
+                self.inst.set(name, x)
             }
-            Kind::Boolean => {
+            BaseType::Boolean => {
                 let x = match value {
-                    "true" | "1" => 1,
-                    "false" | "0" => 0,
+                    "true" | "1" => true,
+                    "false" | "0" => false,
                     _ => return Err(bad(&"expected true/false/1/0")),
                 };
-                self.inst.set_boolean(&[v.vr], &[x])
+                self.inst.set(name, x)
             }
-            Kind::String => bail!("{}: String variable {name} cannot be set with --set", self.label),
+            BaseType::String => bail!("{}: String variable {name} cannot be set with --set", self.label),
         };
-        res.map_err(|e| anyhow!("{}: setting {name} = {value}: {e}", self.label))?;
-        Ok(())
-    }
-
-    fn start(&mut self, t0: f64) -> anyhow::Result<()> {
-        let l = self.label.clone();
-        self.inst
-            .setup_experiment(None, t0, None)
-            .map_err(|e| anyhow!("{l}: fmi2SetupExperiment: {e}"))?;
-        self.inst
-            .enter_initialization_mode()
-            .map_err(|e| anyhow!("{l}: fmi2EnterInitializationMode: {e}"))?;
-        self.inst
-            .exit_initialization_mode()
-            .map_err(|e| anyhow!("{l}: fmi2ExitInitializationMode: {e}"))?;
-        Ok(())
+        res.with_context(|| format!("{}: setting {name} = {value}", self.label))
     }
 }
 
@@ -300,16 +230,16 @@ pub fn tag(method: Method, scenario: Scenario, h: f64) -> String {
 
 fn split_override<'a>(name: &'a str, plant: &Slave, ctrl: &Slave) -> anyhow::Result<(bool, &'a str)> {
     if let Some(n) = name.strip_prefix("plant.") {
-        if plant.vars.contains_key(n) {
+        if plant.has(n) {
             return Ok((true, n));
         }
     }
     if let Some(n) = name.strip_prefix("controller.") {
-        if ctrl.vars.contains_key(n) {
+        if ctrl.has(n) {
             return Ok((false, n));
         }
     }
-    match (plant.vars.contains_key(name), ctrl.vars.contains_key(name)) {
+    match (plant.has(name), ctrl.has(name)) {
         (true, false) => Ok((true, name)),
         (false, true) => Ok((false, name)),
         (true, true) => bail!("{name:?} exists in both FMUs: write plant.{name} or controller.{name}"),
@@ -385,8 +315,8 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
             ctrl.set_text(n, value)?
         }
     }
-    plant.start(0.0)?;
-    ctrl.start(0.0)?;
+    plant.inst.initialize(0.0, None)?;
+    ctrl.inst.initialize(0.0, None)?;
 
     // Value references and buffers, sized once.
     let mut plant_in_vr = [0u32; 2 * N];
@@ -416,7 +346,6 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     let mut rec = Series::zeroed(n + 1);
     let mut m = RunMetrics::default();
     let mut obs_sq = Vec7::zeros();
-    let (pl, cl) = (plant.label.clone(), ctrl.label.clone());
     let loop_start = Instant::now();
     // [plant get, controller set + get] at n + 1 instants, [plant set + doStep, controller
     // doStep] at n: sampled on every SPLIT_EVERY-th step.
@@ -427,17 +356,20 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         let row = rec.row_mut(k);
         row[0] = t;
         let c0 = timed.then(Instant::now);
+        let st = plant.inst.get_real(&plant_out_vr, &mut row[plant_out.clone()]);
         plant
             .inst
-            .get_real(&plant_out_vr, &mut row[plant_out.clone()])
-            .map_err(|e| anyhow!("{pl}: fmi2GetReal at t = {t}: {e}"))?;
+            .check(st, "fmi2GetReal")
+            .with_context(|| format!("at t = {t}"))?;
         let c1 = timed.then(Instant::now);
+        let st = ctrl.inst.set_real(&ctrl_in_vr, &row[ctrl_in.clone()]);
         ctrl.inst
-            .set_real(&ctrl_in_vr, &row[ctrl_in.clone()])
-            .map_err(|e| anyhow!("{cl}: fmi2SetReal at t = {t}: {e}"))?;
+            .check(st, "fmi2SetReal")
+            .with_context(|| format!("at t = {t}"))?;
+        let st = ctrl.inst.get_real(&ctrl_out_vr, &mut row[ctrl_out.clone()]);
         ctrl.inst
-            .get_real(&ctrl_out_vr, &mut row[ctrl_out.clone()])
-            .map_err(|e| anyhow!("{cl}: fmi2GetReal at t = {t}: {e}"))?;
+            .check(st, "fmi2GetReal")
+            .with_context(|| format!("at t = {t}"))?;
         if let (Some(c0), Some(c1)) = (c0, c1) {
             plant_get.add(c1 - c0);
             ctrl_get.add(c1.elapsed());
@@ -468,18 +400,21 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
         up[..N].copy_from_slice(tau.as_slice());
         up[N..].copy_from_slice(tau_ext.as_slice());
         let c2 = timed.then(Instant::now);
+        let st = plant.inst.set_real(&plant_in_vr, &up);
         plant
             .inst
-            .set_real(&plant_in_vr, &up)
-            .map_err(|e| anyhow!("{pl}: fmi2SetReal at t = {t}: {e}"))?;
+            .check(st, "fmi2SetReal")
+            .with_context(|| format!("at t = {t}"))?;
+        let st = plant.inst.do_step(t, h, true);
         plant
             .inst
-            .do_step(t, h, true)
-            .map_err(|e| anyhow!("{pl}: fmi2DoStep({t}, {h}): {e}"))?;
+            .check(st, "fmi2DoStep")
+            .with_context(|| format!("from t = {t} over h = {h}"))?;
         let c3 = timed.then(Instant::now);
+        let st = ctrl.inst.do_step(t, h, true);
         ctrl.inst
-            .do_step(t, h, true)
-            .map_err(|e| anyhow!("{cl}: fmi2DoStep({t}, {h}): {e}"))?;
+            .check(st, "fmi2DoStep")
+            .with_context(|| format!("from t = {t} over h = {h}"))?;
         if let (Some(c2), Some(c3)) = (c2, c3) {
             plant_step.add(c3 - c2);
             ctrl_step.add(c3.elapsed());
@@ -489,11 +424,8 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     if m.observer_count > 0 {
         m.observer_rms_error = (obs_sq / m.observer_count as f64).map(f64::sqrt);
     }
-    plant
-        .inst
-        .terminate()
-        .map_err(|e| anyhow!("{pl}: fmi2Terminate: {e}"))?;
-    ctrl.inst.terminate().map_err(|e| anyhow!("{cl}: fmi2Terminate: {e}"))?;
+    plant.inst.check(plant.inst.terminate(), "fmi2Terminate")?;
+    ctrl.inst.check(ctrl.inst.terminate(), "fmi2Terminate")?;
     drop(plant);
     drop(ctrl);
     Ok::<_, anyhow::Error>(RunResult {

@@ -14,11 +14,10 @@
 //! archive's bytes depend only on the two .fmu files (fixed timestamps, fixed order).
 
 use anyhow::{anyhow, bail, Context as _};
-use fmi::schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariableElement};
+use hydroarm_fmi_host::{BaseType, Causality, ModelDescription};
 use hydroarm_model::N;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 
 /// Archive name written by `hydroarm package`.
 pub const SSP_FILE: &str = "hydroarm_system.ssp";
@@ -50,13 +49,14 @@ pub fn model_description_of(fmu: &[u8]) -> anyhow::Result<String> {
     Ok(xml)
 }
 
-fn type_tag(e: &ScalarVariableElement) -> &'static str {
-    match e {
-        ScalarVariableElement::Real(_) => "Real",
-        ScalarVariableElement::Integer(_) => "Integer",
-        ScalarVariableElement::Boolean(_) => "Boolean",
-        ScalarVariableElement::String => "String",
-        ScalarVariableElement::Enumeration => "Enumeration",
+/// The SSP connector type element (`ssc:Real`, ...) of an FMI base type.
+fn type_tag(t: BaseType) -> &'static str {
+    match t {
+        BaseType::Real => "Real",
+        BaseType::Integer => "Integer",
+        BaseType::Boolean => "Boolean",
+        BaseType::String => "String",
+        BaseType::Enumeration => "Enumeration",
     }
 }
 
@@ -70,9 +70,8 @@ fn escape(s: &str) -> String {
 /// SystemStructure.ssd for the plant and controller modelDescriptions; `stop_time` (s) goes
 /// into the DefaultExperiment.
 pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::Result<String> {
-    let plant = Fmi2ModelDescription::from_str(plant_md).map_err(|e| anyhow!("plant modelDescription: {e}"))?;
-    let ctrl =
-        Fmi2ModelDescription::from_str(controller_md).map_err(|e| anyhow!("controller modelDescription: {e}"))?;
+    let plant = ModelDescription::parse(plant_md).map_err(|e| anyhow!("plant modelDescription: {e}"))?;
+    let ctrl = ModelDescription::parse(controller_md).map_err(|e| anyhow!("controller modelDescription: {e}"))?;
     let md_of = |el: &str| if el == PLANT.0 { &plant } else { &ctrl };
     let conns = connections();
     // Connectors per component, in first-use order: (name, kind, type).
@@ -81,10 +80,7 @@ pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::R
         for (el, name, want) in [(se, sc, Causality::Output), (ee, ec, Causality::Input)] {
             let md = md_of(el);
             let v = md
-                .model_variables
-                .variables
-                .iter()
-                .find(|v| &v.name == name)
+                .variable(name)
                 .ok_or_else(|| anyhow!("{el}: no variable {name} in its modelDescription"))?;
             if v.causality != want {
                 bail!(
@@ -95,7 +91,7 @@ pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::R
             let kind = if want == Causality::Output { "output" } else { "input" };
             let list = &mut connectors[usize::from(*el == CONTROLLER.0)];
             if !list.iter().any(|(n, _, _)| n == name) {
-                list.push((name.clone(), kind, type_tag(&v.elem)));
+                list.push((name.clone(), kind, type_tag(v.base_type)));
             }
         }
     }

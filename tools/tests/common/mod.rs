@@ -1,38 +1,38 @@
-//! Shared by the integration tests: the packaged dist/ folder (packaged on demand) and the
-//! `hydroarm` binary.
+//! Shared by the integration tests: the packaged FMUs (packaged by the tests themselves) and
+//! the `hydroarm` binary.
 #![allow(dead_code)]
 use std::path::PathBuf;
 use std::process::Command;
-use std::sync::Mutex;
-
-static PACKAGE: Mutex<()> = Mutex::new(());
+use std::sync::OnceLock;
 
 pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_hydroarm"))
 }
 
-/// `$HYDROARM_DIST` or `<workspace>/dist`, with the plant, controller and SSP in it: packages
-/// them through the binary (`hydroarm package --out dist`) when one is missing.
+/// The folder with the plant, controller and SSP: `$HYDROARM_DIST` if set (tests/run.sh
+/// packages it before the tests; packaged here if something is missing), else a folder of this
+/// test run that `hydroarm package` fills once per test process, so the tests always see the
+/// FMUs of the sources under test.
 pub fn dist() -> PathBuf {
-    let dist = std::env::var_os("HYDROARM_DIST")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../dist"));
-    let _g = PACKAGE.lock().unwrap_or_else(|e| e.into_inner());
-    let need = ["hydroarm_plant.fmu", "hydroarm_controller.fmu", "hydroarm_system.ssp"];
-    if need.iter().any(|f| !dist.join(f).exists()) {
-        eprintln!(
-            "{} lacks a packaged FMU or the SSP: running `hydroarm package --out {}`",
-            dist.display(),
-            dist.display()
-        );
-        let st = bin()
-            .args(["package", "--out"])
-            .arg(&dist)
-            .status()
-            .expect("run hydroarm package");
-        assert!(st.success(), "hydroarm package failed");
-    }
-    dist
+    static DIST: OnceLock<PathBuf> = OnceLock::new();
+    DIST.get_or_init(|| {
+        let (dist, fresh) = match std::env::var_os("HYDROARM_DIST") {
+            Some(d) => (PathBuf::from(d), false),
+            None => (PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("dist"), true),
+        };
+        let need = ["hydroarm_plant.fmu", "hydroarm_controller.fmu", "hydroarm_system.ssp"];
+        if fresh || need.iter().any(|f| !dist.join(f).exists()) {
+            eprintln!("running `hydroarm package --out {}`", dist.display());
+            let st = bin()
+                .args(["package", "--out"])
+                .arg(&dist)
+                .status()
+                .expect("run hydroarm package");
+            assert!(st.success(), "hydroarm package failed");
+        }
+        dist
+    })
+    .clone()
 }
 
 /// A fresh temporary folder for one test.
