@@ -8,7 +8,6 @@ use hydroarm_fmi_export::variable::{BaseType, Causality};
 use hydroarm_fmi_export::{Context, FmuModel};
 use hydroarm_model::plant::{self, PlantConfig};
 use hydroarm_model::{Vec7, N};
-use hydroarm_plant::fmi2_abi::*;
 use hydroarm_plant::{vr, Plant, NCYL};
 use std::ptr::null_mut;
 
@@ -104,29 +103,29 @@ fn every_real_set_is_read_back() {
 /// through an end-stop contact (joint 7 runs into its stop on the way).
 #[test]
 fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
-    let mut f = Fmu::ready();
+    let f = ready();
     let mut r = Reference::new(PlantConfig::default());
-    let vrs: Vec<u32> = [vr::Q, vr::DQ, vr::TAU_F]
+    let vrs: Vec<u32> = ["q", "dq", "tau_f"]
         .iter()
-        .flat_map(|b| (0..N as u32).map(move |i| b + i))
+        .flat_map(|b| (1..=N).map(move |i| common::vr(&format!("{b}[{i}]"))))
         .collect();
     let mut out = [0.0; 3 * N];
     let mut moving = 0;
     for k in 0..400 {
         // A torque that changes every step, the same in both.
         let tau = Vec7::from_fn(|i, _| 300.0 * ((k as f64) * 0.01 + i as f64).sin());
-        f.set7(vr::TAU, &tau);
+        f.put7("tau", &tau);
         r.inputs.tau = tau;
         if k % 3 == 0 {
             // The lazily computed outputs read before the step.
             assert_eq!(
-                f.get7(vr::DDQ),
+                f.real7("ddq"),
                 plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap()
             );
         }
         if k == 150 || k == 250 {
             let on = k == 250;
-            f.set_bool(vr::FRICTION_ON, on);
+            f.put_bool("friction_on", on);
             r.cfg.friction_on = on;
         }
         // (A warning: a joint entered an end stop, which the library's run goes through too.)
@@ -137,10 +136,7 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
             f.messages().last()
         );
         r.step(1e-3);
-        assert_eq!(
-            unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
-            fmi2OK
-        );
+        assert_eq!(f.get_real(&vrs, &mut out), fmi2OK);
         let expect_f = plant::friction_torque(&r.model, &r.cfg, &r.state.dq);
         let want = r.state.q.iter().chain(r.state.dq.iter()).chain(expect_f.iter());
         for (j, (got, want)) in out.iter().zip(want).enumerate() {
@@ -154,10 +150,10 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
         // The same through the full outputs.
         if k % 5 == 0 {
             assert_eq!(
-                f.get7(vr::DDQ),
+                f.real7("ddq"),
                 plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap()
             );
-            assert_eq!(f.get7(vr::TAU_F), expect_f);
+            assert_eq!(f.real7("tau_f"), expect_f);
         }
         moving += usize::from(expect_f.iter().any(|x| *x != 0.0));
         assert_eq!(
@@ -179,43 +175,27 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
 /// a fresh instance, read back bit for bit.
 #[test]
 fn saved_state_keeps_tau_f_where_the_outputs_fail() {
-    let mut f = Fmu::ready();
-    f.set_ok(vr::TAU + 1, 800.0);
+    let f = ready();
+    f.put_ok("tau[2]", 800.0);
     for _ in 0..30 {
         assert_eq!(f.step(1e-3), fmi2OK);
     }
-    f.set_ok(vr::TAU + 6, f64::MAX);
-    f.set_ok(vr::TAU + 5, -f64::MAX);
+    f.put_ok("tau[7]", f64::MAX);
+    f.put_ok("tau[6]", -f64::MAX);
     let r = Reference::new(PlantConfig::default());
     let dq = f.dq();
     let fr = plant::friction_torque(&r.model, &r.cfg, &dq);
     assert!(fr.iter().all(|x| *x != 0.0), "{fr:?}");
-    assert_eq!(f.get7(vr::TAU_F), fr);
-    let mut s: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
-    let mut size = 0usize;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) }, fmi2OK);
-    let mut bytes: Vec<fmi2Byte> = vec![0; size];
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr(), size) },
-        fmi2OK
-    );
-    // The outputs at that state fail indeed (so serialize took its fallback).
-    let mut x = 0.0;
-    assert_eq!(unsafe { fmi2GetReal(f.c, &vr::DDQ, 1, &mut x) }, fmi2Error);
-    assert!(f.last_error().contains("plant outputs"), "{}", f.last_error());
-    let g = Fmu::ready();
-    let mut s2: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut s2) },
-        fmi2OK
-    );
-    assert_eq!(unsafe { fmi2SetFMUstate(g.c, s2) }, fmi2OK);
+    assert_eq!(f.real7("tau_f"), fr);
+    let s = f.get_fmu_state().unwrap();
+    let bytes = f.serialize_fmu_state(&s).unwrap(); // size, then the bytes: both fmi2OK
+                                                    // The outputs at that state fail indeed (so serialize took its fallback).
+    assert_eq!(f.get_real(&[common::vr("ddq[1]")], &mut [0.0]), fmi2Error);
+    assert!(f.error().contains("plant outputs"), "{}", f.error());
+    let g = ready();
+    let s2 = g.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!(g.set_fmu_state(&s2), fmi2OK);
     assert_eq!(g.dq(), dq);
-    let got = g.get7(vr::TAU_F);
+    let got = g.real7("tau_f");
     assert_eq!(got.map(f64::to_bits), fr.map(f64::to_bits), "{got:?} vs {fr:?}");
-    unsafe {
-        fmi2FreeFMUstate(f.c, &mut s);
-        fmi2FreeFMUstate(g.c, &mut s2);
-    }
 }

@@ -2,19 +2,18 @@
 mod common;
 use common::*;
 use hydroarm_fmi_export::types::*;
+use hydroarm_fmi_host::Instance;
 use hydroarm_model::plant::{self, PlantConfig, PlantState};
 use hydroarm_model::{cylinders, dynamics, friction, params, Model, Vec7, N};
-use hydroarm_plant::fmi2_abi::*;
-use hydroarm_plant::vr;
 
 /// Zero input for 0.3 s at 1 ms: the arm falls under gravity, q and dq equal the library's
 /// `plant::advance` with the same steps bit for bit, and the energy never rises.
 #[test]
 fn free_fall_equals_the_library_and_loses_energy() {
-    let mut f = Fmu::ready();
+    let f = ready();
     let mut r = Reference::new(PlantConfig::default());
     let q0 = r.state.q;
-    let mut e_prev = f.get(vr::ENERGY);
+    let mut e_prev = f.real("energy");
     let e0 = e_prev;
     let mut rise_max = 0.0f64;
     for k in 0..300 {
@@ -22,19 +21,19 @@ fn free_fall_equals_the_library_and_loses_energy() {
         r.step(1e-3);
         for i in 0..N {
             assert_eq!(
-                f.get(vr::Q + i as u32).to_bits(),
+                f.real(&format!("q[{}]", i + 1)).to_bits(),
                 r.state.q[i].to_bits(),
                 "q[{}] at step {k}",
                 i + 1
             );
             assert_eq!(
-                f.get(vr::DQ + i as u32).to_bits(),
+                f.real(&format!("dq[{}]", i + 1)).to_bits(),
                 r.state.dq[i].to_bits(),
                 "dq[{}] at step {k}",
                 i + 1
             );
         }
-        let e = f.get(vr::ENERGY);
+        let e = f.real("energy");
         assert_eq!(e.to_bits(), plant::energy(&r.model, &r.cfg, &r.state).to_bits());
         rise_max = rise_max.max(e - e_prev);
         e_prev = e;
@@ -52,17 +51,17 @@ fn free_fall_equals_the_library_and_loses_energy() {
 /// decrease above is friction's.
 #[test]
 fn without_friction_energy_is_conserved() {
-    let mut f = Fmu::ready();
-    f.set_bool(vr::FRICTION_ON, false);
-    f.set_bool(vr::END_STOPS_ON, false);
-    let e0 = f.get(vr::ENERGY);
+    let f = ready();
+    f.put_bool("friction_on", false);
+    f.put_bool("end_stops_on", false);
+    let e0 = f.real("energy");
     for _ in 0..300 {
         assert_eq!(f.step(1e-3), fmi2OK);
     }
-    let e = f.get(vr::ENERGY);
+    let e = f.real("energy");
     println!("frictionless energy drift over 0.3 s: {:e} J (of {e0:.3} J)", e - e0);
     assert!((e - e0).abs() < 1e-6 * e0.abs().max(1.0), "{e0} -> {e}");
-    assert_eq!(f.get7(vr::TAU_F), Vec7::zeros());
+    assert_eq!(f.real7("tau_f"), Vec7::zeros());
 }
 
 /// Over 5 s with zero input every step is OK or Warning (never an error), the boom (joints 2
@@ -72,8 +71,8 @@ fn without_friction_energy_is_conserved() {
 /// against D_66 = 26 kg m^2) barely damps it; see `heavy_friction_brings_everything_to_rest`.
 #[test]
 fn five_seconds_boom_comes_to_rest_on_its_stops() {
-    let mut f = Fmu::ready();
-    let e0 = f.get(vr::ENERGY);
+    let f = ready();
+    let e0 = f.real("energy");
     let mut warned_steps = 0;
     let mut steps_in_stop = 0;
     let mut entries = 0;
@@ -82,13 +81,13 @@ fn five_seconds_boom_comes_to_rest_on_its_stops() {
         match f.step(1e-3) {
             s if s == fmi2OK => {}
             s if s == fmi2Warning => warned_steps += 1,
-            s => panic!("step {k}: status {s}, {:?}", f.last_error()),
+            s => panic!("step {k}: status {s}, {:?}", f.error()),
         }
-        for i in 0..N {
-            let a = f.get_bool(vr::STOP_ACTIVE + i as u32);
+        for (i, was) in prev.iter_mut().enumerate() {
+            let a = f.boolean(&format!("stop_active[{}]", i + 1));
             steps_in_stop += a as usize;
-            entries += (a && !prev[i]) as usize;
-            prev[i] = a;
+            entries += (a && !*was) as usize;
+            *was = a;
         }
     }
     let (q, dq) = (f.q(), f.dq());
@@ -98,12 +97,12 @@ fn five_seconds_boom_comes_to_rest_on_its_stops() {
         "q(5 s) = {:?}\ndq(5 s) = {:?}\nenergy {e0:.3} -> {:.3} J\n{} warnings in {warned_steps} steps, {entries} entries seen at communication points, {steps_in_stop} joint-steps in a stop",
         q.as_slice(),
         dq.as_slice(),
-        f.get(vr::ENERGY),
+        f.real("energy"),
         w.len()
     );
     for i in [1, 2] {
         assert!(
-            f.get_bool(vr::STOP_ACTIVE + i as u32),
+            f.boolean(&format!("stop_active[{}]", i + 1)),
             "joint {} must rest on its stop",
             i + 1
         );
@@ -115,7 +114,7 @@ fn five_seconds_boom_comes_to_rest_on_its_stops() {
         );
         assert!(dq[i].abs() < 1e-3, "joint {}: dq = {}", i + 1, dq[i]);
     }
-    assert!(f.get(vr::ENERGY) < e0 - 100.0);
+    assert!(f.real("energy") < e0 - 100.0);
     // One warning per entry: entries seen at communication points are a lower bound (a joint
     // may touch and leave within a step), the joint-steps spent in stops far more.
     assert!(w.iter().all(|m| m.contains("end stop")), "{w:?}");
@@ -128,7 +127,10 @@ fn five_seconds_boom_comes_to_rest_on_its_stops() {
         "{} warnings for {steps_in_stop} joint-steps in a stop",
         w.len()
     );
-    let all_ok = f.messages().iter().all(|m| m.0 == fmi2OK || m.0 == fmi2Warning);
+    let all_ok = f
+        .messages()
+        .iter()
+        .all(|m| m.status == fmi2OK || m.status == fmi2Warning);
     assert!(all_ok);
 }
 
@@ -136,16 +138,16 @@ fn five_seconds_boom_comes_to_rest_on_its_stops() {
 /// within 20 s: the boom on its upper stops, the wrist hanging where its gravity torque vanishes.
 #[test]
 fn heavy_friction_brings_everything_to_rest() {
-    let mut f = Fmu::init_mode();
-    for i in 0..N as u32 {
-        f.set_ok(vr::FRICTION_A + 20 + i, 200.0);
+    let f = init_mode();
+    for i in 1..=N {
+        f.put_ok(&format!("friction.a3[{i}]"), 200.0);
     }
     f.exit_init();
     for k in 0..20000 {
         let s = f.step(1e-3);
         assert!(s == fmi2OK || s == fmi2Warning, "step {k}: {s}");
     }
-    let (q, dq, ddq) = (f.q(), f.dq(), f.get7(vr::DDQ));
+    let (q, dq, ddq) = (f.q(), f.dq(), f.real7("ddq"));
     println!(
         "q(20 s) = {:?}\n|dq| = {:e}, |ddq| = {:e}",
         q.as_slice(),
@@ -153,10 +155,10 @@ fn heavy_friction_brings_everything_to_rest() {
         ddq.amax()
     );
     assert!(dq.amax() < 1e-3 && ddq.amax() < 1e-2, "not at rest: {dq:?}");
-    assert!(f.get_bool(vr::STOP_ACTIVE + 1) && f.get_bool(vr::STOP_ACTIVE + 2));
+    assert!(f.boolean("stop_active[2]") && f.boolean("stop_active[3]"));
     let g = dynamics::gravity(&Model::paper(), &q);
     for i in 3..N {
-        assert!(!f.get_bool(vr::STOP_ACTIVE + i as u32));
+        assert!(!f.boolean(&format!("stop_active[{}]", i + 1)));
         assert!(g[i].abs() < 1.0, "joint {}: gravity torque {} N m at rest", i + 1, g[i]);
     }
 }
@@ -164,11 +166,11 @@ fn heavy_friction_brings_everything_to_rest() {
 /// G(q0) as constant input with friction off: the arm stays at q0.
 #[test]
 fn gravity_torque_holds_the_arm() {
-    let mut f = Fmu::init_mode();
-    f.set_bool(vr::FRICTION_ON, false);
+    let f = init_mode();
+    f.put_bool("friction_on", false);
     let model = Model::paper();
     let q0 = params::paper_waypoints()[0];
-    f.set7(vr::TAU, &dynamics::gravity(&model, &q0));
+    f.put7("tau", &dynamics::gravity(&model, &q0));
     f.exit_init();
     for _ in 0..1000 {
         assert_eq!(f.step(1e-3), fmi2OK);
@@ -184,9 +186,9 @@ const T_RUN: f64 = 0.6;
 
 /// With `h_max` set (h_contact at its default) or the defaults for `None`.
 fn run_at(h: f64, h_max: Option<f64>) -> (Vec7, Vec7) {
-    let mut f = Fmu::init_mode();
+    let f = init_mode();
     if let Some(x) = h_max {
-        f.set_ok(vr::H_MAX, x);
+        f.put_ok("h_max", x);
     }
     f.exit_init();
     let n = (T_RUN / h).round() as usize;
@@ -194,7 +196,7 @@ fn run_at(h: f64, h_max: Option<f64>) -> (Vec7, Vec7) {
         let s = f.step(h);
         assert!(s == fmi2OK || s == fmi2Warning, "{s}");
     }
-    assert!((f.t - T_RUN).abs() < 1e-12);
+    assert!((f.time() - T_RUN).abs() < 1e-12);
     (f.q(), f.dq())
 }
 
@@ -267,17 +269,17 @@ fn communication_step_size_does_not_matter() {
 #[test]
 fn cylinder_force_equals_joint_torque() {
     let t3 = 1500.0;
-    let a = Fmu::ready();
-    let arm = a.get(vr::CYL_ARM + 1);
+    let a = ready();
+    let arm = a.real("cyl3.arm");
     let model = Model::paper();
     let q0 = params::paper_waypoints()[0];
     assert_eq!(arm, cylinders::state(&model, 1, &q0, &Vec7::zeros()).arm);
     assert!(arm > 0.3 && arm < 0.5, "arm {arm}");
-    a.set_ok(vr::TAU + 2, t3);
-    let b = Fmu::ready();
-    b.set_ok(vr::CYL_F + 1, t3 / arm);
-    let (da, db) = (a.get7(vr::DDQ), b.get7(vr::DDQ));
-    let free = Fmu::ready().get7(vr::DDQ);
+    a.put_ok("tau[3]", t3);
+    let b = ready();
+    b.put_ok("cyl3.F", t3 / arm);
+    let (da, db) = (a.real7("ddq"), b.real7("ddq"));
+    let free = ready().real7("ddq");
     println!(
         "ddq via tau[3]: {:?}\nddq via cyl3.F: {:?}",
         da.as_slice(),
@@ -291,61 +293,64 @@ fn cylinder_force_equals_joint_torque() {
 /// with payload and mass scale applied.
 #[test]
 fn ddq_after_initialisation_is_forward_dynamics() {
-    let f = Fmu::init_mode();
+    let f = init_mode();
     let q0 = params::paper_waypoints()[2];
     let dq0 = Vec7::from([0.3, -0.2, 0.1, 0.4, -0.5, 0.2, 1.0]);
     let tau = Vec7::from([100.0, -200.0, 300.0, 50.0, -20.0, 5.0, 1.0]);
     let tau_ext = Vec7::from([-10.0, 20.0, 0.0, 5.0, 1.0, -1.0, 0.5]);
     let force = [2000.0, -3000.0, 1000.0, 500.0, -100.0];
-    f.set7(vr::Q0, &q0);
-    f.set7(vr::DQ0, &dq0);
-    f.set7(vr::TAU, &tau);
-    f.set7(vr::TAU_EXT, &tau_ext);
+    f.put7("q0", &q0);
+    f.put7("dq0", &dq0);
+    f.put7("tau", &tau);
+    f.put7("tau_ext", &tau_ext);
     for (k, x) in force.iter().enumerate() {
-        f.set_ok(vr::CYL_F + k as u32, *x);
+        f.put_ok(&format!("cyl{}.F", k + 2), *x);
     }
-    f.set_ok(vr::PAYLOAD_MASS, 25.0);
-    f.set_ok(vr::MASS_SCALE, 1.1);
+    f.put_ok("payload_mass", 25.0);
+    f.put_ok("mass_scale", 1.1);
     f.exit_init();
     let model = Model::paper().with_uncertainty(25.0, 1.1).unwrap();
     let fr = friction::friction_torque(&model.friction, &dq0);
     let net = tau + tau_ext + cylinders::torques_from_forces(&model, &q0, &force) - fr;
     let expect = dynamics::forward_dynamics(&model, &q0, &dq0, &net).unwrap();
-    let got = f.get7(vr::DDQ);
+    let got = f.real7("ddq");
     println!("ddq {:?}\nexpected {:?}", got.as_slice(), expect.as_slice());
     assert!(
         (got - expect).amax() <= 1e-12 * expect.amax(),
         "{}",
         (got - expect).amax()
     );
-    assert_eq!(f.get7(vr::TAU_F), fr);
+    assert_eq!(f.real7("tau_f"), fr);
     assert_eq!(f.q(), q0);
     assert_eq!(f.dq(), dq0);
     // The other outputs come from the library too.
     let cyl = cylinders::states(&model, &q0, &dq0);
-    for k in 0..5 {
-        assert_eq!(f.get(vr::CYL_L + k as u32), cyl[k].length);
-        assert_eq!(f.get(vr::CYL_V + k as u32), cyl[k].velocity);
-        assert_eq!(f.get(vr::CYL_ARM + k as u32), cyl[k].arm);
+    for (k, c) in cyl.iter().enumerate() {
+        assert_eq!(f.real(&format!("cyl{}.L", k + 2)), c.length);
+        assert_eq!(f.real(&format!("cyl{}.v", k + 2)), c.velocity);
+        assert_eq!(f.real(&format!("cyl{}.arm", k + 2)), c.arm);
     }
     let pose = hydroarm_model::kinematics::tool_pose(&model, &q0);
     let rpy = hydroarm_model::kinematics::rpy(&pose);
     assert_eq!(
-        [f.get(vr::EE_X), f.get(vr::EE_Y), f.get(vr::EE_Z)],
+        [f.real("ee.x"), f.real("ee.y"), f.real("ee.z")],
         [pose.translation.x, pose.translation.y, pose.translation.z]
     );
-    assert_eq!([f.get(vr::EE_ROLL), f.get(vr::EE_PITCH), f.get(vr::EE_YAW)], rpy);
-    let qn = (0..4).map(|k| f.get(vr::EE_QW + k).powi(2)).sum::<f64>();
+    assert_eq!([f.real("ee.roll"), f.real("ee.pitch"), f.real("ee.yaw")], rpy);
+    let qn = ["ee.qw", "ee.qx", "ee.qy", "ee.qz"]
+        .map(|n| f.real(n).powi(2))
+        .iter()
+        .sum::<f64>();
     assert!((qn - 1.0).abs() < 1e-12);
     let e = plant::energy(&model, &PlantConfig::default(), &PlantState { q: q0, dq: dq0 });
-    assert_eq!(f.get(vr::ENERGY), e);
+    assert_eq!(f.real("energy"), e);
 }
 
 /// Waypoint 1: the tool origin of the paper's Table 3 (SPEC.md: 3942.11, 131.95, 211.28 mm).
 #[test]
 fn tool_pose_at_waypoint_1() {
-    let f = Fmu::ready();
-    let p = [f.get(vr::EE_X), f.get(vr::EE_Y), f.get(vr::EE_Z)];
+    let f = ready();
+    let p = [f.real("ee.x"), f.real("ee.y"), f.real("ee.z")];
     let paper = params::PAPER_WAYPOINT1_TOOL_MM;
     for k in 0..3 {
         assert!((p[k] * 1e3 - paper[k]).abs() < 0.2, "{p:?} vs {paper:?} mm");
@@ -355,17 +360,17 @@ fn tool_pose_at_waypoint_1() {
 /// A tunable parameter changed between steps takes effect at the next step, as in the library.
 #[test]
 fn tunable_payload_and_gravity_take_effect() {
-    let mut f = Fmu::ready();
+    let f = ready();
     assert_eq!(f.step(1e-3), fmi2OK);
-    f.set_ok(vr::PAYLOAD_MASS, 40.0);
-    f.set_ok(vr::G, 9.81);
+    f.put_ok("payload_mass", 40.0);
+    f.put_ok("g", 9.81);
     let mut model = Model::paper().with_uncertainty(40.0, 1.0).unwrap();
     model.gravity = 9.81;
     let cfg = PlantConfig::default();
     let mut r = Reference::new(cfg);
     r.step(1e-3);
     let expect = plant::acceleration(&model, &cfg, &r.state, &r.inputs).unwrap();
-    assert_eq!(f.get7(vr::DDQ), expect);
+    assert_eq!(f.real7("ddq"), expect);
     assert_eq!(f.step(1e-3), fmi2OK);
     plant::advance(&model, &cfg, &mut r.state, &r.inputs, 1e-3).unwrap();
     assert_eq!(f.q(), r.state.q);
@@ -375,89 +380,73 @@ fn tunable_payload_and_gravity_take_effect() {
 /// the state non-finite is fmi2Error with a message, the last valid state kept, never NaN outputs.
 #[test]
 fn non_finite_input_or_state_is_an_error_and_the_state_is_kept() {
-    let mut f = Fmu::ready();
+    let f = ready();
     assert_eq!(f.step(1e-3), fmi2OK);
     let (q, dq) = (f.q(), f.dq());
-    assert_eq!(f.set(vr::TAU, f64::NAN), fmi2Error);
-    assert!(f.last_error().contains("not finite"), "{}", f.last_error());
+    assert_eq!(f.put("tau[1]", f64::NAN), fmi2Error);
+    assert!(f.error().contains("not finite"), "{}", f.error());
     assert_eq!(f.q(), q);
     assert_eq!(f.dq(), dq);
-    assert_eq!(f.get(vr::TAU), 0.0);
+    assert_eq!(f.real("tau[1]"), 0.0);
 
-    let mut g = Fmu::ready();
+    let g = ready();
     assert_eq!(g.step(1e-3), fmi2OK);
     let (q, dq) = (g.q(), g.dq());
-    let mut s: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(g.c, &mut s) }, fmi2OK);
-    g.set_ok(vr::TAU + 6, 1e300);
+    let s = g.get_fmu_state().unwrap();
+    g.put_ok("tau[7]", 1e300);
     assert_eq!(g.step(1e-3), fmi2Error);
-    let e = g.last_error();
+    let e = g.error();
     println!("{e}");
     assert!(e.contains("non-finite") && e.contains("kept"), "{e}");
     assert_eq!(g.q(), q);
     assert_eq!(g.dq(), dq);
-    assert!((g.get(vr::TIME) - 1e-3).abs() < 1e-15);
+    assert!((g.real("time") - 1e-3).abs() < 1e-15);
     // Roll back and continue.
-    assert_eq!(unsafe { fmi2SetFMUstate(g.c, s) }, fmi2OK);
+    assert_eq!(g.set_fmu_state(&s), fmi2OK);
     assert_eq!(g.step(1e-3), fmi2OK);
-    assert_eq!(unsafe { fmi2FreeFMUstate(g.c, &mut s) }, fmi2OK);
+    assert_eq!(s.free(), fmi2OK);
 }
 
 /// Get/serialize the FMU state, step on, restore (in this and in a fresh instance), replay:
 /// bit-identical outputs, also after a parameter changed in between.
 #[test]
 fn fmu_state_replays_bit_identically() {
-    let mut f = Fmu::ready();
-    f.set_ok(vr::TAU + 1, 500.0);
+    let f = ready();
+    f.put_ok("tau[2]", 500.0);
     for _ in 0..50 {
         assert_eq!(f.step(2e-3), fmi2OK);
     }
-    let mut s: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
-    let mut size = 0usize;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) }, fmi2OK);
-    let mut bytes: Vec<fmi2Byte> = vec![0; size];
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr(), size) },
-        fmi2OK
-    );
-    let t_save = f.t;
-    let run = |f: &mut Fmu| -> Vec<u64> {
+    let s = f.get_fmu_state().unwrap();
+    let bytes = f.serialize_fmu_state(&s).unwrap(); // size, then the bytes: both fmi2OK
+    let t_save = f.time();
+    let run = |f: &Instance| -> Vec<u64> {
         let mut out = Vec::new();
         for _ in 0..50 {
             assert_eq!(f.step(2e-3), fmi2OK);
-            out.extend(f.q().iter().chain(f.get7(vr::DDQ).iter()).map(|x| x.to_bits()));
+            out.extend(f.q().iter().chain(f.real7("ddq").iter()).map(|x| x.to_bits()));
         }
         out
     };
-    let first = run(&mut f);
-    f.set_ok(vr::PAYLOAD_MASS, 30.0); // changed after the save: the restore must undo it
-    assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, fmi2OK);
-    assert_eq!(f.get(vr::PAYLOAD_MASS), 0.0);
-    f.t = t_save;
-    assert_eq!(run(&mut f), first);
-    let mut g = Fmu::ready();
-    let mut s2: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut s2) },
-        fmi2OK
-    );
-    assert_eq!(unsafe { fmi2SetFMUstate(g.c, s2) }, fmi2OK);
-    g.t = t_save;
-    assert_eq!(g.get(vr::TAU + 1), 500.0);
-    assert_eq!(run(&mut g), first);
-    unsafe {
-        fmi2FreeFMUstate(f.c, &mut s);
-        fmi2FreeFMUstate(g.c, &mut s2);
-    }
+    let first = run(&f);
+    f.put_ok("payload_mass", 30.0); // changed after the save: the restore must undo it
+    assert_eq!(f.set_fmu_state(&s), fmi2OK);
+    assert_eq!(f.real("payload_mass"), 0.0);
+    f.set_time(t_save);
+    assert_eq!(run(&f), first);
+    let g = ready();
+    let s2 = g.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!(g.set_fmu_state(&s2), fmi2OK);
+    g.set_time(t_save);
+    assert_eq!(g.real("tau[2]"), 500.0);
+    assert_eq!(run(&g), first);
 }
 
 /// Stop parameters: with the stops off a joint passes its range silently; q0 beyond a stop is
 /// reported at initialisation.
 #[test]
 fn end_stop_switch_and_initial_contact() {
-    let mut f = Fmu::init_mode();
-    f.set_bool(vr::END_STOPS_ON, false);
+    let f = init_mode();
+    f.put_bool("end_stops_on", false);
     f.exit_init();
     for _ in 0..2000 {
         assert_eq!(f.step(1e-3), fmi2OK);
@@ -470,19 +459,19 @@ fn end_stop_switch_and_initial_contact() {
     );
     assert!(f.warnings().is_empty());
 
-    let g = Fmu::init_mode();
-    g.set_ok(vr::Q0 + 2, lim.q_max[2] + 0.01);
+    let g = init_mode();
+    g.put_ok("q0[3]", lim.q_max[2] + 0.01);
     g.exit_init();
     let w = g.warnings();
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(w[0].contains("joint 3 hit its upper end stop"), "{w:?}");
-    assert!(g.get_bool(vr::STOP_ACTIVE + 2));
+    assert!(g.boolean("stop_active[3]"));
     // Bad stop range: an error naming the parameters.
-    let h = Fmu::init_mode();
-    h.set_ok(vr::STOP_Q_MIN + 1, 0.0);
-    h.set_ok(vr::STOP_Q_MAX + 1, -0.5);
-    assert_eq!(unsafe { fmi2ExitInitializationMode(h.c) }, fmi2Error);
-    assert!(h.last_error().contains("stop.q_min[2]"), "{}", h.last_error());
+    let h = init_mode();
+    h.put_ok("stop.q_min[2]", 0.0);
+    h.put_ok("stop.q_max[2]", -0.5);
+    assert_eq!(h.exit_initialization_mode(), fmi2Error);
+    assert!(h.error().contains("stop.q_min[2]"), "{}", h.error());
 }
 
 /// Tunable parameters set between steps take effect at the next step, also those behind the
@@ -490,31 +479,31 @@ fn end_stop_switch_and_initial_contact() {
 /// validated h_max): the FMU equals the library with the changed model and config, bit for bit.
 #[test]
 fn parameters_set_mid_run_take_effect_at_the_next_step() {
-    let mut f = Fmu::ready();
+    let f = ready();
     let tau = Vec7::from([300.0, -2000.0, 1500.0, 200.0, -30.0, 4.0, 0.5]);
-    f.set7(vr::TAU, &tau);
+    f.put7("tau", &tau);
     let mut r = Reference::new(PlantConfig::default());
     r.inputs.tau = tau;
-    let run = |f: &mut Fmu, r: &mut Reference| {
+    let run = |f: &Instance, r: &mut Reference| {
         for _ in 0..40 {
             // (joint 3 reaches its upper stop: fmi2Warning)
             let s = f.step(1e-3);
-            assert!(s == fmi2OK || s == fmi2Warning, "{:?}", f.last_error());
+            assert!(s == fmi2OK || s == fmi2Warning, "{:?}", f.error());
             r.step(1e-3);
         }
         assert_eq!((f.q(), f.dq()), (r.state.q, r.state.dq));
     };
-    run(&mut f, &mut r);
-    f.set_ok(vr::MASS_SCALE, 1.1);
-    f.set_ok(vr::PAYLOAD_MASS, 12.0);
+    run(&f, &mut r);
+    f.put_ok("mass_scale", 1.1);
+    f.put_ok("payload_mass", 12.0);
     r.model = Model::paper().with_uncertainty(12.0, 1.1).unwrap();
-    run(&mut f, &mut r);
-    f.set_ok(vr::H_MAX, 2.5e-4);
+    run(&f, &mut r);
+    f.put_ok("h_max", 2.5e-4);
     r.cfg.h_max = 2.5e-4;
-    run(&mut f, &mut r);
+    run(&f, &mut r);
     // And back: nothing of the earlier model is kept.
-    f.set_ok(vr::MASS_SCALE, 1.0);
-    f.set_ok(vr::PAYLOAD_MASS, 0.0);
+    f.put_ok("mass_scale", 1.0);
+    f.put_ok("payload_mass", 0.0);
     r.model = Model::paper();
-    run(&mut f, &mut r);
+    run(&f, &mut r);
 }

@@ -1,128 +1,115 @@
-//! The plant driven through its real exported C functions (`hydroarm_plant::fmi2_abi`), with a
-//! recording logger, plus the library's own in-process simulation to compare against.
-#![allow(dead_code, clippy::missing_safety_doc)]
-use hydroarm_fmi_export::testing::{callbacks, Log};
+//! The plant driven through its real exported C functions (linked in, called through
+//! `hydroarm-fmi-host`; variables by name, as a master sees them), plus the library's own
+//! in-process simulation to compare against.
+#![allow(dead_code)]
 use hydroarm_fmi_export::types::*;
+use hydroarm_fmi_host::{static_functions, Fmu, Instance};
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantState};
 use hydroarm_model::{params, Model, Vec7, N};
-use hydroarm_plant::fmi2_abi::*;
-use hydroarm_plant::vr;
-use std::ffi::CString;
-use std::ptr::null;
+use std::sync::OnceLock;
 
-pub struct Fmu {
-    pub c: fmi2Component,
-    pub log: Box<Log>,
-    _cb: Box<fmi2CallbackFunctions>,
-    pub t: f64,
+/// The plant linked into this test, with its modelDescription.xml.
+pub fn fmu() -> Fmu {
+    static FMU: OnceLock<Fmu> = OnceLock::new();
+    FMU.get_or_init(|| {
+        let xml = hydroarm_plant::model_description().unwrap();
+        Fmu::from_static(static_functions!(hydroarm_plant::fmi2_abi), &xml).unwrap()
+    })
+    .clone()
 }
 
-pub fn guid() -> CString {
-    CString::new(hydroarm_fmi_export::description::guid::<hydroarm_plant::Plant>().unwrap()).unwrap()
+pub fn vr(name: &str) -> u32 {
+    fmu().vr(name)
 }
 
-impl Fmu {
-    /// Instantiated, experiment set up (t = 0, no stop time), in initialization mode.
-    pub fn init_mode() -> Fmu {
-        let log: Box<Log> = Box::default();
-        let cb = callbacks(&log);
-        let g = guid();
-        let c = unsafe { fmi2Instantiate(c"plant".as_ptr(), fmi2CoSimulation, g.as_ptr(), null(), &*cb, 0, 1) };
-        assert!(!c.is_null());
-        let f = Fmu {
-            c,
-            log,
-            _cb: cb,
-            t: 0.0,
-        };
-        assert_eq!(unsafe { fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0) }, fmi2OK);
-        assert_eq!(unsafe { fmi2EnterInitializationMode(f.c) }, fmi2OK);
-        f
+/// Instantiated ("plant", debug logging on), experiment set up (t = 0, no stop time), in
+/// initialization mode.
+pub fn init_mode() -> Instance {
+    let f = fmu().instantiate("plant", true).unwrap();
+    assert_eq!(f.setup_experiment(None, 0.0, None), fmi2OK);
+    assert_eq!(f.enter_initialization_mode(), fmi2OK);
+    f
+}
+
+/// Initialised with the defaults.
+pub fn ready() -> Instance {
+    let f = init_mode();
+    f.exit_init();
+    f
+}
+
+/// The test's reads and writes of plant variables by name (each one call, asserting fmi2OK
+/// unless it returns the status; `put` for a set, as `Instance::set` is the harness's own).
+pub trait PlantCalls {
+    fn exit_init(&self);
+    fn real(&self, name: &str) -> f64;
+    /// `base[1]..base[7]`, one fmi2GetReal each.
+    fn real7(&self, base: &str) -> Vec7;
+    fn boolean(&self, name: &str) -> bool;
+    fn put(&self, name: &str, v: f64) -> fmi2Status;
+    fn put_ok(&self, name: &str, v: f64);
+    /// `base[1]..base[7]`, one fmi2SetReal each.
+    fn put7(&self, base: &str, v: &Vec7);
+    fn put_bool(&self, name: &str, v: bool);
+    /// The messages of status fmi2Warning (category logStatusWarning).
+    fn warnings(&self) -> Vec<String>;
+    fn error(&self) -> String;
+    fn q(&self) -> Vec7 {
+        self.real7("q")
     }
-    pub fn exit_init(&self) {
+    fn dq(&self) -> Vec7 {
+        self.real7("dq")
+    }
+}
+
+impl PlantCalls for Instance {
+    fn exit_init(&self) {
+        assert_eq!(self.exit_initialization_mode(), fmi2OK, "{:?}", self.messages());
+    }
+    fn real(&self, name: &str) -> f64 {
+        let mut v = [f64::NAN];
         assert_eq!(
-            unsafe { fmi2ExitInitializationMode(self.c) },
+            self.get_real(&[vr(name)], &mut v),
             fmi2OK,
-            "{:?}",
+            "{name}: {:?}",
             self.messages()
         );
+        v[0]
     }
-    /// Initialised with the defaults.
-    pub fn ready() -> Fmu {
-        let f = Fmu::init_mode();
-        f.exit_init();
-        f
+    fn real7(&self, base: &str) -> Vec7 {
+        Vec7::from_fn(|i, _| self.real(&format!("{base}[{}]", i + 1)))
     }
-    pub fn step(&mut self, h: f64) -> fmi2Status {
-        let s = unsafe { fmi2DoStep(self.c, self.t, h, 1) };
-        if s == fmi2OK || s == fmi2Warning {
-            self.t += h;
-        }
-        s
+    fn boolean(&self, name: &str) -> bool {
+        let mut v = [-1];
+        assert_eq!(self.get_boolean(&[vr(name)], &mut v), fmi2OK);
+        v[0] != 0
     }
-    pub fn get(&self, r: u32) -> f64 {
-        let mut v = f64::NAN;
-        assert_eq!(
-            unsafe { fmi2GetReal(self.c, &r, 1, &mut v) },
-            fmi2OK,
-            "vr {r}: {:?}",
-            self.messages()
-        );
-        v
+    fn put(&self, name: &str, v: f64) -> fmi2Status {
+        self.set_real(&[vr(name)], &[v])
     }
-    pub fn get7(&self, base: u32) -> Vec7 {
-        Vec7::from_fn(|i, _| self.get(base + i as u32))
+    fn put_ok(&self, name: &str, v: f64) {
+        assert_eq!(self.put(name, v), fmi2OK, "set {name} = {v}: {:?}", self.messages());
     }
-    pub fn get_bool(&self, r: u32) -> bool {
-        let mut v = -1;
-        assert_eq!(unsafe { fmi2GetBoolean(self.c, &r, 1, &mut v) }, fmi2OK);
-        v != 0
-    }
-    pub fn set(&self, r: u32, v: f64) -> fmi2Status {
-        unsafe { fmi2SetReal(self.c, &r, 1, &v) }
-    }
-    pub fn set_ok(&self, r: u32, v: f64) {
-        assert_eq!(self.set(r, v), fmi2OK, "set vr {r} = {v}: {:?}", self.messages());
-    }
-    pub fn set7(&self, base: u32, v: &Vec7) {
+    fn put7(&self, base: &str, v: &Vec7) {
         for i in 0..N {
-            self.set_ok(base + i as u32, v[i]);
+            self.put_ok(&format!("{base}[{}]", i + 1), v[i]);
         }
     }
-    pub fn set_bool(&self, r: u32, v: bool) {
-        let x = v as fmi2Boolean;
-        assert_eq!(unsafe { fmi2SetBoolean(self.c, &r, 1, &x) }, fmi2OK);
+    fn put_bool(&self, name: &str, v: bool) {
+        assert_eq!(self.set_boolean(&[vr(name)], &[fmi2Boolean::from(v)]), fmi2OK);
     }
-    pub fn messages(&self) -> Vec<(fmi2Status, String, String)> {
-        self.log.lock().unwrap().clone()
-    }
-    pub fn warnings(&self) -> Vec<String> {
+    fn warnings(&self) -> Vec<String> {
         self.messages()
             .into_iter()
-            .filter(|m| m.0 == fmi2Warning)
-            .inspect(|m| assert_eq!(m.1, "logStatusWarning"))
-            .map(|m| m.2)
+            .filter(|m| m.status == fmi2Warning)
+            .inspect(|m| assert_eq!(m.category, "logStatusWarning"))
+            .map(|m| m.message)
             .collect()
     }
-    pub fn last_error(&self) -> String {
-        let m = self.messages();
-        m.iter()
-            .rev()
-            .find(|x| x.0 == fmi2Error)
-            .map(|x| x.2.clone())
-            .unwrap_or_else(|| panic!("no error logged: {m:?}"))
-    }
-    pub fn q(&self) -> Vec7 {
-        self.get7(vr::Q)
-    }
-    pub fn dq(&self) -> Vec7 {
-        self.get7(vr::DQ)
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        unsafe { fmi2FreeInstance(self.c) };
+    fn error(&self) -> String {
+        self.last_error()
+            .map(|m| m.message)
+            .unwrap_or_else(|| panic!("no error logged: {:?}", self.messages()))
     }
 }
 
