@@ -1,16 +1,16 @@
 //! The controller FMU through its real C ABI: variable table and defaults, ModelStructure,
 //! the method enumeration, direct feedthrough, reference sampling, FMU state replay, and errors.
 mod common;
-use common::{bits, Fmu};
+use common::{bits, init_mode, ready, with_method, ControllerCalls};
 use hydroarm_control::closed_loop::{ClosedLoopConfig, Scenario};
 use hydroarm_control::fuzzy::NSETS;
 use hydroarm_control::{Controller, ControllerParams, Method};
-use hydroarm_controller::fmi2_abi::*;
 use hydroarm_controller::variables::{self, GAINS};
 use hydroarm_controller::{vr, ControllerFmu, NCYL};
 use hydroarm_fmi_export::types::*;
 use hydroarm_fmi_export::variable::Kind;
 use hydroarm_fmi_export::{Causality, FmuModel, Variability};
+use hydroarm_fmi_host::Instance;
 use hydroarm_model::plant::{self, PlantInputs, PlantState};
 use hydroarm_model::trajectory::Trajectory;
 use hydroarm_model::{cylinders, params, Model, Vec7, N};
@@ -161,14 +161,14 @@ fn starts_match_the_library() {
         Vec7::from([9000.0, 8000.0, 7000.0, 3000.0, 800.0, 100.0, 50.0])
     );
 
-    let f = Fmu::init_mode();
+    let f = init_mode();
     for v in ControllerFmu::variables() {
         match v.kind {
             Kind::Real { start: Some(s), .. } => {
-                assert_eq!(f.get(v.vr).to_bits(), s.to_bits(), "{}", v.name)
+                assert_eq!(f.real(&v.name).to_bits(), s.to_bits(), "{}", v.name)
             }
             Kind::Integer { start: Some(s), .. } | Kind::Enumeration { start: Some(s), .. } => {
-                assert_eq!(f.get_int(v.vr), s, "{}", v.name)
+                assert_eq!(f.int(&v.name), s, "{}", v.name)
             }
             _ => {}
         }
@@ -183,16 +183,16 @@ fn starts_match_the_library() {
         }
     }
     let w = params::paper_waypoints();
-    assert_eq!(f.get(vr::WP + 10 * 7 + 6), w[7][6]);
-    assert_eq!(f.get(vr::WP + 10 * 2 + 3), w[2][3]);
-    assert_eq!(f.get(vr::T_SEG + 6), 2.34);
-    assert_eq!(f.get(vr::FUZZY_C + 10 * 6 + 5), p.fuzzy_centres[6][5]);
-    assert_eq!(f.get_int(vr::METHOD), 1);
-    assert_eq!(f.get_int(vr::N_SEG), 7);
-    assert_eq!(f.get_int(vr::LESO_SUBSTEPS), p.leso_substeps as i32);
+    assert_eq!(f.real("wp[8].q[7]"), w[7][6]);
+    assert_eq!(f.real("wp[3].q[4]"), w[2][3]);
+    assert_eq!(f.real("t_seg[7]"), 2.34);
+    assert_eq!(f.real("fuzzy.c[7,6]"), p.fuzzy_centres[6][5]);
+    assert_eq!(f.int("method"), 1);
+    assert_eq!(f.int("n_seg"), 7);
+    assert_eq!(f.int("leso.substeps"), p.leso_substeps as i32);
     // Inputs start on the reference at rest: the outputs are the holding torques.
-    assert_eq!(f.get7(vr::Q), w[0]);
-    assert_eq!(f.get7(vr::E), Vec7::zeros());
+    assert_eq!(f.real7("q"), w[0]);
+    assert_eq!(f.real7("e"), Vec7::zeros());
 }
 
 /// ModelStructure: feedthrough outputs list exactly the inputs they depend on; the reference
@@ -261,27 +261,27 @@ fn method_enumeration_items_and_out_of_range_rejected() {
         vec![("afsmc", 1), ("afsmc_nofuzzy", 2), ("smc_exp", 3), ("tsmc_leso", 4)]
     );
     for bad in [0, 5, -1, i32::MAX] {
-        let f = Fmu::init_mode();
-        assert_eq!(f.set_int(vr::METHOD, bad), fmi2Error);
-        let msg = f.last_error();
+        let f = init_mode();
+        assert_eq!(f.put_int("method", bad), fmi2Error);
+        let msg = f.error();
         assert!(
             msg.contains("fmi2SetInteger") && msg.contains("method") && msg.contains("enumeration Method"),
             "{msg}"
         );
-        assert_eq!(f.get_int(vr::METHOD), 1, "rejected value must not be stored");
+        assert_eq!(f.int("method"), 1, "rejected value must not be stored");
     }
     // Each value is accepted in initialization mode and selects its law (the closed-loop tests
     // run each one against the library); it cannot change after initialisation (fixed).
     for m in Method::ALL {
-        let f = Fmu::with_method(m.code());
-        assert_eq!(f.get_int(vr::METHOD), m.code());
-        let ff = f.get7(vr::F_FUZZY);
+        let f = with_method(m.code());
+        assert_eq!(f.int("method"), m.code());
+        let ff = f.real7("F_fuzzy");
         assert_eq!(ff, Vec7::zeros());
-        assert_eq!(f.set_int(vr::METHOD, 2), fmi2Error);
+        assert_eq!(f.put_int("method", 2), fmi2Error);
         assert!(
-            f.last_error().contains("cannot be set in state StepComplete"),
+            f.error().contains("cannot be set in state StepComplete"),
             "{}",
-            f.last_error()
+            f.error()
         );
     }
 }
@@ -290,24 +290,24 @@ fn method_enumeration_items_and_out_of_range_rejected() {
 /// the same inputs and state; the reference outputs at t are the trajectory at t.
 #[test]
 fn outputs_depend_on_inputs_at_the_same_instant() {
-    let f = Fmu::ready();
+    let f = ready();
     let lib = Controller::paper(Method::Afsmc).unwrap();
     let w = params::paper_waypoints();
-    let tau0 = f.get7(vr::TAU);
+    let tau0 = f.real7("tau");
     let mut q = w[0];
     q[0] += 0.01;
     q[3] -= 0.02;
     let dq = Vec7::from([0.1, -0.2, 0.0, 0.05, 0.0, 0.3, -0.1]);
     f.set_inputs(&q, &dq);
-    let tau1 = f.get7(vr::TAU);
+    let tau1 = f.real7("tau");
     assert!((tau1 - tau0).amax() > 1.0, "tau did not follow q: {tau0} -> {tau1}");
     let o = lib.outputs(0.0, &q, &dq).unwrap();
     assert_eq!(bits(&[tau1]), bits(&[o.tau()]));
-    assert_eq!(bits(&[f.get7(vr::E)]), bits(&[o.e()]));
-    assert_eq!(bits(&[f.get7(vr::S)]), bits(&[o.s()]));
-    assert_eq!(bits(&[f.get7(vr::TAU_UNSAT)]), bits(&[o.tau_unsat()]));
-    assert_eq!(f.get7(vr::E)[0], q[0] - w[0][0]);
-    let cyl: [f64; NCYL] = core::array::from_fn(|k| f.get(vr::CYL_F + k as u32));
+    assert_eq!(bits(&[f.real7("e")]), bits(&[o.e()]));
+    assert_eq!(bits(&[f.real7("s")]), bits(&[o.s()]));
+    assert_eq!(bits(&[f.real7("tau_unsat")]), bits(&[o.tau_unsat()]));
+    assert_eq!(f.real7("e")[0], q[0] - w[0][0]);
+    let cyl: [f64; NCYL] = core::array::from_fn(|k| f.real(&format!("cyl{}.F", k + 2)));
     assert_eq!(cyl, o.cylinder_force());
     // cyl.F is tau through the moment arm at the measured q.
     let arms = cylinders::states(&Model::paper(), &q, &dq);
@@ -320,7 +320,7 @@ fn outputs_depend_on_inputs_at_the_same_instant() {
     }
     // Back to the reference: the first torque again, bit for bit.
     f.set_inputs(&w[0], &Vec7::zeros());
-    assert_eq!(bits(&[f.get7(vr::TAU)]), bits(&[tau0]));
+    assert_eq!(bits(&[f.real7("tau")]), bits(&[tau0]));
 
     // Reference outputs at t = k h (inputs held at the reference, 2.5 s: into segment 2).
     let traj = Trajectory::paper();
@@ -330,12 +330,12 @@ fn outputs_depend_on_inputs_at_the_same_instant() {
         let r = traj.sample(t);
         f.set_inputs(&r.q, &r.dq);
         if k % 250 == 0 {
-            assert_eq!(bits(&[f.get7(vr::Q_D)]), bits(&[r.q]), "q_d at t = {t}");
-            assert_eq!(bits(&[f.get7(vr::DQ_D)]), bits(&[r.dq]), "dq_d at t = {t}");
-            assert_eq!(bits(&[f.get7(vr::DDQ_D)]), bits(&[r.ddq]), "ddq_d at t = {t}");
-            assert_eq!(f.get7(vr::E), Vec7::zeros());
+            assert_eq!(bits(&[f.real7("q_d")]), bits(&[r.q]), "q_d at t = {t}");
+            assert_eq!(bits(&[f.real7("dq_d")]), bits(&[r.dq]), "dq_d at t = {t}");
+            assert_eq!(bits(&[f.real7("ddq_d")]), bits(&[r.ddq]), "ddq_d at t = {t}");
+            assert_eq!(f.real7("e"), Vec7::zeros());
         }
-        assert_eq!(f.step(t, h), fmi2OK);
+        assert_eq!(f.step_from(t, h), fmi2OK);
     }
 }
 
@@ -345,15 +345,15 @@ fn outputs_depend_on_inputs_at_the_same_instant() {
 fn waypoint_parameters_define_the_reference() {
     let w = params::paper_waypoints();
     let times = [1.5, 2.0, 2.5];
-    let f = Fmu::init_mode();
-    assert_eq!(f.set_int(vr::N_SEG, 3), fmi2OK);
+    let f = init_mode();
+    assert_eq!(f.put_int("n_seg", 3), fmi2OK);
     for (s, t) in times.iter().enumerate() {
-        f.set_ok(vr::T_SEG + s as u32, *t);
+        f.put_ok(&format!("t_seg[{}]", s + 1), *t);
     }
     let mut w2 = w[2];
     w2[4] += 0.1;
-    for i in 0..N {
-        f.set_ok(vr::WP + 20 + i as u32, w2[i]);
+    for (i, x) in w2.iter().enumerate() {
+        f.put_ok(&format!("wp[3].q[{}]", i + 1), *x);
     }
     f.exit_init();
     let traj = Trajectory::through_waypoints(&[w[0], w[1], w2, w[3]], &times).unwrap();
@@ -362,15 +362,15 @@ fn waypoint_parameters_define_the_reference() {
         let t = k as f64 * h;
         if k % 500 == 0 {
             let r = traj.sample(t);
-            assert_eq!(bits(&[f.get7(vr::Q_D)]), bits(&[r.q]), "t = {t}");
-            assert_eq!(bits(&[f.get7(vr::DQ_D)]), bits(&[r.dq]), "t = {t}");
+            assert_eq!(bits(&[f.real7("q_d")]), bits(&[r.q]), "t = {t}");
+            assert_eq!(bits(&[f.real7("dq_d")]), bits(&[r.dq]), "t = {t}");
         }
-        assert_eq!(f.step(t, h), fmi2OK);
+        assert_eq!(f.step_from(t, h), fmi2OK);
     }
     // Past the end (6 s) the last used waypoint is held.
-    assert!((f.get7(vr::Q_D) - w[3]).amax() < 1e-12);
-    assert_eq!(bits(&[f.get7(vr::Q_D)]), bits(&[traj.sample(7.0).q]));
-    assert_eq!(f.get7(vr::DQ_D), Vec7::zeros());
+    assert!((f.real7("q_d") - w[3]).amax() < 1e-12);
+    assert_eq!(bits(&[f.real7("q_d")]), bits(&[traj.sample(7.0).q]));
+    assert_eq!(f.real7("dq_d"), Vec7::zeros());
 }
 
 struct Loop {
@@ -387,13 +387,13 @@ impl Loop {
         }
     }
     /// Steps k0..k1 of the loop; returns tau and F_obs bits at every step.
-    fn run(&mut self, f: &Fmu, k0: usize, k1: usize) -> Vec<[u64; N]> {
+    fn run(&mut self, f: &Instance, k0: usize, k1: usize) -> Vec<[u64; N]> {
         let mut out = Vec::new();
         for k in k0..k1 {
             let t = k as f64 * self.cfg.h;
             f.set_inputs(&self.state.q, &self.state.dq);
-            let tau = f.get7(vr::TAU);
-            out.extend(bits(&[tau, f.get7(vr::F_OBS), f.get7(vr::F_FUZZY)]));
+            let tau = f.real7("tau");
+            out.extend(bits(&[tau, f.real7("F_obs"), f.real7("F_fuzzy")]));
             let inp = PlantInputs {
                 tau,
                 ..Default::default()
@@ -406,7 +406,7 @@ impl Loop {
                 self.cfg.h,
             )
             .unwrap();
-            assert_eq!(f.step(t, self.cfg.h), fmi2OK);
+            assert_eq!(f.step_from(t, self.cfg.h), fmi2OK);
         }
         out
     }
@@ -416,63 +416,51 @@ impl Loop {
 /// second instance.
 #[test]
 fn fmu_state_replays_bit_identically() {
-    let f = Fmu::ready();
+    let f = ready();
     let mut lp = Loop::new();
     lp.run(&f, 0, 400);
     let saved_plant = lp.state;
-    let mut s: fmi2FMUstate = null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
+    let s = f.get_fmu_state().unwrap();
     let first = lp.run(&f, 400, 700);
     // The fuzzy weights moved: the replay covers adapted internal state.
     assert!(first.iter().any(|b| b.iter().any(|x| f64::from_bits(*x) != 0.0)));
-    assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, fmi2OK);
+    assert_eq!(f.set_fmu_state(&s), fmi2OK);
     lp.state = saved_plant;
     let again = lp.run(&f, 400, 700);
     assert_eq!(first, again);
 
     // Serialize, deserialize into a fresh instance, replay there.
-    let mut size = 0usize;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) }, fmi2OK);
-    let mut buf = vec![0 as fmi2Byte; size];
-    assert_eq!(unsafe { fmi2SerializeFMUstate(f.c, s, buf.as_mut_ptr(), size) }, fmi2OK);
-    let g = Fmu::ready();
-    let mut s2: fmi2FMUstate = null_mut();
-    assert_eq!(
-        unsafe { fmi2DeSerializeFMUstate(g.c, buf.as_ptr(), size, &mut s2) },
-        fmi2OK,
-        "{:?}",
-        g.messages()
-    );
-    assert_eq!(unsafe { fmi2SetFMUstate(g.c, s2) }, fmi2OK);
+    let buf = f.serialize_fmu_state(&s).unwrap(); // size, then the bytes: both fmi2OK
+    let g = ready();
+    let s2 = g
+        .deserialize_fmu_state(&buf)
+        .unwrap_or_else(|e| panic!("{e}: {:?}", g.messages()));
+    assert_eq!(g.set_fmu_state(&s2), fmi2OK);
     lp.state = saved_plant;
     let third = lp.run(&g, 400, 700);
     assert_eq!(first, third);
-    unsafe {
-        fmi2FreeFMUstate(f.c, &mut s);
-        fmi2FreeFMUstate(g.c, &mut s2);
-    }
 }
 
 #[test]
 fn non_finite_input_is_rejected_and_nothing_is_lost() {
-    let f = Fmu::ready();
-    let tau = f.get7(vr::TAU);
+    let f = ready();
+    let tau = f.real7("tau");
     for bad in [f64::NAN, f64::INFINITY] {
-        let f = Fmu::ready();
-        assert_eq!(f.set(vr::Q + 2, bad), fmi2Error);
-        assert!(f.last_error().contains("not finite"), "{}", f.last_error());
-        assert_eq!(f.get(vr::Q + 2), params::paper_waypoints()[0][2]);
-        assert_eq!(bits(&[f.get7(vr::TAU)]), bits(&[tau]));
+        let f = ready();
+        assert_eq!(f.put("q[3]", bad), fmi2Error);
+        assert!(f.error().contains("not finite"), "{}", f.error());
+        assert_eq!(f.real("q[3]"), params::paper_waypoints()[0][2]);
+        assert_eq!(bits(&[f.real7("tau")]), bits(&[tau]));
     }
 }
 
 #[test]
 fn invalid_parameters_fail_initialisation_with_a_clear_message() {
     // lambda1 must exceed mu1 (Eq. 40): checked when the controller is built.
-    let f = Fmu::init_mode();
-    f.set_ok(var("lambda1[3]").vr, 1.1);
-    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2Error);
-    let msg = f.last_error();
+    let f = init_mode();
+    f.put_ok("lambda1[3]", 1.1);
+    assert_eq!(f.exit_initialization_mode(), fmi2Error);
+    let msg = f.error();
     assert!(
         msg.contains("fmi2ExitInitializationMode")
             && msg.contains("controller parameters")
@@ -480,14 +468,14 @@ fn invalid_parameters_fail_initialisation_with_a_clear_message() {
         "{msg}"
     );
     // Below a declared minimum: rejected by the machinery at the set.
-    let f = Fmu::init_mode();
-    assert_eq!(f.set(var("gamma[1]").vr, -0.1), fmi2Error);
-    assert!(f.last_error().contains("outside"), "{}", f.last_error());
+    let f = init_mode();
+    assert_eq!(f.put("gamma[1]", -0.1), fmi2Error);
+    assert!(f.error().contains("outside"), "{}", f.error());
     // Fixed parameters cannot change after initialisation.
-    let f = Fmu::ready();
-    assert_eq!(f.set(var("C[1]").vr, 10.0), fmi2Error);
-    assert!(f.last_error().contains("cannot be set"), "{}", f.last_error());
-    assert_eq!(f.get(var("C[1]").vr), 20.0);
+    let f = ready();
+    assert_eq!(f.put("C[1]", 10.0), fmi2Error);
+    assert!(f.error().contains("cannot be set"), "{}", f.error());
+    assert_eq!(f.real("C[1]"), 20.0);
 }
 
 /// A controller error at run time (a cylinder at dead centre for the measured q) is fmi2Error
@@ -522,24 +510,21 @@ fn controller_error_is_reported_and_recoverable() {
     q[1] = lo;
     assert!(arm(lo).abs() < cylinders::DEAD_CENTRE_ARM);
 
-    let f = Fmu::ready();
-    let tau0 = f.get7(vr::TAU);
-    let mut s: fmi2FMUstate = null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
+    let f = ready();
+    let tau0 = f.real7("tau");
+    let s = f.get_fmu_state().unwrap();
     f.set_inputs(&q, &Vec7::zeros());
-    let r = vr::TAU;
-    let mut v = 0.0;
-    assert_eq!(unsafe { fmi2GetReal(f.c, &r, 1, &mut v) }, fmi2Error);
-    let msg = f.last_error();
+    assert_eq!(f.get_real(&[f.vr("tau[1]")], &mut [0.0]), fmi2Error);
+    let msg = f.error();
     assert!(
         msg.contains("controller outputs at t = 0 s") && msg.contains("dead centre"),
         "{msg}"
     );
     // Resume from the saved state: same outputs as before.
-    assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, fmi2OK);
-    assert_eq!(bits(&[f.get7(vr::TAU)]), bits(&[tau0]));
-    assert_eq!(f.step(0.0, 1e-3), fmi2OK);
-    unsafe { fmi2FreeFMUstate(f.c, &mut s) };
+    assert_eq!(f.set_fmu_state(&s), fmi2OK);
+    assert_eq!(bits(&[f.real7("tau")]), bits(&[tau0]));
+    assert_eq!(f.step_from(0.0, 1e-3), fmi2OK);
+    s.free();
 }
 
 /// The runs fmi2GetReal copies (`FmuModel::real_run`) are exactly `get_real` per value, for

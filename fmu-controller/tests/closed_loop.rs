@@ -2,7 +2,7 @@
 //! hydroarm-control's in-process reference loop `closed_loop::simulate`: same settings, same
 //! step sequence, bit-identical torques and errors; and the paper scenario's tracking bars.
 mod common;
-use common::{bits, run_with_plant, Fmu};
+use common::{bits, ready, run_with_plant, with_method, ControllerCalls};
 use hydroarm_control::closed_loop::{simulate, ClosedLoopConfig, Scenario};
 use hydroarm_control::{Controller, ControllerParams, Method};
 use hydroarm_model::trajectory::Trajectory;
@@ -26,7 +26,7 @@ fn fmu_equals_in_process_closed_loop_and_tracks() {
     let traj = Trajectory::paper();
     let cfg = ClosedLoopConfig::scenario(Scenario::Nominal, &traj).unwrap();
     let rec = reference(Method::Afsmc, &cfg);
-    let f = Fmu::ready();
+    let f = ready();
     let run = run_with_plant(&f, &cfg);
     assert_eq!(run.tau.len(), rec.tau.len());
     assert_eq!(run.tau.len(), 13871);
@@ -75,8 +75,8 @@ fn every_method_equals_in_process_run() {
     let cfg = ClosedLoopConfig::scenario(Scenario::Nominal, &traj).unwrap();
     for m in Method::ALL {
         let rec = reference(m, &cfg);
-        let f = Fmu::with_method(m.code());
-        assert_eq!(f.get_int(hydroarm_controller::vr::METHOD), m.code());
+        let f = with_method(m.code());
+        assert_eq!(f.int("method"), m.code());
         let run = run_with_plant(&f, &cfg);
         assert_eq!(bits(&run.tau), bits(&rec.tau), "{m}: tau");
         assert_eq!(bits(&run.e), bits(&rec.e), "{m}: e");
@@ -102,7 +102,7 @@ fn robustness_scenario_equals_in_process_run() {
     cfg.t_end = 3.0;
     cfg.t_metrics_end = 3.0;
     let rec = reference(Method::Afsmc, &cfg);
-    let run = run_with_plant(&Fmu::ready(), &cfg);
+    let run = run_with_plant(&ready(), &cfg);
     assert_eq!(bits(&run.tau), bits(&rec.tau));
     assert_eq!(bits(&run.f_obs), bits(&rec.f_obs));
 }
