@@ -1,8 +1,9 @@
 //! `fmi_step`: what one communication step of the paper scenario costs through the FMI 2.0
 //! C ABI of the packaged FMUs (issue 8, phase 2). Not a test: timings only.
 //!
-//! The `.fmu` archives of `dist/` are unzipped and their `binaries/linux64/<id>.so` opened with
-//! `dlopen` (libloading), exactly what a master does; nothing of the FMU crates is linked in.
+//! The `.fmu` archives of `dist/` are opened with `hydroarm-fmi-host` (unzipped, their
+//! `binaries/linux64/<id>.so` loaded with `dlopen`), exactly what the `hydroarm` master does;
+//! nothing of the FMU crates is linked in.
 //! Measured, each as the best of `--repeats` runs (the machine is shared, the minimum is the
 //! least disturbed figure):
 //! - `coupled`: the nominal 13.87 s paper scenario at h = 1 ms with the afsmc controller, the
@@ -19,9 +20,7 @@
 //! Output: a table on stdout and, with `--jsonl FILE`, one JSON object per line (the format of
 //! tools/bench/build/cosim.jsonl).
 use hydroarm_fmi_export::types::*;
-use libloading::Library;
-use std::collections::HashMap;
-use std::ffi::{c_char, c_void, CString};
+use hydroarm_fmi_host::{Fmu, Instance};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -30,236 +29,39 @@ const T_STOP: f64 = 13.87;
 const H: f64 = 1e-3;
 const N: usize = 7;
 
-type Instantiate = unsafe extern "C" fn(
-    fmi2String,
-    fmi2Type,
-    fmi2String,
-    fmi2String,
-    *const fmi2CallbackFunctions,
-    fmi2Boolean,
-    fmi2Boolean,
-) -> fmi2Component;
-type Free = unsafe extern "C" fn(fmi2Component);
-type Setup = unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status;
-type Simple = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-type GetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status;
-type SetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status;
-type SetInteger =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> fmi2Status;
-type DoStep = unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
-
-/// The C functions of one loaded FMU library.
-struct Api {
-    _lib: Library,
-    instantiate: Instantiate,
-    free: Free,
-    setup: Setup,
-    enter_init: Simple,
-    exit_init: Simple,
-    get_real: GetReal,
-    set_real: SetReal,
-    set_integer: SetInteger,
-    do_step: DoStep,
+/// `dist/<id>.fmu`, unpacked and loaded.
+fn load(dist: &Path, id: &str) -> Fmu {
+    let path = dist.join(format!("{id}.fmu"));
+    Fmu::open(&path).unwrap_or_else(|e| panic!("{e} (run `hydroarm package`)"))
 }
 
-/// A loaded FMU: its functions, GUID and variable names -> value references.
-struct Fmu {
-    api: Api,
-    guid: CString,
-    resources: CString,
-    vrs: HashMap<String, u32>,
-    id: String,
+/// Value references of `prefix[1] .. prefix[n]`.
+fn vrs_of(fmu: &Fmu, prefix: &str, n: usize) -> Vec<u32> {
+    (1..=n).map(|i| fmu.vr(&format!("{prefix}[{i}]"))).collect()
 }
 
-unsafe extern "C" fn quiet_logger(
-    _env: *mut c_void,
-    name: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    _fmt: fmi2String,
-    msg: *const c_char,
-) {
-    // Only errors reach here (logging off); print them, they abort the run anyway.
-    if status >= fmi2Error {
-        let s = |p: *const c_char| unsafe { std::ffi::CStr::from_ptr(p) }.to_string_lossy().into_owned();
-        eprintln!("[{} {}] {}", s(name), s(category), s(msg));
+/// Panics (out of line) unless `status` is fmi2OK or fmi2Warning: a failed call ends the
+/// measurement.
+#[inline(always)]
+fn ok(inst: &Instance, status: fmi2Status, call: &'static str) {
+    if let Err(e) = inst.check(status, call) {
+        failed(e)
     }
 }
 
-fn logger() -> fmi2CallbackLogger {
-    type Fixed = unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
-    // SAFETY: the FMUs call the logger as (env, name, status, category, "%s", msg): the fixed
-    // leading arguments are passed identically to a variadic and a non-variadic callee on
-    // x86-64 and aarch64.
-    Some(unsafe {
-        std::mem::transmute::<
-            Fixed,
-            unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
-        >(quiet_logger)
-    })
+#[cold]
+#[inline(never)]
+fn failed(e: hydroarm_fmi_host::Error) -> ! {
+    panic!("{e}")
 }
 
-static CALLBACKS: std::sync::LazyLock<CallbacksCell> = std::sync::LazyLock::new(|| {
-    CallbacksCell(fmi2CallbackFunctions {
-        logger: logger(),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    })
-});
-struct CallbacksCell(fmi2CallbackFunctions);
-// SAFETY: read-only after creation; the environment pointer is null.
-unsafe impl Sync for CallbacksCell {}
-unsafe impl Send for CallbacksCell {}
-
-fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
-    let key = format!(" {name}=\"");
-    let start = tag.find(&key)? + key.len();
-    let end = tag[start..].find('"')?;
-    Some(&tag[start..start + end])
-}
-
-impl Fmu {
-    /// Unzip `dist/<id>.fmu` into `work/<id>` and dlopen its linux64 binary.
-    fn load(dist: &Path, id: &str, work: &Path) -> Result<Fmu, String> {
-        let fmu = dist.join(format!("{id}.fmu"));
-        let dir = work.join(id);
-        let file = std::fs::File::open(&fmu).map_err(|e| format!("{}: {e} (run `hydroarm package`)", fmu.display()))?;
-        let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
-        zip.extract(&dir).map_err(|e| format!("unzip {}: {e}", fmu.display()))?;
-        let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).map_err(|e| e.to_string())?;
-        let head = &xml[xml.find("<fmiModelDescription").ok_or("no fmiModelDescription")?..];
-        let guid = attr(&head[..head.find('>').unwrap_or(head.len())], "guid").ok_or("no guid")?;
-        let mut vrs = HashMap::new();
-        for chunk in xml.split("<ScalarVariable").skip(1) {
-            let tag = &chunk[..chunk.find('>').unwrap_or(chunk.len())];
-            if let (Some(n), Some(v)) = (attr(tag, "name"), attr(tag, "valueReference")) {
-                vrs.insert(n.to_string(), v.parse::<u32>().map_err(|e| e.to_string())?);
-            }
-        }
-        let so = dir.join("binaries/linux64").join(format!("{id}.so"));
-        // SAFETY: loading a library runs its initialisers; these are our own FMUs.
-        let lib = unsafe { Library::new(&so) }.map_err(|e| format!("dlopen {}: {e}", so.display()))?;
-        macro_rules! sym {
-            ($n:literal) => {
-                // SAFETY: the FMI 2.0 function of that name has this signature.
-                *unsafe { lib.get(concat!($n, "\0").as_bytes()) }.map_err(|e| format!("{id}: {}: {e}", $n))?
-            };
-        }
-        let api = Api {
-            instantiate: sym!("fmi2Instantiate"),
-            free: sym!("fmi2FreeInstance"),
-            setup: sym!("fmi2SetupExperiment"),
-            enter_init: sym!("fmi2EnterInitializationMode"),
-            exit_init: sym!("fmi2ExitInitializationMode"),
-            get_real: sym!("fmi2GetReal"),
-            set_real: sym!("fmi2SetReal"),
-            set_integer: sym!("fmi2SetInteger"),
-            do_step: sym!("fmi2DoStep"),
-            _lib: lib,
-        };
-        let resources = CString::new(format!("file://{}/resources", dir.display())).unwrap();
-        Ok(Fmu {
-            api,
-            guid: CString::new(guid).unwrap(),
-            resources,
-            vrs,
-            id: id.to_string(),
-        })
-    }
-
-    fn vr(&self, name: &str) -> u32 {
-        *self
-            .vrs
-            .get(name)
-            .unwrap_or_else(|| panic!("{}: no variable {name}", self.id))
-    }
-    /// Value references of `prefix[1] .. prefix[n]`.
-    fn vrs_of(&self, prefix: &str, n: usize) -> Vec<u32> {
-        (1..=n).map(|i| self.vr(&format!("{prefix}[{i}]"))).collect()
-    }
-
-    /// Instantiated, experiment 0 .. t_stop, in initialization mode.
-    fn instantiate(&self, t_stop: f64) -> Inst<'_> {
-        let name = CString::new(self.id.as_str()).unwrap();
-        // SAFETY: valid C strings and callbacks that outlive the instance.
-        let c = unsafe {
-            (self.api.instantiate)(
-                name.as_ptr(),
-                fmi2CoSimulation,
-                self.guid.as_ptr(),
-                self.resources.as_ptr(),
-                &CALLBACKS.0,
-                fmi2False,
-                fmi2False,
-            )
-        };
-        assert!(!c.is_null(), "{}: fmi2Instantiate failed", self.id);
-        let i = Inst { fmu: self, c };
-        i.ok(
-            unsafe { (self.api.setup)(c, fmi2False, 0.0, 0.0, fmi2True, t_stop) },
-            "fmi2SetupExperiment",
-        );
-        i.ok(unsafe { (self.api.enter_init)(c) }, "fmi2EnterInitializationMode");
-        i
-    }
-}
-
-/// One instance; freed on drop.
-struct Inst<'a> {
-    fmu: &'a Fmu,
-    c: fmi2Component,
-}
-
-impl Inst<'_> {
-    #[inline(always)]
-    fn ok(&self, s: fmi2Status, what: &str) {
-        if s > fmi2Warning {
-            self.failed(s, what);
-        }
-    }
-    #[cold]
-    #[inline(never)]
-    fn failed(&self, s: fmi2Status, what: &str) -> ! {
-        panic!("{}: {what} returned status {s}", self.fmu.id);
-    }
-    fn exit_init(&self) {
-        self.ok(
-            unsafe { (self.fmu.api.exit_init)(self.c) },
-            "fmi2ExitInitializationMode",
-        );
-    }
-    #[inline(always)]
-    fn get(&self, vrs: &[u32], out: &mut [f64]) {
-        self.ok(
-            unsafe { (self.fmu.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
-            "fmi2GetReal",
-        );
-    }
-    #[inline(always)]
-    fn set(&self, vrs: &[u32], vals: &[f64]) {
-        self.ok(
-            unsafe { (self.fmu.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) },
-            "fmi2SetReal",
-        );
-    }
-    fn set_int(&self, vr: u32, x: i32) {
-        self.ok(
-            unsafe { (self.fmu.api.set_integer)(self.c, &vr, 1, &x) },
-            "fmi2SetInteger",
-        );
-    }
-    #[inline(always)]
-    fn step(&self, t: f64, h: f64) {
-        self.ok(unsafe { (self.fmu.api.do_step)(self.c, t, h, fmi2True) }, "fmi2DoStep");
-    }
-}
-
-impl Drop for Inst<'_> {
-    fn drop(&mut self) {
-        unsafe { (self.fmu.api.free)(self.c) }
-    }
+/// Instantiated (logging off), experiment 0 .. t_stop, in initialization mode.
+fn instantiate(fmu: &Fmu, t_stop: f64) -> Instance {
+    let id = fmu.description().model_identifier().unwrap().to_string();
+    let i = fmu.instantiate(&id, false).unwrap_or_else(|e| panic!("{e}"));
+    ok(&i, i.setup_experiment(None, 0.0, Some(t_stop)), "fmi2SetupExperiment");
+    ok(&i, i.enter_initialization_mode(), "fmi2EnterInitializationMode");
+    i
 }
 
 /// Per-call timings of one coupled run (sums over the run).
@@ -292,26 +94,26 @@ impl PlantSteps {
 }
 
 fn coupled(plant: &Fmu, ctrl: &Fmu, h_max: PlantSteps, timed: bool, max_steps: usize) -> (Duration, Split, f64) {
-    let p = plant.instantiate(T_STOP);
-    let c = ctrl.instantiate(T_STOP);
+    let p = instantiate(plant, T_STOP);
+    let c = instantiate(ctrl, T_STOP);
     for (name, x) in [("h_max", h_max.h_max), ("h_contact", h_max.h_contact)] {
         if let Some(x) = x {
-            p.set(&[plant.vr(name)], &[x]);
+            ok(&p, p.set_real(&[plant.vr(name)], &[x]), "fmi2SetReal");
         }
     }
-    p.exit_init();
-    c.exit_init();
-    let mut p_out_vr = plant.vrs_of("q", N);
-    p_out_vr.extend(plant.vrs_of("dq", N));
-    p_out_vr.extend(plant.vrs_of("tau_f", N));
-    let mut c_in_vr = ctrl.vrs_of("q", N);
-    c_in_vr.extend(ctrl.vrs_of("dq", N));
-    let mut c_out_vr = ctrl.vrs_of("tau", N);
+    ok(&p, p.exit_initialization_mode(), "fmi2ExitInitializationMode");
+    ok(&c, c.exit_initialization_mode(), "fmi2ExitInitializationMode");
+    let mut p_out_vr = vrs_of(plant, "q", N);
+    p_out_vr.extend(vrs_of(plant, "dq", N));
+    p_out_vr.extend(vrs_of(plant, "tau_f", N));
+    let mut c_in_vr = vrs_of(ctrl, "q", N);
+    c_in_vr.extend(vrs_of(ctrl, "dq", N));
+    let mut c_out_vr = vrs_of(ctrl, "tau", N);
     for name in ["q_d", "dq_d", "ddq_d", "e", "s", "F_obs", "F_fuzzy"] {
-        c_out_vr.extend(ctrl.vrs_of(name, N));
+        c_out_vr.extend(vrs_of(ctrl, name, N));
     }
-    let mut p_in_vr = plant.vrs_of("tau", N);
-    p_in_vr.extend(plant.vrs_of("tau_ext", N));
+    let mut p_in_vr = vrs_of(plant, "tau", N);
+    p_in_vr.extend(vrs_of(plant, "tau_ext", N));
     let mut p_out = vec![0.0; p_out_vr.len()];
     let mut c_out = vec![0.0; c_out_vr.len()];
     let mut p_in = vec![0.0; p_in_vr.len()];
@@ -333,9 +135,12 @@ fn coupled(plant: &Fmu, ctrl: &Fmu, h_max: PlantSteps, timed: bool, max_steps: u
     }
     for k in 0..=n {
         let t = k as f64 * H;
-        timed!(sp.plant_get, p.get(&p_out_vr, &mut p_out));
-        timed!(sp.ctrl_set, c.set(&c_in_vr, &p_out[..2 * N]));
-        timed!(sp.ctrl_get, c.get(&c_out_vr, &mut c_out));
+        timed!(sp.plant_get, ok(&p, p.get_real(&p_out_vr, &mut p_out), "fmi2GetReal"));
+        timed!(
+            sp.ctrl_set,
+            ok(&c, c.set_real(&c_in_vr, &p_out[..2 * N]), "fmi2SetReal")
+        );
+        timed!(sp.ctrl_get, ok(&c, c.get_real(&c_out_vr, &mut c_out), "fmi2GetReal"));
         // Per joint (vectorised), the maximum over the joints after the loop; a NaN is
         // skipped, as by f64::max (the lanes start at 0 and never become NaN).
         for (m, e) in e_lane.iter_mut().zip(&c_out[e_at..e_at + N]) {
@@ -346,9 +151,9 @@ fn coupled(plant: &Fmu, ctrl: &Fmu, h_max: PlantSteps, timed: bool, max_steps: u
             break;
         }
         p_in[..N].copy_from_slice(&c_out[..N]);
-        timed!(sp.plant_set, p.set(&p_in_vr, &p_in));
-        timed!(sp.plant_step, p.step(t, H));
-        timed!(sp.ctrl_step, c.step(t, H));
+        timed!(sp.plant_set, ok(&p, p.set_real(&p_in_vr, &p_in), "fmi2SetReal"));
+        timed!(sp.plant_step, ok(&p, p.do_step(t, H, true), "fmi2DoStep"));
+        timed!(sp.ctrl_step, ok(&c, c.do_step(t, H, true), "fmi2DoStep"));
         sp.steps += 1;
     }
     let wall = t0.elapsed();
@@ -359,22 +164,23 @@ fn coupled(plant: &Fmu, ctrl: &Fmu, h_max: PlantSteps, timed: bool, max_steps: u
 /// The oscillator: mean cost (ns) of one doStep (zero work: 1 sub-step of trivial dynamics) and
 /// of one 1-variable set + get round trip, over `n` calls.
 fn overhead(osc: &Fmu, n: usize) -> (f64, f64) {
-    let o = osc.instantiate(1e9);
-    o.set_int(osc.vr("substeps"), 1); // the least work a step can do: one explicit sub-step
-    o.exit_init();
+    let o = instantiate(osc, 1e9);
+    // the least work a step can do: one explicit sub-step
+    ok(&o, o.set_integer(&[osc.vr("substeps")], &[1]), "fmi2SetInteger");
+    ok(&o, o.exit_initialization_mode(), "fmi2ExitInitializationMode");
     let f = [osc.vr("F")];
     let x = [osc.vr("x")];
     let mut out = [0.0];
     let h = 1e-3;
     let t0 = Instant::now();
     for k in 0..n {
-        o.step(k as f64 * h, h);
+        ok(&o, o.do_step(k as f64 * h, h, true), "fmi2DoStep");
     }
     let step = t0.elapsed().as_nanos() as f64 / n as f64;
     let t1 = Instant::now();
     for k in 0..n {
-        o.set(&f, &[(k & 7) as f64 * 1e-3]);
-        o.get(&x, &mut out);
+        ok(&o, o.set_real(&f, &[(k & 7) as f64 * 1e-3]), "fmi2SetReal");
+        ok(&o, o.get_real(&x, &mut out), "fmi2GetReal");
     }
     let rt = t1.elapsed().as_nanos() as f64 / n as f64;
     std::hint::black_box(out);
@@ -406,17 +212,14 @@ fn main() {
             x => panic!("unknown argument {x} (see --help)"),
         }
     }
-    let work = std::env::temp_dir().join(format!("hydroarm_fmi_step_{}", std::process::id()));
-    let load = |id: &str| Fmu::load(&dist, id, &work).unwrap_or_else(|e| panic!("{e}"));
-    let plant = load("hydroarm_plant");
-    let ctrl = load("hydroarm_controller");
-    let osc = load("hydroarm_oscillator");
+    let plant = load(&dist, "hydroarm_plant");
+    let ctrl = load(&dist, "hydroarm_controller");
+    let osc = load(&dist, "hydroarm_oscillator");
 
     if let Some(n) = profile {
         let (_, sp, _) = coupled(&plant, &ctrl, h_max, false, n);
         let o = overhead(&osc, n);
         println!("profile run: {} coupled steps, {n} oscillator steps ({o:?})", sp.steps);
-        let _ = std::fs::remove_dir_all(&work);
         return;
     }
     let mut best_wall = Duration::MAX;
@@ -441,7 +244,6 @@ fn main() {
         osc_step = osc_step.min(a);
         osc_rt = osc_rt.min(b);
     }
-    let _ = std::fs::remove_dir_all(&work);
 
     let steps = sp.steps as f64;
     let ns = |d: Duration| d.as_nanos() as f64 / steps;
@@ -478,7 +280,7 @@ fn main() {
         let hm = format!("plant {}", h_max.describe());
         let scen = format!("paper {T_STOP} s, {} ms step, nominal, afsmc, {hm}", H * 1e3);
         let lines = [
-            serde_json::json!({"what": "rust_master_loop", "master": "fmi_step (libloading, C ABI)", "scenario": scen,
+            serde_json::json!({"what": "rust_master_loop", "master": "fmi_step (hydroarm-fmi-host, C ABI)", "scenario": scen,
                 "wall_s": wall, "rtf": rtf, "ns_per_step": wall * 1e9 / steps, "steps": sp.steps, "repeats": repeats}),
             serde_json::json!({"what": "dostep", "fmu": "plant", "ns_per_call": ns(sp.plant_step)}),
             serde_json::json!({"what": "dostep", "fmu": "controller", "ns_per_call": ns(sp.ctrl_step)}),

@@ -5,49 +5,36 @@
 mod alloc_common;
 use alloc_common::*;
 use hydroarm_fmi_export::types::*;
-use hydroarm_oscillator::fmi2_abi::*;
-use hydroarm_oscillator::vr;
+use hydroarm_fmi_host::{static_functions, Fmu};
 
 #[global_allocator]
 static A: Counting = Counting;
 
 #[test]
 fn oscillator_steps_without_allocating() {
-    let cb = callbacks();
-    let guid =
-        std::ffi::CString::new(hydroarm_fmi_export::description::guid::<hydroarm_oscillator::Oscillator>().unwrap())
-            .unwrap();
-    let c = unsafe {
-        fmi2Instantiate(
-            c"osc".as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &*cb,
-            0,
-            0,
-        )
-    };
-    assert!(!c.is_null());
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
-    }
-    let (f, reals) = ([vr::F], [vr::TIME, vr::X, vr::V, vr::A]);
-    let (ints, bools) = ([vr::STEPS, vr::SUBSTEPS], [vr::DAMPING_ON, vr::STOP]);
+    let xml = hydroarm_oscillator::model_description().unwrap();
+    let fmu = Fmu::from_static(static_functions!(hydroarm_oscillator::fmi2_abi), &xml).unwrap();
+    let c = fmu.instantiate("osc", false).unwrap();
+    assert_eq!(c.setup_experiment(None, 0.0, None), fmi2OK);
+    assert_eq!(c.enter_initialization_mode(), fmi2OK);
+    assert_eq!(c.exit_initialization_mode(), fmi2OK);
+    let (f, reals) = ([fmu.vr("F")], ["time", "x", "v", "a"].map(|n| fmu.vr(n)));
+    let (ints, bools) = (
+        ["steps", "substeps"].map(|n| fmu.vr(n)),
+        ["damping_on", "stop"].map(|n| fmu.vr(n)),
+    );
     let (mut r, mut i, mut b) = ([0.0; 4], [0; 2], [0; 2]);
     let h = 1e-2;
     for k in 0..300 {
         let t = k as f64 * h;
         let force = [(k % 7) as f64 * 0.1];
-        let n = allocations(|| unsafe {
-            assert_eq!(fmi2SetReal(c, f.as_ptr(), 1, force.as_ptr()), fmi2OK);
-            assert_eq!(fmi2GetReal(c, reals.as_ptr(), reals.len(), r.as_mut_ptr()), fmi2OK);
-            assert_eq!(fmi2GetReal(c, reals[1..].as_ptr(), 3, r.as_mut_ptr()), fmi2OK);
-            assert_eq!(fmi2GetInteger(c, ints.as_ptr(), 2, i.as_mut_ptr()), fmi2OK);
-            assert_eq!(fmi2GetBoolean(c, bools.as_ptr(), 0, b.as_mut_ptr()), fmi2OK);
-            assert_eq!(fmi2DoStep(c, t, h, 1), fmi2OK);
+        let n = allocations(|| {
+            assert_eq!(c.set_real(&f, &force), fmi2OK);
+            assert_eq!(c.get_real(&reals, &mut r), fmi2OK);
+            assert_eq!(c.get_real(&reals[1..], &mut r[..3]), fmi2OK);
+            assert_eq!(c.get_integer(&ints, &mut i), fmi2OK);
+            assert_eq!(c.get_boolean(&bools[..0], &mut b[..0]), fmi2OK);
+            assert_eq!(c.do_step(t, h, true), fmi2OK);
         })
         .0;
         if k >= 10 {
@@ -58,5 +45,4 @@ fn oscillator_steps_without_allocating() {
     assert!(r.iter().all(|x| x.is_finite()));
     let (n, v) = allocations(|| vec![1u8; 16]);
     assert!(n >= 1 && v.len() == 16);
-    unsafe { fmi2FreeInstance(c) };
 }

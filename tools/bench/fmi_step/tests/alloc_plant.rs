@@ -6,49 +6,31 @@ mod alloc_common;
 use alloc_common::*;
 use hydroarm_control::{Controller, Method};
 use hydroarm_fmi_export::types::*;
+use hydroarm_fmi_host::{static_functions, Fmu};
 use hydroarm_model::{Vec7, N};
-use hydroarm_plant::fmi2_abi::*;
-use hydroarm_plant::vr;
 
 #[global_allocator]
 static A: Counting = Counting;
 
 #[test]
 fn plant_steps_without_allocating() {
-    let cb = callbacks();
-    let guid =
-        std::ffi::CString::new(hydroarm_fmi_export::description::guid::<hydroarm_plant::Plant>().unwrap()).unwrap();
-    let c = unsafe {
-        fmi2Instantiate(
-            c"plant".as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &*cb,
-            0,
-            0,
-        )
-    };
-    assert!(!c.is_null());
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 13.87), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
-    }
+    let xml = hydroarm_plant::model_description().unwrap();
+    let fmu = Fmu::from_static(static_functions!(hydroarm_plant::fmi2_abi), &xml).unwrap();
+    let c = fmu.instantiate("plant", false).unwrap();
+    assert_eq!(c.setup_experiment(None, 0.0, Some(13.87)), fmi2OK);
+    assert_eq!(c.enter_initialization_mode(), fmi2OK);
+    assert_eq!(c.exit_initialization_mode(), fmi2OK);
     let ctrl = Controller::paper(Method::Afsmc).unwrap();
-    let in_vr: [u32; 2 * N] = core::array::from_fn(|k| {
-        if k < N {
-            vr::TAU + k as u32
-        } else {
-            vr::TAU_EXT + (k - N) as u32
-        }
-    });
-    let out_vr: [u32; 3 * N] = core::array::from_fn(|k| [vr::Q, vr::DQ, vr::TAU_F][k / N] + (k % N) as u32);
+    let (tau, tau_ext): ([u32; N], [u32; N]) = (fmu.vrs("tau"), fmu.vrs("tau_ext"));
+    let in_vr: [u32; 2 * N] = core::array::from_fn(|k| if k < N { tau[k] } else { tau_ext[k - N] });
+    let outs: [[u32; N]; 3] = [fmu.vrs("q"), fmu.vrs("dq"), fmu.vrs("tau_f")];
+    let out_vr: [u32; 3 * N] = core::array::from_fn(|k| outs[k / N][k % N]);
+    let ddq: [u32; N] = fmu.vrs("ddq");
     let more_vr: [u32; N + 2] = core::array::from_fn(|k| {
         if k < N {
-            vr::DDQ + k as u32
+            ddq[k]
         } else {
-            [vr::EE_X, vr::ENERGY][k - N]
+            fmu.vr(["ee.x", "energy"][k - N])
         }
     });
     let (mut out, mut more) = ([0.0; 3 * N], [0.0; N + 2]);
@@ -57,17 +39,17 @@ fn plant_steps_without_allocating() {
     let mut total = 0;
     for k in 0..1500 {
         let t = k as f64 * h;
-        let (a, s) = allocations(|| unsafe { fmi2GetReal(c, out_vr.as_ptr(), out_vr.len(), out.as_mut_ptr()) });
+        let (a, s) = allocations(|| c.get_real(&out_vr, &mut out));
         assert_eq!(s, fmi2OK);
         let q = Vec7::from_fn(|i, _| out[i]);
         let dq = Vec7::from_fn(|i, _| out[N + i]);
         let tau = ctrl.outputs(t, &q, &dq).unwrap().tau();
         let vals: [f64; 2 * N] = core::array::from_fn(|i| if i < N { tau[i] } else { 0.0 });
-        let (b, s) = allocations(|| unsafe { fmi2SetReal(c, in_vr.as_ptr(), in_vr.len(), vals.as_ptr()) });
+        let (b, s) = allocations(|| c.set_real(&in_vr, &vals));
         assert_eq!(s, fmi2OK);
-        let (d, s) = allocations(|| unsafe { fmi2DoStep(c, t, h, 1) });
+        let (d, s) = allocations(|| c.do_step(t, h, true));
         assert_eq!(s, fmi2OK);
-        let (e, s) = allocations(|| unsafe { fmi2GetReal(c, more_vr.as_ptr(), more_vr.len(), more.as_mut_ptr()) });
+        let (e, s) = allocations(|| c.get_real(&more_vr, &mut more));
         assert_eq!(s, fmi2OK);
         assert!(more.iter().all(|x| x.is_finite()));
         if k >= 100 {
@@ -84,5 +66,4 @@ fn plant_steps_without_allocating() {
     // The counter works: a call that must allocate is seen.
     let (n, v) = allocations(|| vec![1u8; 16]);
     assert!(n >= 1 && v.len() == 16);
-    unsafe { fmi2FreeInstance(c) };
 }

@@ -1,10 +1,9 @@
 //! Shared by the allocation tests: a global allocator that counts the allocations made on the
-//! current thread while counting is on, and a quiet FMI logger.
+//! current thread while counting is on. The FMUs are called through `hydroarm-fmi-host`, so
+//! the counts include the host's own wrappers.
 #![allow(dead_code)]
-use hydroarm_fmi_export::types::*;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::ffi::{c_char, c_void};
 
 pub struct Counting;
 
@@ -47,36 +46,4 @@ pub fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
     let r = f();
     ON.with(|o| o.set(false));
     (COUNT.with(|c| c.get()), r)
-}
-
-unsafe extern "C" fn quiet(
-    _env: *mut c_void,
-    _name: fmi2String,
-    status: fmi2Status,
-    _cat: fmi2String,
-    _fmt: fmi2String,
-    msg: *const c_char,
-) {
-    if status >= fmi2Warning {
-        eprintln!("FMU: {}", unsafe { std::ffi::CStr::from_ptr(msg) }.to_string_lossy());
-    }
-}
-
-pub fn callbacks() -> Box<fmi2CallbackFunctions> {
-    type Fixed = unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
-    // SAFETY: the FMUs call the logger as (env, name, status, category, "%s", msg): the leading
-    // fixed arguments pass identically to a non-variadic callee on x86-64 and aarch64.
-    let logger = Some(unsafe {
-        std::mem::transmute::<
-            Fixed,
-            unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
-        >(quiet)
-    });
-    Box::new(fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    })
 }
