@@ -4,8 +4,10 @@
 # 1. installs the Debian packages the tests need, if missing (apt-get update once, only then)
 # 2. creates tests/.venv with tests/requirements.txt (reused while the requirements are unchanged)
 # 3. packages the FMUs into dist/ (`hydroarm package --out dist`)
-# 4. cargo test --workspace --release (includes the `fmi`-crate importer test on dist/*.fmu)
-# 5. pytest tests/python: fmpy + fmutool conformance, misuse matrix through the C ABI, the same
+# 4. cargo test --workspace --release
+# 5. tests/fmi-import (its own workspace: it needs libclang): the `fmi`-crate importer on
+#    dist/*.fmu and the signature checks against the standard's header (fmi-sys)
+# 6. pytest tests/python: fmpy + fmutool conformance, misuse matrix through the C ABI, the same
 #    matrix under valgrind memcheck, eight concurrent instances, the co-simulation harness
 # Works non-interactively (CI=true, no stdin). Exits non-zero if any stage fails.
 set -euo pipefail
@@ -50,7 +52,7 @@ debian_packages() {
     have_pkg() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
     command -v gcc >/dev/null || missing+=(gcc libc6-dev)
     command -v valgrind >/dev/null || missing+=(valgrind)
-    # bindgen (fmi-sys, used by the `fmi` importer crate and the ABI signature checks) needs libclang
+    # bindgen (fmi-sys, used by tests/fmi-import: the `fmi` importer and the signature checks) needs libclang
     have_pkg libclang-dev || ls /usr/lib/llvm-*/lib/libclang.so >/dev/null 2>&1 || missing+=(libclang-dev)
     command -v python3 >/dev/null || missing+=(python3)
     python3 -c 'import venv, ensurepip' 2>/dev/null || missing+=(python3-venv)
@@ -88,10 +90,17 @@ package_fmus() {
 }
 
 # ---------------------------------------------------------------- 4. Rust tests
-# (tests/fmi-import reads dist/: packaging runs first)
 rust_tests() { cargo test --workspace --release --no-fail-fast; }
 
-# ---------------------------------------------------------------- 5. Python harness
+# ---------------------------------------------------------------- 5. fmi-crate importer
+# Outside the workspace (fmi-sys needs libclang), built in the workspace's target directory;
+# it reads $HYDROARM_DIST, packaged above.
+fmi_import_tests() {
+    cargo test --release --no-fail-fast --manifest-path "$ROOT/tests/fmi-import/Cargo.toml" \
+        --target-dir "${CARGO_TARGET_DIR:-$ROOT/target}"
+}
+
+# ---------------------------------------------------------------- 6. Python harness
 python_tests() {
     local rc=0
     PATH="$VENV/bin:$PATH" "$VENV/bin/python" -m pytest -c "$ROOT/tests/pytest.ini" --rootdir "$ROOT/tests" \
@@ -109,6 +118,7 @@ run_stage "python venv" python_venv
 venv_rc=$?
 run_stage "hydroarm package" package_fmus
 run_stage "cargo test" rust_tests
+run_stage "fmi-import" fmi_import_tests
 if [ "$venv_rc" -eq 0 ]; then run_stage "pytest" python_tests; else NFAIL=$((NFAIL + 1)); fi
 summary
 [ "$NFAIL" -eq 0 ]

@@ -1,2 +1,3 @@
-//! Importer-side tests of the packaged FMUs live in `tests/import.rs` (this crate has no library
-//! code). They read `dist/*.fmu` (or `$HYDROARM_DIST/*.fmu`): `tests/run.sh` packages first.
+//! Importer-side tests of the packaged FMUs live in `tests/import.rs`, the checks against the
+//! standard's header in `tests/signatures.rs` (this crate has no library code). Not a workspace
+//! member (it needs libclang): tests/run.sh runs it.

@@ -1,29 +1,49 @@
-//! Every packaged FMU in dist/ loaded through the `fmi` crate (the importer side of fmi-rs, the
-//! real C ABI through libloading) and its modelDescription.xml parsed with `fmi-schema`.
-//! Run by tests/run.sh after `hydroarm package --out dist`.
+//! Every packaged FMU loaded through the `fmi` crate (the importer side of fmi-rs, the real C
+//! ABI through libloading) and its modelDescription.xml parsed with `fmi-schema`. The FMUs are
+//! `$HYDROARM_DIST/*.fmu` when set (tests/run.sh packages them first), else packaged by this
+//! test with the workspace's `hydroarm package`.
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariableElement};
 use fmi::traits::{FmiImport, FmiStatus};
 use std::io::Read;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 use std::str::FromStr;
+use std::sync::OnceLock;
 
-/// dist/*.fmu, sorted; fails loudly (never passes on nothing) when none was packaged.
-fn packaged_fmus() -> Vec<PathBuf> {
-    let dist = std::env::var_os("HYDROARM_DIST")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../dist"));
-    let mut fmus: Vec<PathBuf> = std::fs::read_dir(&dist)
+/// `<dir>/*.fmu`, sorted.
+fn fmus_in(dir: &Path) -> Vec<PathBuf> {
+    let mut fmus: Vec<PathBuf> = std::fs::read_dir(dir)
         .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect())
         .unwrap_or_default();
     fmus.retain(|p| p.extension().is_some_and(|e| e == "fmu"));
     fmus.sort();
-    assert!(
-        !fmus.is_empty(),
-        "no .fmu in {}: run `cargo run --release --bin hydroarm -- package --out dist` (tests/run.sh does)",
-        dist.display()
-    );
+    fmus
+}
+
+/// The FMUs to test; fails loudly (never passes on nothing) when none can be had.
+fn packaged_fmus() -> Vec<PathBuf> {
+    static DIST: OnceLock<PathBuf> = OnceLock::new();
+    let dist = DIST.get_or_init(|| {
+        if let Some(d) = std::env::var_os("HYDROARM_DIST") {
+            return PathBuf::from(d);
+        }
+        // This crate is outside the workspace: package with the workspace's own binary.
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let dist = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("dist");
+        let st = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+            .args(["run", "--release", "--bin", "hydroarm", "--manifest-path"])
+            .arg(root.join("Cargo.toml"))
+            .args(["--", "package", "--out"])
+            .arg(&dist)
+            .status()
+            .expect("run cargo run --bin hydroarm -- package");
+        assert!(st.success(), "hydroarm package failed");
+        dist
+    });
+    let fmus = fmus_in(dist);
+    assert!(!fmus.is_empty(), "no .fmu in {}", dist.display());
     fmus
 }
 
