@@ -5,7 +5,7 @@
 #   tools/bench/cosim.sh              build, package, then:
 #     1. fmi_step (tools/bench/fmi_step): Rust master loop of our own through dlopen'ed FMUs:
 #        wall, real-time factor, mean cost of each FMI call, zero-work doStep (oscillator FMU);
-#     2. `hydroarm simulate --method afsmc` (the project's Rust master, fmi crate): its loop
+#     2. `hydroarm simulate --method afsmc` (the project's Rust master, hydroarm-fmi-host): its loop
 #        wall time and real-time factor, as it reports them;
 #     3. tools/bench/cosim_fmpy.py: fmpy as master, and the split fmpy wrapper / Python+ctypes /
 #        inside our FMUs;
@@ -46,7 +46,7 @@ fi
 echo "== 1. fmi_step: Rust master loop through the C ABI (dlopen)"
 ./target/release/fmi_step --dist "$DIST" --repeats 5 --jsonl "$OUT"
 
-echo "== 2. hydroarm simulate --method afsmc (Rust master, fmi crate)"
+echo "== 2. hydroarm simulate --method afsmc (Rust master, hydroarm-fmi-host)"
 SIM_OUT="$BUILD/simulate"
 best=""
 for i in 1 2 3; do
@@ -60,7 +60,7 @@ if [ -n "$best" ]; then
   python3 - "$best" "$OUT" <<'EOF'
 import json, sys
 wall = float(sys.argv[1])
-rec = {"what": "rust_master", "master": "hydroarm simulate --method afsmc (fmi crate)",
+rec = {"what": "rust_master", "master": "hydroarm simulate --method afsmc (hydroarm-fmi-host)",
        "scenario": "paper 13.87 s, 1 ms step, nominal, afsmc", "wall_s": wall, "rtf": 13.87 / wall, "repeats": 3}
 open(sys.argv[2], "a").write(json.dumps(rec) + "\n")
 print(f"  hydroarm simulate: loop wall {wall * 1e3:.1f} ms, real-time factor {13.87 / wall:.0f}x (best of 3)")

@@ -30,7 +30,7 @@ def table(recs: list[dict]) -> str:
     sim = _last(recs, what="rust_master")
     fm = _last(recs, what="fmpy_master")
     for label, r in (("Rust master loop, C ABI via dlopen (fmi_step)", loop),
-                     ("`hydroarm simulate --method afsmc` (fmi crate)", sim),
+                     ("`hydroarm simulate --method afsmc` (hydroarm-fmi-host)", sim),
                      ("fmpy master (tests/python/cosim.py)", fm)):
         if r:
             steps = r.get("steps", round(T_STOP / 1e-3))

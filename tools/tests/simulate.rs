@@ -1,4 +1,4 @@
-//! `hydroarm simulate` through the packaged FMUs (fmi crate, real C ABI) against the in-process
+//! `hydroarm simulate` through the packaged FMUs (real C ABI) against the in-process
 //! closed loop of hydroarm-control: same step sequence, so CE and EC agree to 1e-9 relative
 //! and the recorded series to 1e-12; and the tracking bounds of the controller issue.
 mod common;
