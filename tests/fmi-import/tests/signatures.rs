@@ -1,20 +1,31 @@
 //! Compile-time checks against the standard's header (through `fmi-sys`'s bindgen bindings of
-//! fmi2FunctionTypes.h), any mismatch fails to compile: every function the FMUs export (through
-//! the example oscillator, built by the same `export_fmi2!`), the C types of
-//! `hydroarm_fmi_export::types`, and the host's function table (`hydroarm_fmi_host`).
-//! `fmi-sys` is a dev-dependency of this crate only, never linked into an FMU or the master.
+//! fmi2FunctionTypes.h), any mismatch fails to compile: every field of the host's function
+//! table `hydroarm_fmi_host::Fmi2Functions` and the C types of `hydroarm_fmi_export::types`.
+//! The functions every FMU crate exports are checked against that table in turn, also at compile
+//! time, wherever a test builds the table from them (`static_functions!(crate::fmi2_abi)`, in
+//! the C-ABI tests of the oscillator, the plant and the controller): header = table = exports.
+//! (The FMU crates are not linked here: their cdylib+rlib outputs have no hash in their file
+//! names, so this crate, built in the workspace's target directory with other features, would
+//! pick up the workspace's build of them.) `fmi-sys` is a dev-dependency of this crate only,
+//! never linked into an FMU or the master.
 use fmi_sys::fmi2 as h;
-use hydroarm_oscillator::fmi2_abi as f;
+use hydroarm_fmi_host::Fmi2Functions;
 
-macro_rules! check {
+/// Each field of the table returned as the header's function type.
+macro_rules! check_table {
     ($($ty:ident = $fun:ident),* $(,)?) => {
-        $( const _: h::$ty = Some(f::$fun); )*
-        /// The number of functions checked.
+        $(
+            #[allow(dead_code, non_snake_case)]
+            fn $fun(t: &Fmi2Functions) -> h::$ty {
+                Some(t.$fun)
+            }
+        )*
+        /// The number of fields checked.
         const N_CHECKED: usize = [$(stringify!($fun)),*].len() + 1; // + fmi2Instantiate below
     };
 }
 
-check!(
+check_table!(
     fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform,
     fmi2GetVersionTYPE = fmi2GetVersion,
     fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging,
@@ -52,7 +63,10 @@ check!(
 
 // fmi2Instantiate takes the callback struct, a nominal type: check every other parameter
 // against the header's types, and the struct field by field (types below, layout after).
-const _: unsafe extern "C" fn(
+#[allow(dead_code)]
+fn instantiate(
+    t: &Fmi2Functions,
+) -> unsafe extern "C" fn(
     h::fmi2String,
     h::fmi2Type,
     h::fmi2String,
@@ -60,7 +74,9 @@ const _: unsafe extern "C" fn(
     *const hydroarm_fmi_export::types::fmi2CallbackFunctions,
     h::fmi2Boolean,
     h::fmi2Boolean,
-) -> h::fmi2Component = f::fmi2Instantiate;
+) -> h::fmi2Component {
+    t.fmi2Instantiate
+}
 
 #[allow(dead_code)]
 fn callback_field_types_match(o: hydroarm_fmi_export::types::fmi2CallbackFunctions) -> h::fmi2CallbackFunctions {
@@ -95,84 +111,10 @@ const _: () = {
     );
 };
 
-/// Each field of the host's table returned as the header's function type: a field of another
-/// signature fails to compile.
-mod table {
-    use super::h;
-    use hydroarm_fmi_host::Fmi2Functions;
-
-    macro_rules! check_table {
-        ($($ty:ident = $fun:ident),* $(,)?) => {
-            $(
-                #[allow(dead_code, non_snake_case)]
-                fn $fun(t: &Fmi2Functions) -> h::$ty {
-                    Some(t.$fun)
-                }
-            )*
-            /// The number of fields checked.
-            pub const N_CHECKED: usize = [$(stringify!($fun)),*].len() + 1; // + fmi2Instantiate below
-        };
-    }
-
-    check_table!(
-        fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform,
-        fmi2GetVersionTYPE = fmi2GetVersion,
-        fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging,
-        fmi2FreeInstanceTYPE = fmi2FreeInstance,
-        fmi2SetupExperimentTYPE = fmi2SetupExperiment,
-        fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode,
-        fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode,
-        fmi2TerminateTYPE = fmi2Terminate,
-        fmi2ResetTYPE = fmi2Reset,
-        fmi2GetRealTYPE = fmi2GetReal,
-        fmi2GetIntegerTYPE = fmi2GetInteger,
-        fmi2GetBooleanTYPE = fmi2GetBoolean,
-        fmi2GetStringTYPE = fmi2GetString,
-        fmi2SetRealTYPE = fmi2SetReal,
-        fmi2SetIntegerTYPE = fmi2SetInteger,
-        fmi2SetBooleanTYPE = fmi2SetBoolean,
-        fmi2SetStringTYPE = fmi2SetString,
-        fmi2GetFMUstateTYPE = fmi2GetFMUstate,
-        fmi2SetFMUstateTYPE = fmi2SetFMUstate,
-        fmi2FreeFMUstateTYPE = fmi2FreeFMUstate,
-        fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize,
-        fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate,
-        fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate,
-        fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative,
-        fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives,
-        fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives,
-        fmi2DoStepTYPE = fmi2DoStep,
-        fmi2CancelStepTYPE = fmi2CancelStep,
-        fmi2GetStatusTYPE = fmi2GetStatus,
-        fmi2GetRealStatusTYPE = fmi2GetRealStatus,
-        fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus,
-        fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus,
-        fmi2GetStringStatusTYPE = fmi2GetStringStatus,
-    );
-
-    // fmi2Instantiate takes the callback struct (ours, checked field by field below): every
-    // other parameter against the header's types.
-    #[allow(dead_code)]
-    fn instantiate(
-        t: &Fmi2Functions,
-    ) -> unsafe extern "C" fn(
-        h::fmi2String,
-        h::fmi2Type,
-        h::fmi2String,
-        h::fmi2String,
-        *const hydroarm_fmi_export::types::fmi2CallbackFunctions,
-        h::fmi2Boolean,
-        h::fmi2Boolean,
-    ) -> h::fmi2Component {
-        t.fmi2Instantiate
-    }
-}
-
 #[test]
 fn all_34_functions_are_checked() {
     assert_eq!(N_CHECKED, 34);
-    assert_eq!(table::N_CHECKED, 34);
-    assert_eq!(hydroarm_fmi_host::Fmi2Functions::NAMES.len(), 34);
+    assert_eq!(Fmi2Functions::NAMES.len(), 34);
 }
 
 #[test]
