@@ -162,25 +162,25 @@ fn two_instances_at_once_step_and_read_outputs() {
                 inst.get_real(&outs, y).expect("getReal outputs");
             }
         };
-        for k in 0..n {
-            step(&mut a, k, &mut ya[k]);
+        for (k, y) in ya.iter_mut().enumerate() {
+            step(&mut a, k, y);
             if k % 2 == 1 {
                 let kb = k / 2;
                 step(&mut b, kb, &mut yb[kb]);
             }
         }
-        for kb in n / 2..n {
-            step(&mut b, kb, &mut yb[kb]);
+        for (kb, y) in yb.iter_mut().enumerate().skip(n / 2) {
+            step(&mut b, kb, y);
         }
-        for k in 0..n {
+        for (k, (ya, yb)) in ya.iter().zip(&yb).enumerate() {
             assert!(
-                ya[k].iter().all(|x| x.is_finite()),
+                ya.iter().all(|x| x.is_finite()),
                 "{}: non-finite output at step {k}",
                 fmu.display()
             );
             assert_eq!(
-                ya[k].iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-                yb[k].iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                ya.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                yb.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
                 "{}: instance b differs from a at step {k}",
                 fmu.display()
             );
@@ -195,10 +195,10 @@ fn fmu_state_rollback_replays_identically_through_the_fmi_crate() {
     for fmu in packaged_fmus() {
         let import: Fmi2Import = fmi::import::from_path(&fmu).expect("import");
         let md = import.model_description();
-        if !md
+        if md
             .co_simulation
             .as_ref()
-            .is_some_and(|c| c.can_get_and_set_fmu_state == Some(true))
+            .is_none_or(|c| c.can_get_and_set_fmu_state != Some(true))
         {
             continue;
         }
