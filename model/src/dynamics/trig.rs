@@ -101,7 +101,7 @@ fn lanes<const L: usize>(xp: &[f64; L]) -> ([f64; L], [f64; L]) {
         let (sb, cb) = (sr.to_bits(), cr.to_bits());
         let (a, b) = ((sb & !swap) | (cb & swap), (cb & !swap) | (sb & swap));
         sp[i] = f64::from_bits(a ^ ((n & 2) << 62));
-        cp[i] = f64::from_bits(b ^ (((n + 1) & 2) << 62));
+        cp[i] = f64::from_bits(b ^ ((n.wrapping_add(1) & 2) << 62));
     }
     (sp, cp)
 }
