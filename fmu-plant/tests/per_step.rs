@@ -1,97 +1,52 @@
-//! What a master reads and writes every communication step (q, dq, tau_f; tau, tau_ext): the
-//! fast paths (`real_run`, the inlined get/set) agree with the full ones and with the library.
+//! What a master reads and writes every communication step (q, dq, tau_f; tau, tau_ext):
+//! every settable variable reads back what was written, and the values a master reads after
+//! each step are the library's.
 mod common;
 use common::*;
+use hydroarm_fmi_export::description::variables;
+use hydroarm_fmi_export::instance::Instance;
 use hydroarm_fmi_export::logging::Logger;
 use hydroarm_fmi_export::types::*;
 use hydroarm_fmi_export::variable::{BaseType, Causality};
-use hydroarm_fmi_export::{Context, FmuModel};
 use hydroarm_model::plant::{self, PlantConfig};
 use hydroarm_model::{Vec7, N};
-use hydroarm_plant::fmi2_abi::*;
-use hydroarm_plant::{vr, Plant, NCYL};
+use hydroarm_plant::Plant;
 use std::ptr::null_mut;
 
-/// The runs fmi2GetReal copies (`FmuModel::real_run`) are exactly `get_real` per value, at a
-/// moving state (q, dq, tau_f all non-trivial); q, dq, tau_f are the only runs, every one of
-/// their value references begins one.
-#[test]
-fn real_runs_agree_with_get_real() {
-    let mut m = Plant::new();
-    let logger = Logger::new(None, null_mut(), "test", false);
-    let ctx = Context::new(&logger);
-    m.enter_initialization(&ctx, 0.0).unwrap();
-    m.exit_initialization(&ctx, 0.0).unwrap();
-    for i in 0..N as u32 {
-        m.set_real(vr::TAU + i, 50.0 * (i as f64 + 1.0)).unwrap();
-    }
-    for k in 0..20 {
-        m.do_step(&ctx, k as f64 * 1e-3, 1e-3).unwrap();
-    }
-    m.update_outputs(&ctx, 0.02).unwrap();
-    let tau_f = Vec7::from_fn(|i, _| m.get_real(vr::TAU_F + i as u32).unwrap());
-    assert!(
-        m.state().dq.iter().all(|x| *x != 0.0) && tau_f.iter().all(|x| *x != 0.0),
-        "{tau_f:?}"
-    );
-    assert_eq!(hydroarm_fmi_export::testing::check_real_runs(&m), 3 * N);
-    // The inputs tau, cylinder forces, tau_ext are written as runs, each exactly a set_real.
-    assert_eq!(hydroarm_fmi_export::testing::check_real_input_runs(&m), 2 * N + NCYL);
-    for (base, n) in [(vr::TAU, N), (vr::CYL_F, NCYL), (vr::TAU_EXT, N)] {
-        for j in 0..n as u32 {
-            let len = m.real_input_run_mut(base + j).map(|r| r.len());
-            assert_eq!(len, Some(n - j as usize), "vr {}", base + j);
-        }
-    }
-    assert!(m.real_input_run_mut(vr::Q0).is_none() && m.real_input_run_mut(vr::Q).is_none());
-    for base in [vr::Q, vr::DQ, vr::TAU_F] {
-        for j in 0..N as u32 {
-            assert_eq!(
-                m.real_run(base + j).map(<[f64]>::len),
-                Some(N - j as usize),
-                "vr {}",
-                base + j
-            );
-        }
-    }
-    // Everything else is get_real per value.
-    for v in Plant::variables().iter().filter(|v| v.kind.base_type() == BaseType::Real) {
-        let state = [vr::Q, vr::DQ, vr::TAU_F].contains(&(v.vr - v.vr % 10));
-        assert_eq!(m.real_run(v.vr).is_some(), state, "{} (vr {})", v.name, v.vr);
-    }
-}
-
-/// fmi2SetReal of every settable Real (the inlined tau, tau_ext and all the others) then
-/// fmi2GetReal returns the value written, and the inputs land in the library's inputs.
+/// fmi2SetReal of every settable Real, then fmi2GetReal returns the values written: each
+/// declaration reads and writes the same place (the friction coefficients are a column of the
+/// library's table, the pins fields of its vectors). In process, on the machinery's checked
+/// operations; the value references of outputs and beyond a block refuse.
 #[test]
 fn every_real_set_is_read_back() {
-    let mut m = Plant::new();
-    let vars = Plant::variables();
-    for (n, v) in vars
+    let mut m = Instance::<Plant>::in_process(Logger::new(None, null_mut(), "test", false)).unwrap();
+    m.enter_initialization().unwrap();
+    let vars = variables::<Plant>().unwrap();
+    let settable: Vec<_> = vars
         .iter()
         .filter(|v| {
             v.kind.base_type() == BaseType::Real
                 && v.causality != Causality::Output
                 && v.causality != Causality::Independent
         })
-        .enumerate()
-    {
-        let x = 0.25 + n as f64 * 1e-3;
-        m.set_real(v.vr, x).unwrap();
-        assert_eq!(
-            m.get_real(v.vr).unwrap().to_bits(),
-            x.to_bits(),
-            "{} (vr {})",
-            v.name,
-            v.vr
-        );
+        .collect();
+    assert_eq!(settable.len(), 19 + 14 + 5 + 42 + 28 + 30);
+    for (n, v) in settable.iter().enumerate() {
+        // Positive, within every bound, distinct per variable (stop.q_max after stop.q_min).
+        let x = 1e-3 * (n + 1) as f64;
+        m.set_real(&[v.vr], &[x]).unwrap_or_else(|_| panic!("{}", v.name));
     }
-    let i = m.inputs();
-    for k in 0..N {
-        assert_eq!(m.get_real(vr::TAU + k as u32).unwrap(), i.tau[k]);
-        assert_eq!(m.get_real(vr::TAU_EXT + k as u32).unwrap(), i.tau_ext[k]);
+    // Written one by one, read back all at once (the limits are valid only after the last
+    // write): each value where it was written, no declaration writing another's place.
+    let vrs: Vec<u32> = settable.iter().map(|v| v.vr).collect();
+    let mut all = vec![f64::NAN; vrs.len()];
+    m.get_real(&vrs, &mut all).unwrap();
+    for (n, (v, y)) in settable.iter().zip(&all).enumerate() {
+        let x = 1e-3 * (n + 1) as f64;
+        assert_eq!(y.to_bits(), x.to_bits(), "{}", v.name);
     }
-    assert!(m.set_real(vr::Q, 1.0).is_err() && m.set_real(vr::TAU + 7, 1.0).is_err());
+    let vr = |name: &str| vars.iter().find(|v| v.name == name).unwrap().vr;
+    assert!(m.set_real(&[vr("q[1]")], &[1.0]).is_err() && m.set_real(&[vr("tau[7]") + 1], &[1.0]).is_err());
 }
 
 /// The master's loop: one fmi2GetReal of q, dq, tau_f (21 values, three runs) after every
@@ -101,26 +56,29 @@ fn every_real_set_is_read_back() {
 /// through an end-stop contact (joint 7 runs into its stop on the way).
 #[test]
 fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
-    let mut f = Fmu::ready();
+    let f = ready();
     let mut r = Reference::new(PlantConfig::default());
-    let vrs: Vec<u32> = [vr::Q, vr::DQ, vr::TAU_F].iter().flat_map(|b| (0..N as u32).map(move |i| b + i)).collect();
+    let vrs: Vec<u32> = ["q", "dq", "tau_f"]
+        .iter()
+        .flat_map(|b| (1..=N).map(move |i| common::vr(&format!("{b}[{i}]"))))
+        .collect();
     let mut out = [0.0; 3 * N];
     let mut moving = 0;
     for k in 0..400 {
         // A torque that changes every step, the same in both.
         let tau = Vec7::from_fn(|i, _| 300.0 * ((k as f64) * 0.01 + i as f64).sin());
-        f.set7(vr::TAU, &tau);
+        f.put7("tau", &tau);
         r.inputs.tau = tau;
         if k % 3 == 0 {
             // The lazily computed outputs read before the step.
             assert_eq!(
-                f.get7(vr::DDQ),
+                f.real7("ddq"),
                 plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap()
             );
         }
         if k == 150 || k == 250 {
             let on = k == 250;
-            f.set_bool(vr::FRICTION_ON, on);
+            f.put_bool("friction_on", on);
             r.cfg.friction_on = on;
         }
         // (A warning: a joint entered an end stop, which the library's run goes through too.)
@@ -131,10 +89,7 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
             f.messages().last()
         );
         r.step(1e-3);
-        assert_eq!(
-            unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
-            fmi2OK
-        );
+        assert_eq!(f.get_real(&vrs, &mut out), fmi2OK);
         let expect_f = plant::friction_torque(&r.model, &r.cfg, &r.state.dq);
         let want = r.state.q.iter().chain(r.state.dq.iter()).chain(expect_f.iter());
         for (j, (got, want)) in out.iter().zip(want).enumerate() {
@@ -148,10 +103,10 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
         // The same through the full outputs.
         if k % 5 == 0 {
             assert_eq!(
-                f.get7(vr::DDQ),
+                f.real7("ddq"),
                 plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap()
             );
-            assert_eq!(f.get7(vr::TAU_F), expect_f);
+            assert_eq!(f.real7("tau_f"), expect_f);
         }
         moving += usize::from(expect_f.iter().any(|x| *x != 0.0));
         assert_eq!(
@@ -173,43 +128,27 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
 /// a fresh instance, read back bit for bit.
 #[test]
 fn saved_state_keeps_tau_f_where_the_outputs_fail() {
-    let mut f = Fmu::ready();
-    f.set_ok(vr::TAU + 1, 800.0);
+    let f = ready();
+    f.put_ok("tau[2]", 800.0);
     for _ in 0..30 {
         assert_eq!(f.step(1e-3), fmi2OK);
     }
-    f.set_ok(vr::TAU + 6, f64::MAX);
-    f.set_ok(vr::TAU + 5, -f64::MAX);
+    f.put_ok("tau[7]", f64::MAX);
+    f.put_ok("tau[6]", -f64::MAX);
     let r = Reference::new(PlantConfig::default());
     let dq = f.dq();
     let fr = plant::friction_torque(&r.model, &r.cfg, &dq);
     assert!(fr.iter().all(|x| *x != 0.0), "{fr:?}");
-    assert_eq!(f.get7(vr::TAU_F), fr);
-    let mut s: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
-    let mut size = 0usize;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) }, fmi2OK);
-    let mut bytes: Vec<fmi2Byte> = vec![0; size];
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr(), size) },
-        fmi2OK
-    );
-    // The outputs at that state fail indeed (so serialize took its fallback).
-    let mut x = 0.0;
-    assert_eq!(unsafe { fmi2GetReal(f.c, &vr::DDQ, 1, &mut x) }, fmi2Error);
-    assert!(f.last_error().contains("plant outputs"), "{}", f.last_error());
-    let g = Fmu::ready();
-    let mut s2: fmi2FMUstate = std::ptr::null_mut();
-    assert_eq!(
-        unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr(), size, &mut s2) },
-        fmi2OK
-    );
-    assert_eq!(unsafe { fmi2SetFMUstate(g.c, s2) }, fmi2OK);
+    assert_eq!(f.real7("tau_f"), fr);
+    let s = f.get_fmu_state().unwrap();
+    let bytes = f.serialize_fmu_state(&s).unwrap(); // size, then the bytes: both fmi2OK
+                                                    // The outputs at that state fail indeed (so serialize took its fallback).
+    assert_eq!(f.get_real(&[common::vr("ddq[1]")], &mut [0.0]), fmi2Error);
+    assert!(f.error().contains("plant outputs"), "{}", f.error());
+    let g = ready();
+    let s2 = g.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!(g.set_fmu_state(&s2), fmi2OK);
     assert_eq!(g.dq(), dq);
-    let got = g.get7(vr::TAU_F);
+    let got = g.real7("tau_f");
     assert_eq!(got.map(f64::to_bits), fr.map(f64::to_bits), "{got:?} vs {fr:?}");
-    unsafe {
-        fmi2FreeFMUstate(f.c, &mut s);
-        fmi2FreeFMUstate(g.c, &mut s2);
-    }
 }

@@ -112,8 +112,8 @@ fn starts_are_the_library_defaults() {
                 continue;
             }
             (_, "g") => m.gravity,
-            (_, "payload_mass") => m.payload_mass,
-            (_, "mass_scale") => m.mass_scale,
+            (_, "payload_mass") => 0.0,
+            (_, "mass_scale") => 1.0,
             (_, "h_max") => cfg.h_max,
             (_, "h_contact") => cfg.h_contact,
             (_, name) if name.starts_with("q0[") => q0[index(name)],

@@ -79,7 +79,5 @@ pub fn min_rest_to_rest_time(dq: f64, j: usize, lim: &JointLimits) -> f64 {
     let v = s.derivative(1).max_abs_on(0.0, 1.0);
     let a = s.derivative(2).max_abs_on(0.0, 1.0);
     let k = s.derivative(3).max_abs_on(0.0, 1.0);
-    (d * v / lim.dq_max[j])
-        .max((d * a / lim.ddq_max[j]).sqrt())
-        .max((d * k / lim.dddq_max[j]).cbrt())
+    (d * v / lim.dq_max[j]).max((d * a / lim.ddq_max[j]).sqrt()).max((d * k / lim.dddq_max[j]).cbrt())
 }

@@ -220,11 +220,7 @@ pub fn run<P: Problem>(
 
     let mut pop: Vec<Vec<f64>> = Vec::with_capacity(np);
     for x in cfg.initial.iter().take(np) {
-        pop.push(
-            (0..n)
-                .map(|i| x.get(i).copied().unwrap_or(lo[i]).clamp(lo[i], hi[i]))
-                .collect(),
-        );
+        pop.push((0..n).map(|i| x.get(i).copied().unwrap_or(lo[i]).clamp(lo[i], hi[i])).collect());
     }
     while pop.len() < np {
         pop.push((0..n).map(|i| rng.gen_range(lo[i]..=hi[i])).collect());

@@ -11,9 +11,7 @@ use hydroarm_planning::{GaConfig, TimingProblem};
 fn sampled(tr: &Trajectory, lim: &JointLimits) -> (f64, [f64; 3]) {
     let (mut range, mut r) = (0.0f64, [0.0f64; 3]);
     let n = (tr.duration() / 5e-4).ceil() as usize;
-    let times = (0..=n)
-        .map(|i| tr.duration() * i as f64 / n as f64)
-        .chain(tr.breaks.iter().copied());
+    let times = (0..=n).map(|i| tr.duration() * i as f64 / n as f64).chain(tr.breaks.iter().copied());
     for t in times {
         let s = tr.sample(t);
         for j in 0..N {
@@ -65,10 +63,7 @@ fn exact_checker_agrees_with_sampling_and_flags_too_fast_plans() {
         let exact = constraints::usage(tr.segments.iter(), &m.limits);
         let (_, s) = sampled(&tr, &m.limits);
         // Exact peaks are >= sampled peaks and within the grid's resolution of them.
-        for (e, x) in [exact.velocity_ratio, exact.acceleration_ratio, exact.jerk_ratio]
-            .iter()
-            .zip(s)
-        {
+        for (e, x) in [exact.velocity_ratio, exact.acceleration_ratio, exact.jerk_ratio].iter().zip(s) {
             assert!(
                 *e >= x - 1e-12 && *e - x < 1e-4 * e.max(1.0),
                 "{times:?}: exact {e} sampled {x}"

@@ -122,9 +122,7 @@ fn same_seed_same_result_on_any_thread_count() {
 #[test]
 fn paper_waypoints_plan_is_feasible_and_beats_the_published_times() {
     let p = TimingProblem::paper();
-    let paper = p
-        .evaluate_times_direct(&hydroarm_model::params::PAPER_SEGMENT_TIMES)
-        .unwrap();
+    let paper = p.evaluate_times_direct(&hydroarm_model::params::PAPER_SEGMENT_TIMES).unwrap();
     let r = p
         .optimise(
             &GaConfig {

@@ -122,9 +122,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     cfgs.push(RunConfig::new(Method::Afsmc, Scenario::ObserverCheck, &args.dist));
     let step_study = [5e-4, 2e-3, 5e-3];
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     println!(
         "== co-simulating {} runs through the FMI C ABI ({} in parallel), 1 ms communication step",
         cfgs.len(),

@@ -319,10 +319,7 @@ mod tests {
         let jcsv = dir.join("joints.csv");
         std::fs::write(
             &jcsv,
-            w.iter()
-                .map(|q| fmt_vec(q.as_slice(), 6))
-                .collect::<Vec<_>>()
-                .join("\n"),
+            w.iter().map(|q| fmt_vec(q.as_slice(), 6)).collect::<Vec<_>>().join("\n"),
         )
         .unwrap();
         let back = load_waypoints(&m, &jcsv, 7).unwrap();

@@ -60,11 +60,7 @@ pub fn grid(path: &Path, title: &str, rows: usize, cols: usize, panels: &[Panel]
     for (p, area) in panels.iter().zip(areas.iter()) {
         let xs = p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0));
         let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-        let ys = p
-            .lines
-            .iter()
-            .flat_map(|l| l.points.iter().map(|q| q.1))
-            .filter(|y| y.is_finite());
+        let ys = p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.1)).filter(|y| y.is_finite());
         let (mut y0, mut y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
         if !(x0.is_finite() && x1 > x0 && y0.is_finite()) {
             continue;
@@ -97,8 +93,7 @@ pub fn grid(path: &Path, title: &str, rows: usize, cols: usize, panels: &[Panel]
             }
             .map_err(err)?;
             if !l.label.is_empty() {
-                anno.label(l.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
+                anno.label(l.label.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
             }
         }
         if p.lines.len() > 1 {
@@ -141,10 +136,7 @@ fn line(label: &str, c: RGBColor, dashed: bool, points: Vec<(f64, f64)>) -> Line
 /// Points (t, f(sample)[i]) of a series, thinned to at most ~4000 points.
 fn pts(s: &Series, g: Group, i: usize, scale: f64) -> Vec<(f64, f64)> {
     let every = (s.len() / 4000).max(1);
-    (0..s.len())
-        .step_by(every)
-        .map(|k| (s.t(k), scale * s.at(k, g)[i]))
-        .collect()
+    (0..s.len()).step_by(every).map(|k| (s.t(k), scale * s.at(k, g)[i])).collect()
 }
 
 /// Fig. 9: planned position, velocity, acceleration and jerk of every joint.
@@ -323,10 +315,7 @@ pub fn methods(results: &[&RunResult], path: &Path) -> anyhow::Result<()> {
                     &format!("{} (CE {:.4})", r.method.name(), r.metrics.paper.ce),
                     color(j),
                     false,
-                    (0..s.len())
-                        .step_by(every)
-                        .map(|k| (s.t(k), 1e3 * f(s.at(k, Group::E))))
-                        .collect(),
+                    (0..s.len()).step_by(every).map(|k| (s.t(k), 1e3 * f(s.at(k, Group::E)))).collect(),
                 )
             })
             .collect()

@@ -97,10 +97,7 @@ pub fn joint_table(results: &[RunResult]) -> String {
 
 /// CE against the communication step (the runs of one method and scenario, any order).
 pub fn step_table(results: &[RunResult]) -> String {
-    let ce_1ms = results
-        .iter()
-        .find(|r| (r.h - 1e-3).abs() < 1e-15)
-        .map(|r| r.metrics.paper.ce);
+    let ce_1ms = results.iter().find(|r| (r.h - 1e-3).abs() < 1e-15).map(|r| r.metrics.paper.ce);
     let mut s = String::new();
     let _ = writeln!(
         s,

@@ -1,4 +1,4 @@
-//! `hydroarm simulate` through the packaged FMUs (fmi crate, real C ABI) against the in-process
+//! `hydroarm simulate` through the packaged FMUs (real C ABI) against the in-process
 //! closed loop of hydroarm-control: same step sequence, so CE and EC agree to 1e-9 relative
 //! and the recorded series to 1e-12; and the tracking bounds of the controller issue.
 mod common;
@@ -42,9 +42,7 @@ fn column(csv_path: &Path, name: &str) -> Vec<f64> {
         .iter()
         .position(|h| h == name)
         .unwrap_or_else(|| panic!("no column {name}"));
-    r.records()
-        .map(|rec| rec.expect("row")[idx].parse::<f64>().expect("f64"))
-        .collect()
+    r.records().map(|rec| rec.expect("row")[idx].parse::<f64>().expect("f64")).collect()
 }
 
 fn compare(js: &serde_json::Value, rec: &Record, csv_path: &Path) {
@@ -185,10 +183,7 @@ fn plan_file_sets_the_controller_reference_and_the_plant_start() {
     use hydroarm_model::Model;
     let out = common::tmp("sim_plan");
     // the paper's waypoints 2..8 only (6 segments, slower), as `hydroarm plan` writes them
-    let wps: Vec<[f64; N]> = paper_waypoints()[1..]
-        .iter()
-        .map(|w| core::array::from_fn(|i| w[i]))
-        .collect();
+    let wps: Vec<[f64; N]> = paper_waypoints()[1..].iter().map(|w| core::array::from_fn(|i| w[i])).collect();
     let t_seg: Vec<f64> = PAPER_SEGMENT_TIMES[1..].iter().map(|t| t * 1.2).collect();
     let plan = serde_json::json!({"waypoints": wps, "t_seg": t_seg});
     let path = out.join("plan.json");

@@ -16,20 +16,14 @@ const SSC: &[u8] = b"http://ssp-standard.org/SSP1/SystemStructureCommon";
 
 fn entry(z: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Vec<u8> {
     let mut v = Vec::new();
-    z.by_name(name)
-        .unwrap_or_else(|_| panic!("{name} in the .ssp"))
-        .read_to_end(&mut v)
-        .unwrap();
+    z.by_name(name).unwrap_or_else(|_| panic!("{name} in the .ssp")).read_to_end(&mut v).unwrap();
     v
 }
 
 fn model_description(fmu: &[u8]) -> Fmi2ModelDescription {
     let mut z = zip::ZipArchive::new(std::io::Cursor::new(fmu)).expect("resource .fmu is a zip");
     let mut xml = String::new();
-    z.by_name("modelDescription.xml")
-        .unwrap()
-        .read_to_string(&mut xml)
-        .unwrap();
+    z.by_name("modelDescription.xml").unwrap().read_to_string(&mut xml).unwrap();
     Fmi2ModelDescription::from_str(&xml).expect("fmi-schema parses it")
 }
 
@@ -45,10 +39,7 @@ struct Ssd {
 }
 
 fn attr(e: &quick_xml::events::BytesStart, key: &str) -> Option<String> {
-    e.try_get_attribute(key)
-        .ok()
-        .flatten()
-        .map(|a| a.unescape_value().unwrap().into_owned())
+    e.try_get_attribute(key).ok().flatten().map(|a| a.unescape_value().unwrap().into_owned())
 }
 
 fn parse(xml: &str) -> Ssd {
@@ -145,12 +136,7 @@ fn ssp_connections_name_existing_variables_with_the_right_causality() {
     assert_eq!(ssd.connections.len(), 21);
     for [se, sc, ee, ec] in &ssd.connections {
         let cau = |el: &str, c: &str| {
-            mds[el]
-                .model_variables
-                .variables
-                .iter()
-                .find(|v| v.name == c)
-                .map(|v| v.causality.clone())
+            mds[el].model_variables.variables.iter().find(|v| v.name == c).map(|v| v.causality.clone())
         };
         assert_eq!(cau(se, sc), Some(Causality::Output), "start {se}.{sc}");
         assert_eq!(cau(ee, ec), Some(Causality::Input), "end {ee}.{ec}");

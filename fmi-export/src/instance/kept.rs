@@ -19,7 +19,10 @@ pub(crate) struct KeptList<M> {
 
 impl<M> Default for KeptList<M> {
     fn default() -> Self {
-        KeptList { vrs: Vec::new(), runs: Vec::new() }
+        KeptList {
+            vrs: Vec::new(),
+            runs: Vec::new(),
+        }
     }
 }
 
@@ -72,10 +75,19 @@ impl<M> KeptList<M> {
         while k < vrs.len() {
             let s = *table.get(vrs[k]).expect("a checked list");
             let field = match &table.decls[s.decl as usize].typed {
-                Typed::Real { access: Access::Field { get, get_mut }, .. } => Some((get.clone(), get_mut.clone())),
+                Typed::Real {
+                    access: Access::Field { get, get_mut },
+                    ..
+                } => Some((get.clone(), get_mut.clone())),
                 _ => None,
             };
-            let mut run = Run { at: k as u32, len: 1, elem: s.elem, vr: vrs[k], field };
+            let mut run = Run {
+                at: k as u32,
+                len: 1,
+                elem: s.elem,
+                vr: vrs[k],
+                field,
+            };
             if s.field {
                 // The next value references of the same declaration, element after element.
                 while k + (run.len as usize) < vrs.len() {
@@ -172,7 +184,13 @@ pub(crate) struct KeptInputs<M> {
 
 impl<M> Default for KeptInputs<M> {
     fn default() -> Self {
-        KeptInputs { state: None, list: KeptList::default(), lo: Vec::new(), hi: Vec::new(), unbounded: false }
+        KeptInputs {
+            state: None,
+            list: KeptList::default(),
+            lo: Vec::new(),
+            hi: Vec::new(),
+            unbounded: false,
+        }
     }
 }
 
