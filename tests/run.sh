@@ -4,7 +4,7 @@
 # 1. installs the Debian packages the tests need, if missing (apt-get update once, only then)
 # 2. creates tests/.venv with tests/requirements.txt (reused while the requirements are unchanged)
 # 3. packages the FMUs into dist/ (`hydroarm package --out dist`)
-# 4. cargo test --workspace --release
+# 4. cargo test --workspace --release; cargo fmt --check and cargo clippy -D warnings
 # 5. tests/fmi-import (its own workspace: it needs libclang): the `fmi`-crate importer on
 #    dist/*.fmu and the signature checks against the standard's header (fmi-sys)
 # 6. pytest tests/python: fmpy + fmutool conformance, misuse matrix through the C ABI, the same
@@ -92,6 +92,18 @@ package_fmus() {
 # ---------------------------------------------------------------- 4. Rust tests
 rust_tests() { cargo test --workspace --release --no-fail-fast; }
 
+# ---------------------------------------------------------------- 4b. formatting and lints
+# rustfmt.toml's style and clippy's lints as errors, on the workspace and on tests/fmi-import.
+style() {
+    cargo fmt --version >/dev/null 2>&1 || rustup component add rustfmt
+    cargo clippy --version >/dev/null 2>&1 || rustup component add clippy
+    cargo fmt --all --check
+    (cd "$ROOT/tests/fmi-import" && cargo fmt --check)
+    cargo clippy --workspace --all-targets --release -- -D warnings
+    cargo clippy --release --all-targets --manifest-path "$ROOT/tests/fmi-import/Cargo.toml" \
+        --target-dir "${CARGO_TARGET_DIR:-$ROOT/target}" -- -D warnings
+}
+
 # ---------------------------------------------------------------- 5. fmi-crate importer
 # Outside the workspace (fmi-sys needs libclang), built in the workspace's target directory;
 # it reads $HYDROARM_DIST, packaged above.
@@ -118,6 +130,7 @@ run_stage "python venv" python_venv
 venv_rc=$?
 run_stage "hydroarm package" package_fmus
 run_stage "cargo test" rust_tests
+run_stage "fmt + clippy" style
 run_stage "fmi-import" fmi_import_tests
 if [ "$venv_rc" -eq 0 ]; then run_stage "pytest" python_tests; else NFAIL=$((NFAIL + 1)); fi
 summary

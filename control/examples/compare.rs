@@ -33,18 +33,9 @@ fn main() {
                 m.paper.ec,
                 share.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(" ")
             );
-            println!(
-                "    max|e| {}",
-                m.error.max_abs.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>().join(" ")
-            );
-            println!(
-                "    rms|e| {}",
-                m.error.rms().iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>().join(" ")
-            );
-            println!(
-                "    peak|tau| {}",
-                m.peak_tau.iter().map(|x| format!("{x:.1}")).collect::<Vec<_>>().join(" ")
-            );
+            println!("    max|e| {}", m.error.max_abs.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>().join(" "));
+            println!("    rms|e| {}", m.error.rms().iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>().join(" "));
+            println!("    peak|tau| {}", m.peak_tau.iter().map(|x| format!("{x:.1}")).collect::<Vec<_>>().join(" "));
             if scenario == Scenario::ObserverCheck {
                 println!(
                     "    obs rms err {}",

@@ -11,9 +11,8 @@ use plotters::style::{register_font, FontStyle};
 static FONT: &[u8] = include_bytes!("../../planning/assets/DejaVuSansMono.ttf");
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = std::env::args()
-        .nth(1)
-        .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/observer_check.png").into());
+    let out =
+        std::env::args().nth(1).unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/observer_check.png").into());
     let _ = register_font("sans-serif", FontStyle::Normal, FONT);
     let r = run_paper(Method::Afsmc, Scenario::ObserverCheck)?;
     let root = BitMapBackend::new(&out, (1400, 1600)).into_drawing_area();
@@ -35,10 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let pad = 0.1 * (hi - lo).max(1e-6);
         let rms = r.metrics.observer_rms_error[j];
         let mut chart = ChartBuilder::on(&areas[j])
-            .caption(
-                format!("joint {}: rms error after 1 s {:.3} N m", j + 1, rms),
-                ("sans-serif", 18),
-            )
+            .caption(format!("joint {}: rms error after 1 s {:.3} N m", j + 1, rms), ("sans-serif", 18))
             .margin(10)
             .x_label_area_size(35)
             .y_label_area_size(70)

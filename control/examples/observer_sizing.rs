@@ -9,9 +9,6 @@ fn main() {
     let f = Vec7::from_fn(|i, _| if i % 2 == 0 { -0.1 } else { 0.1 } * m.limits.tau_max[i]);
     println!("f = D^-1 F (obs check) {:?}", (d.try_inverse().unwrap() * f).as_slice());
     let f2 = m.limits.tau_max * 0.05;
-    println!(
-        "f robustness amplitude {:?}",
-        (d.try_inverse().unwrap() * f2).as_slice()
-    );
+    println!("f robustness amplitude {:?}", (d.try_inverse().unwrap() * f2).as_slice());
     println!("eig D {:?}", d.symmetric_eigenvalues().as_slice());
 }

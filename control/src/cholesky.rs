@@ -100,11 +100,7 @@ mod tests {
         let want = nalgebra_solve(d, b);
         let (mut l, mut x) = (*d, *b);
         let got = solve_in_place(&mut l, &mut x).map(|()| x);
-        assert_eq!(
-            got.map(|v| v.map(f64::to_bits)),
-            want.map(|v| v.map(f64::to_bits)),
-            "D = {d}, b = {b}"
-        );
+        assert_eq!(got.map(|v| v.map(f64::to_bits)), want.map(|v| v.map(f64::to_bits)), "D = {d}, b = {b}");
         if want.is_some() {
             // L in the lower triangle as nalgebra's factor, D's upper triangle untouched.
             let lf = d.cholesky().unwrap().unpack();

@@ -109,15 +109,11 @@ impl ClosedLoopConfig {
             Scenario::Nominal => (nominal, Disturbance::None),
             Scenario::Robustness => (
                 nominal.with_uncertainty(0.0, 1.1)?,
-                Disturbance::Sinusoid {
-                    amplitude: tau_max * 0.05,
-                    omega: std::f64::consts::PI,
-                },
+                Disturbance::Sinusoid { amplitude: tau_max * 0.05, omega: std::f64::consts::PI },
             ),
-            Scenario::ObserverCheck => (
-                nominal,
-                Disturbance::Constant(Vec7::from_fn(|i, _| if i % 2 == 0 { 0.1 } else { -0.1 } * tau_max[i])),
-            ),
+            Scenario::ObserverCheck => {
+                (nominal, Disturbance::Constant(Vec7::from_fn(|i, _| if i % 2 == 0 { 0.1 } else { -0.1 } * tau_max[i])))
+            }
         };
         let s0 = trajectory.sample(0.0);
         let t_end = trajectory.duration();
@@ -127,10 +123,7 @@ impl ClosedLoopConfig {
             t_end,
             plant_model,
             plant_cfg,
-            initial: PlantState {
-                q: s0.q,
-                dq: Vec7::zeros(),
-            },
+            initial: PlantState { q: s0.q, dq: Vec7::zeros() },
             disturbance,
             t_metrics_end: t_end,
             t_stats_from: 0.2,
@@ -226,10 +219,7 @@ impl Record {
 /// `reset` first for a fresh run).
 pub fn simulate(controller: &mut Controller, cfg: &ClosedLoopConfig) -> Result<Record, ModelError> {
     if !(cfg.h.is_finite() && cfg.h > 0.0 && cfg.t_end.is_finite() && cfg.t_end >= 0.0) {
-        return Err(ModelError::InvalidParameter(format!(
-            "bad step {} or end time {}",
-            cfg.h, cfg.t_end
-        )));
+        return Err(ModelError::InvalidParameter(format!("bad step {} or end time {}", cfg.h, cfg.t_end)));
     }
     let n = (cfg.t_end / cfg.h).round() as usize;
     let mut rec = Record::default();
@@ -261,11 +251,7 @@ pub fn simulate(controller: &mut Controller, cfg: &ClosedLoopConfig) -> Result<R
         if k == n {
             break;
         }
-        let inputs = PlantInputs {
-            tau: out.tau(),
-            cylinder_force: [0.0; 5],
-            tau_ext,
-        };
+        let inputs = PlantInputs { tau: out.tau(), cylinder_force: [0.0; 5], tau_ext };
         plant::advance(&cfg.plant_model, &cfg.plant_cfg, &mut state, &inputs, cfg.h)?;
         controller.advance(t, cfg.h, &q, &dq)?;
     }

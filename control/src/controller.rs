@@ -174,11 +174,7 @@ impl Controller {
         self.obs = ObserverState::default();
         self.eta = [[0.0; NSETS]; N];
         let s0 = self.trajectory.sample(0.0);
-        self.leso = LesoState {
-            x1: s0.q,
-            x2: s0.dq,
-            x3: Vec7::zeros(),
-        };
+        self.leso = LesoState { x1: s0.q, x2: s0.dq, x3: Vec7::zeros() };
     }
 
     pub fn params(&self) -> &ControllerParams {
@@ -201,9 +197,7 @@ impl Controller {
         ev.of = None;
         if !inputs_finite(t, q, dq) {
             if !t.is_finite() {
-                return Err(ModelError::NonFinite {
-                    what: "controller time t",
-                });
+                return Err(ModelError::NonFinite { what: "controller time t" });
             }
             check_finite(q, "controller input q")?;
             check_finite(dq, "controller input dq")?;
@@ -267,9 +261,7 @@ impl Controller {
             }
         };
         if !all_finite(tau_unsat.as_slice()) {
-            return Err(ModelError::NonFinite {
-                what: "controller torque",
-            });
+            return Err(ModelError::NonFinite { what: "controller torque" });
         }
         // `f64::clamp` without its per-call assert `min <= max` (tau_max is validated finite
         // and >= 0): the same comparisons in the same order.
@@ -322,9 +314,7 @@ impl Controller {
     /// [`Controller::outputs`] returns at `t` for these inputs. On error the state is unchanged.
     pub fn advance(&mut self, t: f64, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(ModelError::InvalidParameter(format!(
-                "step h must be finite and > 0, got {h}"
-            )));
+            return Err(ModelError::InvalidParameter(format!("step h must be finite and > 0, got {h}")));
         }
         let mut ev = Evaluation::default();
         self.evaluate_into(t, q, dq, &mut ev)?;
@@ -334,19 +324,14 @@ impl Controller {
     /// The advance from `ev`, the evaluation at the current state and (t, q, dq).
     fn step(&mut self, ev: &Evaluation, h: f64, q: &Vec7, dq: &Vec7) -> Result<(), ModelError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(ModelError::InvalidParameter(format!(
-                "step h must be finite and > 0, got {h}"
-            )));
+            return Err(ModelError::InvalidParameter(format!("step h must be finite and > 0, got {h}")));
         }
         let p = &self.params;
         match p.method {
             Method::Afsmc | Method::AfsmcNoFuzzy | Method::SmcExp => {
                 if self.obs_gain.0 != h {
-                    self.obs_gain = (
-                        h,
-                        observer::filter_gain(&p.gamma, h),
-                        observer::effective_layer(&p.eps, &p.eps_layer, h),
-                    );
+                    self.obs_gain =
+                        (h, observer::filter_gain(&p.gamma, h), observer::effective_layer(&p.eps, &p.eps_layer, h));
                 }
                 observer::step_with_layer(
                     &mut self.obs,
@@ -406,9 +391,7 @@ impl Controller {
             )));
         }
         if v.iter().any(|x| !x.is_finite()) {
-            return Err(ModelError::NonFinite {
-                what: "controller state vector",
-            });
+            return Err(ModelError::NonFinite { what: "controller state vector" });
         }
         let take = |k: usize| Vec7::from_fn(|i, _| v[k * N + i]);
         self.obs.z = take(0);
@@ -443,11 +426,7 @@ pub struct Sampled {
 
 impl Sampled {
     pub fn new(ctrl: Controller) -> Self {
-        Sampled {
-            ctrl,
-            ev: Evaluation::default(),
-            current: false,
-        }
+        Sampled { ctrl, ev: Evaluation::default(), current: false }
     }
 
     pub fn controller(&self) -> &Controller {

@@ -26,10 +26,7 @@ impl FuzzySets {
     /// `NSETS` centres evenly spaced over [lo, hi] (rad/s), common width (rad/s).
     pub fn evenly_spaced(lo: f64, hi: f64, width: f64) -> Self {
         let step = (hi - lo) / (NSETS as f64 - 1.0);
-        FuzzySets {
-            centres: core::array::from_fn(|l| lo + step * l as f64),
-            width,
-        }
+        FuzzySets { centres: core::array::from_fn(|l| lo + step * l as f64), width }
     }
 }
 
@@ -314,20 +311,14 @@ mod tests {
                 "{:?}: largest relative error / 2^-53: FuzzyBasis {err_new:.1} ({per_exp:.2} per unit of exponent), basis {err_old:.1}",
                 sets.centres
             );
-            assert!(
-                per_exp <= 8.0 && err_new <= err_old,
-                "{err_new} ({per_exp}) vs {err_old}"
-            );
+            assert!(per_exp <= 8.0 && err_new <= err_old, "{err_new} ({per_exp}) vs {err_old}");
         }
         // Far outside every set: all weight on the nearest one.
         let fb = FuzzyBasis::new(FuzzySets::evenly_spaced(-0.5, 0.5, 0.2));
         assert_eq!(fb.eval(1e3), [0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
         assert_eq!(fb.eval(-1e3), [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         // Uneven centres: basis itself, bit for bit.
-        let uneven = FuzzySets {
-            centres: [-0.5, -0.3, -0.05, 0.1, 0.3, 0.5],
-            width: 0.2,
-        };
+        let uneven = FuzzySets { centres: [-0.5, -0.3, -0.05, 0.1, 0.3, 0.5], width: 0.2 };
         let fb = FuzzyBasis::new(uneven);
         assert!(fb.even.is_none());
         for k in -1000..=1000 {
@@ -341,10 +332,7 @@ mod tests {
     /// and for infinities and NaN.
     #[test]
     fn nearest_is_the_clamped_rounding() {
-        for sets in [
-            FuzzySets::evenly_spaced(-0.5, 0.5, 0.2),
-            FuzzySets::evenly_spaced(-2.0, 3.0, 0.35),
-        ] {
+        for sets in [FuzzySets::evenly_spaced(-0.5, 0.5, 0.2), FuzzySets::evenly_spaced(-2.0, 3.0, 0.35)] {
             let fb = FuzzyBasis::new(sets);
             let (s, _) = fb.even.unwrap();
             let c = &sets.centres;
@@ -363,14 +351,7 @@ mod tests {
                 (0..=40_000).map(|k| c[0] - 2.0 + (c[5] - c[0] + 4.0) * k as f64 / 40_000.0).collect();
             for l in 0..NSETS - 1 {
                 let mid = 0.5 * (c[l] + c[l + 1]);
-                xs.extend([
-                    mid,
-                    mid.next_up(),
-                    mid.next_down(),
-                    c[l],
-                    c[l].next_up(),
-                    c[l].next_down(),
-                ]);
+                xs.extend([mid, mid.next_up(), mid.next_down(), c[l], c[l].next_up(), c[l].next_down()]);
             }
             xs.extend([
                 c[5],
@@ -401,11 +382,7 @@ mod tests {
         }
         let mut mu = [0.0; NSETS];
         for l in 0..NSETS {
-            mu[l] = if l >= m {
-                up[l - m] * q[l - m]
-            } else {
-                down[m - l] * q[m - l]
-            };
+            mu[l] = if l >= m { up[l - m] * q[l - m] } else { down[m - l] * q[m - l] };
         }
         let sum: f64 = mu.iter().sum();
         core::array::from_fn(|l| mu[l] / sum)
@@ -433,11 +410,7 @@ mod tests {
             for m in 0..NSETS {
                 for k in -2000..=2000 {
                     let e = (k as f64 * 1e-3).exp();
-                    assert_eq!(
-                        bits(fb.normalised(m, e)),
-                        bits(normalised_by_set(&q, m, e)),
-                        "m = {m}, E = {e}"
-                    );
+                    assert_eq!(bits(fb.normalised(m, e)), bits(normalised_by_set(&q, m, e)), "m = {m}, E = {e}");
                 }
             }
         }

@@ -47,13 +47,7 @@ pub fn sigma(s: &Vec7, st: &ObserverState) -> Vec7 {
 /// module docs); `layer_i = 0` is the pure sign of Eq. 34.
 #[inline]
 pub fn injection(eps: &Vec7, layer: &Vec7, sigma: &Vec7) -> Vec7 {
-    Vec7::from_fn(|i, _| {
-        if layer[i] > 0.0 {
-            -eps[i] * sat(sigma[i] / layer[i])
-        } else {
-            -eps[i] * sign(sigma[i])
-        }
-    })
+    Vec7::from_fn(|i, _| if layer[i] > 0.0 { -eps[i] * sat(sigma[i] / layer[i]) } else { -eps[i] * sign(sigma[i]) })
 }
 
 /// Disturbance estimate F_hat = D u_eq (N m). Eq. 36
@@ -76,16 +70,7 @@ pub fn step(
     ddq_r: &Vec7,
     h: f64,
 ) {
-    step_with_layer(
-        st,
-        eps,
-        &effective_layer(eps, layer, h),
-        &filter_gain(gamma, h),
-        s,
-        a_nom,
-        ddq_r,
-        h,
-    );
+    step_with_layer(st, eps, &effective_layer(eps, layer, h), &filter_gain(gamma, h), s, a_nom, ddq_r, h);
 }
 
 /// Gain `1 - exp(-h/gamma)` of the exact step of the filter of Eq. 35 over `h` seconds.

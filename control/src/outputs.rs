@@ -110,19 +110,7 @@ mod tests {
     #[test]
     fn blocks_tile_the_array() {
         use range::*;
-        let all = [
-            TAU,
-            CYLINDER_FORCE,
-            Q_D,
-            DQ_D,
-            DDQ_D,
-            E,
-            S,
-            F_OBS,
-            F_FUZZY,
-            TAU_UNSAT,
-            F_RL,
-        ];
+        let all = [TAU, CYLINDER_FORCE, Q_D, DQ_D, DDQ_D, E, S, F_OBS, F_FUZZY, TAU_UNSAT, F_RL];
         assert_eq!(all[0].start, 0);
         for w in all.windows(2) {
             assert_eq!(w[0].end, w[1].start);

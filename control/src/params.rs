@@ -82,13 +82,7 @@ pub struct Gain {
 
 macro_rules! gain {
     ($name:literal, $unit:expr, $desc:literal, $field:ident) => {
-        Gain {
-            name: $name,
-            unit: $unit,
-            description: $desc,
-            get: |p| &p.$field,
-            get_mut: |p| &mut p.$field,
-        }
+        Gain { name: $name, unit: $unit, description: $desc, get: |p| &p.$field, get_mut: |p| &mut p.$field }
     };
 }
 
@@ -177,10 +171,7 @@ impl ControllerParams {
 
     /// Fuzzy sets of joint i.
     pub fn fuzzy_sets(&self) -> [FuzzySets; N] {
-        core::array::from_fn(|i| FuzzySets {
-            centres: self.fuzzy_centres[i],
-            width: self.fuzzy_width[i],
-        })
+        core::array::from_fn(|i| FuzzySets { centres: self.fuzzy_centres[i], width: self.fuzzy_width[i] })
     }
 
     /// Gains of the fast reaching law (Eq. 40) of joint i.

@@ -52,11 +52,7 @@ pub struct FastReaching {
 
 impl FastReaching {
     pub fn new(gains: FastReachingGains) -> Self {
-        let chord = if gains.layer > 0.0 {
-            fast_reaching_exact(&gains, gains.layer)
-        } else {
-            0.0
-        };
+        let chord = if gains.layer > 0.0 { fast_reaching_exact(&gains, gains.layer) } else { 0.0 };
         FastReaching { gains, chord }
     }
 
@@ -75,11 +71,7 @@ impl FastReaching {
 #[inline]
 pub fn fast_reaching_exact(g: &FastReachingGains, s: f64) -> f64 {
     let a = s.abs();
-    let (l, m) = if a >= 1.0 {
-        (g.lambda1, g.mu1)
-    } else {
-        (g.lambda2, g.mu2)
-    };
+    let (l, m) = if a >= 1.0 { (g.lambda1, g.mu1) } else { (g.lambda2, g.mu2) };
     -(g.k1 * pow(a, l) + g.k2 * pow(a, m)) * sign(s) - g.k3 * s // Eq. 40
 }
 
@@ -131,16 +123,7 @@ mod tests {
     use super::*;
 
     fn gains() -> FastReachingGains {
-        FastReachingGains {
-            k1: 5.0,
-            k2: 2.0,
-            k3: 20.0,
-            lambda1: 1.5,
-            mu1: 1.2,
-            lambda2: 0.5,
-            mu2: 0.8,
-            layer: 0.0,
-        }
+        FastReachingGains { k1: 5.0, k2: 2.0, k3: 20.0, lambda1: 1.5, mu1: 1.2, lambda2: 0.5, mu2: 0.8, layer: 0.0 }
     }
 
     /// pow: sqrt for p = 0.5, within 1 ulp of libm's pow there (and equal to it in all but a
@@ -237,18 +220,10 @@ mod tests {
             let f = FastReaching::new(g);
             for k in -3000..=3000 {
                 let s = k as f64 * 1.7e-7 * (1.0 + (k as f64).abs() * 0.01);
-                assert_eq!(
-                    f.eval(s).to_bits(),
-                    fast_reaching(&g, s).to_bits(),
-                    "layer {layer}, s = {s}"
-                );
+                assert_eq!(f.eval(s).to_bits(), fast_reaching(&g, s).to_bits(), "layer {layer}, s = {s}");
             }
             for s in [layer, -layer, 1.0, -1.0, 5.0, 0.0, -0.0] {
-                assert_eq!(
-                    f.eval(s).to_bits(),
-                    fast_reaching(&g, s).to_bits(),
-                    "layer {layer}, s = {s}"
-                );
+                assert_eq!(f.eval(s).to_bits(), fast_reaching(&g, s).to_bits(), "layer {layer}, s = {s}");
             }
         }
     }

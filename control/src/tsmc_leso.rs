@@ -82,15 +82,7 @@ mod tests {
 
     #[test]
     fn surface_and_command_are_nonsingular_at_rest() {
-        let g = TsmcGains {
-            a: 1.0,
-            p: 2.0,
-            b: 0.133,
-            r: 1.25,
-            ks: 400.0,
-            kt: 20.0,
-            kappa: 0.5,
-        };
+        let g = TsmcGains { a: 1.0, p: 2.0, b: 0.133, r: 1.25, ks: 400.0, kt: 20.0, kappa: 0.5 };
         assert_eq!(surface(&g, 0.0, 0.0), 0.0);
         assert_eq!(commanded_acceleration(&g, 0.7, 0.0, 0.0), 0.7);
         for &(e, de) in &[(1e-9, 0.0), (0.0, 1e-9), (-0.3, 2.0), (1e-3, -1e-3)] {

@@ -27,22 +27,14 @@ fn paper_scenario_afsmc_meets_tracking_bars() {
     let r = run(Method::Afsmc, Scenario::Nominal);
     let m = &r.metrics;
     let rms = m.error.rms();
-    println!(
-        "afsmc nominal: CE {:.4} rad, EC {:.5e} N m ({} samples)",
-        m.paper.ce, m.paper.ec, m.paper.samples
-    );
+    println!("afsmc nominal: CE {:.4} rad, EC {:.5e} N m ({} samples)", m.paper.ce, m.paper.ec, m.paper.samples);
     println!("  rms |e| after 0.2 s: {}", fmt7(&rms));
     println!("  max |e| after 0.2 s: {}", fmt7(&m.error.max_abs));
     println!("  peak |tau|:          {}", fmt7(&m.peak_tau));
     assert_eq!(m.paper.samples, 1388);
     for i in 0..N {
         assert!(rms[i] < 2e-3, "joint {}: rms {:e}", i + 1, rms[i]);
-        assert!(
-            m.error.max_abs[i] < 1e-2,
-            "joint {}: max {:e}",
-            i + 1,
-            m.error.max_abs[i]
-        );
+        assert!(m.error.max_abs[i] < 1e-2, "joint {}: max {:e}", i + 1, m.error.max_abs[i]);
     }
     assert!(m.paper.ce < PAPER_CE, "CE {}", m.paper.ce);
     assert!((m.paper.ec / PAPER_EC - 1.0).abs() < 0.05, "EC {:e}", m.paper.ec);
@@ -64,17 +56,9 @@ fn robustness_afsmc_keeps_error_small() {
     println!("  rms |e| after 0.2 s: {}", fmt7(&m.error.rms()));
     println!("  max |e| after 0.2 s: {}", fmt7(&m.error.max_abs));
     println!("  peak |tau|:          {}", fmt7(&m.peak_tau));
-    println!(
-        "  joint 6 max |e| {:.3e} rad (torque-limited joint, reported only)",
-        m.error.max_abs[5]
-    );
+    println!("  joint 6 max |e| {:.3e} rad (torque-limited joint, reported only)", m.error.max_abs[5]);
     for i in [0, 1, 2, 3, 4, 6] {
-        assert!(
-            m.error.max_abs[i] < 5e-3,
-            "joint {}: max {:e}",
-            i + 1,
-            m.error.max_abs[i]
-        );
+        assert!(m.error.max_abs[i] < 5e-3, "joint {}: max {:e}", i + 1, m.error.max_abs[i]);
     }
 }
 
@@ -109,11 +93,7 @@ fn torque_saturation_is_respected() {
     }
     // Joint 6 needs about 105 N m against gravity (SPEC.md): it must sit on its limit.
     let r = run(Method::Afsmc, Scenario::Nominal);
-    assert!(
-        (r.metrics.peak_tau[5] - tau_max[5]).abs() < 1e-9,
-        "joint 6 peak {}",
-        r.metrics.peak_tau[5]
-    );
+    assert!((r.metrics.peak_tau[5] - tau_max[5]).abs() < 1e-9, "joint 6 peak {}", r.metrics.peak_tau[5]);
 }
 
 #[test]

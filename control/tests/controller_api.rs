@@ -8,10 +8,7 @@ use hydroarm_model::{cylinders, Model, Vec7};
 
 fn off_reference(t: f64, c: &Controller) -> (Vec7, Vec7) {
     let r = c.trajectory().sample(t);
-    (
-        r.q + Vec7::from([1e-3, -2e-3, 3e-3, -1e-3, 2e-3, -3e-3, 1e-3]),
-        r.dq + Vec7::repeat(0.01),
-    )
+    (r.q + Vec7::from([1e-3, -2e-3, 3e-3, -1e-3, 2e-3, -3e-3, 1e-3]), r.dq + Vec7::repeat(0.01))
 }
 
 #[test]
@@ -77,11 +74,7 @@ fn changing_step_size_matches_a_fresh_controller_each_step() {
             c.advance(t, h, &q, &dq).unwrap();
             fresh.advance(t, h, &q, &dq).unwrap();
             let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
-            assert_eq!(
-                bits(c.state_vector()),
-                bits(fresh.state_vector()),
-                "{m}, step {k}, h = {h}"
-            );
+            assert_eq!(bits(c.state_vector()), bits(fresh.state_vector()), "{m}, step {k}, h = {h}");
             t += h;
         }
     }
@@ -134,11 +127,7 @@ fn torque_is_saturated_and_cylinder_forces_match_it() {
     // Cylinder forces reproduce the (saturated) torques of joints 2..6 through the moment arms.
     let back = cylinders::torques_from_forces(c.model(), &q, &out.cylinder_force());
     for i in 1..6 {
-        assert!(
-            (back[i] - out.tau()[i]).abs() < 1e-9 * (1.0 + out.tau()[i].abs()),
-            "joint {}",
-            i + 1
-        );
+        assert!((back[i] - out.tau()[i]).abs() < 1e-9 * (1.0 + out.tau()[i].abs()), "joint {}", i + 1);
     }
 }
 
@@ -193,13 +182,7 @@ fn observer_sees_the_saturated_torque() {
     for i in 0..7 {
         let u = -p.eps[i] * (out.s()[i] / p.eps_layer[i]).clamp(-1.0, 1.0);
         let expect = h * (u - (a_nom[i] - ddq_r[i]));
-        assert!(
-            (z[i] - expect).abs() < 1e-9 * (1.0 + expect.abs()),
-            "joint {}: {} vs {}",
-            i + 1,
-            z[i],
-            expect
-        );
+        assert!((z[i] - expect).abs() < 1e-9 * (1.0 + expect.abs()), "joint {}: {} vs {}", i + 1, z[i], expect);
     }
 }
 
@@ -238,11 +221,7 @@ fn sampled_steps_from_its_evaluation_only_where_it_is_current() {
         twice.advance(t, h, &q, &dq).unwrap();
         let after_one = twice.controller().clone();
         twice.advance(t, h, &q, &dq).unwrap();
-        assert_eq!(
-            twice.state_vector(),
-            fresh(&after_one, t, &q, &dq),
-            "{m}: an earlier state"
-        );
+        assert_eq!(twice.state_vector(), fresh(&after_one, t, &q, &dq), "{m}: an earlier state");
         // A state restored from a vector: not stepped from the evaluation of the state before.
         let mut restored = s.clone();
         let moved = Controller::paper(m).unwrap();
@@ -250,21 +229,13 @@ fn sampled_steps_from_its_evaluation_only_where_it_is_current() {
         moved_state.advance(t - h, h, &q, &dq).unwrap();
         restored.set_state_vector(&moved_state.state_vector()).unwrap();
         restored.advance(t, h, &q, &dq).unwrap();
-        assert_eq!(
-            restored.state_vector(),
-            fresh(&moved_state, t, &q, &dq),
-            "{m}: a restored state"
-        );
+        assert_eq!(restored.state_vector(), fresh(&moved_state, t, &q, &dq), "{m}: a restored state");
         // An evaluation that fails late (the torque is not finite) keeps the last outputs and
         // is not stepped from: the step evaluates afresh and fails too.
         let mut failed = s.clone();
         let wild = Vec7::repeat(f64::MAX);
         assert!(failed.evaluate(t, &q, &wild).is_err(), "{m}");
-        assert_eq!(
-            failed.outputs(),
-            s.outputs(),
-            "{m}: a failed evaluation keeps the outputs"
-        );
+        assert_eq!(failed.outputs(), s.outputs(), "{m}: a failed evaluation keeps the outputs");
         assert!(failed.advance(t, h, &q, &wild).is_err(), "{m}");
     }
 }

@@ -22,7 +22,13 @@ use crate::variable::{Causality, Initial, Variability};
 use std::marker::PhantomData;
 use std::sync::Arc;
 
-type Shared<F> = Arc<F>;
+/// The accessors of [`Access`]: a field's values as a slice (and mutably), element `i` read
+/// and written by value, element `i` computed.
+pub type FieldGet<M, T> = Arc<dyn Fn(&M) -> &[T] + Send + Sync>;
+pub type FieldGetMut<M, T> = Arc<dyn Fn(&mut M) -> &mut [T] + Send + Sync>;
+pub type ValueGet<M, T> = Arc<dyn Fn(&M, usize) -> T + Send + Sync>;
+pub type ValueSet<M, T> = Arc<dyn Fn(&mut M, usize, T) -> Result<(), FmuError> + Send + Sync>;
+pub type Compute<M, T> = Arc<dyn Fn(&mut M, usize) -> Result<T, FmuError> + Send + Sync>;
 
 /// Where the values of one declaration live in a model `M`, and how the machinery reaches
 /// them. `T` is the value type of the FMI base type: `f64` (Real), `i32` (Integer and
@@ -30,33 +36,19 @@ type Shared<F> = Arc<F>;
 pub enum Access<M, T> {
     /// Stored contiguously: element `i` is `get(model)[i]` (a field, an array, a vector).
     /// The fast path copies runs of consecutive value references as slices.
-    Field {
-        get: Shared<dyn Fn(&M) -> &[T] + Send + Sync>,
-        get_mut: Shared<dyn Fn(&mut M) -> &mut [T] + Send + Sync>,
-    },
+    Field { get: FieldGet<M, T>, get_mut: FieldGetMut<M, T> },
     /// Stored in another layout or type (a column of a matrix, an enum behind an integer):
     /// read and written by value; the setter may refuse a value with `Err`.
-    Value {
-        get: Shared<dyn Fn(&M, usize) -> T + Send + Sync>,
-        set: Shared<dyn Fn(&mut M, usize, T) -> Result<(), FmuError> + Send + Sync>,
-    },
+    Value { get: ValueGet<M, T>, set: ValueSet<M, T> },
     /// An output computed when it is read (not stored, so not part of the FMU state).
-    Computed {
-        get: Shared<dyn Fn(&mut M, usize) -> Result<T, FmuError> + Send + Sync>,
-    },
+    Computed { get: Compute<M, T> },
 }
 
 impl<M, T> Clone for Access<M, T> {
     fn clone(&self) -> Self {
         match self {
-            Access::Field { get, get_mut } => Access::Field {
-                get: get.clone(),
-                get_mut: get_mut.clone(),
-            },
-            Access::Value { get, set } => Access::Value {
-                get: get.clone(),
-                set: set.clone(),
-            },
+            Access::Field { get, get_mut } => Access::Field { get: get.clone(), get_mut: get_mut.clone() },
+            Access::Value { get, set } => Access::Value { get: get.clone(), set: set.clone() },
             Access::Computed { get } => Access::Computed { get: get.clone() },
         }
     }
@@ -113,9 +105,7 @@ impl<M, T: Clone> Access<M, T> {
                 get: Arc::new(move |p: &P, i| g(get(p), i)),
                 set: Arc::new(move |p: &mut P, i, x| s(get_mut(p), i, x)),
             },
-            Access::Computed { get: g } => Access::Computed {
-                get: Arc::new(move |p: &mut P, i| g(get_mut(p), i)),
-            },
+            Access::Computed { get: g } => Access::Computed { get: Arc::new(move |p: &mut P, i| g(get_mut(p), i)) },
         }
     }
 }
@@ -138,10 +128,7 @@ impl<M, T> At<M, T> {
         get: impl Fn(&M) -> &[T] + Send + Sync + 'static,
         get_mut: impl Fn(&mut M) -> &mut [T] + Send + Sync + 'static,
     ) -> Access<M, T> {
-        Access::Field {
-            get: Arc::new(get),
-            get_mut: Arc::new(get_mut),
-        }
+        Access::Field { get: Arc::new(get), get_mut: Arc::new(get_mut) }
     }
     /// Stored in another form: element `i` read by value, written by `set` (which may refuse).
     pub fn value(
@@ -149,10 +136,7 @@ impl<M, T> At<M, T> {
         get: impl Fn(&M, usize) -> T + Send + Sync + 'static,
         set: impl Fn(&mut M, usize, T) -> Result<(), FmuError> + Send + Sync + 'static,
     ) -> Access<M, T> {
-        Access::Value {
-            get: Arc::new(get),
-            set: Arc::new(set),
-        }
+        Access::Value { get: Arc::new(get), set: Arc::new(set) }
     }
     /// An output computed when read: element `i` (may fail, e.g. a state it cannot be computed at).
     pub fn computed(self, get: impl Fn(&mut M, usize) -> Result<T, FmuError> + Send + Sync + 'static) -> Access<M, T> {
@@ -307,21 +291,13 @@ impl<M> Clone for Typed<M> {
     fn clone(&self) -> Self {
         match self {
             Typed::Time => Typed::Time,
-            Typed::Real { access, unit, min, max } => Typed::Real {
-                access: access.clone(),
-                unit: *unit,
-                min: *min,
-                max: *max,
-            },
-            Typed::Integer { access, min, max } => Typed::Integer {
-                access: access.clone(),
-                min: *min,
-                max: *max,
-            },
-            Typed::Enumeration { access, declared_type } => Typed::Enumeration {
-                access: access.clone(),
-                declared_type,
-            },
+            Typed::Real { access, unit, min, max } => {
+                Typed::Real { access: access.clone(), unit: *unit, min: *min, max: *max }
+            }
+            Typed::Integer { access, min, max } => Typed::Integer { access: access.clone(), min: *min, max: *max },
+            Typed::Enumeration { access, declared_type } => {
+                Typed::Enumeration { access: access.clone(), declared_type }
+            }
             Typed::Boolean { access } => Typed::Boolean { access: access.clone() },
             Typed::String { access } => Typed::String { access: access.clone() },
         }
@@ -344,27 +320,13 @@ impl<M> Typed<M> {
     {
         match self {
             Typed::Time => Typed::Time,
-            Typed::Real { access, unit, min, max } => Typed::Real {
-                access: access.lens(get, get_mut),
-                unit,
-                min,
-                max,
-            },
-            Typed::Integer { access, min, max } => Typed::Integer {
-                access: access.lens(get, get_mut),
-                min,
-                max,
-            },
-            Typed::Enumeration { access, declared_type } => Typed::Enumeration {
-                access: access.lens(get, get_mut),
-                declared_type,
-            },
-            Typed::Boolean { access } => Typed::Boolean {
-                access: access.lens(get, get_mut),
-            },
-            Typed::String { access } => Typed::String {
-                access: access.lens(get, get_mut),
-            },
+            Typed::Real { access, unit, min, max } => Typed::Real { access: access.lens(get, get_mut), unit, min, max },
+            Typed::Integer { access, min, max } => Typed::Integer { access: access.lens(get, get_mut), min, max },
+            Typed::Enumeration { access, declared_type } => {
+                Typed::Enumeration { access: access.lens(get, get_mut), declared_type }
+            }
+            Typed::Boolean { access } => Typed::Boolean { access: access.lens(get, get_mut) },
+            Typed::String { access } => Typed::String { access: access.lens(get, get_mut) },
         }
     }
 }
@@ -607,12 +569,7 @@ impl<M: 'static> Declarations<M> {
         description: &str,
         access: impl FnOnce(At<M, f64>) -> Access<M, f64>,
     ) -> &mut Declaration<M> {
-        let typed = Typed::Real {
-            access: access(At(PhantomData)),
-            unit: None,
-            min: None,
-            max: None,
-        };
+        let typed = Typed::Real { access: access(At(PhantomData)), unit: None, min: None, max: None };
         self.push(Declaration::new(name, None, description, typed))
     }
     /// `n` Reals (see [`Declaration::name`] for the element names).
@@ -623,12 +580,7 @@ impl<M: 'static> Declarations<M> {
         description: &str,
         access: impl FnOnce(At<M, f64>) -> Access<M, f64>,
     ) -> &mut Declaration<M> {
-        let typed = Typed::Real {
-            access: access(At(PhantomData)),
-            unit: None,
-            min: None,
-            max: None,
-        };
+        let typed = Typed::Real { access: access(At(PhantomData)), unit: None, min: None, max: None };
         self.push(Declaration::new(name, Some(n), description, typed))
     }
     pub fn integer(
@@ -637,11 +589,7 @@ impl<M: 'static> Declarations<M> {
         description: &str,
         access: impl FnOnce(At<M, i32>) -> Access<M, i32>,
     ) -> &mut Declaration<M> {
-        let typed = Typed::Integer {
-            access: access(At(PhantomData)),
-            min: None,
-            max: None,
-        };
+        let typed = Typed::Integer { access: access(At(PhantomData)), min: None, max: None };
         self.push(Declaration::new(name, None, description, typed))
     }
     /// An enumeration of the model's type `declared_type` (an [`crate::EnumType`] of its
@@ -653,10 +601,7 @@ impl<M: 'static> Declarations<M> {
         declared_type: &'static str,
         access: impl FnOnce(At<M, i32>) -> Access<M, i32>,
     ) -> &mut Declaration<M> {
-        let typed = Typed::Enumeration {
-            access: access(At(PhantomData)),
-            declared_type,
-        };
+        let typed = Typed::Enumeration { access: access(At(PhantomData)), declared_type };
         self.push(Declaration::new(name, None, description, typed))
     }
     pub fn boolean(
@@ -665,9 +610,7 @@ impl<M: 'static> Declarations<M> {
         description: &str,
         access: impl FnOnce(At<M, bool>) -> Access<M, bool>,
     ) -> &mut Declaration<M> {
-        let typed = Typed::Boolean {
-            access: access(At(PhantomData)),
-        };
+        let typed = Typed::Boolean { access: access(At(PhantomData)) };
         self.push(Declaration::new(name, None, description, typed))
     }
     /// `n` Booleans.
@@ -678,9 +621,7 @@ impl<M: 'static> Declarations<M> {
         description: &str,
         access: impl FnOnce(At<M, bool>) -> Access<M, bool>,
     ) -> &mut Declaration<M> {
-        let typed = Typed::Boolean {
-            access: access(At(PhantomData)),
-        };
+        let typed = Typed::Boolean { access: access(At(PhantomData)) };
         self.push(Declaration::new(name, Some(n), description, typed))
     }
     pub fn string(
@@ -689,9 +630,7 @@ impl<M: 'static> Declarations<M> {
         description: &str,
         access: impl FnOnce(At<M, String>) -> Access<M, String>,
     ) -> &mut Declaration<M> {
-        let typed = Typed::String {
-            access: access(At(PhantomData)),
-        };
+        let typed = Typed::String { access: access(At(PhantomData)) };
         self.push(Declaration::new(name, None, description, typed))
     }
 

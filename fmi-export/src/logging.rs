@@ -5,10 +5,7 @@ use std::ffi::CString;
 
 /// The log categories declared in every modelDescription (name, description).
 pub const CATEGORIES: [(&str, &str); 7] = [
-    (
-        "logEvents",
-        "Log events (initialisation, termination, state changes of the model)",
-    ),
+    ("logEvents", "Log events (initialisation, termination, state changes of the model)"),
     ("logStatusWarning", "Log messages with status fmi2Warning"),
     ("logStatusDiscard", "Log messages with status fmi2Discard"),
     ("logStatusError", "Log messages with status fmi2Error"),
@@ -63,12 +60,7 @@ impl Logger {
         instance_name: &str,
         logging_on: bool,
     ) -> Self {
-        Logger {
-            callback,
-            env,
-            instance_name: to_cstring(instance_name),
-            enabled: [logging_on; CATEGORIES.len()],
-        }
+        Logger { callback, env, instance_name: to_cstring(instance_name), enabled: [logging_on; CATEGORIES.len()] }
     }
 
     /// Turn every category on or off (fmi2SetDebugLogging with nCategories = 0).
@@ -126,14 +118,7 @@ impl Logger {
         // are valid NUL-terminated strings for the duration of the call; the message is passed
         // as the argument of a fixed "%s" format, never as the format itself.
         unsafe {
-            cb(
-                self.env,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                msg.as_ptr(),
-            );
+            cb(self.env, self.instance_name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), msg.as_ptr());
         }
     }
 }

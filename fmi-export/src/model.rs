@@ -92,6 +92,26 @@ pub struct ModelInfo {
     pub enum_types: Vec<EnumType>,
 }
 
+impl Default for ModelInfo {
+    /// Nothing named; default experiment 0 to 1 s with steps of 1 ms, tolerance 1e-6, any step
+    /// size accepted; no enumeration type.
+    fn default() -> Self {
+        ModelInfo {
+            model_identifier: "",
+            model_name: "",
+            description: "",
+            author: "",
+            version: "",
+            start_time: 0.0,
+            stop_time: 1.0,
+            tolerance: 1e-6,
+            step_size: 1e-3,
+            can_handle_variable_step: true,
+            enum_types: Vec::new(),
+        }
+    }
+}
+
 /// A model exported as an FMI 2.0 Co-Simulation FMU: its variables, declared once
 /// ([`FmuModel::declare`]), and its behaviour. The machinery reads and writes the variables
 /// through their declarations, after it has checked every value reference, type,

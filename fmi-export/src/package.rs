@@ -21,12 +21,8 @@ pub fn artifacts_from_library(so: &Path) -> Result<(String, String), String> {
     // SAFETY: loading a library of this workspace, built by `export_fmi2!`; its initialisers are
     // Rust's (none run user code). The symbol has the `Artifact` signature (same macro).
     let lib = unsafe { libloading::Library::new(so) }.map_err(|e| format!("{}: {e}", so.display()))?;
-    let f: libloading::Symbol<Artifact> = unsafe { lib.get(b"hydroarm_fmi_artifact\0") }.map_err(|e| {
-        format!(
-            "{}: no hydroarm_fmi_artifact ({e}): not built with export_fmi2!",
-            so.display()
-        )
-    })?;
+    let f: libloading::Symbol<Artifact> = unsafe { lib.get(b"hydroarm_fmi_artifact\0") }
+        .map_err(|e| format!("{}: no hydroarm_fmi_artifact ({e}): not built with export_fmi2!", so.display()))?;
     let read = |kind| -> Result<String, String> {
         // SAFETY: NULL buffer with len 0 only returns the length; then a buffer of len + 1.
         let n = unsafe { f(kind, std::ptr::null_mut(), 0) };
@@ -48,11 +44,7 @@ pub fn fmu_bytes(f: &FmuFiles) -> std::io::Result<Vec<u8>> {
     let mut entries: Vec<(String, &[u8], u32)> = vec![
         ("modelDescription.xml".into(), f.model_description.as_bytes(), 0o644),
         (format!("binaries/linux64/{}.so", f.model_identifier), &so, 0o755),
-        (
-            "documentation/index.html".into(),
-            f.documentation_html.as_bytes(),
-            0o644,
-        ),
+        ("documentation/index.html".into(), f.documentation_html.as_bytes(), 0o644),
     ];
     entries.sort_by(|a, b| a.0.cmp(&b.0));
     let mut buf = std::io::Cursor::new(Vec::new());
@@ -101,14 +93,7 @@ mod tests {
         assert_eq!(a, b);
         let mut z = zip::ZipArchive::new(std::io::Cursor::new(a)).unwrap();
         let names: Vec<String> = (0..z.len()).map(|i| z.by_index(i).unwrap().name().to_string()).collect();
-        assert_eq!(
-            names,
-            [
-                "binaries/linux64/x.so",
-                "documentation/index.html",
-                "modelDescription.xml"
-            ]
-        );
+        assert_eq!(names, ["binaries/linux64/x.so", "documentation/index.html", "modelDescription.xml"]);
         let mut s = String::new();
         std::io::Read::read_to_string(&mut z.by_name("modelDescription.xml").unwrap(), &mut s).unwrap();
         assert_eq!(s, "<a/>");

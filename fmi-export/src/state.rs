@@ -182,14 +182,7 @@ mod tests {
     fn table_matches_the_standard() {
         // Spot checks of the FMI 2.0 CS state table.
         assert!(Call::DoStep.allowed_in(S::StepComplete));
-        for s in [
-            S::Instantiated,
-            S::InitializationMode,
-            S::StepFailed,
-            S::Terminated,
-            S::Error,
-            S::Fatal,
-        ] {
+        for s in [S::Instantiated, S::InitializationMode, S::StepFailed, S::Terminated, S::Error, S::Fatal] {
             assert!(!Call::DoStep.allowed_in(s), "{s:?}");
         }
         assert!(Call::SetupExperiment.allowed_in(S::Instantiated));
@@ -200,13 +193,7 @@ mod tests {
         assert!(Call::Terminate.allowed_in(S::StepFailed));
         assert!(!Call::Terminate.allowed_in(S::Instantiated));
         assert!(Call::SetFMUstate.allowed_in(S::Error));
-        for c in [
-            Call::FreeInstance,
-            Call::Reset,
-            Call::GetReal,
-            Call::SetFMUstate,
-            Call::SetDebugLogging,
-        ] {
+        for c in [Call::FreeInstance, Call::Reset, Call::GetReal, Call::SetFMUstate, Call::SetDebugLogging] {
             assert!(!c.allowed_in(S::Fatal), "{c:?}");
         }
         assert!(!Call::CancelStep.allowed_in(S::StepComplete));

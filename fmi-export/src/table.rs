@@ -216,22 +216,18 @@ fn kind_of<M>(d: &Declaration<M>, start: Option<&Start>) -> Result<Kind, String>
         }
         Typed::Integer { min, max, .. } => {
             let start = start.map(|s| i32::from_start(s).ok_or_else(wrong)).transpose()?;
-            Kind::Integer {
-                start,
-                min: *min,
-                max: *max,
-            }
+            Kind::Integer { start, min: *min, max: *max }
         }
         Typed::Enumeration { declared_type, .. } => {
             let start = start.map(|s| i32::from_start(s).ok_or_else(wrong)).transpose()?;
             Kind::Enumeration { declared_type, start }
         }
-        Typed::Boolean { .. } => Kind::Boolean {
-            start: start.map(|s| bool::from_start(s).ok_or_else(wrong)).transpose()?,
-        },
-        Typed::String { .. } => Kind::String {
-            start: start.map(|s| String::from_start(s).ok_or_else(wrong)).transpose()?,
-        },
+        Typed::Boolean { .. } => {
+            Kind::Boolean { start: start.map(|s| bool::from_start(s).ok_or_else(wrong)).transpose()? }
+        }
+        Typed::String { .. } => {
+            Kind::String { start: start.map(|s| String::from_start(s).ok_or_else(wrong)).transpose()? }
+        }
     })
 }
 
@@ -365,13 +361,7 @@ impl<M: FmuModel> Table<M> {
             return Err(errs);
         }
         let index = Self::index(&vars, &places, &decls);
-        let t = Table {
-            vars,
-            places,
-            decls,
-            starts,
-            index,
-        };
+        let t = Table { vars, places, decls, starts, index };
         // The declared starts must be writable (an enumeration's setter may refuse one).
         let mut m = M::new();
         if let Err(e) = t.write_starts(&mut m) {
@@ -507,15 +497,10 @@ mod tests {
             ModelInfo {
                 model_identifier: "t",
                 model_name: "t",
-                description: "",
-                author: "",
                 version: "0",
-                start_time: 0.0,
                 stop_time: 1.0,
-                tolerance: 1e-6,
                 step_size: 0.1,
-                can_handle_variable_step: true,
-                enum_types: vec![],
+                ..ModelInfo::default()
             }
         }
         fn declare(v: &mut Declarations<Self>) {
@@ -523,22 +508,16 @@ mod tests {
             v.real("k", "gain", field!(k)).tunable().start(2.0).min(0.0).max(10.0);
             v.reals("u", 3, "input {i}", field!(u)).input().vr(10);
             v.reals("g{i}.b", 3, "column 1 of row {i}", place!(|m, i| m.grid[i][1])).parameter().first(2);
-            v.real("y", "k sum(u)", |at| {
-                at.computed(|m: &mut T, _| Ok(m.k * m.u.iter().sum::<f64>()))
-            })
-            .output()
-            .depends_on(&["u"])
-            .initial_depends_on_each(|_| vec!["k".into(), "u[2]".into()]);
+            v.real("y", "k sum(u)", |at| at.computed(|m: &mut T, _| Ok(m.k * m.u.iter().sum::<f64>())))
+                .output()
+                .depends_on(&["u"])
+                .initial_depends_on_each(|_| vec!["k".into(), "u[2]".into()]);
             v.boolean("on", "", field!(on)).input().start(true).vr(1 << 20);
             v.integer("n", "", field!(n)).parameter().min(1).max(5).start(3);
             v.string("label", "", field!(label)).parameter();
         }
         fn new() -> Self {
-            T {
-                u: [0.5, 0.25, 0.125],
-                label: "x".into(),
-                ..Default::default()
-            }
+            T { u: [0.5, 0.25, 0.125], label: "x".into(), ..Default::default() }
         }
         fn do_step(&mut self, _: &Context, _: f64, _: f64) -> Result<StepOutcome, FmuError> {
             Ok(StepOutcome::Ok)
@@ -570,30 +549,9 @@ mod tests {
         );
         assert_eq!(t.vars[3].description, "input 2");
         assert_eq!(t.vars[6].description, "column 1 of row 3");
-        assert_eq!(
-            t.vars[3].kind,
-            Kind::Real {
-                start: Some(0.25),
-                unit: None,
-                min: None,
-                max: None
-            }
-        );
-        assert_eq!(
-            t.vars[1].kind,
-            Kind::Real {
-                start: Some(2.0),
-                unit: None,
-                min: Some(0.0),
-                max: Some(10.0)
-            }
-        );
-        assert_eq!(
-            t.vars[11].kind,
-            Kind::String {
-                start: Some("x".into())
-            }
-        );
+        assert_eq!(t.vars[3].kind, Kind::Real { start: Some(0.25), unit: None, min: None, max: None });
+        assert_eq!(t.vars[1].kind, Kind::Real { start: Some(2.0), unit: None, min: Some(0.0), max: Some(10.0) });
+        assert_eq!(t.vars[11].kind, Kind::String { start: Some("x".into()) });
         assert_eq!(t.vars[8].dependencies, Some(vec![10, 11, 12]));
         assert_eq!(t.vars[8].initial_dependencies, Some(vec![1, 11]));
         assert!(matches!(t.index, Index::Hashed(_)));

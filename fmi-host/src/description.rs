@@ -101,10 +101,8 @@ fn attributes(e: &BytesStart) -> Result<HashMap<String, String>, Error> {
     for a in e.attributes() {
         let a = a.map_err(|err| Error::Description(format!("bad attribute: {err}")))?;
         let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-        let value = a
-            .unescape_value()
-            .map_err(|err| Error::Description(format!("attribute {key}: {err}")))?
-            .into_owned();
+        let value =
+            a.unescape_value().map_err(|err| Error::Description(format!("attribute {key}: {err}")))?.into_owned();
         out.insert(key, value);
     }
     Ok(out)
@@ -119,8 +117,7 @@ fn parse_bool(what: &str, v: Option<&String>) -> Result<bool, Error> {
 }
 
 fn parse_f64(what: &str, v: Option<&String>) -> Result<Option<f64>, Error> {
-    v.map(|x| x.trim().parse().map_err(|_| Error::Description(format!("{what} = {x:?} is not a number"))))
-        .transpose()
+    v.map(|x| x.trim().parse().map_err(|_| Error::Description(format!("{what} = {x:?} is not a number")))).transpose()
 }
 
 fn causality(v: Option<&str>) -> Result<Causality, Error> {
@@ -271,10 +268,7 @@ impl ModelDescription {
                     if empty {
                         return Err(Error::Description("a ScalarVariable without type element".into()));
                     }
-                    pending = Some(Pending {
-                        attrs: attributes(&e)?,
-                        typed: None,
-                    });
+                    pending = Some(Pending { attrs: attributes(&e)?, typed: None });
                 }
                 (Some(b"ScalarVariable"), ty) => {
                     if let (Some(p), Some(ty)) = (pending.as_mut(), base_type(ty)) {
@@ -317,8 +311,7 @@ impl ModelDescription {
 
     /// The variable named `name`, or an error naming the model.
     pub fn find(&self, name: &str) -> Result<&ScalarVariable, Error> {
-        self.variable(name)
-            .ok_or_else(|| Error::Argument(format!("{}: no variable named {name:?}", self.model_name)))
+        self.variable(name).ok_or_else(|| Error::Argument(format!("{}: no variable named {name:?}", self.model_name)))
     }
 
     /// The value reference of `name` if it is of type `ty` (Integer also accepts Enumeration:
@@ -327,10 +320,7 @@ impl ModelDescription {
         let v = self.find(name)?;
         let same = v.base_type == ty || (ty == BaseType::Integer && v.base_type == BaseType::Enumeration);
         if !same {
-            return Err(Error::Argument(format!(
-                "{}: {name} is a {:?}, not a {ty:?}",
-                self.model_name, v.base_type
-            )));
+            return Err(Error::Argument(format!("{}: {name} is a {:?}, not a {ty:?}", self.model_name, v.base_type)));
         }
         Ok(v.value_reference)
     }
@@ -372,34 +362,19 @@ mod tests {
         assert!(cs.can_get_and_set_fmu_state && !cs.can_serialize_fmu_state);
         assert!(!cs.can_handle_variable_communication_step_size);
         let de = md.default_experiment.unwrap();
-        assert_eq!(
-            (de.stop_time, de.step_size, de.tolerance),
-            (Some(13.87), Some(1e-3), None)
-        );
+        assert_eq!((de.stop_time, de.step_size, de.tolerance), (Some(13.87), Some(1e-3), None));
         assert_eq!(md.variables.len(), 5);
         let q = md.variable("q[1]").unwrap();
-        assert_eq!(
-            (q.value_reference, q.causality, q.base_type),
-            (100, Causality::Output, BaseType::Real)
-        );
+        assert_eq!((q.value_reference, q.causality, q.base_type), (100, Causality::Output, BaseType::Real));
         assert_eq!(q.variability, Variability::Continuous);
         let m = md.variable("method").unwrap();
-        assert_eq!(
-            (m.base_type, m.declared_type.as_deref()),
-            (BaseType::Enumeration, Some("Method"))
-        );
+        assert_eq!((m.base_type, m.declared_type.as_deref()), (BaseType::Enumeration, Some("Method")));
         assert_eq!((m.variability, m.start.as_deref()), (Variability::Fixed, Some("1")));
         let on = md.variable("on").unwrap();
-        assert_eq!(
-            (on.initial, on.variability),
-            (Some(Initial::Exact), Variability::Tunable)
-        );
+        assert_eq!((on.initial, on.variability), (Some(Initial::Exact), Variability::Tunable));
         // the standard's defaults
         let x = md.variable("x").unwrap();
-        assert_eq!(
-            (x.causality, x.variability, x.initial),
-            (Causality::Local, Variability::Continuous, None)
-        );
+        assert_eq!((x.causality, x.variability, x.initial), (Causality::Local, Variability::Continuous, None));
         assert_eq!(md.value_reference("method", BaseType::Integer).unwrap(), 7);
         assert!(md.value_reference("q[1]", BaseType::Integer).is_err());
         assert!(md.find("nope").unwrap_err().to_string().contains("nope"));
@@ -410,22 +385,13 @@ mod tests {
         let cases = [
             ("<model/>", "root element"),
             (&XML.replace("guid=\"{abc}\" ", ""), "without guid"),
+            (&XML.replace("valueReference=\"9\"", "valueReference=\"-9\""), "valueReference"),
             (
-                &XML.replace("valueReference=\"9\"", "valueReference=\"-9\""),
-                "valueReference",
-            ),
-            (
-                &XML.replace(
-                    "<Real/></ScalarVariable>\n  </ModelVariables>",
-                    "</ScalarVariable></ModelVariables>",
-                ),
+                &XML.replace("<Real/></ScalarVariable>\n  </ModelVariables>", "</ScalarVariable></ModelVariables>"),
                 "no type element",
             ),
             (&XML.replace("name=\"x\"", "name=\"q[1]\""), "two variables"),
-            (
-                &XML.replace("causality=\"output\"", "causality=\"outlet\""),
-                "unknown causality",
-            ),
+            (&XML.replace("causality=\"output\"", "causality=\"outlet\""), "unknown causality"),
             (&XML.replace("stopTime=\"13.87\"", "stopTime=\"soon\""), "not a number"),
             (&XML.replace("</ModelVariables>", ""), "not well-formed"),
         ];

@@ -33,12 +33,7 @@ pub enum Error {
     Instantiate { instance: String, log: Vec<Message> },
     /// An FMI call returned `status` (neither fmi2OK nor fmi2Warning); `message` is the last
     /// error the instance logged, if any.
-    Status {
-        instance: String,
-        call: &'static str,
-        status: fmi2Status,
-        message: Option<String>,
-    },
+    Status { instance: String, call: &'static str, status: fmi2Status, message: Option<String> },
 }
 
 impl Error {
@@ -62,12 +57,7 @@ impl fmt::Display for Error {
                 }
                 Ok(())
             }
-            Error::Status {
-                instance,
-                call,
-                status,
-                message,
-            } => {
+            Error::Status { instance, call, status, message } => {
                 write!(f, "{instance}: {call} returned {}", status_name(*status))?;
                 match message {
                     Some(m) => write!(f, ": {m}"),

@@ -60,11 +60,8 @@ impl Fmu {
         let description =
             ModelDescription::parse(&xml).map_err(|e| Error::Description(format!("{}: {e}", path.display())))?;
         let id = description.model_identifier()?;
-        let library_path = directory
-            .path()
-            .join("binaries")
-            .join(PLATFORM)
-            .join(format!("{id}.{}", std::env::consts::DLL_EXTENSION));
+        let library_path =
+            directory.path().join("binaries").join(PLATFORM).join(format!("{id}.{}", std::env::consts::DLL_EXTENSION));
         // SAFETY: loading a library runs its initialisers: opening an FMU trusts its binary,
         // as every FMI host does.
         let library = unsafe { libloading::Library::new(&library_path) }

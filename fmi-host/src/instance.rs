@@ -39,10 +39,7 @@ impl Fmu {
         let c_name = c_string("instance name", name)?;
         let guid = c_string("GUID", &self.description().guid)?;
         self.instantiate_with(Some(&c_name), fmi2CoSimulation, &guid, logging_on)
-            .map_err(|log| Error::Instantiate {
-                instance: name.to_string(),
-                log,
-            })
+            .map_err(|log| Error::Instantiate { instance: name.to_string(), log })
     }
 
     /// fmi2Instantiate with the arguments as given (`name` None: NULL), for a test of its
@@ -172,12 +169,7 @@ impl Instance {
     #[cold]
     #[inline(never)]
     fn failed(&self, status: fmi2Status, call: &'static str) -> Error {
-        Error::Status {
-            instance: self.name.clone(),
-            call,
-            status,
-            message: self.last_error().map(|m| m.message),
-        }
+        Error::Status { instance: self.name.clone(), call, status, message: self.last_error().map(|m| m.message) }
     }
 
     // ---------------------------------------------------------------- lifecycle
@@ -401,10 +393,7 @@ impl Instance {
         }
     }
     pub fn set_real_input_derivatives(&self, vr: &[u32], order: &[i32], values: &[f64]) -> fmi2Status {
-        assert!(
-            vr.len() == order.len() && vr.len() == values.len(),
-            "one order and value per vr"
-        );
+        assert!(vr.len() == order.len() && vr.len() == values.len(), "one order and value per vr");
         // SAFETY: three arrays of vr.len() elements.
         unsafe {
             (self.functions.fmi2SetRealInputDerivatives)(
@@ -417,10 +406,7 @@ impl Instance {
         }
     }
     pub fn get_real_output_derivatives(&self, vr: &[u32], order: &[i32], values: &mut [f64]) -> fmi2Status {
-        assert!(
-            vr.len() == order.len() && vr.len() == values.len(),
-            "one order and value per vr"
-        );
+        assert!(vr.len() == order.len() && vr.len() == values.len(), "one order and value per vr");
         // SAFETY: three arrays of vr.len() elements, the last writable.
         unsafe {
             (self.functions.fmi2GetRealOutputDerivatives)(
@@ -504,10 +490,7 @@ impl Instance {
     }
 
     fn assert_owner(&self, state: &FmuState<'_>) {
-        assert!(
-            std::ptr::eq(state.owner, self),
-            "an FMU state is used with the instance that made it only"
-        );
+        assert!(std::ptr::eq(state.owner, self), "an FMU state is used with the instance that made it only");
     }
 }
 

@@ -72,11 +72,7 @@ unsafe extern "C" fn record(
     // SAFETY: `env` is the `Log` the instance owns (boxed, so at a fixed address), which lives
     // until after fmi2FreeInstance returns: the FMU calls the logger only while the instance is.
     let log = unsafe { &*(env as *const Log) };
-    log.push(Message {
-        status,
-        category,
-        message,
-    });
+    log.push(Message { status, category, message });
 }
 
 /// [`record`] as an `fmi2CallbackLogger`.

@@ -16,10 +16,7 @@ fn package_oscillator(tmp: &Path) -> PathBuf {
     if release {
         build.arg("--release");
     }
-    assert!(
-        build.status().expect("run cargo build").success(),
-        "cargo build of the oscillator"
-    );
+    assert!(build.status().expect("run cargo build").success(), "cargo build of the oscillator");
     // target/<profile>/deps/<this test> -> target/<profile>
     let exe = std::env::current_exe().unwrap();
     let profile_dir = exe.parent().and_then(Path::parent).unwrap();
@@ -44,10 +41,7 @@ fn an_archive_is_unpacked_loaded_and_removed() {
     let fmu = Fmu::open(&path).unwrap();
     let dir = fmu.directory().unwrap().to_path_buf();
     assert!(dir.join("modelDescription.xml").is_file() && dir.join("binaries/linux64").is_dir());
-    let (a, b) = (
-        fmu.instantiate("a", false).unwrap(),
-        fmu.instantiate("b", false).unwrap(),
-    );
+    let (a, b) = (fmu.instantiate("a", false).unwrap(), fmu.instantiate("b", false).unwrap());
     drop(fmu); // the instances keep the library and the directory
     for f in [&a, &b] {
         f.initialize(0.0, None).unwrap();
@@ -91,9 +85,6 @@ fn what_is_not_an_fmu_is_an_error_naming_it() {
         z.finish().unwrap();
     }
     let e = Fmu::open(&no_binary).err().unwrap();
-    assert!(
-        matches!(e, Error::Library(_)) && e.to_string().contains("linux64/b.so"),
-        "{e}"
-    );
+    assert!(matches!(e, Error::Library(_)) && e.to_string().contains("linux64/b.so"), "{e}");
     assert!(Fmu::open(&tmp.path().join("missing.fmu")).is_err());
 }

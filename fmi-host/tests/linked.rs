@@ -24,15 +24,9 @@ fn the_table_lists_the_34_functions_of_the_standard() {
     let f = oscillator();
     // SAFETY: both return a static NUL-terminated string.
     let (version, platform) = unsafe {
-        (
-            CStr::from_ptr((f.functions().fmi2GetVersion)()),
-            CStr::from_ptr((f.functions().fmi2GetTypesPlatform)()),
-        )
+        (CStr::from_ptr((f.functions().fmi2GetVersion)()), CStr::from_ptr((f.functions().fmi2GetTypesPlatform)()))
     };
-    assert_eq!(
-        (version.to_str().unwrap(), platform.to_str().unwrap()),
-        ("2.0", "default")
-    );
+    assert_eq!((version.to_str().unwrap(), platform.to_str().unwrap()), ("2.0", "default"));
 }
 
 #[test]
@@ -44,15 +38,9 @@ fn description_names_every_variable() {
     let x = md.variable("x").unwrap();
     assert_eq!((x.causality, x.base_type), (Causality::Output, BaseType::Real));
     let m = md.variable("method").unwrap();
-    assert_eq!(
-        (m.base_type, m.variability),
-        (BaseType::Enumeration, Variability::Tunable)
-    );
+    assert_eq!((m.base_type, m.variability), (BaseType::Enumeration, Variability::Tunable));
     assert_eq!(fmu.vr("x"), x.value_reference);
-    assert_eq!(
-        md.variables.iter().filter(|v| v.causality == Causality::Input).count(),
-        2
-    );
+    assert_eq!(md.variables.iter().filter(|v| v.causality == Causality::Input).count(), 2);
 }
 
 #[test]
@@ -78,10 +66,7 @@ fn values_by_name_and_by_value_reference() {
     assert_eq!(s[0], "hello");
     // Names a master cannot use are errors before any call.
     let e = f.get::<f64>("no_such").unwrap_err();
-    assert!(
-        matches!(e, Error::Argument(_)) && e.to_string().contains("no_such"),
-        "{e}"
-    );
+    assert!(matches!(e, Error::Argument(_)) && e.to_string().contains("no_such"), "{e}");
     let e = f.get::<bool>("x").unwrap_err();
     assert!(e.to_string().contains("x is a Real, not a Boolean"), "{e}");
     assert!(f.set("label", "a\0b").is_err());
@@ -95,10 +80,7 @@ fn a_failed_call_is_an_error_with_the_message_the_fmu_logged() {
     let e = f.set("x", 1.0).unwrap_err();
     assert_eq!(e.status(), Some(fmi2Error));
     let text = e.to_string();
-    assert!(
-        text.starts_with("osc: fmi2SetReal returned fmi2Error: fmi2SetReal: "),
-        "{text}"
-    );
+    assert!(text.starts_with("osc: fmi2SetReal returned fmi2Error: fmi2SetReal: "), "{text}");
     assert!(text.contains("cannot be set in state StepComplete"), "{text}");
     let last = f.last_error().unwrap();
     assert_eq!((last.status, last.category.as_str()), (fmi2Error, "logStatusError"));

@@ -113,12 +113,9 @@ impl FmuModel for ControllerFmu {
             description: "Trajectory-tracking controller of the 7-DOF hydraulic manipulator (Wang, Su & Li 2026, Sec. 5): adaptive fuzzy sliding mode control with a sliding mode disturbance observer and fast reaching law, and the comparison methods; own nominal model; 7th-order reference through the waypoints",
             author: "hydroarm",
             version: env!("CARGO_PKG_VERSION"),
-            start_time: 0.0,
             stop_time: 13.87,
-            tolerance: 1e-6,
-            step_size: 1e-3,
-            can_handle_variable_step: true,
             enum_types: vec![variables::method_type()],
+            ..ModelInfo::default()
         }
     }
 
@@ -211,11 +208,7 @@ impl FmuModel for ControllerFmu {
         r.f64s(&mut state)?;
         let mut th = [0.0; 2];
         r.f64s(&mut th)?;
-        self.clock = SampleClock {
-            t0: th[0],
-            h: th[1],
-            n: r.u64()?,
-        };
+        self.clock = SampleClock { t0: th[0], h: th[1], n: r.u64()? };
         let stale = r.bool()?;
         // The controller follows from the parameters; its internal state is restored exactly,
         // the outputs read back are reported until the next evaluation.

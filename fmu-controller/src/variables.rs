@@ -16,9 +16,8 @@ use std::ops::Range;
 pub const METHOD_TYPE: &str = "Method";
 
 /// The block of value references of `GAINS[k]`: `400 + 10 GAIN_BLOCK[k]` (rl_layer came last).
-const GAIN_BLOCK: [u32; 26] = [
-    0, 1, 2, 3, 4, 5, 6, 7, 25, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24,
-];
+const GAIN_BLOCK: [u32; 26] =
+    [0, 1, 2, 3, 4, 5, 6, 7, 25, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24];
 
 /// The enumeration type `Method`: the codes and names of [`Method`].
 pub fn method_type() -> EnumType {
@@ -31,11 +30,7 @@ pub fn method_type() -> EnumType {
         };
         (m.name(), m.code(), d)
     });
-    EnumType {
-        name: METHOD_TYPE,
-        description: "control law (Sec. 5.3 of the paper)",
-        items: items.collect(),
-    }
+    EnumType { name: METHOD_TYPE, description: "control law (Sec. 5.3 of the paper)", items: items.collect() }
 }
 
 /// The outputs in `r` of the flat output block (the last evaluation's).
@@ -69,26 +64,11 @@ pub(crate) fn declare(v: &mut Declarations<ControllerFmu>) {
     let tau = "joint torque command, saturated at tau_max (Eq. 41) (joint {i})";
     v.reals("tau", N, tau, outputs(range::TAU)).vr(100).output().unit("N.m").depends_on(all);
     let f = "cylinder force command of joint {i}: tau[{i}] divided by the moment arm dL/dq at the measured q (> 0 pushes the pins apart)";
-    v.reals("cyl{i}.F", NCYL, f, outputs(range::CYLINDER_FORCE))
-        .vr(110)
-        .first(2)
-        .output()
-        .unit("N")
-        .depends_on(all);
+    v.reals("cyl{i}.F", NCYL, f, outputs(range::CYLINDER_FORCE)).vr(110).first(2).output().unit("N").depends_on(all);
     let reference = [
-        (
-            "q_d",
-            "reference joint angle (7th-order segments through the waypoints) (joint {i})",
-            "rad",
-            range::Q_D,
-        ),
+        ("q_d", "reference joint angle (7th-order segments through the waypoints) (joint {i})", "rad", range::Q_D),
         ("dq_d", "reference joint velocity (joint {i})", "rad/s", range::DQ_D),
-        (
-            "ddq_d",
-            "reference joint acceleration (joint {i})",
-            "rad/s2",
-            range::DDQ_D,
-        ),
+        ("ddq_d", "reference joint acceleration (joint {i})", "rad/s2", range::DDQ_D),
     ];
     for (k, (name, description, unit, r)) in reference.into_iter().enumerate() {
         v.reals(name, N, description, outputs(r))
@@ -117,11 +97,7 @@ pub(crate) fn declare(v: &mut Declarations<ControllerFmu>) {
         .unit("N.m")
         .depends_on_each(|i| vec![format!("dq[{i}]")]);
     let unsat = "joint torque of the control law before saturation (joint {i})";
-    v.reals("tau_unsat", N, unsat, outputs(range::TAU_UNSAT))
-        .vr(190)
-        .output()
-        .unit("N.m")
-        .depends_on(all);
+    v.reals("tau_unsat", N, unsat, outputs(range::TAU_UNSAT)).vr(190).output().unit("N.m").depends_on(all);
     let f_rl = "reaching-law torque D(q) rl(s) (Eq. 40; 0 for tsmc_leso) (joint {i})";
     v.reals("F_RL", N, f_rl, outputs(range::F_RL)).vr(200).output().unit("N.m").depends_on(all);
 
@@ -159,10 +135,7 @@ pub(crate) fn declare(v: &mut Declarations<ControllerFmu>) {
     v.real("nominal.mass_scale", scale, field!(mass_scale)).parameter().unit("1").min(1e-3).max(1e3);
     for (g, block) in GAINS.iter().zip(GAIN_BLOCK) {
         let access = move |at: At<ControllerFmu, f64>| {
-            at.field(
-                move |c| (g.get)(&c.params).as_slice(),
-                move |c| (g.get_mut)(&mut c.params).as_mut_slice(),
-            )
+            at.field(move |c| (g.get)(&c.params).as_slice(), move |c| (g.get_mut)(&mut c.params).as_mut_slice())
         };
         let d = v.reals(g.name, N, &format!("{} (joint {{i}})", g.description), access);
         let d = d.vr(400 + 10 * block).parameter().min(0.0);

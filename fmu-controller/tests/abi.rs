@@ -35,10 +35,7 @@ fn table_is_valid() {
     // 26 gains x 7, 42 fuzzy centres, 56 waypoint angles, 7 segment times, 5 scalars.
     assert_eq!(count(Causality::Parameter), 26 * N + N * NSETS + 8 * N + 7 + 5);
     // Every parameter is fixed: the controller is built once, at exitInitializationMode.
-    assert!(vars
-        .iter()
-        .filter(|v| v.causality == Causality::Parameter)
-        .all(|v| v.variability == Variability::Fixed));
+    assert!(vars.iter().filter(|v| v.causality == Causality::Parameter).all(|v| v.variability == Variability::Fixed));
     for name in [
         "tau[7]",
         "cyl2.F",
@@ -67,10 +64,7 @@ fn table_is_valid() {
         var(name);
     }
     let xml = hydroarm_controller::model_description().unwrap();
-    assert!(
-        xml.contains("<SimpleType name=\"Method\""),
-        "no enumeration type Method"
-    );
+    assert!(xml.contains("<SimpleType name=\"Method\""), "no enumeration type Method");
     assert!(xml.contains("declaredType=\"Method\""), "method is not of type Method");
     for m in Method::ALL {
         assert!(xml.contains(&format!("name=\"{}\"", m.name())), "item {m} missing");
@@ -86,10 +80,7 @@ fn starts_match_the_library() {
     for m in Method::ALL {
         let mut pm = ControllerParams::paper(m).unwrap();
         pm.method = Method::Afsmc;
-        assert_eq!(
-            pm, p,
-            "{m} has method-specific defaults: the FMU table cannot express them"
-        );
+        assert_eq!(pm, p, "{m} has method-specific defaults: the FMU table cannot express them");
     }
     // Every field of ControllerParams is mapped (this fails to compile when a field is added).
     let ControllerParams {
@@ -157,10 +148,7 @@ fn starts_match_the_library() {
     );
     assert_eq!(GAINS.len(), 26);
     assert_eq!(tau_max, Model::paper().limits.tau_max);
-    assert_eq!(
-        tau_max,
-        Vec7::from([9000.0, 8000.0, 7000.0, 3000.0, 800.0, 100.0, 50.0])
-    );
+    assert_eq!(tau_max, Vec7::from([9000.0, 8000.0, 7000.0, 3000.0, 800.0, 100.0, 50.0]));
 
     let f = init_mode();
     for v in vars() {
@@ -180,12 +168,7 @@ fn starts_match_the_library() {
         for i in 0..N {
             let v = var(&format!("{}[{}]", g.name, i + 1));
             assert_eq!(v.vr, vr0 + i as u32);
-            let Kind::Real {
-                start: Some(s), unit, ..
-            } = v.kind
-            else {
-                panic!()
-            };
+            let Kind::Real { start: Some(s), unit, .. } = v.kind else { panic!() };
             assert_eq!((s, unit), ((g.get)(&p)[i], g.unit), "{}", v.name);
         }
     }
@@ -216,15 +199,9 @@ fn model_structure_dependencies() {
         assert_eq!(var(&format!("tau_unsat[{i}]")).dependencies.as_deref(), Some(&all[..]));
         assert_eq!(var(&format!("F_RL[{i}]")).dependencies.as_deref(), Some(&all[..]));
         assert_eq!(var(&format!("e[{i}]")).dependencies.as_deref(), Some(&[q[k]][..]));
-        assert_eq!(
-            var(&format!("s[{i}]")).dependencies.as_deref(),
-            Some(&[q[k], dq[k]][..])
-        );
+        assert_eq!(var(&format!("s[{i}]")).dependencies.as_deref(), Some(&[q[k], dq[k]][..]));
         assert_eq!(var(&format!("F_obs[{i}]")).dependencies.as_deref(), Some(&q[..]));
-        assert_eq!(
-            var(&format!("F_fuzzy[{i}]")).dependencies.as_deref(),
-            Some(&[dq[k]][..])
-        );
+        assert_eq!(var(&format!("F_fuzzy[{i}]")).dependencies.as_deref(), Some(&[dq[k]][..]));
         for r in ["q_d", "dq_d", "ddq_d"] {
             let v = var(&format!("{r}[{i}]"));
             assert_eq!(v.dependencies.as_deref(), Some(&[][..]), "{r}[{i}]");
@@ -243,18 +220,11 @@ fn model_structure_dependencies() {
     // In the XML: the Unknown of q_d[1] has dependencies="" and tau[1] lists 14 indices.
     let xml = hydroarm_controller::model_description().unwrap();
     let index = |name: &str| vars().iter().position(|v| v.name == name).unwrap() + 1;
-    assert!(
-        xml.contains(&format!("<Unknown index=\"{}\" dependencies=\"\"", index("q_d[1]"))),
-        "q_d[1]"
-    );
+    assert!(xml.contains(&format!("<Unknown index=\"{}\" dependencies=\"\"", index("q_d[1]"))), "q_d[1]");
     let tau_deps: Vec<String> =
         all.iter().map(|&r| (vars().iter().position(|v| v.vr == r).unwrap() + 1).to_string()).collect();
     assert!(
-        xml.contains(&format!(
-            "<Unknown index=\"{}\" dependencies=\"{}\"",
-            index("tau[1]"),
-            tau_deps.join(" ")
-        )),
+        xml.contains(&format!("<Unknown index=\"{}\" dependencies=\"{}\"", index("tau[1]"), tau_deps.join(" "))),
         "tau[1]"
     );
 }
@@ -264,10 +234,7 @@ fn method_enumeration_items_and_out_of_range_rejected() {
     let t = &ControllerFmu::info().enum_types[0];
     assert_eq!(t.name, "Method");
     let items: Vec<(&str, i32)> = t.items.iter().map(|it| (it.0, it.1)).collect();
-    assert_eq!(
-        items,
-        vec![("afsmc", 1), ("afsmc_nofuzzy", 2), ("smc_exp", 3), ("tsmc_leso", 4)]
-    );
+    assert_eq!(items, vec![("afsmc", 1), ("afsmc_nofuzzy", 2), ("smc_exp", 3), ("tsmc_leso", 4)]);
     for bad in [0, 5, -1, i32::MAX] {
         let f = init_mode();
         assert_eq!(f.put_int("method", bad), fmi2Error);
@@ -286,11 +253,7 @@ fn method_enumeration_items_and_out_of_range_rejected() {
         let ff = f.real7("F_fuzzy");
         assert_eq!(ff, Vec7::zeros());
         assert_eq!(f.put_int("method", 2), fmi2Error);
-        assert!(
-            f.error().contains("cannot be set in state StepComplete"),
-            "{}",
-            f.error()
-        );
+        assert!(f.error().contains("cannot be set in state StepComplete"), "{}", f.error());
     }
 }
 
@@ -320,11 +283,7 @@ fn outputs_depend_on_inputs_at_the_same_instant() {
     // cyl.F is tau through the moment arm at the measured q.
     let arms = cylinders::states(&Model::paper(), &q, &dq);
     for k in 0..NCYL {
-        assert!(
-            (cyl[k] * arms[k].arm - tau1[k + 1]).abs() < 1e-9 * tau1[k + 1].abs().max(1.0),
-            "cyl{}",
-            k + 2
-        );
+        assert!((cyl[k] * arms[k].arm - tau1[k + 1]).abs() < 1e-9 * tau1[k + 1].abs().max(1.0), "cyl{}", k + 2);
     }
     // Back to the reference: the first torque again, bit for bit.
     f.set_inputs(&w[0], &Vec7::zeros());
@@ -389,10 +348,7 @@ struct Loop {
 impl Loop {
     fn new() -> Self {
         let cfg = ClosedLoopConfig::scenario(Scenario::Nominal, &Trajectory::paper()).unwrap();
-        Loop {
-            state: cfg.initial,
-            cfg,
-        }
+        Loop { state: cfg.initial, cfg }
     }
     /// Steps k0..k1 of the loop; returns tau and F_obs bits at every step.
     fn run(&mut self, f: &Instance, k0: usize, k1: usize) -> Vec<[u64; N]> {
@@ -402,18 +358,8 @@ impl Loop {
             f.set_inputs(&self.state.q, &self.state.dq);
             let tau = f.real7("tau");
             out.extend(bits(&[tau, f.real7("F_obs"), f.real7("F_fuzzy")]));
-            let inp = PlantInputs {
-                tau,
-                ..Default::default()
-            };
-            plant::advance(
-                &self.cfg.plant_model,
-                &self.cfg.plant_cfg,
-                &mut self.state,
-                &inp,
-                self.cfg.h,
-            )
-            .unwrap();
+            let inp = PlantInputs { tau, ..Default::default() };
+            plant::advance(&self.cfg.plant_model, &self.cfg.plant_cfg, &mut self.state, &inp, self.cfg.h).unwrap();
             assert_eq!(f.step_from(t, self.cfg.h), fmi2OK);
         }
         out
@@ -499,9 +445,8 @@ fn controller_error_is_reported_and_recoverable() {
     let n = 3600;
     let grid: Vec<f64> =
         (0..=n).map(|k| -std::f64::consts::PI + 2.0 * std::f64::consts::PI * k as f64 / n as f64).collect();
-    let k = (0..n)
-        .find(|&k| arm(grid[k]).signum() != arm(grid[k + 1]).signum())
-        .expect("the arm changes sign somewhere");
+    let k =
+        (0..n).find(|&k| arm(grid[k]).signum() != arm(grid[k + 1]).signum()).expect("the arm changes sign somewhere");
     let (mut lo, mut hi) = (grid[k], grid[k + 1]);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
@@ -521,10 +466,7 @@ fn controller_error_is_reported_and_recoverable() {
     f.set_inputs(&q, &Vec7::zeros());
     assert_eq!(f.get_real(&[f.vr("tau[1]")], &mut [0.0]), fmi2Error);
     let msg = f.error();
-    assert!(
-        msg.contains("controller outputs at t = 0 s") && msg.contains("dead centre"),
-        "{msg}"
-    );
+    assert!(msg.contains("controller outputs at t = 0 s") && msg.contains("dead centre"), "{msg}");
     // Resume from the saved state: same outputs as before.
     assert_eq!(f.set_fmu_state(&s), fmi2OK);
     assert_eq!(bits(&[f.real7("tau")]), bits(&[tau0]));

@@ -9,12 +9,7 @@ use hydroarm_model::trajectory::Trajectory;
 use hydroarm_model::{Model, N};
 
 fn reference(method: Method, cfg: &ClosedLoopConfig) -> hydroarm_control::closed_loop::Record {
-    let mut c = Controller::new(
-        Model::paper(),
-        ControllerParams::paper(method).unwrap(),
-        Trajectory::paper(),
-    )
-    .unwrap();
+    let mut c = Controller::new(Model::paper(), ControllerParams::paper(method).unwrap(), Trajectory::paper()).unwrap();
     simulate(&mut c, cfg).unwrap()
 }
 
@@ -52,10 +47,7 @@ fn fmu_equals_in_process_closed_loop_and_tracks() {
     );
     assert_eq!(run.paper.samples, 1388);
     let (rms, max) = (run.error.rms(), run.error.max_abs);
-    println!(
-        "afsmc through the FMU: CE = {:.6} rad, EC = {:.6e} N m",
-        run.paper.ce, run.paper.ec
-    );
+    println!("afsmc through the FMU: CE = {:.6} rad, EC = {:.6e} N m", run.paper.ce, run.paper.ec);
     println!("RMS |e| after 0.2 s (rad): {:?}", rms.as_slice());
     println!("max |e| after 0.2 s (rad): {:?}", max.as_slice());
     for i in 0..N {

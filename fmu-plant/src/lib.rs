@@ -70,11 +70,9 @@ impl Plant {
     #[inline(never)]
     fn rebuild_now(&mut self) -> Result<(), FmuError> {
         let lim = &self.model.limits;
-        if let Some(i) = (0..N).find(|&i| !(lim.q_min[i] < lim.q_max[i])) {
+        if let Some(i) = (0..N).find(|&i| lim.q_min[i].partial_cmp(&lim.q_max[i]) != Some(std::cmp::Ordering::Less)) {
             let (j, lo, hi) = (i + 1, lim.q_min[i], lim.q_max[i]);
-            return Err(FmuError::new(format!(
-                "stop.q_min[{j}] = {lo} rad must be below stop.q_max[{j}] = {hi} rad"
-            )));
+            return Err(FmuError::new(format!("stop.q_min[{j}] = {lo} rad must be below stop.q_max[{j}] = {hi} rad")));
         }
         let m = self.model.clone().with_uncertainty(self.payload_mass, self.mass_scale);
         self.model = m.map_err(|e| model_err("payload_mass / mass_scale", e))?;
@@ -115,12 +113,8 @@ impl FmuModel for Plant {
             description: "7-DOF redundant hydraulic manipulator (Wang, Su & Li 2026): rigid-body dynamics with joint friction (Eq. 47), cylinder forces on joints 2..6, end stops; Runge-Kutta-Nystrom (RKN4) sub-steps <= h_max, <= h_contact where an end stop acts",
             author: "hydroarm",
             version: env!("CARGO_PKG_VERSION"),
-            start_time: 0.0,
             stop_time: 5.0,
-            tolerance: 1e-6,
-            step_size: 1e-3,
-            can_handle_variable_step: true,
-            enum_types: vec![],
+            ..ModelInfo::default()
         }
     }
 
@@ -159,10 +153,7 @@ impl FmuModel for Plant {
     fn update_outputs(&mut self, _ctx: &Context, _time: f64) -> Result<(), FmuError> {
         self.rebuild()?;
         if !self.initialized {
-            self.state = PlantState {
-                q: self.q0,
-                dq: self.dq0,
-            };
+            self.state = PlantState { q: self.q0, dq: self.dq0 };
         }
         self.tau_f = self.plant.remember_friction_torque(&self.state.dq);
         self.out = None;
@@ -177,21 +168,14 @@ impl FmuModel for Plant {
     fn exit_initialization(&mut self, ctx: &Context, time: f64) -> Result<(), FmuError> {
         self.stale = true;
         self.rebuild()?;
-        self.state = PlantState {
-            q: self.q0,
-            dq: self.dq0,
-        };
+        self.state = PlantState { q: self.q0, dq: self.dq0 };
         self.contacts = StopContacts::default();
         let q = self.state.q;
         let stopped = self.cfg.end_stops_on && plant::beyond_any_stop(&self.model, &q);
         Self::note_stops(&self.plant, &mut self.contacts, ctx, &q, time, stopped);
         self.initialized = true;
-        let (payload, scale, friction, stops) = (
-            self.payload_mass,
-            self.mass_scale,
-            self.cfg.friction_on,
-            self.cfg.end_stops_on,
-        );
+        let (payload, scale, friction, stops) =
+            (self.payload_mass, self.mass_scale, self.cfg.friction_on, self.cfg.end_stops_on);
         ctx.event(&format!(
             "plant initialised at t = {time} s: q0 = {:?} rad, payload {payload} kg, mass scale {scale}, friction {friction}, end stops {stops}",
             q.as_slice()

@@ -27,26 +27,13 @@ fn pins_and_q0(j: usize) -> Vec<String> {
 pub(crate) fn declare(v: &mut Declarations<Plant>) {
     v.time();
     // Inputs.
-    v.reals(
-        "tau",
-        N,
-        "joint torque or hydraulic motor torque (joint {i})",
-        field!(inputs.tau),
-    )
-    .vr(10)
-    .input()
-    .unit("N.m");
+    v.reals("tau", N, "joint torque or hydraulic motor torque (joint {i})", field!(inputs.tau))
+        .vr(10)
+        .input()
+        .unit("N.m");
     let f = "cylinder force, > 0 pushes the pins apart; acts on the joint as F dL/dq (joint {i})";
     v.reals("cyl{i}.F", NCYL, f, field!(inputs.cylinder_force)).vr(20).first(2).input().unit("N");
-    v.reals(
-        "tau_ext",
-        N,
-        "external disturbance torque (joint {i})",
-        field!(inputs.tau_ext),
-    )
-    .vr(30)
-    .input()
-    .unit("N.m");
+    v.reals("tau_ext", N, "external disturbance torque (joint {i})", field!(inputs.tau_ext)).vr(30).input().unit("N.m");
 
     // Outputs: q, dq and tau_f stored, the others computed when read.
     v.reals("q", N, "joint angle (joint {i})", field!(state.q))
@@ -62,25 +49,20 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
         .depends_on(&[])
         .initial_depends_on_each(|i| vec![format!("dq0[{i}]")]);
     let ddq = "joint acceleration at the current state and inputs (direct feedthrough) (joint {i})";
-    v.reals("ddq", N, ddq, |at| {
-        at.computed(|p: &mut Plant, i| Ok(p.outputs()?.ddq[i]))
-    })
-    .vr(120)
-    .output()
-    .unit("rad/s2")
-    .depends_on(&["tau", "cyl{i}.F", "tau_ext"]);
+    v.reals("ddq", N, ddq, |at| at.computed(|p: &mut Plant, i| Ok(p.outputs()?.ddq[i])))
+        .vr(120)
+        .output()
+        .unit("rad/s2")
+        .depends_on(&["tau", "cyl{i}.F", "tau_ext"]);
     let tau_f =
         "friction torque Ff(dq) of Eq. 47, subtracted from the applied torque (0 if friction_on = false) (joint {i})";
-    v.reals("tau_f", N, tau_f, field!(tau_f))
-        .vr(130)
-        .output()
-        .unit("N.m")
-        .depends_on(&[])
-        .initial_depends_on_each(|i| {
+    v.reals("tau_f", N, tau_f, field!(tau_f)).vr(130).output().unit("N.m").depends_on(&[]).initial_depends_on_each(
+        |i| {
             let mut d = vec![format!("dq0[{i}]"), "friction_on".into()];
             d.extend((1..=3).flat_map(|k| [format!("friction.a{k}[{i}]"), format!("friction.b{k}[{i}]")]));
             d
-        });
+        },
+    );
     v.reals("cyl{i}.L", NCYL, "cylinder pin-to-pin length L (joint {i})", |at| {
         at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cylinders[k].length))
     })
@@ -101,15 +83,13 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     .depends_on(&[])
     .initial_depends_on_each(|j| [pins_and_q0(j), vec![format!("dq0[{j}]")]].concat());
     let arm = "cylinder moment arm dL/dq (m per rad = N.m per N) (joint {i})";
-    v.reals("cyl{i}.arm", NCYL, arm, |at| {
-        at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cylinders[k].arm))
-    })
-    .vr(160)
-    .first(2)
-    .output()
-    .unit("m")
-    .depends_on(&[])
-    .initial_depends_on_each(pins_and_q0);
+    v.reals("cyl{i}.arm", NCYL, arm, |at| at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cylinders[k].arm)))
+        .vr(160)
+        .first(2)
+        .output()
+        .unit("m")
+        .depends_on(&[])
+        .initial_depends_on_each(pins_and_q0);
     let ee = [
         ("x", "m", "tool (frame {7}) origin x in the base frame {0}"),
         ("y", "m", "tool origin y in {0}"),
@@ -133,12 +113,10 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
         .initial_depends_on(&["q0"]);
     }
     let energy = "total mechanical energy: kinetic + gravitational (zero at z0 = 0) + end-stop springs";
-    v.real("energy", energy, |at| {
-        at.computed(|p: &mut Plant, _| Ok(p.outputs()?.energy))
-    })
-    .output()
-    .unit("J")
-    .depends_on(&[]);
+    v.real("energy", energy, |at| at.computed(|p: &mut Plant, _| Ok(p.outputs()?.energy)))
+        .output()
+        .unit("J")
+        .depends_on(&[]);
     let stop = "joint {i} is beyond an end stop (end_stops_on and q outside [stop.q_min, stop.q_max])";
     v.booleans("stop_active", N, stop, |at| {
         at.computed(|p: &mut Plant, i| {
@@ -150,37 +128,20 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     .output()
     .depends_on(&[])
     .initial_depends_on_each(|i| {
-        vec![
-            format!("q0[{i}]"),
-            "end_stops_on".into(),
-            format!("stop.q_min[{i}]"),
-            format!("stop.q_max[{i}]"),
-        ]
+        vec![format!("q0[{i}]"), "end_stops_on".into(), format!("stop.q_min[{i}]"), format!("stop.q_max[{i}]")]
     });
 
     // Parameters: the initial state is fixed, everything else tunable (takes effect at the next step).
-    v.reals(
-        "q0",
-        N,
-        "initial joint angle (default: waypoint 1, Table 5) (joint {i})",
-        field!(q0),
-    )
-    .vr(200)
-    .parameter()
-    .unit("rad");
-    v.reals("dq0", N, "initial joint velocity (joint {i})", field!(dq0))
-        .vr(210)
+    v.reals("q0", N, "initial joint angle (default: waypoint 1, Table 5) (joint {i})", field!(q0))
+        .vr(200)
         .parameter()
-        .unit("rad/s");
-    v.real(
-        "g",
-        "gravitational acceleration, acting along -Z0",
-        field!(model.gravity),
-    )
-    .vr(220)
-    .tunable()
-    .unit("m/s2")
-    .min(0.0);
+        .unit("rad");
+    v.reals("dq0", N, "initial joint velocity (joint {i})", field!(dq0)).vr(210).parameter().unit("rad/s");
+    v.real("g", "gravitational acceleration, acting along -Z0", field!(model.gravity))
+        .vr(220)
+        .tunable()
+        .unit("m/s2")
+        .min(0.0);
     let payload = "payload point mass at the origin of frame {7} (model uncertainty)";
     v.real("payload_mass", payload, field!(payload_mass)).tunable().unit("kg").min(0.0);
     let scale = "factor on every link mass and inertia (model uncertainty)";
@@ -193,46 +154,24 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     let stops = "mechanical end stops (spring-dampers beyond stop.q_min / stop.q_max) on";
     v.boolean("end_stops_on", stops, field!(cfg.end_stops_on)).tunable();
     let fa = [
-        (
-            "a1",
-            "N.m",
-            "friction a1 of Eq. 47 (Table 7), amplitude of a1 (tanh(b1 dq) - tanh(b2 dq)) (joint {i})",
-        ),
-        (
-            "a2",
-            "N.m",
-            "friction a2 of Eq. 47, amplitude of a2 tanh(b3 dq) (joint {i})",
-        ),
-        (
-            "a3",
-            "N.m.s/rad",
-            "friction a3 of Eq. 47, viscous coefficient of a3 dq (joint {i})",
-        ),
+        ("a1", "N.m", "friction a1 of Eq. 47 (Table 7), amplitude of a1 (tanh(b1 dq) - tanh(b2 dq)) (joint {i})"),
+        ("a2", "N.m", "friction a2 of Eq. 47, amplitude of a2 tanh(b3 dq) (joint {i})"),
+        ("a3", "N.m.s/rad", "friction a3 of Eq. 47, viscous coefficient of a3 dq (joint {i})"),
     ];
     for (k, (name, unit, description)) in fa.into_iter().enumerate() {
-        v.reals(
-            &format!("friction.{name}"),
-            N,
-            description,
-            place!(|p, i| p.model.friction.a[i][k]),
-        )
-        .vr(300 + 10 * k as u32)
-        .tunable()
-        .unit(unit)
-        .min(0.0);
+        v.reals(&format!("friction.{name}"), N, description, place!(|p, i| p.model.friction.a[i][k]))
+            .vr(300 + 10 * k as u32)
+            .tunable()
+            .unit(unit)
+            .min(0.0);
     }
     for k in 0..3 {
         let description = format!("friction b{} of Eq. 47 (Table 8) (joint {{i}})", k + 1);
-        v.reals(
-            &format!("friction.b{}", k + 1),
-            N,
-            &description,
-            place!(|p, i| p.model.friction.b[i][k]),
-        )
-        .vr(330 + 10 * k as u32)
-        .tunable()
-        .unit("s/rad")
-        .min(0.0);
+        v.reals(&format!("friction.b{}", k + 1), N, &description, place!(|p, i| p.model.friction.b[i][k]))
+            .vr(330 + 10 * k as u32)
+            .tunable()
+            .unit("s/rad")
+            .min(0.0);
     }
     let k = "end-stop stiffness k (default D_ii w^2 with w = 100 rad/s) (joint {i})";
     v.reals("stop.k", N, k, field!(cfg.stop_stiffness)).vr(400).tunable().unit("N.m/rad").min(0.0);

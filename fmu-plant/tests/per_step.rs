@@ -58,10 +58,8 @@ fn every_real_set_is_read_back() {
 fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
     let f = ready();
     let mut r = Reference::new(PlantConfig::default());
-    let vrs: Vec<u32> = ["q", "dq", "tau_f"]
-        .iter()
-        .flat_map(|b| (1..=N).map(move |i| common::vr(&format!("{b}[{i}]"))))
-        .collect();
+    let vrs: Vec<u32> =
+        ["q", "dq", "tau_f"].iter().flat_map(|b| (1..=N).map(move |i| common::vr(&format!("{b}[{i}]")))).collect();
     let mut out = [0.0; 3 * N];
     let mut moving = 0;
     for k in 0..400 {
@@ -71,10 +69,7 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
         r.inputs.tau = tau;
         if k % 3 == 0 {
             // The lazily computed outputs read before the step.
-            assert_eq!(
-                f.real7("ddq"),
-                plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap()
-            );
+            assert_eq!(f.real7("ddq"), plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap());
         }
         if k == 150 || k == 250 {
             let on = k == 250;
@@ -83,44 +78,24 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
         }
         // (A warning: a joint entered an end stop, which the library's run goes through too.)
         let st = f.step(1e-3);
-        assert!(
-            st == fmi2OK || st == fmi2Warning,
-            "step {k}: {st} {:?}",
-            f.messages().last()
-        );
+        assert!(st == fmi2OK || st == fmi2Warning, "step {k}: {st} {:?}", f.messages().last());
         r.step(1e-3);
         assert_eq!(f.get_real(&vrs, &mut out), fmi2OK);
         let expect_f = plant::friction_torque(&r.model, &r.cfg, &r.state.dq);
         let want = r.state.q.iter().chain(r.state.dq.iter()).chain(expect_f.iter());
         for (j, (got, want)) in out.iter().zip(want).enumerate() {
-            assert_eq!(
-                got.to_bits(),
-                want.to_bits(),
-                "vr {} after step {k}: {got} vs {want}",
-                vrs[j]
-            );
+            assert_eq!(got.to_bits(), want.to_bits(), "vr {} after step {k}: {got} vs {want}", vrs[j]);
         }
         // The same through the full outputs.
         if k % 5 == 0 {
-            assert_eq!(
-                f.real7("ddq"),
-                plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap()
-            );
+            assert_eq!(f.real7("ddq"), plant::acceleration(&r.model, &r.cfg, &r.state, &r.inputs).unwrap());
             assert_eq!(f.real7("tau_f"), expect_f);
         }
         moving += usize::from(expect_f.iter().any(|x| *x != 0.0));
-        assert_eq!(
-            expect_f == Vec7::zeros(),
-            (150..250).contains(&k),
-            "friction at step {k}: {expect_f:?}"
-        );
+        assert_eq!(expect_f == Vec7::zeros(), (150..250).contains(&k), "friction at step {k}: {expect_f:?}");
     }
     assert_eq!(moving, 300);
-    assert!(
-        f.warnings().iter().any(|w| w.contains("end stop")),
-        "{:?}",
-        f.warnings()
-    );
+    assert!(f.warnings().iter().any(|w| w.contains("end stop")), "{:?}", f.warnings());
 }
 
 /// At a state whose other outputs cannot be computed (a huge torque: non-finite ddq), tau_f is

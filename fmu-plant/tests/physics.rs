@@ -20,12 +20,7 @@ fn free_fall_equals_the_library_and_loses_energy() {
         assert_eq!(f.step(1e-3), fmi2OK, "step {k}: {:?}", f.messages());
         r.step(1e-3);
         for i in 0..N {
-            assert_eq!(
-                f.real(&format!("q[{}]", i + 1)).to_bits(),
-                r.state.q[i].to_bits(),
-                "q[{}] at step {k}",
-                i + 1
-            );
+            assert_eq!(f.real(&format!("q[{}]", i + 1)).to_bits(), r.state.q[i].to_bits(), "q[{}] at step {k}", i + 1);
             assert_eq!(
                 f.real(&format!("dq[{}]", i + 1)).to_bits(),
                 r.state.dq[i].to_bits(),
@@ -101,32 +96,17 @@ fn five_seconds_boom_comes_to_rest_on_its_stops() {
         w.len()
     );
     for i in [1, 2] {
-        assert!(
-            f.boolean(&format!("stop_active[{}]", i + 1)),
-            "joint {} must rest on its stop",
-            i + 1
-        );
+        assert!(f.boolean(&format!("stop_active[{}]", i + 1)), "joint {} must rest on its stop", i + 1);
         let over = q[i] - lim.q_max[i];
-        assert!(
-            over > 0.0 && over < 1e-3,
-            "joint {} is {over} rad into its upper stop",
-            i + 1
-        );
+        assert!(over > 0.0 && over < 1e-3, "joint {} is {over} rad into its upper stop", i + 1);
         assert!(dq[i].abs() < 1e-3, "joint {}: dq = {}", i + 1, dq[i]);
     }
     assert!(f.real("energy") < e0 - 100.0);
     // One warning per entry: entries seen at communication points are a lower bound (a joint
     // may touch and leave within a step), the joint-steps spent in stops far more.
     assert!(w.iter().all(|m| m.contains("end stop")), "{w:?}");
-    assert!(
-        w.len() >= entries && warned_steps >= 1 && warned_steps <= w.len(),
-        "{w:?}"
-    );
-    assert!(
-        w.len() < steps_in_stop / 100,
-        "{} warnings for {steps_in_stop} joint-steps in a stop",
-        w.len()
-    );
+    assert!(w.len() >= entries && warned_steps >= 1 && warned_steps <= w.len(), "{w:?}");
+    assert!(w.len() < steps_in_stop / 100, "{} warnings for {steps_in_stop} joint-steps in a stop", w.len());
     let all_ok = f.messages().iter().all(|m| m.status == fmi2OK || m.status == fmi2Warning);
     assert!(all_ok);
 }
@@ -145,12 +125,7 @@ fn heavy_friction_brings_everything_to_rest() {
         assert!(s == fmi2OK || s == fmi2Warning, "step {k}: {s}");
     }
     let (q, dq, ddq) = (f.q(), f.dq(), f.real7("ddq"));
-    println!(
-        "q(20 s) = {:?}\n|dq| = {:e}, |ddq| = {:e}",
-        q.as_slice(),
-        dq.amax(),
-        ddq.amax()
-    );
+    println!("q(20 s) = {:?}\n|dq| = {:e}, |ddq| = {:e}", q.as_slice(), dq.amax(), ddq.amax());
     assert!(dq.amax() < 1e-3 && ddq.amax() < 1e-2, "not at rest: {dq:?}");
     assert!(f.boolean("stop_active[2]") && f.boolean("stop_active[3]"));
     let g = dynamics::gravity(&Model::paper(), &q);
@@ -220,18 +195,11 @@ fn communication_step_size_does_not_matter() {
             ..PlantConfig::default()
         });
         r.step(T_RUN);
-        assert_eq!(
-            (r.state.q, r.state.dq),
-            runs[2],
-            "h_max {h_max:?}: library, one call of 0.6 s"
-        );
+        assert_eq!((r.state.q, r.state.dq), runs[2], "h_max {h_max:?}: library, one call of 0.6 s");
     }
     let h_max = 3e-4;
     let lib = |h_max: f64| {
-        let mut r = Reference::new(PlantConfig {
-            h_max,
-            ..PlantConfig::default()
-        });
+        let mut r = Reference::new(PlantConfig { h_max, ..PlantConfig::default() });
         r.step(T_RUN);
         r.state
     };
@@ -277,11 +245,7 @@ fn cylinder_force_equals_joint_torque() {
     b.put_ok("cyl3.F", t3 / arm);
     let (da, db) = (a.real7("ddq"), b.real7("ddq"));
     let free = ready().real7("ddq");
-    println!(
-        "ddq via tau[3]: {:?}\nddq via cyl3.F: {:?}",
-        da.as_slice(),
-        db.as_slice()
-    );
+    println!("ddq via tau[3]: {:?}\nddq via cyl3.F: {:?}", da.as_slice(), db.as_slice());
     assert!((da - free).amax() > 0.1, "the torque must change ddq");
     assert!((da - db).amax() < 1e-12 * da.amax(), "{}", (da - db).amax());
 }
@@ -312,11 +276,7 @@ fn ddq_after_initialisation_is_forward_dynamics() {
     let expect = dynamics::forward_dynamics(&model, &q0, &dq0, &net).unwrap();
     let got = f.real7("ddq");
     println!("ddq {:?}\nexpected {:?}", got.as_slice(), expect.as_slice());
-    assert!(
-        (got - expect).amax() <= 1e-12 * expect.amax(),
-        "{}",
-        (got - expect).amax()
-    );
+    assert!((got - expect).amax() <= 1e-12 * expect.amax(), "{}", (got - expect).amax());
     assert_eq!(f.real7("tau_f"), fr);
     assert_eq!(f.q(), q0);
     assert_eq!(f.dq(), dq0);
@@ -447,10 +407,7 @@ fn end_stop_switch_and_initial_contact() {
     }
     let lim = params::paper_limits();
     let q = f.q();
-    assert!(
-        (0..N).any(|i| q[i] > lim.q_max[i] || q[i] < lim.q_min[i]),
-        "the arm must leave its range: {q:?}"
-    );
+    assert!((0..N).any(|i| q[i] > lim.q_max[i] || q[i] < lim.q_min[i]), "the arm must leave its range: {q:?}");
     assert!(f.warnings().is_empty());
 
     let g = init_mode();

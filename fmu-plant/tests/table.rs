@@ -84,13 +84,8 @@ fn table_has_the_variables_of_issue_4() {
 /// the default configuration, waypoint 1 at rest): each declaration reaches the right field.
 #[test]
 fn starts_are_the_library_defaults() {
-    let (m, cfg, fr, lim, q0) = (
-        Model::paper(),
-        PlantConfig::default(),
-        paper_friction(),
-        paper_limits(),
-        paper_waypoints()[0],
-    );
+    let (m, cfg, fr, lim, q0) =
+        (Model::paper(), PlantConfig::default(), paper_friction(), paper_limits(), paper_waypoints()[0]);
     let pins = cylinders::default_pins();
     let index =
         |name: &str| -> usize { name[name.find('[').unwrap() + 1..name.len() - 1].parse::<usize>().unwrap() - 1 };
@@ -99,15 +94,7 @@ fn starts_are_the_library_defaults() {
         let want = match (&v.kind, v.name.as_str()) {
             (Kind::Real { start: None, .. } | Kind::Boolean { start: None }, _) => continue,
             (Kind::Boolean { start: Some(s) }, name) => {
-                assert_eq!(
-                    *s,
-                    if name == "friction_on" {
-                        cfg.friction_on
-                    } else {
-                        cfg.end_stops_on
-                    },
-                    "{name}"
-                );
+                assert_eq!(*s, if name == "friction_on" { cfg.friction_on } else { cfg.end_stops_on }, "{name}");
                 n += 1;
                 continue;
             }
@@ -141,9 +128,7 @@ fn starts_are_the_library_defaults() {
                 }
             }
         };
-        let Kind::Real { start: Some(s), .. } = v.kind else {
-            panic!("{} has a start of another type", v.name)
-        };
+        let Kind::Real { start: Some(s), .. } = v.kind else { panic!("{} has a start of another type", v.name) };
         assert_eq!(s.to_bits(), want.to_bits(), "{}", v.name);
         n += 1;
     }
@@ -156,12 +141,8 @@ fn model_structure_dependencies() {
     let vars = vars();
     let md = build(&Plant::info(), &vars, "{x}").unwrap();
     let index_of = |name: &str| vars.iter().position(|v| v.name == name).unwrap() + 1;
-    let mut all_inputs: Vec<usize> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Input)
-        .map(|(i, _)| i + 1)
-        .collect();
+    let mut all_inputs: Vec<usize> =
+        vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Input).map(|(i, _)| i + 1).collect();
     assert_eq!(all_inputs.len(), 19);
     all_inputs.sort_unstable();
     let all = all_inputs.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ");
@@ -202,13 +183,7 @@ fn readme_lists_every_variable() {
         readme.contains(&table),
         "README.md's variable table is out of date: regenerate it with\n  cargo run --release -p hydroarm-fmu-plant --example variable_table\n"
     );
-    for name in [
-        "`tau[1..7]`",
-        "`cyl{i}.F`, i = 2..6",
-        "`ee.qz`",
-        "`friction.b3[1..7]`",
-        "`cyl6.rod.z`",
-    ] {
+    for name in ["`tau[1..7]`", "`cyl{i}.F`, i = 2..6", "`ee.qz`", "`friction.b3[1..7]`", "`cyl6.rod.z`"] {
         assert!(readme.contains(name), "{name} not in README");
     }
 }

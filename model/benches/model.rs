@@ -56,15 +56,11 @@ fn dynamics_benches(c: &mut Criterion) {
     c.bench_function("inverse_dynamics", |b| {
         b.iter(|| dynamics::inverse_dynamics(black_box(&m), black_box(&q), black_box(&dq), black_box(&ddq)))
     });
-    c.bench_function("mass_matrix", |b| {
-        b.iter(|| dynamics::mass_matrix(black_box(&m), black_box(&q)))
-    });
+    c.bench_function("mass_matrix", |b| b.iter(|| dynamics::mass_matrix(black_box(&m), black_box(&q))));
     c.bench_function("coriolis_matrix", |b| {
         b.iter(|| dynamics::coriolis_matrix(black_box(&m), black_box(&q), black_box(&dq)))
     });
-    c.bench_function("gravity", |b| {
-        b.iter(|| dynamics::gravity(black_box(&m), black_box(&q)))
-    });
+    c.bench_function("gravity", |b| b.iter(|| dynamics::gravity(black_box(&m), black_box(&q))));
     c.bench_function("lagrange_mass_matrix (reference)", |b| {
         b.iter(|| lagrange::mass_matrix(black_box(&m), black_box(&q)))
     });
@@ -75,11 +71,8 @@ fn plant_benches(c: &mut Criterion) {
     let cfg = PlantConfig::default();
     let (q, dq, _) = state();
     let s0 = PlantState { q, dq };
-    let inputs = PlantInputs {
-        tau: Vec7::repeat(100.0),
-        cylinder_force: [1e4, 5e3, 2e3, 500.0, 100.0],
-        tau_ext: Vec7::zeros(),
-    };
+    let inputs =
+        PlantInputs { tau: Vec7::repeat(100.0), cylinder_force: [1e4, 5e3, 2e3, 500.0, 100.0], tau_ext: Vec7::zeros() };
     let plant = plant::Plant::new(&m, &cfg);
     let mut ws = plant::Workspace::default();
     c.bench_function("plant_rkn4_step (h = h_max = 0.5 ms)", |b| {
@@ -103,16 +96,10 @@ fn part_benches(c: &mut Criterion) {
     c.bench_function("part/rnea_given_placements", |b| {
         b.iter(|| dynamics::rnea::rnea(black_box(&m), black_box(&p), black_box(&dq), black_box(&ddq), 1.0))
     });
-    c.bench_function("part/crba_given_placements", |b| {
-        b.iter(|| dynamics::crba::crba(black_box(&m), black_box(&p)))
-    });
+    c.bench_function("part/crba_given_placements", |b| b.iter(|| dynamics::crba::crba(black_box(&m), black_box(&p))));
     let d = dynamics::crba::crba(&m, &p);
-    c.bench_function("part/cholesky_solve", |b| {
-        b.iter(|| black_box(&d).cholesky().map(|c| c.solve(black_box(&dq))))
-    });
-    c.bench_function("part/trig_sin_cos_x7", |b| {
-        b.iter(|| hydroarm_model::simd::sin_cos(black_box(&q.into())))
-    });
+    c.bench_function("part/cholesky_solve", |b| b.iter(|| black_box(&d).cholesky().map(|c| c.solve(black_box(&dq)))));
+    c.bench_function("part/trig_sin_cos_x7", |b| b.iter(|| hydroarm_model::simd::sin_cos(black_box(&q.into()))));
     c.bench_function("part/friction_torque", |b| {
         b.iter(|| hydroarm_model::friction::friction_torque(black_box(&m.friction), black_box(&dq)))
     });

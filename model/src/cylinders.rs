@@ -116,16 +116,8 @@ pub fn state(model: &Model, k: usize, q: &Vec7, dq: &Vec7) -> CylinderState {
     let ab = pb - pins.base;
     let length = ab.norm();
     // dL/dq = u . (z x (P_B - o)), u = (P_B - A) / L.
-    let arm = if length > 0.0 {
-        ab.dot(&z.cross(&(pb - o))) / length
-    } else {
-        0.0
-    };
-    CylinderState {
-        length,
-        velocity: arm * dq[j],
-        arm,
-    }
+    let arm = if length > 0.0 { ab.dot(&z.cross(&(pb - o))) / length } else { 0.0 };
+    CylinderState { length, velocity: arm * dq[j], arm }
 }
 
 /// States of all five cylinders.
@@ -156,9 +148,7 @@ pub fn forces_from_torques(model: &Model, q: &Vec7, tau: &Vec7) -> Result<[f64; 
     for k in 0..5 {
         let joint = model.cylinders[k].joint;
         if !(2..=crate::N).contains(&joint) {
-            return Err(ModelError::InvalidParameter(format!(
-                "cylinder {k} drives joint {joint}, expected 2..=7"
-            )));
+            return Err(ModelError::InvalidParameter(format!("cylinder {k} drives joint {joint}, expected 2..=7")));
         }
         let arm = state(model, k, q, &Vec7::zeros()).arm;
         if !(arm.abs() >= DEAD_CENTRE_ARM) {
@@ -186,10 +176,7 @@ pub struct CylinderArms {
 
 impl CylinderArms {
     pub fn new(model: &Model) -> Self {
-        let mut arms = CylinderArms {
-            joint: [0; 5],
-            k: [[0.0; 3]; 5],
-        };
+        let mut arms = CylinderArms { joint: [0; 5], k: [[0.0; 3]; 5] };
         for (c, pins) in model.cylinders.iter().enumerate() {
             arms.joint[c] = pins.joint;
             let Some(row) = pins.joint.checked_sub(1).and_then(|j| model.dh.get(j)) else {
@@ -245,9 +232,7 @@ impl CylinderArms {
         for c in 0..5 {
             let joint = self.joint[c];
             if !(2..=crate::N).contains(&joint) {
-                return Err(ModelError::InvalidParameter(format!(
-                    "cylinder {c} drives joint {joint}, expected 2..=7"
-                )));
+                return Err(ModelError::InvalidParameter(format!("cylinder {c} drives joint {joint}, expected 2..=7")));
             }
             let arm = self.arm_sin_cos(c, sin_q[joint - 1], cos_q[joint - 1]);
             if !(arm.abs() >= DEAD_CENTRE_ARM) {
@@ -284,10 +269,7 @@ mod tests {
         let ab = b - a;
         let len = ab.norm();
         if !(len > 0.0) {
-            return Err(ModelError::DeadCentre {
-                joint: pins.joint,
-                arm_m: 0.0,
-            });
+            return Err(ModelError::DeadCentre { joint: pins.joint, arm_m: 0.0 });
         }
         Ok((b - o).cross(&(ab * (force / len))).dot(&z))
     }
@@ -334,13 +316,7 @@ mod tests {
             for q in grid(&m, k) {
                 let s = state(&m, k, &q, &Vec7::zeros());
                 assert!(s.length > 0.0);
-                assert!(
-                    s.arm.abs() > 0.05,
-                    "cylinder of joint {}: arm {} at q {}",
-                    k + 2,
-                    s.arm,
-                    q[k + 1]
-                );
+                assert!(s.arm.abs() > 0.05, "cylinder of joint {}: arm {} at q {}", k + 2, s.arm, q[k + 1]);
                 lmin = lmin.min(s.length);
                 lmax = lmax.max(s.length);
             }
@@ -379,12 +355,7 @@ mod tests {
             for q in grid(&m, k).step_by(97) {
                 let tau = torques_from_forces(&m, &q, &f);
                 let cross = torque_by_cross_product(&m, k, &q, f[k]).unwrap();
-                assert!(
-                    (tau[k + 1] - cross).abs() < 1e-9 * f[k].abs(),
-                    "joint {}: {} vs {cross}",
-                    k + 2,
-                    tau[k + 1]
-                );
+                assert!((tau[k + 1] - cross).abs() < 1e-9 * f[k].abs(), "joint {}: {} vs {cross}", k + 2, tau[k + 1]);
                 assert!(tau[0] == 0.0 && tau[6] == 0.0);
                 let back = forces_from_torques(&m, &q, &tau).unwrap();
                 assert!((back[k] - f[k]).abs() < 1e-9 * f[k].abs());

@@ -21,11 +21,7 @@ pub struct Derived {
 
 impl Derived {
     pub fn new(model: &Model) -> Derived {
-        Derived {
-            model: model.clone(),
-            chain: aba::Chain::new(model),
-            friction: FrictionTerms::new(&model.friction),
-        }
+        Derived { model: model.clone(), chain: aba::Chain::new(model), friction: FrictionTerms::new(&model.friction) }
     }
 
     /// The parameters this was built from.

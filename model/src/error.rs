@@ -6,12 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ModelError {
     #[error("joint {joint} at {value} rad is outside its range [{min}, {max}] rad")]
-    OutsideRange {
-        joint: usize,
-        value: f64,
-        min: f64,
-        max: f64,
-    },
+    OutsideRange { joint: usize, value: f64, min: f64, max: f64 },
     #[error("non-finite value in {what}")]
     NonFinite { what: &'static str },
     #[error("Jacobian is singular (smallest singular value {sigma_min:e})")]

@@ -74,9 +74,7 @@ impl Geometry {
         }
         let zero_d = [1, 2, 3, 4];
         if dh[0].a_prev.abs() > tol || dh[6].a_prev.abs() > tol || zero_d.iter().any(|&i| dh[i].d.abs() > tol) {
-            return Err(ModelError::InvalidParameter(
-                "ik: closed form needs a_0 = a_6 = 0 and d_2..d_5 = 0".into(),
-            ));
+            return Err(ModelError::InvalidParameter("ik: closed form needs a_0 = a_6 = 0 and d_2..d_5 = 0".into()));
         }
         let g = Geometry {
             d1: dh[0].d,
@@ -148,9 +146,7 @@ impl Arm<'_> {
             let q5 = th - q23 - q4;
             let q = Vec7::from([q1, q2, q3, q4, q5, q6, q7].map(wrap_angle));
             if !q.iter().all(|x| x.is_finite()) {
-                return Err(ModelError::NonFinite {
-                    what: "ik: solution branch",
-                });
+                return Err(ModelError::NonFinite { what: "ik: solution branch" });
             }
             out.push(q);
         }
@@ -172,17 +168,13 @@ pub fn solve_all_into(model: &Model, target: &Iso3, q2: f64, out: &mut Vec<Vec7>
     out.clear();
     let g = Geometry::of(model)?;
     if !q2.is_finite() {
-        return Err(ModelError::NonFinite {
-            what: "ik: redundant joint angle q2",
-        });
+        return Err(ModelError::NonFinite { what: "ik: redundant joint angle q2" });
     }
     let rot = target.rotation.to_rotation_matrix();
     let m = rot.matrix();
     let p = target.translation.vector;
     if !(p.iter().all(|x| x.is_finite()) && m.iter().all(|x| x.is_finite())) {
-        return Err(ModelError::NonFinite {
-            what: "ik: target pose",
-        });
+        return Err(ModelError::NonFinite { what: "ik: target pose" });
     }
     let n: Vec3 = m.column(0).into();
     let o: Vec3 = m.column(1).into();
@@ -207,16 +199,7 @@ pub fn solve_all_into(model: &Model, target: &Iso3, q2: f64, out: &mut Vec<Vec7>
         for &sg6 in signs6 {
             let s6 = sg6 * s6_abs;
             let q6 = s6.atan2(c6);
-            let arm = Arm {
-                g: &g,
-                w,
-                n,
-                o,
-                r,
-                q1,
-                q2,
-                q6,
-            };
+            let arm = Arm { g: &g, w, n, o, r, q1, q2, q6 };
             if !wrist_singular {
                 // Step 3: q7 (the factor 1/s6 only contributes its sign).
                 let q7 = (-sg6 * o.dot(&z5)).atan2(sg6 * n.dot(&z5));
@@ -294,16 +277,12 @@ fn within_limits(model: &Model, q: &Vec7, q_ref: &Vec7) -> Option<Vec7> {
 /// (q_ref or a branch), `NoFeasibleBranch`.
 pub fn select(model: &Model, branches: &[Vec7], q_ref: &Vec7) -> Result<Vec7, ModelError> {
     if !q_ref.iter().all(|x| x.is_finite()) {
-        return Err(ModelError::NonFinite {
-            what: "ik: reference configuration q_ref",
-        });
+        return Err(ModelError::NonFinite { what: "ik: reference configuration q_ref" });
     }
     let mut best: Option<(f64, Vec7)> = None;
     for b in branches {
         if !b.iter().all(|x| x.is_finite()) {
-            return Err(ModelError::NonFinite {
-                what: "ik: solution branch",
-            });
+            return Err(ModelError::NonFinite { what: "ik: solution branch" });
         }
         if let Some(q) = within_limits(model, b, q_ref) {
             let d = joint_distance(&q, q_ref);
@@ -341,9 +320,7 @@ fn best_for_q2(
 /// Errors: `NonFinite`, `Unreachable` (no q2 reaches the target), `NoFeasibleBranch`.
 pub fn solve_redundant(model: &Model, target: &Iso3, q_ref: &Vec7) -> Result<Vec7, ModelError> {
     if !q_ref.iter().all(|x| x.is_finite()) {
-        return Err(ModelError::NonFinite {
-            what: "ik: reference configuration q_ref",
-        });
+        return Err(ModelError::NonFinite { what: "ik: reference configuration q_ref" });
     }
     let (lo, hi) = (model.limits.q_min[1], model.limits.q_max[1]);
     let mut buf = Vec::with_capacity(8);
@@ -410,8 +387,7 @@ pub fn solve_redundant(model: &Model, target: &Iso3, q_ref: &Vec7) -> Result<Vec
     match best {
         Some((_, _, q)) => Ok(q),
         None if reached => Err(ModelError::NoFeasibleBranch),
-        None => Err(last_unreachable.unwrap_or(ModelError::Unreachable {
-            reason: "no q2 in its range reaches the target".into(),
-        })),
+        None => Err(last_unreachable
+            .unwrap_or(ModelError::Unreachable { reason: "no q2 in its range reaches the target".into() })),
     }
 }

@@ -140,10 +140,7 @@ mod tests {
                     Ok(-q * (w * w) - v * (2.0 * zeta * w))
                 })
                 .unwrap();
-                assert_eq!(
-                    seen,
-                    [Position::Once, Position::Shared, Position::Again, Position::Once]
-                );
+                assert_eq!(seen, [Position::Once, Position::Shared, Position::Again, Position::Once]);
                 r
             };
             let order = order_of(step, exact);

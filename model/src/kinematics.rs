@@ -15,11 +15,7 @@ pub fn dh_transform(row: &DhRow, q: f64) -> Iso3 {
     // Half-angle quaternions: RotX(alpha) = (ca, sa, 0, 0), RotZ(q) = (cq, 0, 0, sq), product
     // (ca cq, sa cq, -sa sq, ca sq) (w, i, j, k); already unit, no normalisation needed.
     // alpha = 0 (four of the seven rows) needs no trigonometry.
-    let (sa, ca) = if row.alpha_prev == 0.0 {
-        (0.0, 1.0)
-    } else {
-        (0.5 * row.alpha_prev).sin_cos()
-    };
+    let (sa, ca) = if row.alpha_prev == 0.0 { (0.0, 1.0) } else { (0.5 * row.alpha_prev).sin_cos() };
     let (sq, cq) = (0.5 * q).sin_cos();
     let rot = UnitQuaternion::new_unchecked(Quaternion::new(ca * cq, sa * cq, -sa * sq, ca * sq));
     // Translation: (a, 0, 0) + RotX(alpha) RotZ(q) (0, 0, d) = (a, -sin(alpha) d, cos(alpha) d).
@@ -121,11 +117,7 @@ impl ToolPose {
     pub fn at(model: &Model, q: &Vec7) -> ToolPose {
         let pose = tool_pose(model, q);
         let r = pose.rotation.quaternion();
-        ToolPose {
-            position: pose.translation.vector,
-            rpy: rpy(&pose),
-            quaternion: [r.w, r.i, r.j, r.k],
-        }
+        ToolPose { position: pose.translation.vector, rpy: rpy(&pose), quaternion: [r.w, r.i, r.j, r.k] }
     }
 }
 

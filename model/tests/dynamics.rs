@@ -50,16 +50,8 @@ fn recursive_matches_lagrange_on_random_states() {
             assert!(rel_mat(&h, &h_ref) < 1e-9, "H: {:e}", rel_mat(&h, &h_ref));
             let hdq_ref = h_ref * dq;
             let hdq = dynamics::inverse_dynamics(&model, &q, &dq, &Vec7::zeros()) - dynamics::gravity(&model, &q);
-            assert!(
-                rel_vec(&hdq, &hdq_ref) < 1e-9,
-                "H dq (RNEA): {:e}",
-                rel_vec(&hdq, &hdq_ref)
-            );
-            assert!(
-                rel_vec(&(h * dq), &hdq_ref) < 1e-9,
-                "H dq (matrix): {:e}",
-                rel_vec(&(h * dq), &hdq_ref)
-            );
+            assert!(rel_vec(&hdq, &hdq_ref) < 1e-9, "H dq (RNEA): {:e}", rel_vec(&hdq, &hdq_ref));
+            assert!(rel_vec(&(h * dq), &hdq_ref) < 1e-9, "H dq (matrix): {:e}", rel_vec(&(h * dq), &hdq_ref));
             let g_ref = lagrange::gravity(&model, &q);
             let g = dynamics::gravity(&model, &q);
             assert!(rel_vec(&g, &g_ref) < 1e-9, "G: {:e}", rel_vec(&g, &g_ref));
@@ -77,10 +69,7 @@ fn recursive_matches_lagrange_on_random_states() {
             assert!((ke - 0.5 * dq.dot(&(d_ref * dq))).abs() < 1e-9 * ke_ref);
             let pe_ref = lagrange::potential_energy(&model, &q);
             let pe = dynamics::potential_energy(&model, &q);
-            assert!(
-                (pe - pe_ref).abs() < 1e-9 * pe_ref.abs().max(1.0),
-                "PE {pe} vs {pe_ref}"
-            );
+            assert!((pe - pe_ref).abs() < 1e-9 * pe_ref.abs().max(1.0), "PE {pe} vs {pe_ref}");
         }
     }
 }
@@ -113,15 +102,8 @@ fn ddot_minus_2h_is_skew_symmetric() {
         let eps = 1e-6;
         let ddot_fd = (dynamics::mass_matrix(&model, &(q + dq * eps)) - dynamics::mass_matrix(&model, &(q - dq * eps)))
             / (2.0 * eps);
-        assert!(
-            rel_mat(&ddot_fd, &ddot) < 1e-6,
-            "dD/dt analytic vs finite difference: {:e}",
-            rel_mat(&ddot_fd, &ddot)
-        );
-        for h in [
-            dynamics::coriolis_matrix(&model, &q, &dq),
-            lagrange::coriolis_matrix(&model, &q, &dq),
-        ] {
+        assert!(rel_mat(&ddot_fd, &ddot) < 1e-6, "dD/dt analytic vs finite difference: {:e}", rel_mat(&ddot_fd, &ddot));
+        for h in [dynamics::coriolis_matrix(&model, &q, &dq), lagrange::coriolis_matrix(&model, &q, &dq)] {
             let n = ddot - 2.0 * h;
             let scale = ddot.abs().max() + 2.0 * h.abs().max();
             let asym = (n + n.transpose()).abs().max() / scale;
@@ -158,19 +140,10 @@ fn inertia_diagonal_at_waypoint1_matches_spec() {
     let q = paper_waypoints()[0];
     let d = dynamics::mass_matrix(&model, &q);
     let spec = [1816.0, 1639.0, 1181.0, 209.0, 42.8, 26.1, 0.78];
-    println!(
-        "D_ii at waypoint 1: {:?}",
-        (0..N).map(|i| d[(i, i)]).collect::<Vec<_>>()
-    );
+    println!("D_ii at waypoint 1: {:?}", (0..N).map(|i| d[(i, i)]).collect::<Vec<_>>());
     for i in 0..N {
         let rel = (d[(i, i)] - spec[i]).abs() / spec[i];
-        assert!(
-            rel < 0.01,
-            "D_{i}{i} = {} vs SPEC {} ({:.2}%)",
-            d[(i, i)],
-            spec[i],
-            100.0 * rel
-        );
+        assert!(rel < 0.01, "D_{i}{i} = {} vs SPEC {} ({:.2}%)", d[(i, i)], spec[i], 100.0 * rel);
     }
 }
 
@@ -194,10 +167,7 @@ fn paper_trajectory_energy_figure() {
         max_tau6 = max_tau6.max(tau[5].abs());
         m.add(&Vec7::zeros(), &tau);
     }
-    println!(
-        "EC = {:.6e} N m over {} samples; max |tau_6| = {max_tau6:.1} N m",
-        m.ec, m.samples
-    );
+    println!("EC = {:.6e} N m over {} samples; max |tau_6| = {max_tau6:.1} N m", m.ec, m.samples);
     assert_eq!(m.samples, 1388);
     assert!(m.ec > 2.28e6 && m.ec < 2.34e6, "EC = {:e}", m.ec);
     // SPEC.md: joint 6 needs about 105 N m, above its 100 N m limit.

@@ -62,12 +62,7 @@ fn paper_angles_of_waypoint1_match_table3() {
     let got = kinematics::paper_pose_angles(&pose).map(f64::to_degrees);
     let want = [-96.933, -145.6, -167.85];
     for k in 0..3 {
-        assert!(
-            (got[k] - want[k]).abs() < 0.05,
-            "angle {k}: {} deg vs {} deg",
-            got[k],
-            want[k]
-        );
+        assert!((got[k] - want[k]).abs() < 0.05, "angle {k}: {} deg vs {} deg", got[k], want[k]);
     }
     // and the angles rebuild the rotation
     let r = rotation_from_paper_angles(got[0].to_radians(), got[1].to_radians(), got[2].to_radians());
@@ -78,11 +73,7 @@ fn paper_angles_of_waypoint1_match_table3() {
 fn rpy_round_trip() {
     let mut rng = StdRng::seed_from_u64(7);
     for _ in 0..1000 {
-        let (r, p, y) = (
-            rng.gen_range(-3.1..3.1),
-            rng.gen_range(-1.5..1.5),
-            rng.gen_range(-3.1..3.1),
-        );
+        let (r, p, y) = (rng.gen_range(-3.1..3.1), rng.gen_range(-1.5..1.5), rng.gen_range(-3.1..3.1));
         let pose = Iso3::from_parts(Translation3::identity(), rotation_from_rpy(r, p, y));
         let got = kinematics::rpy(&pose);
         let want = [r, p, y];
@@ -90,10 +81,7 @@ fn rpy_round_trip() {
             assert!((got[k] - want[k]).abs() < 1e-9, "{got:?} vs {want:?}");
         }
         // rpy is the Z-Y-X convention: the yaw-only rotation has only yaw
-        let yaw_only = Iso3::from_parts(
-            Translation3::identity(),
-            UnitQuaternion::from_axis_angle(&Vec3::z_axis(), y),
-        );
+        let yaw_only = Iso3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&Vec3::z_axis(), y));
         let g = kinematics::rpy(&yaw_only);
         assert!(g[0].abs() < 1e-12 && g[1].abs() < 1e-12 && (g[2] - y).abs() < 1e-12);
     }
@@ -110,16 +98,10 @@ fn ik_round_trip_1000_random_configurations() {
         let branches = ik::solve_all(&m, &target, q[1]).expect("reachable by construction");
         branch_counts[branches.len()] += 1;
         let best = branches.iter().map(|b| max_wrapped_diff(b, &q)).fold(f64::INFINITY, f64::min);
-        assert!(
-            best < 1e-9,
-            "trial {trial}: no branch reproduces q = {q:?} (best {best:e} rad)"
-        );
+        assert!(best < 1e-9, "trial {trial}: no branch reproduces q = {q:?} (best {best:e} rad)");
         for b in &branches {
             let (dp, dr) = pose_error(&m, b, &target);
-            assert!(
-                dp < 1e-9 && dr < 1e-9,
-                "trial {trial}: branch {b:?} misses pose by {dp:e} m, {dr:e} rad"
-            );
+            assert!(dp < 1e-9 && dr < 1e-9, "trial {trial}: branch {b:?} misses pose by {dp:e} m, {dr:e} rad");
             assert!((b[1] - q[1]).abs() < 1e-15, "q2 must be the given one");
         }
         // select with q_ref = q must return q itself (it is feasible and at distance 0)
@@ -131,10 +113,7 @@ fn ik_round_trip_1000_random_configurations() {
     // branches come in elbow pairs; with q2 fixed the wrist flip (which moves joint 5 by
     // 2 |(a5, d6)| = 0.49 m) and the shoulder flip are often out of reach
     assert_eq!(branch_counts.iter().sum::<usize>(), 2000);
-    assert!(
-        branch_counts[1] + branch_counts[3] + branch_counts[5] + branch_counts[7] == 0,
-        "{branch_counts:?}"
-    );
+    assert!(branch_counts[1] + branch_counts[3] + branch_counts[5] + branch_counts[7] == 0, "{branch_counts:?}");
     assert!(branch_counts[4] > 0, "{branch_counts:?}");
 }
 
@@ -189,10 +168,7 @@ fn select_prefers_nearest_feasible_branch() {
     // non-finite q_ref
     let mut nan = q;
     nan[3] = f64::NAN;
-    assert!(matches!(
-        ik::select(&m, &branches, &nan),
-        Err(ModelError::NonFinite { .. })
-    ));
+    assert!(matches!(ik::select(&m, &branches, &nan), Err(ModelError::NonFinite { .. })));
 }
 
 #[test]
@@ -213,18 +189,8 @@ fn jacobian_matches_central_differences_of_fk() {
             let v = (tp.translation.vector - tm.translation.vector) / (2.0 * h);
             let w = (tp.rotation * tm.rotation.inverse()).scaled_axis() / (2.0 * h);
             for k in 0..3 {
-                assert!(
-                    (j[(k, i)] - v[k]).abs() < 1e-6,
-                    "linear ({k},{i}): {} vs {}",
-                    j[(k, i)],
-                    v[k]
-                );
-                assert!(
-                    (j[(3 + k, i)] - w[k]).abs() < 1e-6,
-                    "angular ({k},{i}): {} vs {}",
-                    j[(3 + k, i)],
-                    w[k]
-                );
+                assert!((j[(k, i)] - v[k]).abs() < 1e-6, "linear ({k},{i}): {} vs {}", j[(k, i)], v[k]);
+                assert!((j[(3 + k, i)] - w[k]).abs() < 1e-6, "angular ({k},{i}): {} vs {}", j[(3 + k, i)], w[k]);
             }
         }
     }
@@ -262,48 +228,26 @@ fn singular_configurations_are_reported() {
     let mut q = paper_waypoints()[0];
     q[2] = 0.0;
     q[3] = 0.0;
-    assert!(matches!(
-        kinematics::jacobian_checked(&m, &q, tol),
-        Err(ModelError::SingularJacobian { .. })
-    ));
+    assert!(matches!(kinematics::jacobian_checked(&m, &q, tol), Err(ModelError::SingularJacobian { .. })));
     let mut nan = q;
     nan[0] = f64::NAN;
-    assert!(matches!(
-        kinematics::jacobian_checked(&m, &nan, tol),
-        Err(ModelError::NonFinite { .. })
-    ));
+    assert!(matches!(kinematics::jacobian_checked(&m, &nan, tol), Err(ModelError::NonFinite { .. })));
 }
 
 #[test]
 fn unreachable_and_non_finite_targets_are_errors() {
     let m = Model::paper();
     let far = Iso3::from_parts(Translation3::new(10.0, 0.0, 1.0), UnitQuaternion::identity());
-    assert!(matches!(
-        ik::solve_all(&m, &far, -1.2),
-        Err(ModelError::Unreachable { .. })
-    ));
-    assert!(matches!(
-        ik::solve_redundant(&m, &far, &paper_waypoints()[0]),
-        Err(ModelError::Unreachable { .. })
-    ));
+    assert!(matches!(ik::solve_all(&m, &far, -1.2), Err(ModelError::Unreachable { .. })));
+    assert!(matches!(ik::solve_redundant(&m, &far, &paper_waypoints()[0]), Err(ModelError::Unreachable { .. })));
     let nan = Iso3::from_parts(Translation3::new(f64::NAN, 0.0, 1.0), UnitQuaternion::identity());
-    assert!(matches!(
-        ik::solve_all(&m, &nan, -1.2),
-        Err(ModelError::NonFinite { .. })
-    ));
+    assert!(matches!(ik::solve_all(&m, &nan, -1.2), Err(ModelError::NonFinite { .. })));
     let ok = tool_pose(&m, &paper_waypoints()[0]);
-    assert!(matches!(
-        ik::solve_all(&m, &ok, f64::INFINITY),
-        Err(ModelError::NonFinite { .. })
-    ));
+    assert!(matches!(ik::solve_all(&m, &ok, f64::INFINITY), Err(ModelError::NonFinite { .. })));
     // random far-away targets never panic and never give NaN
     let mut rng = StdRng::seed_from_u64(5);
     for _ in 0..2000 {
-        let p = Vec3::new(
-            rng.gen_range(-6.0..6.0),
-            rng.gen_range(-6.0..6.0),
-            rng.gen_range(-6.0..6.0),
-        );
+        let p = Vec3::new(rng.gen_range(-6.0..6.0), rng.gen_range(-6.0..6.0), rng.gen_range(-6.0..6.0));
         let r = UnitQuaternion::from_scaled_axis(Vec3::new(
             rng.gen_range(-3.0..3.0),
             rng.gen_range(-3.0..3.0),
@@ -334,11 +278,7 @@ fn solve_redundant_recovers_when_given_q2_is_infeasible() {
         let target = tool_pose(&m, &q);
         // a q2 far from the true one, at the other end of its range
         let mid = 0.5 * (m.limits.q_min[1] + m.limits.q_max[1]);
-        let q2_bad = if q[1] > mid {
-            m.limits.q_min[1]
-        } else {
-            m.limits.q_max[1]
-        };
+        let q2_bad = if q[1] > mid { m.limits.q_min[1] } else { m.limits.q_max[1] };
         let mut q_ref = q;
         q_ref[1] = q2_bad;
         if ik::solve(&m, &target, q2_bad, &q_ref).is_ok() {
@@ -395,10 +335,7 @@ fn assert_branches_reproduce(m: &Model, q: &Vec7, what: &str) -> usize {
     let branches = ik::solve_all(m, &target, q[1]).unwrap_or_else(|e| panic!("{what}: {e}"));
     for b in &branches {
         let (dp, dr) = pose_error(m, b, &target);
-        assert!(
-            dp < 1e-9 && dr < 1e-9,
-            "{what}: branch {b:?} misses by {dp:e} m {dr:e} rad"
-        );
+        assert!(dp < 1e-9 && dr < 1e-9, "{what}: branch {b:?} misses by {dp:e} m {dr:e} rad");
     }
     branches.len()
 }
@@ -486,14 +423,9 @@ fn dh_transform_is_the_product_of_its_four_factors() {
         };
         let q = rng.gen_range(-7.0..7.0);
         let f = |t: Translation3<f64>, r: UnitQuaternion<f64>| Iso3::from_parts(t, r);
-        let want = f(
-            Translation3::identity(),
-            UnitQuaternion::from_axis_angle(&Vec3::x_axis(), row.alpha_prev),
-        ) * f(Translation3::new(row.a_prev, 0.0, 0.0), UnitQuaternion::identity())
-            * f(
-                Translation3::identity(),
-                UnitQuaternion::from_axis_angle(&Vec3::z_axis(), q),
-            )
+        let want = f(Translation3::identity(), UnitQuaternion::from_axis_angle(&Vec3::x_axis(), row.alpha_prev))
+            * f(Translation3::new(row.a_prev, 0.0, 0.0), UnitQuaternion::identity())
+            * f(Translation3::identity(), UnitQuaternion::from_axis_angle(&Vec3::z_axis(), q))
             * f(Translation3::new(0.0, 0.0, row.d), UnitQuaternion::identity());
         let got = kinematics::dh_transform(&row, q);
         assert!((got.translation.vector - want.translation.vector).norm() < 1e-14);

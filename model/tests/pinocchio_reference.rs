@@ -95,11 +95,7 @@ fn reference_file_uses_the_paper_tables() {
     for i in 0..N {
         let (ours, theirs) = (&model.dh[i], &dh[i]);
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-15;
-        assert!(
-            close(ours.alpha_prev, num(&theirs["alpha_prev"])),
-            "alpha_{} differs",
-            i
-        );
+        assert!(close(ours.alpha_prev, num(&theirs["alpha_prev"])), "alpha_{} differs", i);
         assert!(close(ours.a_prev, num(&theirs["a_prev"])), "a_{} differs", i);
         assert!(close(ours.d, num(&theirs["d"])), "d_{} differs", i + 1);
         let (l, t) = (&model.links[i], &links[i]);
@@ -111,12 +107,7 @@ fn reference_file_uses_the_paper_tables() {
         let inertia = t["inertia_com"].as_array().expect("inertia_com");
         for a in 0..3 {
             for b in 0..3 {
-                assert_eq!(
-                    l.inertia_com[(a, b)],
-                    num(&inertia[a][b]),
-                    "I[{a},{b}] of link {}",
-                    i + 1
-                );
+                assert_eq!(l.inertia_com[(a, b)], num(&inertia[a][b]), "I[{a},{b}] of link {}", i + 1);
             }
         }
     }
@@ -136,13 +127,7 @@ fn waypoint1_inertia_diagonal_is_the_spec_figure() {
     let spec = [1816.0, 1639.0, 1181.0, 209.0, 42.8, 26.1, 0.78];
     for i in 0..N {
         let rel = (d[(i, i)] - spec[i]).abs() / spec[i];
-        assert!(
-            rel < 5e-3,
-            "Pinocchio D_{0}{0} = {1} against SPEC {2}",
-            i + 1,
-            d[(i, i)],
-            spec[i]
-        );
+        assert!(rel < 5e-3, "Pinocchio D_{0}{0} = {1} against SPEC {2}", i + 1, d[(i, i)], spec[i]);
     }
 }
 
@@ -163,78 +148,33 @@ fn dynamics_match_pinocchio() {
         let f = |what: &str| format!("{name}: {what}");
 
         // Recursive fast path (the public API).
-        check(
-            &mut failures,
-            &f("mass_matrix"),
-            &dynamics::mass_matrix(&model, &q),
-            &d_ref,
-        );
-        check(
-            &mut failures,
-            &f("inverse_dynamics"),
-            &dynamics::inverse_dynamics(&model, &q, &dq, &ddq),
-            &tau_ref,
-        );
+        check(&mut failures, &f("mass_matrix"), &dynamics::mass_matrix(&model, &q), &d_ref);
+        check(&mut failures, &f("inverse_dynamics"), &dynamics::inverse_dynamics(&model, &q, &dq, &ddq), &tau_ref);
         check(&mut failures, &f("gravity"), &dynamics::gravity(&model, &q), &g_ref);
-        check(
-            &mut failures,
-            &f("coriolis_matrix"),
-            &dynamics::coriolis_matrix(&model, &q, &dq),
-            &h_ref,
-        );
+        check(&mut failures, &f("coriolis_matrix"), &dynamics::coriolis_matrix(&model, &q, &dq), &h_ref);
         match dynamics::forward_dynamics(&model, &q, &dq, &tau_ref) {
             Ok(ddq_ours) => check(&mut failures, &f("forward_dynamics(tau_ref) vs ddq"), &ddq_ours, &ddq),
             Err(e) => failures.push(f(&format!("forward_dynamics failed: {e}"))),
         }
 
         // Featherstone's algorithms with 6x6 spatial matrices (the references of the fast path).
-        check(
-            &mut failures,
-            &f("reference crba"),
-            &crba::mass_matrix(&model, &q),
-            &d_ref,
-        );
-        check(
-            &mut failures,
-            &f("reference rnea"),
-            &rnea::inverse_dynamics(&model, &q, &dq, &ddq),
-            &tau_ref,
-        );
+        check(&mut failures, &f("reference crba"), &crba::mass_matrix(&model, &q), &d_ref);
+        check(&mut failures, &f("reference rnea"), &rnea::inverse_dynamics(&model, &q, &dq, &ddq), &tau_ref);
         match aba::forward_dynamics(&model, &q, &dq, &tau_ref) {
             Ok(a) => check(&mut failures, &f("reference aba(tau_ref) vs ddq"), &a, &ddq),
             Err(e) => failures.push(f(&format!("reference aba failed: {e}"))),
         }
 
         // Lagrange reference (Eqs. 9-15).
-        check(
-            &mut failures,
-            &f("lagrange::mass_matrix"),
-            &lagrange::mass_matrix(&model, &q),
-            &d_ref,
-        );
+        check(&mut failures, &f("lagrange::mass_matrix"), &lagrange::mass_matrix(&model, &q), &d_ref);
         check(
             &mut failures,
             &f("lagrange::inverse_dynamics"),
             &lagrange::inverse_dynamics(&model, &q, &dq, &ddq),
             &tau_ref,
         );
-        check(
-            &mut failures,
-            &f("lagrange::gravity"),
-            &lagrange::gravity(&model, &q),
-            &g_ref,
-        );
-        check(
-            &mut failures,
-            &f("lagrange::coriolis_matrix"),
-            &lagrange::coriolis_matrix(&model, &q, &dq),
-            &h_ref,
-        );
+        check(&mut failures, &f("lagrange::gravity"), &lagrange::gravity(&model, &q), &g_ref);
+        check(&mut failures, &f("lagrange::coriolis_matrix"), &lagrange::coriolis_matrix(&model, &q, &dq), &h_ref);
     }
-    assert!(
-        failures.is_empty(),
-        "{} entries differ from Pinocchio:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "{} entries differ from Pinocchio:\n{}", failures.len(), failures.join("\n"));
 }

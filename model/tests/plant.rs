@@ -8,11 +8,7 @@ use hydroarm_model::plant::{self, AdvanceStats, PlantConfig, PlantInputs, PlantS
 use hydroarm_model::{cylinders, Model, ModelError, Vec7, N};
 
 fn free_config(friction_on: bool, end_stops_on: bool) -> PlantConfig {
-    PlantConfig {
-        friction_on,
-        end_stops_on,
-        ..PlantConfig::default()
-    }
+    PlantConfig { friction_on, end_stops_on, ..PlantConfig::default() }
 }
 
 fn q0() -> Vec7 {
@@ -56,11 +52,7 @@ fn friction_only_removes_energy() {
         for k in 0..4000 {
             plant::advance(&m, &cfg, &mut s, &PlantInputs::default(), 5e-4).unwrap();
             let en = plant::energy(&m, &cfg, &s);
-            assert!(
-                en <= e + 1e-10 * e0.abs(),
-                "stops {stops}: energy rose by {:e} J at step {k}",
-                en - e
-            );
+            assert!(en <= e + 1e-10 * e0.abs(), "stops {stops}: energy rose by {:e} J at step {k}", en - e);
             e = en;
         }
         assert!(e < e0 - 1.0, "stops {stops}: friction removed only {} J", e0 - e);
@@ -73,10 +65,7 @@ fn gravity_torque_holds_the_arm() {
     let m = Model::paper();
     let cfg = free_config(false, false);
     let q = q0();
-    let inputs = PlantInputs {
-        tau: dynamics::gravity(&m, &q),
-        ..Default::default()
-    };
+    let inputs = PlantInputs { tau: dynamics::gravity(&m, &q), ..Default::default() };
     let mut s = PlantState::at_rest(q);
     for _ in 0..1000 {
         plant::advance(&m, &cfg, &mut s, &inputs, 1e-3).unwrap();
@@ -101,21 +90,10 @@ fn advance_is_substepped_rkn4() {
         cylinder_force: [1000.0, -500.0, 200.0, 50.0, 10.0],
         tau_ext: Vec7::repeat(-2.0),
     };
-    let s0 = PlantState {
-        q: q0(),
-        dq: Vec7::repeat(0.1),
-    };
+    let s0 = PlantState { q: q0(), dq: Vec7::repeat(0.1) };
     let mut a = s0;
     let st = plant::advance(&m, &cfg, &mut a, &inputs, 1.2e-3).unwrap();
-    assert_eq!(
-        st,
-        AdvanceStats {
-            slots: 2,
-            contact_slots: 0,
-            steps: 2,
-            stages: 8
-        }
-    );
+    assert_eq!(st, AdvanceStats { slots: 2, contact_slots: 0, steps: 2, stages: 8 });
     let mut b = s0;
     for _ in 0..2 {
         b = rkn4(&m, &cfg, &b, &inputs, 1.2e-3 / 2.0);
@@ -134,19 +112,16 @@ fn advance_is_substepped_rkn4() {
 /// One explicit RKN4 step of the plant ODE, every stage by `plant::acceleration` (the reference
 /// the step-size rule and the plant's shared stage work are compared with).
 fn rkn4(m: &Model, cfg: &PlantConfig, s: &PlantState, inputs: &PlantInputs, h: f64) -> PlantState {
-    let (q, dq) = rkn4_step(&s.q, &s.dq, h, |_, q, dq| {
-        plant::acceleration(m, cfg, &PlantState { q: *q, dq: *dq }, inputs)
-    })
-    .unwrap();
+    let (q, dq) =
+        rkn4_step(&s.q, &s.dq, h, |_, q, dq| plant::acceleration(m, cfg, &PlantState { q: *q, dq: *dq }, inputs))
+            .unwrap();
     PlantState { q, dq }
 }
 
 /// One classical RK4 step of the plant ODE.
 fn rk4(m: &Model, cfg: &PlantConfig, s: &PlantState, inputs: &PlantInputs, h: f64) -> PlantState {
-    let (q, dq) = rk4_step(&s.q, &s.dq, h, |q, dq| {
-        plant::acceleration(m, cfg, &PlantState { q: *q, dq: *dq }, inputs)
-    })
-    .unwrap();
+    let (q, dq) =
+        rk4_step(&s.q, &s.dq, h, |q, dq| plant::acceleration(m, cfg, &PlantState { q: *q, dq: *dq }, inputs)).unwrap();
     PlantState { q, dq }
 }
 
@@ -156,19 +131,13 @@ fn rk4(m: &Model, cfg: &PlantConfig, s: &PlantState, inputs: &PlantInputs, h: f6
 #[test]
 fn rkn4_converges_like_rk4_on_the_plant() {
     let m = Model::paper();
-    let cfg = PlantConfig {
-        end_stops_on: false,
-        ..PlantConfig::default()
-    };
+    let cfg = PlantConfig { end_stops_on: false, ..PlantConfig::default() };
     let inputs = PlantInputs {
         tau: Vec7::from_fn(|i, _| 0.2 * m.limits.tau_max[i] * if i % 2 == 0 { 1.0 } else { -1.0 }),
         ..Default::default()
     };
     let run = |f: fn(&Model, &PlantConfig, &PlantState, &PlantInputs, f64) -> PlantState, h: f64| {
-        let mut s = PlantState {
-            q: q0(),
-            dq: Vec7::repeat(0.2),
-        };
+        let mut s = PlantState { q: q0(), dq: Vec7::repeat(0.2) };
         for _ in 0..(0.5 / h).round() as usize {
             s = f(&m, &cfg, &s, &inputs, h);
         }
@@ -179,23 +148,14 @@ fn rkn4_converges_like_rk4_on_the_plant() {
     let (n2, n1, k1) = (err(run(rkn4, 2e-3)), err(run(rkn4, 1e-3)), err(run(rk4, 1e-3)));
     let k2 = err(run(rk4, 2e-3));
     println!("error vs RK4 at 1/16 ms: RKN4 {n2:.2e} (2 ms) {n1:.2e} (1 ms), RK4 {k2:.2e} (2 ms) {k1:.2e} (1 ms)");
-    assert!(
-        n2 / n1 >= 10.0 && k2 / k1 >= 10.0,
-        "orders: RKN4 {}, RK4 {}",
-        (n2 / n1).log2(),
-        (k2 / k1).log2()
-    );
+    assert!(n2 / n1 >= 10.0 && k2 / k1 >= 10.0, "orders: RKN4 {}, RK4 {}", (n2 / n1).log2(), (k2 / k1).log2());
     assert!(n1 < 4.0 * k1 && k1 < 4.0 * n1, "RKN4 {n1:e} vs RK4 {k1:e}");
     assert!(n1 < 1e-9, "{n1:e}");
 }
 
 /// The plant's integration before the step-size rule: fixed RKN4 steps of at most 0.5 ms.
 fn fixed_half_ms() -> PlantConfig {
-    PlantConfig {
-        h_max: 5e-4,
-        h_contact: 5e-4,
-        ..PlantConfig::default()
-    }
+    PlantConfig { h_max: 5e-4, h_contact: 5e-4, ..PlantConfig::default() }
 }
 
 /// The falling arm (zero input, defaults) at 1 ms communication steps over 1 s; joint 2 meets
@@ -213,16 +173,10 @@ fn one_rkn4_step_per_millisecond_away_from_the_stops_two_in_contact() {
         let s0 = s;
         let mut seen = Vec::new();
         let st = plant::Plant::new(&m, &cfg)
-            .advance(
-                &mut plant::Workspace::default(),
-                &mut s,
-                &inputs,
-                1e-3,
-                |t, x, stopped| {
-                    assert_eq!(stopped, plant::beyond_any_stop(&m, &x.q), "step {k}");
-                    seen.push((t, *x))
-                },
-            )
+            .advance(&mut plant::Workspace::default(), &mut s, &inputs, 1e-3, |t, x, stopped| {
+                assert_eq!(stopped, plant::beyond_any_stop(&m, &x.q), "step {k}");
+                seen.push((t, *x))
+            })
             .unwrap();
         assert_eq!((st.slots, st.steps), (1, 1 + st.contact_slots), "step {k}");
         if st.contact_slots == 0 {
@@ -256,15 +210,7 @@ fn one_rkn4_step_per_millisecond_away_from_the_stops_two_in_contact() {
     let mut a = probe;
     let st = plant::advance(&m, &cfg, &mut a, &inputs, 1e-3).unwrap();
     // Starting beyond the stop: straight to the sub-steps, no forward dynamics wasted.
-    assert_eq!(
-        st,
-        AdvanceStats {
-            slots: 1,
-            contact_slots: 1,
-            steps: 2,
-            stages: 8
-        }
-    );
+    assert_eq!(st, AdvanceStats { slots: 1, contact_slots: 1, steps: 2, stages: 8 });
     let mut old = probe;
     plant::advance(&m, &fixed_half_ms(), &mut old, &inputs, 1e-3).unwrap();
     assert_eq!(a, old);
@@ -292,10 +238,7 @@ fn without_stops_or_refinement_it_is_fixed_step_rkn4() {
     let st = plant::advance(&m, &off, &mut a, &inputs, 1e-3).unwrap();
     assert_eq!((st.contact_slots, st.steps, st.stages), (0, 1, 4));
     assert_eq!(a, rkn4(&m, &off, &s0, &inputs, 1e-3));
-    let same = PlantConfig {
-        h_contact: 1e-3,
-        ..PlantConfig::default()
-    };
+    let same = PlantConfig { h_contact: 1e-3, ..PlantConfig::default() };
     let mut b = s0;
     let st = plant::advance(&m, &same, &mut b, &inputs, 1e-3).unwrap();
     assert_eq!((st.contact_slots, st.steps, st.stages), (0, 1, 4));
@@ -313,16 +256,10 @@ fn without_stops_or_refinement_it_is_fixed_step_rkn4() {
 fn cylinder_force_equals_joint_torque() {
     let m = Model::paper();
     let cfg = PlantConfig::default();
-    let s = PlantState {
-        q: q0(),
-        dq: Vec7::repeat(0.05),
-    };
+    let s = PlantState { q: q0(), dq: Vec7::repeat(0.05) };
     let arm = cylinders::state(&m, 1, &s.q, &s.dq).arm;
     let f = 12000.0;
-    let by_cyl = PlantInputs {
-        cylinder_force: [0.0, f, 0.0, 0.0, 0.0],
-        ..Default::default()
-    };
+    let by_cyl = PlantInputs { cylinder_force: [0.0, f, 0.0, 0.0, 0.0], ..Default::default() };
     let mut by_tau = PlantInputs::default();
     by_tau.tau[2] = f * arm;
     let a1 = plant::acceleration(&m, &cfg, &s, &by_cyl).unwrap();
@@ -336,14 +273,8 @@ fn cylinder_force_equals_joint_torque() {
 fn acceleration_is_forward_dynamics_of_net_torque() {
     let m = Model::paper();
     let cfg = PlantConfig::default();
-    let s = PlantState {
-        q: q0(),
-        dq: Vec7::from_fn(|i, _| 0.23 - 0.05 * i as f64),
-    };
-    let inputs = PlantInputs {
-        tau: Vec7::repeat(40.0),
-        ..Default::default()
-    };
+    let s = PlantState { q: q0(), dq: Vec7::from_fn(|i, _| 0.23 - 0.05 * i as f64) };
+    let inputs = PlantInputs { tau: Vec7::repeat(40.0), ..Default::default() };
     let a = plant::acceleration(&m, &cfg, &s, &inputs).unwrap();
     let tf = plant::friction_torque(&m, &cfg, &s.dq);
     assert!(tf.abs().min() > 0.0);
@@ -371,18 +302,12 @@ fn end_stop_torque_is_active_only_outside_the_range() {
     let t = plant::stop_torque(&m, &cfg, &q, &Vec7::zeros());
     assert!(t[2] < 0.0 && t[4] > 0.0 && t[0] == 0.0);
     assert!((t[2] + cfg.stop_stiffness[2] * 0.01).abs() < 1e-6 * t[2].abs());
-    assert_eq!(
-        plant::joints_beyond_stops(&m, &q),
-        [false, false, true, false, true, false, false]
-    );
+    assert_eq!(plant::joints_beyond_stops(&m, &q), [false, false, true, false, true, false, false]);
     // Leaving the stop fast: the damper would pull, the contact cannot.
     let mut dq = Vec7::zeros();
     dq[2] = -100.0;
     assert_eq!(plant::stop_torque(&m, &cfg, &q, &dq)[2], 0.0);
-    assert_eq!(
-        plant::stop_torque(&m, &free_config(true, false), &q, &Vec7::zeros()),
-        Vec7::zeros()
-    );
+    assert_eq!(plant::stop_torque(&m, &free_config(true, false), &q, &Vec7::zeros()), Vec7::zeros());
 }
 
 /// Default stops are tuned to the paper model's D_ii at waypoint 1.
@@ -392,10 +317,7 @@ fn default_stops_match_inertia() {
     let a = PlantConfig::default();
     let b = PlantConfig::for_model(&m);
     for i in 0..N {
-        assert!(
-            (a.stop_stiffness[i] / b.stop_stiffness[i] - 1.0).abs() < 1e-3,
-            "joint {i}"
-        );
+        assert!((a.stop_stiffness[i] / b.stop_stiffness[i] - 1.0).abs() < 1e-3, "joint {i}");
         assert!((a.stop_damping[i] / b.stop_damping[i] - 1.0).abs() < 1e-3, "joint {i}");
     }
 }
@@ -417,11 +339,7 @@ fn falling_arm_comes_to_rest_on_its_stops() {
             *h |= b;
         }
     }
-    println!(
-        "after 5 s: q = {:?}\n dq = {:?}\n stops hit {hit:?}",
-        s.q.as_slice(),
-        s.dq.as_slice()
-    );
+    println!("after 5 s: q = {:?}\n dq = {:?}\n stops hit {hit:?}", s.q.as_slice(), s.dq.as_slice());
     for i in 0..N {
         let over = (s.q[i] - m.limits.q_max[i]).max(m.limits.q_min[i] - s.q[i]);
         assert!(over < 0.01, "joint {i} {over} rad beyond its stop");
@@ -429,12 +347,7 @@ fn falling_arm_comes_to_rest_on_its_stops() {
     let beyond = plant::joints_beyond_stops(&m, &s.q);
     for i in [1, 2] {
         assert!(beyond[i], "joint {} should rest on a stop", i + 1);
-        assert!(
-            s.dq[i].abs() < 1e-2,
-            "joint {} still moving at {} rad/s",
-            i + 1,
-            s.dq[i]
-        );
+        assert!(s.dq[i].abs() < 1e-2, "joint {} still moving at {} rad/s", i + 1, s.dq[i]);
     }
     assert!(plant::energy(&m, &cfg, &s) < e0);
 }
@@ -443,10 +356,7 @@ fn falling_arm_comes_to_rest_on_its_stops() {
 fn bad_steps_and_non_finite_values_are_errors_and_keep_the_state() {
     let m = Model::paper();
     let cfg = PlantConfig::default();
-    let s0 = PlantState {
-        q: q0(),
-        dq: Vec7::repeat(0.1),
-    };
+    let s0 = PlantState { q: q0(), dq: Vec7::repeat(0.1) };
     let mut s = s0;
     for h in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
         assert!(matches!(
@@ -457,20 +367,11 @@ fn bad_steps_and_non_finite_values_are_errors_and_keep_the_state() {
     }
     let mut nan_in = PlantInputs::default();
     nan_in.cylinder_force[3] = f64::NAN;
-    assert!(matches!(
-        plant::advance(&m, &cfg, &mut s, &nan_in, 1e-3),
-        Err(ModelError::NonFinite { .. })
-    ));
+    assert!(matches!(plant::advance(&m, &cfg, &mut s, &nan_in, 1e-3), Err(ModelError::NonFinite { .. })));
     assert_eq!(s, s0);
     // A finite input that overflows the state.
-    let huge = PlantInputs {
-        tau: Vec7::repeat(f64::MAX),
-        ..Default::default()
-    };
-    assert!(matches!(
-        plant::advance(&m, &cfg, &mut s, &huge, 1e-3),
-        Err(ModelError::NonFinite { .. })
-    ));
+    let huge = PlantInputs { tau: Vec7::repeat(f64::MAX), ..Default::default() };
+    assert!(matches!(plant::advance(&m, &cfg, &mut s, &huge, 1e-3), Err(ModelError::NonFinite { .. })));
     assert_eq!(s, s0);
     for x in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
         for bad in [PlantConfig { h_max: x, ..cfg }, PlantConfig { h_contact: x, ..cfg }] {

@@ -27,12 +27,7 @@ fn models() -> Vec<Model> {
     let mut base_twisted = twisted.clone();
     base_twisted.dh[0].alpha_prev = 0.3;
     base_twisted.gravity = 9.0;
-    vec![
-        Model::paper(),
-        Model::paper().with_uncertainty(12.0, 1.15).unwrap(),
-        twisted,
-        base_twisted,
-    ]
+    vec![Model::paper(), Model::paper().with_uncertainty(12.0, 1.15).unwrap(), twisted, base_twisted]
 }
 
 /// Random states: q over the joint ranges (and beyond, half of them), dq up to 3x the rate
@@ -111,17 +106,10 @@ fn forward_dynamics_equals_the_reference_aba() {
 fn inverse_dynamics_and_mass_matrix_equal_the_references() {
     let z = Vec7::zeros();
     let id = worst(300, |m, (q, dq, ddq, _)| {
-        rel_vec(
-            &dynamics::inverse_dynamics(m, q, dq, ddq),
-            &rnea::inverse_dynamics(m, q, dq, ddq),
-        )
+        rel_vec(&dynamics::inverse_dynamics(m, q, dq, ddq), &rnea::inverse_dynamics(m, q, dq, ddq))
     });
-    let g = worst(300, |m, (q, ..)| {
-        rel_vec(&dynamics::gravity(m, q), &rnea::inverse_dynamics(m, q, &z, &z))
-    });
-    let d = worst(300, |m, (q, ..)| {
-        rel_mat(&dynamics::mass_matrix(m, q), &crba::mass_matrix(m, q))
-    });
+    let g = worst(300, |m, (q, ..)| rel_vec(&dynamics::gravity(m, q), &rnea::inverse_dynamics(m, q, &z, &z)));
+    let d = worst(300, |m, (q, ..)| rel_mat(&dynamics::mass_matrix(m, q), &crba::mass_matrix(m, q)));
     eprintln!("against the references: RNEA {id:e}, G {g:e}, CRBA {d:e}");
     assert!(id < TOL && g < TOL && d < TOL, "{id:e} {g:e} {d:e}");
 }
@@ -133,10 +121,7 @@ fn coriolis_products_equal_the_references() {
     use dynamics::{coriolis_product, placement::Placements};
     let mut r = rand::rngs::SmallRng::seed_from_u64(0xc0);
     let h = worst(100, |m, (q, dq, ..)| {
-        rel_mat(
-            &dynamics::coriolis_matrix(m, q, dq),
-            &lagrange::coriolis_matrix(m, q, dq),
-        )
+        rel_mat(&dynamics::coriolis_matrix(m, q, dq), &lagrange::coriolis_matrix(m, q, dq))
     });
     let (mut law, mut bias) = (0.0f64, 0.0f64);
     for model in models() {

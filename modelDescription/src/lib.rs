@@ -373,12 +373,7 @@ mod tests {
             unit_definitions: Some(UnitDefinitions {
                 units: vec![Unit {
                     name: "N.m".into(),
-                    base_unit: BaseUnit {
-                        kg: 1,
-                        m: 2,
-                        s: -2,
-                        ..Default::default()
-                    },
+                    base_unit: BaseUnit { kg: 1, m: 2, s: -2, ..Default::default() },
                 }],
             }),
             type_definitions: None,
@@ -393,10 +388,7 @@ mod tests {
                         causality: "independent".into(),
                         variability: "continuous".into(),
                         initial: None,
-                        kind: VariableKind::Real(RealAttrs {
-                            unit: Some("s".into()),
-                            ..Default::default()
-                        }),
+                        kind: VariableKind::Real(RealAttrs { unit: Some("s".into()), ..Default::default() }),
                     },
                     ScalarVariable {
                         name: "on".into(),
@@ -405,10 +397,7 @@ mod tests {
                         causality: "parameter".into(),
                         variability: "fixed".into(),
                         initial: Some("exact".into()),
-                        kind: VariableKind::Boolean(BooleanAttrs {
-                            start: Some(true),
-                            ..Default::default()
-                        }),
+                        kind: VariableKind::Boolean(BooleanAttrs { start: Some(true), ..Default::default() }),
                     },
                 ],
             },

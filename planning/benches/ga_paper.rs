@@ -7,9 +7,7 @@ fn bench(c: &mut Criterion) {
     let cfg = GaConfig::default();
     let mut g = c.benchmark_group("ga");
     g.sample_size(10);
-    g.bench_function("paper_500_generations", |b| {
-        b.iter(|| p.optimise(&cfg, |_| {}).unwrap())
-    });
+    g.bench_function("paper_500_generations", |b| b.iter(|| p.optimise(&cfg, |_| {}).unwrap()));
     g.finish();
 }
 

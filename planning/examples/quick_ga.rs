@@ -8,15 +8,9 @@ fn main() {
     let r = p.optimise(&cfg, |_| {}).unwrap();
     let dt = t0.elapsed();
     println!("{} evaluations in {:.3} s", r.ga.evaluations, dt.as_secs_f64());
-    println!(
-        "times {:?}",
-        r.best.times.iter().map(|t| (t * 1000.0).round() / 1000.0).collect::<Vec<_>>()
-    );
+    println!("times {:?}", r.best.times.iter().map(|t| (t * 1000.0).round() / 1000.0).collect::<Vec<_>>());
     println!("{:?}", r.best.objectives);
     println!("{:?}", r.best.limits);
     println!("min feasible {:?}", p.min_feasible_times());
-    println!(
-        "paper {:?}",
-        p.evaluate_times(&hydroarm_model::params::PAPER_SEGMENT_TIMES).unwrap().objectives
-    );
+    println!("paper {:?}", p.evaluate_times(&hydroarm_model::params::PAPER_SEGMENT_TIMES).unwrap().objectives);
 }

@@ -17,18 +17,11 @@ fn main() {
         ("3.0 s baseline", [3.0; 7], [6.6975, 23.2836, 9.3051]),
     ];
     let measures = [Measure::MeanAbs, Measure::MeanSquare, Measure::RmsSum, Measure::RmsNorm];
-    println!(
-        "{:<16} {:<11} {:>9} {:>9}   paper S2 / S3",
-        "case", "measure", "S2", "S3"
-    );
+    println!("{:<16} {:<11} {:>9} {:>9}   paper S2 / S3", "case", "measure", "S2", "S3");
     for (name, t, paper) in &cases {
         let tr = Trajectory::through_waypoints(&w, t).unwrap();
         for meas in measures {
-            let d = Definitions {
-                jerk: meas,
-                accel: meas,
-                ..Definitions::default()
-            };
+            let d = Definitions { jerk: meas, accel: meas, ..Definitions::default() };
             let o = evaluate(&m, &tr, &d, &Weights::default());
             println!(
                 "{:<16} {:<11} {:>9.4} {:>9.4}   {} / {}",
@@ -41,10 +34,7 @@ fn main() {
             );
         }
         for sm in [SingularityMeasure::SqrtDet, SingularityMeasure::Det] {
-            let d = Definitions {
-                singularity: sm,
-                ..Definitions::default()
-            };
+            let d = Definitions { singularity: sm, ..Definitions::default() };
             let o = evaluate(&m, &tr, &d, &Weights::default());
             println!(
                 "{:<16} S4 {:<8} {:>9.4}   paper S4 {}   (S1 {:.2})",
@@ -74,10 +64,7 @@ fn fixed_q2_baseline() {
                 q_prev = x;
             }
             Err(e) => {
-                println!(
-                    "fixed-q2 baseline: waypoint {} has no admissible branch with q2 = -1.2217 ({e})",
-                    k + 1
-                );
+                println!("fixed-q2 baseline: waypoint {} has no admissible branch with q2 = -1.2217 ({e})", k + 1);
                 return;
             }
         }

@@ -49,10 +49,7 @@ impl Evaluation {
         if self.objective.is_finite() && self.violation.is_finite() {
             self
         } else {
-            Evaluation {
-                objective: f64::INFINITY,
-                violation: f64::MAX,
-            }
+            Evaluation { objective: f64::INFINITY, violation: f64::MAX }
         }
     }
 }
@@ -204,15 +201,10 @@ pub fn run<P: Problem>(
         )));
     }
     if (0..n).any(|i| !(lo[i].is_finite() && hi[i].is_finite() && lo[i] <= hi[i])) {
-        return Err(ModelError::InvalidParameter(
-            "GA: bounds must be finite with lower <= upper".into(),
-        ));
+        return Err(ModelError::InvalidParameter("GA: bounds must be finite with lower <= upper".into()));
     }
     if !((0.0..=1.0).contains(&cfg.pc) && (0.0..=1.0).contains(&cfg.pm)) {
-        return Err(ModelError::InvalidParameter(format!(
-            "GA: pc {} and pm {} must lie in [0, 1]",
-            cfg.pc, cfg.pm
-        )));
+        return Err(ModelError::InvalidParameter(format!("GA: pc {} and pm {} must lie in [0, 1]", cfg.pc, cfg.pm)));
     }
     let np = cfg.population.max(4) & !1; // even, >= 4
     let elite = cfg.elite.min(np / 2);
@@ -298,10 +290,5 @@ pub fn run<P: Problem>(
         on_generation(&s);
         history.push(s);
     }
-    Ok(GaResult {
-        best: best.0,
-        best_eval: best.1,
-        history,
-        evaluations,
-    })
+    Ok(GaResult { best: best.0, best_eval: best.1, history, evaluations })
 }

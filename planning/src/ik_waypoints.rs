@@ -32,10 +32,7 @@ impl CartesianPose {
     pub fn from_iso(t: &Iso3) -> Self {
         let (r, p, y) = t.rotation.euler_angles();
         let v = t.translation.vector;
-        CartesianPose {
-            xyz_m: [v[0], v[1], v[2]],
-            rpy_rad: [r, p, y],
-        }
+        CartesianPose { xyz_m: [v[0], v[1], v[2]], rpy_rad: [r, p, y] }
     }
 }
 
@@ -64,16 +61,10 @@ impl Problem for RedundancyProblem<'_> {
 
     fn evaluate(&self, x: &[f64]) -> Evaluation {
         match self.solve(x[0]) {
-            Ok(q) => Evaluation {
-                objective: (q - self.q_ref).norm(),
-                violation: 0.0,
-            },
+            Ok(q) => Evaluation { objective: (q - self.q_ref).norm(), violation: 0.0 },
             // No admissible branch: infeasible; prefer q2 near the reference (gives the
             // tournament a direction).
-            Err(_) => Evaluation {
-                objective: f64::INFINITY,
-                violation: 1.0 + (x[0] - self.q_ref[1]).abs(),
-            },
+            Err(_) => Evaluation { objective: f64::INFINITY, violation: 1.0 + (x[0] - self.q_ref[1]).abs() },
         }
     }
 }
@@ -85,21 +76,14 @@ pub fn solve_waypoints(model: &Model, poses: &[Iso3], q_start: &Vec7, cfg: &GaCo
     let mut out = Vec::with_capacity(poses.len());
     let mut q_ref = *q_start;
     for (k, pose) in poses.iter().enumerate() {
-        let prob = RedundancyProblem {
-            model,
-            target: *pose,
-            q_ref,
-        };
+        let prob = RedundancyProblem { model, target: *pose, q_ref };
         let mut c = cfg.clone();
         c.seed = cfg.seed.wrapping_add(k as u64);
         c.initial = vec![vec![q_ref[1]]];
         let r = ga::run(&prob, &c, |_| {})?;
         if !r.best_eval.feasible() {
             return Err(ModelError::Unreachable {
-                reason: format!(
-                    "waypoint {}: no q2 in the joint range gives an admissible IK branch",
-                    k + 1
-                ),
+                reason: format!("waypoint {}: no q2 in the joint range gives an admissible IK branch", k + 1),
             });
         }
         let q = prob.solve(r.best[0])?;
@@ -111,9 +95,5 @@ pub fn solve_waypoints(model: &Model, poses: &[Iso3], q_start: &Vec7, cfg: &GaCo
 
 /// Default small GA for q2: 20 individuals, 40 generations, paper's Pc/Pm.
 pub fn default_q2_ga() -> GaConfig {
-    GaConfig {
-        population: 20,
-        generations: 40,
-        ..GaConfig::default()
-    }
+    GaConfig { population: 20, generations: 40, ..GaConfig::default() }
 }

@@ -88,13 +88,7 @@ pub struct Objectives {
 impl Objectives {
     pub fn new(s: [f64; 4], w: &Weights) -> Self {
         let f = w.0.iter().zip(s.iter()).map(|(a, b)| a * b).sum();
-        Objectives {
-            s1: s[0],
-            s2: s[1],
-            s3: s[2],
-            s4: s[3],
-            f,
-        }
+        Objectives { s1: s[0], s2: s[1], s3: s[2], s4: s[3], f }
     }
 }
 

@@ -28,11 +28,7 @@ impl PlanFile {
 
     /// The paper's plan (Tables 5/6, GA segment times).
     pub fn paper() -> Self {
-        Self::new(
-            &hydroarm_model::params::paper_waypoints(),
-            &hydroarm_model::params::PAPER_SEGMENT_TIMES,
-            None,
-        )
+        Self::new(&hydroarm_model::params::paper_waypoints(), &hydroarm_model::params::PAPER_SEGMENT_TIMES, None)
     }
 
     pub fn waypoints_vec7(&self) -> Vec<Vec7> {

@@ -54,10 +54,7 @@ pub fn convergence_png(history: &[GenerationStats], title: &str, path: &Path) ->
         .draw()
         .map_err(|e| err(&e))?;
     chart
-        .draw_series(LineSeries::new(
-            mean.iter().copied().filter(|p| p.1 <= hi + pad),
-            &BLUE.mix(0.6),
-        ))
+        .draw_series(LineSeries::new(mean.iter().copied().filter(|p| p.1 <= hi + pad), &BLUE.mix(0.6)))
         .map_err(|e| err(&e))?
         .label("mean of feasible individuals")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.mix(0.6)));
@@ -66,12 +63,7 @@ pub fn convergence_png(history: &[GenerationStats], title: &str, path: &Path) ->
         .map_err(|e| err(&e))?
         .label("best so far")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| err(&e))?;
+    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }

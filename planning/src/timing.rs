@@ -89,10 +89,7 @@ impl TimingProblem {
         t_bounds: (f64, f64),
     ) -> Result<Self, ModelError> {
         if waypoints.len() < 2 {
-            return Err(ModelError::InvalidParameter(format!(
-                "need at least 2 waypoints, got {}",
-                waypoints.len()
-            )));
+            return Err(ModelError::InvalidParameter(format!("need at least 2 waypoints, got {}", waypoints.len())));
         }
         if !(t_bounds.0 > 0.0 && t_bounds.1 > t_bounds.0 && t_bounds.1.is_finite()) {
             return Err(ModelError::InvalidParameter(format!(
@@ -100,9 +97,7 @@ impl TimingProblem {
             )));
         }
         if !(defs.u > 0.0) {
-            return Err(ModelError::InvalidParameter(
-                "singularity threshold u must be > 0".into(),
-            ));
+            return Err(ModelError::InvalidParameter("singularity threshold u must be > 0".into()));
         }
         let unit = Trajectory::through_waypoints(&waypoints, &vec![1.0; waypoints.len() - 1])?;
         let seg_mean_singularity = objectives::singularity_segment_integrals(&model, &unit, &defs);
@@ -156,15 +151,10 @@ impl TimingProblem {
     pub fn evaluate_times(&self, times: &[f64]) -> Result<TimingEvaluation, ModelError> {
         let k = self.segments();
         if times.len() != k {
-            return Err(ModelError::InvalidParameter(format!(
-                "{k} segments need {k} times, got {}",
-                times.len()
-            )));
+            return Err(ModelError::InvalidParameter(format!("{k} segments need {k} times, got {}", times.len())));
         }
         if let Some(t) = times.iter().find(|t| !(t.is_finite() && **t > 0.0)) {
-            return Err(ModelError::InvalidParameter(format!(
-                "segment time must be > 0, got {t}"
-            )));
+            return Err(ModelError::InvalidParameter(format!("segment time must be > 0, got {t}")));
         }
         let c = &self.profile;
         let lim = &self.model.limits;
@@ -220,11 +210,7 @@ impl TimingProblem {
         let tr = Trajectory::through_waypoints(&self.waypoints, times)?;
         let objectives = objectives::evaluate(&self.model, &tr, &self.defs, &self.weights);
         let limits = constraints::usage(tr.segments.iter(), &self.model.limits);
-        Ok(TimingEvaluation {
-            times: times.to_vec(),
-            objectives,
-            limits,
-        })
+        Ok(TimingEvaluation { times: times.to_vec(), objectives, limits })
     }
 
     /// Optimise the segment times with the GA; `on_generation` receives every generation.
@@ -245,22 +231,13 @@ impl Problem for TimingProblem {
     }
 
     fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        (
-            vec![self.t_bounds.0; self.segments()],
-            vec![self.t_bounds.1; self.segments()],
-        )
+        (vec![self.t_bounds.0; self.segments()], vec![self.t_bounds.1; self.segments()])
     }
 
     fn evaluate(&self, x: &[f64]) -> Evaluation {
         match self.evaluate_times(x) {
-            Ok(e) => Evaluation {
-                objective: e.objectives.f,
-                violation: e.limits.violation,
-            },
-            Err(_) => Evaluation {
-                objective: f64::INFINITY,
-                violation: f64::MAX,
-            },
+            Ok(e) => Evaluation { objective: e.objectives.f, violation: e.limits.violation },
+            Err(_) => Evaluation { objective: f64::INFINITY, violation: f64::MAX },
         }
     }
 }

@@ -27,24 +27,12 @@ fn sampled(tr: &Trajectory, lim: &JointLimits) -> (f64, [f64; 3]) {
 #[test]
 fn returned_plan_never_violates_table_2_by_dense_sampling() {
     let p = TimingProblem::paper();
-    let r = p
-        .optimise(
-            &GaConfig {
-                generations: 150,
-                ..GaConfig::default()
-            },
-            |_| {},
-        )
-        .unwrap();
+    let r = p.optimise(&GaConfig { generations: 150, ..GaConfig::default() }, |_| {}).unwrap();
     let tr = Trajectory::through_waypoints(&p.waypoints, &r.best.times).unwrap();
     let (range, ratio) = sampled(&tr, &p.model.limits);
     assert!(range <= 0.0, "range excess {range} rad");
     for (k, x) in ratio.iter().enumerate() {
-        assert!(
-            *x <= 1.0 + 1e-9,
-            "quantity {k}: {x} of the limit (times {:?})",
-            r.best.times
-        );
+        assert!(*x <= 1.0 + 1e-9, "quantity {k}: {x} of the limit (times {:?})", r.best.times);
     }
     // The optimum presses against the jerk limit (the binding constraint on this path).
     assert!(ratio[2] > 0.99, "jerk use {}", ratio[2]);
@@ -54,20 +42,13 @@ fn returned_plan_never_violates_table_2_by_dense_sampling() {
 fn exact_checker_agrees_with_sampling_and_flags_too_fast_plans() {
     let m = Model::paper();
     let w = paper_waypoints();
-    for times in [
-        [1.82, 1.78, 2.20, 2.12, 1.92, 1.69, 2.34],
-        [0.6; 7],
-        [1.0, 3.0, 0.8, 2.0, 1.5, 0.4, 2.2],
-    ] {
+    for times in [[1.82, 1.78, 2.20, 2.12, 1.92, 1.69, 2.34], [0.6; 7], [1.0, 3.0, 0.8, 2.0, 1.5, 0.4, 2.2]] {
         let tr = Trajectory::through_waypoints(&w, &times).unwrap();
         let exact = constraints::usage(tr.segments.iter(), &m.limits);
         let (_, s) = sampled(&tr, &m.limits);
         // Exact peaks are >= sampled peaks and within the grid's resolution of them.
         for (e, x) in [exact.velocity_ratio, exact.acceleration_ratio, exact.jerk_ratio].iter().zip(s) {
-            assert!(
-                *e >= x - 1e-12 && *e - x < 1e-4 * e.max(1.0),
-                "{times:?}: exact {e} sampled {x}"
-            );
+            assert!(*e >= x - 1e-12 && *e - x < 1e-4 * e.max(1.0), "{times:?}: exact {e} sampled {x}");
         }
         assert_eq!(exact.feasible(0.0), s.iter().all(|x| *x <= 1.0), "{times:?}");
     }

@@ -15,10 +15,7 @@ impl Problem for Sphere {
         (vec![-5.0; self.centre.len()], vec![5.0; self.centre.len()])
     }
     fn evaluate(&self, x: &[f64]) -> Evaluation {
-        Evaluation {
-            objective: x.iter().zip(&self.centre).map(|(a, b)| (a - b).powi(2)).sum(),
-            violation: 0.0,
-        }
+        Evaluation { objective: x.iter().zip(&self.centre).map(|(a, b)| (a - b).powi(2)).sum(), violation: 0.0 }
     }
 }
 
@@ -44,22 +41,14 @@ impl Problem for ConstrainedSphere {
             ConstrainedSphere::Axis => (1.5 - x[0]).max(0.0),
             ConstrainedSphere::Diagonal => (4.0 - x[0] - x[2]).max(0.0),
         };
-        Evaluation {
-            objective: x.iter().zip(&c).map(|(a, b)| (a - b).powi(2)).sum(),
-            violation,
-        }
+        Evaluation { objective: x.iter().zip(&c).map(|(a, b)| (a - b).powi(2)).sum(), violation }
     }
 }
 
 #[test]
 fn finds_the_minimum_of_a_shifted_sphere() {
-    let p = Sphere {
-        centre: vec![1.3, -0.7, 2.1, 4.2, -3.3],
-    };
-    let cfg = GaConfig {
-        generations: 300,
-        ..GaConfig::default()
-    };
+    let p = Sphere { centre: vec![1.3, -0.7, 2.1, 4.2, -3.3] };
+    let cfg = GaConfig { generations: 300, ..GaConfig::default() };
     let r = ga::run(&p, &cfg, |_| {}).unwrap();
     for (x, c) in r.best.iter().zip(&p.centre) {
         assert!((x - c).abs() < 1e-3, "{:?} vs {:?}", r.best, p.centre);
@@ -96,10 +85,7 @@ fn approaches_an_oblique_constrained_optimum() {
 #[test]
 fn same_seed_same_result_on_any_thread_count() {
     let p = TimingProblem::paper();
-    let cfg = GaConfig {
-        generations: 60,
-        ..GaConfig::default()
-    };
+    let cfg = GaConfig { generations: 60, ..GaConfig::default() };
     let run_on = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| p.optimise(&cfg, |_| {}).unwrap())
@@ -107,15 +93,7 @@ fn same_seed_same_result_on_any_thread_count() {
     let (a, b) = (run_on(1), run_on(2));
     assert_eq!(a.ga.best, b.ga.best);
     assert_eq!(a.ga.history, b.ga.history);
-    let c = p
-        .optimise(
-            &GaConfig {
-                seed: 99,
-                ..cfg.clone()
-            },
-            |_| {},
-        )
-        .unwrap();
+    let c = p.optimise(&GaConfig { seed: 99, ..cfg.clone() }, |_| {}).unwrap();
     assert_ne!(a.ga.best, c.ga.best, "a different seed should explore differently");
 }
 
@@ -123,15 +101,7 @@ fn same_seed_same_result_on_any_thread_count() {
 fn paper_waypoints_plan_is_feasible_and_beats_the_published_times() {
     let p = TimingProblem::paper();
     let paper = p.evaluate_times_direct(&hydroarm_model::params::PAPER_SEGMENT_TIMES).unwrap();
-    let r = p
-        .optimise(
-            &GaConfig {
-                generations: 200,
-                ..GaConfig::default()
-            },
-            |_| {},
-        )
-        .unwrap();
+    let r = p.optimise(&GaConfig { generations: 200, ..GaConfig::default() }, |_| {}).unwrap();
     assert!(r.best.limits.feasible(1e-9), "{:?}", r.best.limits);
     assert!(
         r.best.objectives.f <= paper.objectives.f,
@@ -154,10 +124,7 @@ impl Problem for BadBounds {
         (vec![0.0, 1.0], vec![1.0, 0.0])
     }
     fn evaluate(&self, _: &[f64]) -> Evaluation {
-        Evaluation {
-            objective: 0.0,
-            violation: 0.0,
-        }
+        Evaluation { objective: 0.0, violation: 0.0 }
     }
 }
 
@@ -165,25 +132,8 @@ impl Problem for BadBounds {
 fn bad_settings_are_errors() {
     assert!(ga::run(&BadBounds, &GaConfig::default(), |_| {}).is_err());
     let p = Sphere { centre: vec![0.0] };
-    assert!(ga::run(
-        &p,
-        &GaConfig {
-            pc: 1.5,
-            ..GaConfig::default()
-        },
-        |_| {}
-    )
-    .is_err());
+    assert!(ga::run(&p, &GaConfig { pc: 1.5, ..GaConfig::default() }, |_| {}).is_err());
     // Tiny settings still run (population raised to 4, 0 generations).
-    let r = ga::run(
-        &p,
-        &GaConfig {
-            population: 1,
-            generations: 0,
-            ..GaConfig::default()
-        },
-        |_| {},
-    )
-    .unwrap();
+    let r = ga::run(&p, &GaConfig { population: 1, generations: 0, ..GaConfig::default() }, |_| {}).unwrap();
     assert_eq!(r.history.len(), 1);
 }

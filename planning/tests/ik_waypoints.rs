@@ -37,20 +37,13 @@ fn poses_of_the_paper_waypoints_are_reached_within_the_joint_ranges() {
 #[test]
 fn unreachable_pose_is_an_error() {
     let m = Model::paper();
-    let far = CartesianPose {
-        xyz_m: [50.0, 0.0, 0.0],
-        rpy_rad: [0.0, 0.0, 0.0],
-    }
-    .to_iso();
+    let far = CartesianPose { xyz_m: [50.0, 0.0, 0.0], rpy_rad: [0.0, 0.0, 0.0] }.to_iso();
     assert!(solve_waypoints(&m, &[far], &Vec7::zeros(), &default_q2_ga()).is_err());
 }
 
 #[test]
 fn pose_conversion_round_trips() {
-    let p = CartesianPose {
-        xyz_m: [3.9, 0.13, 0.21],
-        rpy_rad: [0.3, -0.4, 1.1],
-    };
+    let p = CartesianPose { xyz_m: [3.9, 0.13, 0.21], rpy_rad: [0.3, -0.4, 1.1] };
     let q = CartesianPose::from_iso(&p.to_iso());
     for k in 0..3 {
         assert!((p.xyz_m[k] - q.xyz_m[k]).abs() < 1e-12 && (p.rpy_rad[k] - q.rpy_rad[k]).abs() < 1e-12);

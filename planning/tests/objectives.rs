@@ -28,11 +28,7 @@ fn mean_abs_jerk_and_acceleration_match_closed_form() {
     let m = Model::paper();
     for (a, t) in [(0.5, 2.0), (-0.3, 1.3), (0.17, 2.5)] {
         let (_, tr) = one_joint(0, a, t);
-        let d = Definitions {
-            jerk: Measure::MeanAbs,
-            accel: Measure::MeanAbs,
-            ..Definitions::default()
-        };
+        let d = Definitions { jerk: Measure::MeanAbs, accel: Measure::MeanAbs, ..Definitions::default() };
         let o = evaluate(&m, &tr, &d, &Weights::default());
         let s2 = a.abs() * 67.2 / 5f64.sqrt() / t.powi(2) / t;
         let s3 = a.abs() * 35.0 / 8.0 / t / t;
@@ -55,11 +51,7 @@ fn squared_readings_match_closed_form() {
         (Measure::RmsNorm, (int_j2 / t).sqrt(), (int_a2 / t).sqrt()),
     ];
     for (meas, s2, s3) in cases {
-        let d = Definitions {
-            jerk: meas,
-            accel: meas,
-            ..Definitions::default()
-        };
+        let d = Definitions { jerk: meas, accel: meas, ..Definitions::default() };
         let o = evaluate(&m, &tr, &d, &Weights::default());
         assert!(rel(o.s2, s2) < 1e-10, "{meas:?} S2 {} vs {}", o.s2, s2);
         assert!(rel(o.s3, s3) < 1e-10, "{meas:?} S3 {} vs {}", o.s3, s3);
@@ -73,27 +65,13 @@ fn s4_is_constant_when_only_the_base_joint_moves() {
     let (w, tr) = one_joint(0, 0.8, 2.0);
     let j = jacobian(&m, &w[0]);
     let det = (j * j.transpose()).determinant();
-    for (sm, val) in [
-        (SingularityMeasure::SqrtDet, det.sqrt()),
-        (SingularityMeasure::Det, det),
-    ] {
-        let d = Definitions {
-            singularity: sm,
-            ..Definitions::default()
-        };
+    for (sm, val) in [(SingularityMeasure::SqrtDet, det.sqrt()), (SingularityMeasure::Det, det)] {
+        let d = Definitions { singularity: sm, ..Definitions::default() };
         let o = evaluate(&m, &tr, &d, &Weights::default());
-        assert!(
-            rel(o.s4, 1.0 / val.max(0.01)) < 1e-10,
-            "{sm:?}: {} vs {}",
-            o.s4,
-            1.0 / val
-        );
+        assert!(rel(o.s4, 1.0 / val.max(0.01)) < 1e-10, "{sm:?}: {} vs {}", o.s4, 1.0 / val);
     }
     // The threshold u caps S4 at 1/u.
-    let d = Definitions {
-        u: 1e6,
-        ..Definitions::default()
-    };
+    let d = Definitions { u: 1e6, ..Definitions::default() };
     assert!(rel(evaluate(&m, &tr, &d, &Weights::default()).s4, 1e-6) < 1e-15);
 }
 
@@ -109,11 +87,7 @@ fn weighted_sum_is_eq_29() {
 #[test]
 fn fast_evaluation_equals_direct_evaluation() {
     let p = TimingProblem::paper();
-    for times in [
-        [1.82, 1.78, 2.20, 2.12, 1.92, 1.69, 2.34],
-        [2.5; 7],
-        [0.7, 3.1, 1.1, 4.0, 2.2, 0.9, 5.5],
-    ] {
+    for times in [[1.82, 1.78, 2.20, 2.12, 1.92, 1.69, 2.34], [2.5; 7], [0.7, 3.1, 1.1, 4.0, 2.2, 0.9, 5.5]] {
         let a = p.evaluate_times(&times).unwrap();
         let b = p.evaluate_times_direct(&times).unwrap();
         let (x, y) = (a.objectives, b.objectives);

@@ -49,10 +49,7 @@ impl Slave {
     pub fn load(fmu: &Path, label: &str) -> anyhow::Result<Self> {
         let loaded = Fmu::open(fmu).with_context(|| format!("{}: cannot load it", fmu.display()))?;
         let inst = loaded.instantiate(label, false)?;
-        Ok(Slave {
-            inst,
-            label: label.to_string(),
-        })
+        Ok(Slave { inst, label: label.to_string() })
     }
 
     pub fn description(&self) -> &ModelDescription {
@@ -81,11 +78,7 @@ impl Slave {
     pub fn set_text(&mut self, name: &str, value: &str) -> anyhow::Result<()> {
         let v = self.description().find(name)?.clone();
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
-            bail!(
-                "{}: {name} has causality {:?}: only parameters and inputs can be set",
-                self.label,
-                v.causality
-            );
+            bail!("{}: {name} has causality {:?}: only parameters and inputs can be set", self.label, v.causality);
         }
         let bad = |e: &dyn std::fmt::Display| anyhow!("{}: {name} = {value:?}: {e}", self.label);
         let res = match v.base_type {
@@ -281,10 +274,7 @@ pub fn run(cfg: &RunConfig) -> anyhow::Result<RunResult> {
     }
     if let Some(p) = &cfg.plan {
         if p.waypoints.len() > 8 {
-            bail!(
-                "plan has {} waypoints; the controller FMU holds at most 8",
-                p.waypoints.len()
-            );
+            bail!("plan has {} waypoints; the controller FMU holds at most 8", p.waypoints.len());
         }
         for (j, w) in p.waypoints.iter().enumerate() {
             for (i, x) in w.iter().enumerate() {

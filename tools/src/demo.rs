@@ -63,10 +63,7 @@ fn figures(results: &[RunResult], traj: &Trajectory, out: &Path) -> anyhow::Resu
     };
     let nominal = find(results, Method::Afsmc, Scenario::Nominal)?;
     let robust = find(results, Method::Afsmc, Scenario::Robustness)?;
-    put(
-        p("fig09_trajectory.png"),
-        plots::trajectory(traj, &p("fig09_trajectory.png")),
-    )?;
+    put(p("fig09_trajectory.png"), plots::trajectory(traj, &p("fig09_trajectory.png")))?;
     for r in [nominal, robust] {
         let f = p(&format!("fig11_tracking_{}.png", r.tag()));
         put(f.clone(), plots::tracking(r, &f))?;
@@ -75,14 +72,7 @@ fn figures(results: &[RunResult], traj: &Trajectory, out: &Path) -> anyhow::Resu
     }
     for s in [Scenario::Nominal, Scenario::Robustness] {
         let f = p(&format!("fig13_fuzzy_{}.png", s.name()));
-        put(
-            f.clone(),
-            plots::fuzzy(
-                find(results, Method::Afsmc, s)?,
-                find(results, Method::AfsmcNoFuzzy, s)?,
-                &f,
-            ),
-        )?;
+        put(f.clone(), plots::fuzzy(find(results, Method::Afsmc, s)?, find(results, Method::AfsmcNoFuzzy, s)?, &f))?;
         let all: Vec<&RunResult> = Method::ALL.iter().filter_map(|&m| find(results, m, s).ok()).collect();
         let f = p(&format!("methods_{}.png", s.name()));
         put(f.clone(), plots::methods(&all, &f))?;
@@ -97,11 +87,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let t0 = Instant::now();
     if !args.no_package {
         println!("== packaging the FMUs (cargo build --release of the FMU crates)");
-        package::run(package::Args {
-            out: args.dist.clone(),
-            only: Vec::new(),
-            no_build: false,
-        })?;
+        package::run(package::Args { out: args.dist.clone(), only: Vec::new(), no_build: false })?;
     }
     let model = Model::paper();
     let traj = Trajectory::paper();
@@ -135,10 +121,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     println!("\nwall time split (runs {jobs} in parallel on a shared machine: per-run figures are upper bounds)");
     print!("{}", table::timing_table(&results));
 
-    println!(
-        "\n== communication step study (afsmc, nominal; CSV/JSON in {}/steps/)",
-        args.out.display()
-    );
+    println!("\n== communication step study (afsmc, nominal; CSV/JSON in {}/steps/)", args.out.display());
     let steps_out = args.out.join("steps");
     let step_cfgs: Vec<RunConfig> = step_study
         .iter()
@@ -164,10 +147,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.out.display()
         );
     }
-    println!(
-        "SSP of the coupled system: {}",
-        args.dist.join(crate::ssp::SSP_FILE).display()
-    );
+    println!("SSP of the coupled system: {}", args.dist.join(crate::ssp::SSP_FILE).display());
     println!("demo wall time {:.1} s", t0.elapsed().as_secs_f64());
     Ok(())
 }

@@ -12,11 +12,7 @@ mod ssp;
 mod table;
 
 #[derive(Parser)]
-#[command(
-    name = "hydroarm",
-    version,
-    about = "7-DOF hydraulic manipulator and its AFSMC controller as FMI 2.0 FMUs"
-)]
+#[command(name = "hydroarm", version, about = "7-DOF hydraulic manipulator and its AFSMC controller as FMI 2.0 FMUs")]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,

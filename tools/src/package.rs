@@ -53,9 +53,7 @@ fn target_dir(root: &Path) -> anyhow::Result<PathBuf> {
         bail!("cargo metadata failed: {}", String::from_utf8_lossy(&out.stderr));
     }
     let v: serde_json::Value = serde_json::from_slice(&out.stdout)?;
-    Ok(PathBuf::from(
-        v["target_directory"].as_str().context("no target_directory")?,
-    ))
+    Ok(PathBuf::from(v["target_directory"].as_str().context("no target_directory")?))
 }
 
 /// Write `bytes` to `path` through a temporary file and a rename, so a reader (a test, a
@@ -72,11 +70,8 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let root = workspace_root();
-    let selected: Vec<(&str, &str)> = FMUS
-        .iter()
-        .copied()
-        .filter(|(_, id)| args.only.is_empty() || args.only.iter().any(|o| o == id))
-        .collect();
+    let selected: Vec<(&str, &str)> =
+        FMUS.iter().copied().filter(|(_, id)| args.only.is_empty() || args.only.iter().any(|o| o == id)).collect();
     if selected.is_empty() {
         bail!("no FMU crate matches {:?}", args.only);
     }
@@ -92,11 +87,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     let target = target_dir(&root)?;
-    let out = if args.out.is_absolute() {
-        args.out.clone()
-    } else {
-        std::env::current_dir()?.join(&args.out)
-    };
+    let out = if args.out.is_absolute() { args.out.clone() } else { std::env::current_dir()?.join(&args.out) };
     for (package, id) in selected {
         let so = target.join("release").join(format!("lib{id}.so"));
         if !so.exists() {

@@ -89,16 +89,11 @@ fn parse_csv(text: &str) -> Result<Waypoints> {
         }
     }
     match rows.first().map(Vec::len) {
-        Some(7) if rows.iter().all(|r| r.len() == 7) => Ok(Waypoints::Joint(
-            rows.iter().map(|r| Vec7::from_column_slice(r)).collect(),
-        )),
+        Some(7) if rows.iter().all(|r| r.len() == 7) => {
+            Ok(Waypoints::Joint(rows.iter().map(|r| Vec7::from_column_slice(r)).collect()))
+        }
         Some(6) if rows.iter().all(|r| r.len() == 6) => Ok(Waypoints::Cartesian(
-            rows.iter()
-                .map(|r| CartesianPose {
-                    xyz_m: [r[0], r[1], r[2]],
-                    rpy_rad: [r[3], r[4], r[5]],
-                })
-                .collect(),
+            rows.iter().map(|r| CartesianPose { xyz_m: [r[0], r[1], r[2]], rpy_rad: [r[3], r[4], r[5]] }).collect(),
         )),
         _ => {
             bail!("waypoints CSV: every row needs 7 joint angles (rad) or 6 pose values (x,y,z m, roll,pitch,yaw rad)")
@@ -116,10 +111,7 @@ fn load_waypoints(model: &Model, path: &Path, seed: u64) -> Result<Vec<Vec7>> {
             let isos: Vec<_> = poses.iter().map(CartesianPose::to_iso).collect();
             let l = &model.limits;
             let q_start = (l.q_min + l.q_max) * 0.5;
-            let cfg = GaConfig {
-                seed,
-                ..ik_waypoints::default_q2_ga()
-            };
+            let cfg = GaConfig { seed, ..ik_waypoints::default_q2_ga() };
             let q = ik_waypoints::solve_waypoints(model, &isos, &q_start, &cfg)?;
             println!("IK ({} poses, GA over q2):", q.len());
             for (k, qk) in q.iter().enumerate() {
@@ -164,13 +156,8 @@ pub fn run(args: Args) -> Result<()> {
         None => paper_waypoints().to_vec(),
     };
     let weights = Weights([args.weights[0], args.weights[1], args.weights[2], args.weights[3]]);
-    let problem = TimingProblem::new(
-        model,
-        waypoints.clone(),
-        Definitions::default(),
-        weights,
-        (args.t_min, args.t_max),
-    )?;
+    let problem =
+        TimingProblem::new(model, waypoints.clone(), Definitions::default(), weights, (args.t_min, args.t_max))?;
     let cfg = GaConfig {
         population: args.population,
         generations: args.generations,
@@ -180,11 +167,7 @@ pub fn run(args: Args) -> Result<()> {
         ..GaConfig::default()
     };
 
-    let bar = if args.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(args.generations as u64)
-    };
+    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(args.generations as u64) };
     bar.set_style(
         ProgressStyle::with_template(
             "GA {bar:40.cyan/blue} {pos}/{len} generations  best f {msg}  [{elapsed_precise}]",
@@ -206,10 +189,7 @@ pub fn run(args: Args) -> Result<()> {
     print_row("GA result", &result.best);
     if default_waypoints {
         print_row("paper times", &problem.evaluate_times_direct(&PAPER_SEGMENT_TIMES)?);
-        println!(
-            "{:<22} paper's own figures: S1 = 13.87  S2 = 3.0977  S3 = 10.4797  S4 = 1.2761  f = 7.1317",
-            ""
-        );
+        println!("{:<22} paper's own figures: S1 = 13.87  S2 = 3.0977  S3 = 10.4797  S4 = 1.2761  f = 7.1317", "");
     }
     let baseline = vec![BASELINE_SEGMENT_TIMES[0]; waypoints.len() - 1];
     print_row("2.5 s baseline", &problem.evaluate_times_direct(&baseline)?);
@@ -220,10 +200,7 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     if !result.best.limits.feasible(1e-9) {
-        eprintln!(
-            "warning: no feasible plan found inside t in [{}, {}] s; widen --t-max",
-            args.t_min, args.t_max
-        );
+        eprintln!("warning: no feasible plan found inside t in [{}, {}] s; widen --t-max", args.t_min, args.t_max);
     }
 
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
@@ -247,13 +224,7 @@ pub fn run(args: Args) -> Result<()> {
 
     let csv_path = args.out.join("convergence.csv");
     let mut w = csv::Writer::from_path(&csv_path).with_context(|| format!("writing {}", csv_path.display()))?;
-    w.write_record([
-        "generation",
-        "best_f",
-        "best_violation",
-        "mean_feasible_f",
-        "feasible_fraction",
-    ])?;
+    w.write_record(["generation", "best_f", "best_violation", "mean_feasible_f", "feasible_fraction"])?;
     for s in &result.ga.history {
         w.write_record([
             s.generation.to_string(),
@@ -265,19 +236,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     w.flush()?;
     let png_path = args.out.join("convergence.png");
-    hydroarm_planning::plot::convergence_png(
-        &result.ga.history,
-        "GA convergence (segment times, Sec. 4.2)",
-        &png_path,
-    )
-    .map_err(|e| anyhow::anyhow!("writing {}: {e}", png_path.display()))?;
-    println!(
-        "wrote {}, {}, {}, {}",
-        plan_path.display(),
-        obj_path.display(),
-        csv_path.display(),
-        png_path.display()
-    );
+    hydroarm_planning::plot::convergence_png(&result.ga.history, "GA convergence (segment times, Sec. 4.2)", &png_path)
+        .map_err(|e| anyhow::anyhow!("writing {}: {e}", png_path.display()))?;
+    println!("wrote {}, {}, {}, {}", plan_path.display(), obj_path.display(), csv_path.display(), png_path.display());
     Ok(())
 }
 
@@ -317,11 +278,7 @@ mod tests {
         std::fs::write(&plan_path, PlanFile::paper().to_json()).unwrap();
         assert_eq!(load_waypoints(&m, &plan_path, 7).unwrap(), w.to_vec());
         let jcsv = dir.join("joints.csv");
-        std::fs::write(
-            &jcsv,
-            w.iter().map(|q| fmt_vec(q.as_slice(), 6)).collect::<Vec<_>>().join("\n"),
-        )
-        .unwrap();
+        std::fs::write(&jcsv, w.iter().map(|q| fmt_vec(q.as_slice(), 6)).collect::<Vec<_>>().join("\n")).unwrap();
         let back = load_waypoints(&m, &jcsv, 7).unwrap();
         assert!(back.iter().zip(&w).all(|(a, b)| (a - b).norm() < 1e-6));
         std::fs::write(&jcsv, "1,2,3\n").unwrap();
@@ -350,11 +307,7 @@ mod tests {
         assert_eq!((plan.waypoints.len(), plan.t_seg.len(), plan.objectives), (8, 7, None));
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
-        assert_eq!(
-            v.as_object().unwrap().len(),
-            2,
-            "plan.json has exactly waypoints and t_seg"
-        );
+        assert_eq!(v.as_object().unwrap().len(), 2, "plan.json has exactly waypoints and t_seg");
         let csv = std::fs::read_to_string(dir.join("convergence.csv")).unwrap();
         assert_eq!(csv.lines().count(), 1 + 41);
         let png = std::fs::read(dir.join("convergence.png")).unwrap();

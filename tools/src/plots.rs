@@ -125,12 +125,7 @@ fn tick(y: f64, span: f64) -> String {
 }
 
 fn line(label: &str, c: RGBColor, dashed: bool, points: Vec<(f64, f64)>) -> Line {
-    Line {
-        label: label.into(),
-        color: c,
-        dashed,
-        points,
-    }
+    Line { label: label.into(), color: c, dashed, points }
 }
 
 /// Points (t, f(sample)[i]) of a series, thinned to at most ~4000 points.
@@ -173,13 +168,7 @@ pub fn trajectory(traj: &Trajectory, path: &Path) -> anyhow::Result<()> {
                 .collect(),
         })
         .collect();
-    grid(
-        path,
-        &format!("Fig. 9: planned trajectory (7th-order segments, {t_end:.2} s)"),
-        2,
-        2,
-        &panels,
-    )
+    grid(path, &format!("Fig. 9: planned trajectory (7th-order segments, {t_end:.2} s)"), 2, 2, &panels)
 }
 
 /// Fig. 11: q vs q_d (left) and e = q - q_d (right, mrad) for every joint.
@@ -201,13 +190,7 @@ pub fn tracking(r: &RunResult, path: &Path) -> anyhow::Result<()> {
             lines: vec![line("e", color(0), false, pts(s, Group::E, i, 1e3))],
         });
     }
-    grid(
-        path,
-        &format!("Fig. 11: tracking, {} / {}", r.method.name(), r.scenario.name()),
-        N,
-        2,
-        &panels,
-    )
+    grid(path, &format!("Fig. 11: tracking, {} / {}", r.method.name(), r.scenario.name()), N, 2, &panels)
 }
 
 /// Fig. 12: joint torque of every joint with its limit.
@@ -228,13 +211,7 @@ pub fn torque(r: &RunResult, tau_max: &Vec7, path: &Path) -> anyhow::Result<()> 
             .collect(),
         })
         .collect();
-    grid(
-        path,
-        &format!("Fig. 12: joint torques, {} / {}", r.method.name(), r.scenario.name()),
-        4,
-        2,
-        &panels,
-    )
+    grid(path, &format!("Fig. 12: joint torques, {} / {}", r.method.name(), r.scenario.name()), 4, 2, &panels)
 }
 
 /// Fig. 13: tracking error with and without the fuzzy estimator.
@@ -259,13 +236,7 @@ pub fn fuzzy(with: &RunResult, without: &RunResult, path: &Path) -> anyhow::Resu
             ],
         })
         .collect();
-    grid(
-        path,
-        &format!("Fig. 13: with vs without fuzzy compensation, {}", with.scenario.name()),
-        4,
-        2,
-        &panels,
-    )
+    grid(path, &format!("Fig. 13: with vs without fuzzy compensation, {}", with.scenario.name()), 4, 2, &panels)
 }
 
 /// Observer check: F_obs against the true lumped disturbance Ff(dq) - tau_ext.
@@ -274,10 +245,7 @@ pub fn observer(r: &RunResult, path: &Path) -> anyhow::Result<()> {
     // The true lumped disturbance Ff(dq) - tau_ext of joint i, thinned as pts does.
     let truth = |i: usize| -> Vec<(f64, f64)> {
         let every = (s.len() / 4000).max(1);
-        (0..s.len())
-            .step_by(every)
-            .map(|k| (s.t(k), s.at(k, Group::TauF)[i] - s.at(k, Group::TauExt)[i]))
-            .collect()
+        (0..s.len()).step_by(every).map(|k| (s.t(k), s.at(k, Group::TauF)[i] - s.at(k, Group::TauExt)[i])).collect()
     };
     let panels: Vec<Panel> = (0..N)
         .map(|i| Panel {
@@ -293,13 +261,7 @@ pub fn observer(r: &RunResult, path: &Path) -> anyhow::Result<()> {
             ],
         })
         .collect();
-    grid(
-        path,
-        &format!("Observer check: {} / {}", r.method.name(), r.scenario.name()),
-        4,
-        2,
-        &panels,
-    )
+    grid(path, &format!("Observer check: {} / {}", r.method.name(), r.scenario.name()), 4, 2, &panels)
 }
 
 /// All methods of one scenario: the CE integrand (1/7) sum_i |e_i| and |e_6| over time.
@@ -326,11 +288,7 @@ pub fn methods(results: &[&RunResult], path: &Path) -> anyhow::Result<()> {
             y_desc: "mrad".into(),
             lines: mk(&|e| e.iter().map(|x| x.abs()).sum::<f64>() / N as f64),
         },
-        Panel {
-            title: "|e| of joint 6 (torque-limited)".into(),
-            y_desc: "mrad".into(),
-            lines: mk(&|e| e[5].abs()),
-        },
+        Panel { title: "|e| of joint 6 (torque-limited)".into(), y_desc: "mrad".into(), lines: mk(&|e| e[5].abs()) },
     ];
     let scen = results.first().map(|r| r.scenario.name()).unwrap_or("");
     grid(path, &format!("Methods compared, {scen}"), 2, 1, &panels)

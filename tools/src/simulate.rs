@@ -120,10 +120,8 @@ pub fn configs(args: &Args) -> anyhow::Result<Vec<RunConfig>> {
 /// Run `configs` (on `jobs` threads), write `<out>/<method>_<scenario>.csv` and `.json`.
 pub fn run_all(configs: &[RunConfig], jobs: usize, out: &Path, csv: bool) -> anyhow::Result<Vec<RunResult>> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| anyhow!("thread pool: {e}"))?;
+    let pool =
+        rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().map_err(|e| anyhow!("thread pool: {e}"))?;
     let results: Vec<anyhow::Result<RunResult>> = pool.install(|| {
         configs
             .par_iter()
@@ -148,9 +146,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     print!("{}", table::joint_table(&results));
     println!();
     print!("{}", table::timing_table(&results));
-    println!(
-        "CSV and metrics JSON per run in {}/ (<method>_<scenario>.csv/.json)",
-        args.out.display()
-    );
+    println!("CSV and metrics JSON per run in {}/ (<method>_<scenario>.csv/.json)", args.out.display());
     Ok(())
 }

@@ -43,9 +43,7 @@ pub fn connections() -> Vec<Connection> {
 pub fn model_description_of(fmu: &[u8]) -> anyhow::Result<String> {
     let mut z = zip::ZipArchive::new(std::io::Cursor::new(fmu)).context("an .fmu is a zip archive")?;
     let mut xml = String::new();
-    z.by_name("modelDescription.xml")
-        .context("modelDescription.xml at the archive root")?
-        .read_to_string(&mut xml)?;
+    z.by_name("modelDescription.xml").context("modelDescription.xml at the archive root")?.read_to_string(&mut xml)?;
     Ok(xml)
 }
 
@@ -78,10 +76,7 @@ pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::R
             let md = md_of(el);
             let v = md.variable(name).ok_or_else(|| anyhow!("{el}: no variable {name} in its modelDescription"))?;
             if v.causality != want {
-                bail!(
-                    "{el}.{name} has causality {:?}, the connection needs {want:?}",
-                    v.causality
-                );
+                bail!("{el}.{name} has causality {:?}, the connection needs {want:?}", v.causality);
             }
             let kind = if want == Causality::Output { "output" } else { "input" };
             let list = &mut connectors[usize::from(*el == CONTROLLER.0)];
@@ -130,9 +125,7 @@ pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::R
     }
     x.push_str("    </ssd:Connections>\n");
     x.push_str("  </ssd:System>\n");
-    x.push_str(&format!(
-        "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop_time}\"/>\n"
-    ));
+    x.push_str(&format!("  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop_time}\"/>\n"));
     x.push_str("</ssd:SystemStructureDescription>\n");
     Ok(x)
 }
@@ -140,11 +133,7 @@ pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::R
 /// The .ssp archive as bytes: SystemStructure.ssd (deflated) and the two FMUs (stored:
 /// already compressed), fixed timestamps and order.
 pub fn ssp_bytes(plant_fmu: &[u8], controller_fmu: &[u8], stop_time: f64) -> anyhow::Result<Vec<u8>> {
-    let ssd = ssd_xml(
-        &model_description_of(plant_fmu)?,
-        &model_description_of(controller_fmu)?,
-        stop_time,
-    )?;
+    let ssd = ssd_xml(&model_description_of(plant_fmu)?, &model_description_of(controller_fmu)?, stop_time)?;
     let mut buf = std::io::Cursor::new(Vec::new());
     {
         let mut z = zip::ZipWriter::new(&mut buf);
@@ -209,10 +198,7 @@ mod tests {
         assert_eq!(x.matches("<ssd:Connection ").count(), 3 * N);
         assert_eq!(x.matches("<ssd:Connector ").count(), 6 * N);
         assert!(x.contains("version=\"1.0\"") && x.contains("stopTime=\"13.87\""));
-        assert!(
-            !x.contains("Connector=\"cyl") && !x.contains("name=\"cyl"),
-            "cylinder forces must not be connected"
-        );
+        assert!(!x.contains("Connector=\"cyl") && !x.contains("name=\"cyl"), "cylinder forces must not be connected");
         // controller tau declared as an input: the connection controller.tau -> plant.tau is wrong
         let bad = md("c", &vars(&[("q", "input"), ("dq", "input"), ("tau", "input")]));
         assert!(ssd_xml(&plant, &bad, 13.87).is_err());

@@ -32,11 +32,7 @@ pub fn results_table(results: &[RunResult]) -> String {
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
     for r in results {
         // The paper's figures belong to its (nominal) scenario only.
-        let (pce, pec) = if r.scenario == Scenario::Nominal {
-            paper_figures(r.method)
-        } else {
-            (None, None)
-        };
+        let (pce, pec) = if r.scenario == Scenario::Nominal { paper_figures(r.method) } else { (None, None) };
         let m = &r.metrics;
         let rms = m.error.rms();
         let (jr, jm) = (rms.imax(), m.error.max_abs.imax());
@@ -132,11 +128,7 @@ pub fn timing_table(results: &[RunResult]) -> String {
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
     for r in results {
-        let (l, p, c) = (
-            r.loop_wall.as_secs_f64(),
-            r.plant_wall.as_secs_f64(),
-            r.controller_wall.as_secs_f64(),
-        );
+        let (l, p, c) = (r.loop_wall.as_secs_f64(), r.plant_wall.as_secs_f64(), r.controller_wall.as_secs_f64());
         let steps = r.series.len().saturating_sub(1).max(1);
         let _ = writeln!(
             s,

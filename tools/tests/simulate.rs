@@ -21,10 +21,7 @@ fn simulate(method: &str, scenario: &str, out: &Path, extra: &[&str]) -> serde_j
         .args(extra)
         .status()
         .expect("run hydroarm simulate");
-    assert!(
-        st.success(),
-        "hydroarm simulate --method {method} --scenario {scenario} failed"
-    );
+    assert!(st.success(), "hydroarm simulate --method {method} --scenario {scenario} failed");
     let p = out.join(format!("{method}_{scenario}.json"));
     serde_json::from_str(&std::fs::read_to_string(&p).expect("metrics json")).expect("valid json")
 }
@@ -36,12 +33,7 @@ fn vec7(v: &serde_json::Value) -> [f64; N] {
 /// CSV column `name` (e.g. "q[6]") as numbers.
 fn column(csv_path: &Path, name: &str) -> Vec<f64> {
     let mut r = csv::Reader::from_path(csv_path).expect("open csv");
-    let idx = r
-        .headers()
-        .expect("header")
-        .iter()
-        .position(|h| h == name)
-        .unwrap_or_else(|| panic!("no column {name}"));
+    let idx = r.headers().expect("header").iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
     r.records().map(|rec| rec.expect("row")[idx].parse::<f64>().expect("f64")).collect()
 }
 
@@ -49,16 +41,8 @@ fn compare(js: &serde_json::Value, rec: &Record, csv_path: &Path) {
     let m = &rec.metrics;
     let (ce, ec) = (js["ce"].as_f64().unwrap(), js["ec"].as_f64().unwrap());
     assert_eq!(js["samples"].as_u64().unwrap() as usize, m.paper.samples);
-    assert!(
-        rel(ce, m.paper.ce) < 1e-9,
-        "CE through the FMUs {ce} vs in-process {}",
-        m.paper.ce
-    );
-    assert!(
-        rel(ec, m.paper.ec) < 1e-9,
-        "EC through the FMUs {ec} vs in-process {}",
-        m.paper.ec
-    );
+    assert!(rel(ce, m.paper.ce) < 1e-9, "CE through the FMUs {ce} vs in-process {}", m.paper.ce);
+    assert!(rel(ec, m.paper.ec) < 1e-9, "EC through the FMUs {ec} vs in-process {}", m.paper.ec);
     let t = column(csv_path, "t");
     assert_eq!(t.len(), rec.t.len());
     for (k, (a, b)) in t.iter().zip(&rec.t).enumerate() {
@@ -85,18 +69,8 @@ fn afsmc_through_the_fmus_tracks_and_matches_the_in_process_loop() {
     let js = simulate("afsmc", "nominal", &out, &[]);
     let (rms, max) = (vec7(&js["rms_e"]), vec7(&js["max_e"]));
     for i in 0..N {
-        assert!(
-            rms[i] < 2e-3,
-            "joint {}: RMS e after 0.2 s = {} rad (bar 2e-3)",
-            i + 1,
-            rms[i]
-        );
-        assert!(
-            max[i] < 1e-2,
-            "joint {}: max e after 0.2 s = {} rad (bar 1e-2)",
-            i + 1,
-            max[i]
-        );
+        assert!(rms[i] < 2e-3, "joint {}: RMS e after 0.2 s = {} rad (bar 2e-3)", i + 1, rms[i]);
+        assert!(max[i] < 1e-2, "joint {}: max e after 0.2 s = {} rad (bar 1e-2)", i + 1, max[i]);
     }
     assert!((js["t_stop"].as_f64().unwrap() - 13.87).abs() < 1e-9);
     let rec = run_paper(Method::Afsmc, Scenario::Nominal).expect("in-process closed loop");
@@ -125,28 +99,12 @@ fn overrides_reach_the_fmu_and_bad_names_are_rejected() {
         "afsmc",
         "nominal",
         &out,
-        &[
-            "--stop-time",
-            "1",
-            "--no-csv",
-            "--set",
-            "C[6]=40",
-            "--set",
-            "plant.friction_on=false",
-        ],
+        &["--stop-time", "1", "--no-csv", "--set", "C[6]=40", "--set", "plant.friction_on=false"],
     );
     assert!(base["ce"].as_f64().unwrap() != set["ce"].as_f64().unwrap());
     assert_eq!(base["samples"].as_u64(), Some(101));
     let st = common::bin()
-        .args([
-            "simulate",
-            "--stop-time",
-            "0.01",
-            "--no-csv",
-            "--set",
-            "no_such_variable=1",
-            "--dist",
-        ])
+        .args(["simulate", "--stop-time", "0.01", "--no-csv", "--set", "no_such_variable=1", "--dist"])
         .arg(common::dist())
         .arg("--out")
         .arg(&out)
@@ -156,15 +114,7 @@ fn overrides_reach_the_fmu_and_bad_names_are_rejected() {
     assert!(String::from_utf8_lossy(&st.stderr).contains("no_such_variable"));
     // a name both FMUs have must be qualified
     let st = common::bin()
-        .args([
-            "simulate",
-            "--stop-time",
-            "0.01",
-            "--no-csv",
-            "--set",
-            "q[1]=0",
-            "--dist",
-        ])
+        .args(["simulate", "--stop-time", "0.01", "--no-csv", "--set", "q[1]=0", "--dist"])
         .arg(common::dist())
         .arg("--out")
         .arg(&out)

@@ -111,11 +111,7 @@ fn ssp_connections_name_existing_variables_with_the_right_causality() {
     let mut mds = BTreeMap::new();
     for (name, (source, connectors)) in &ssd.components {
         let md = model_description(&entry(&mut z, source));
-        assert_eq!(
-            md.co_simulation.as_ref().unwrap().model_identifier,
-            format!("hydroarm_{name}"),
-            "{source}"
-        );
+        assert_eq!(md.co_simulation.as_ref().unwrap().model_identifier, format!("hydroarm_{name}"), "{source}");
         for (c, (kind, ty)) in connectors {
             let v = md
                 .model_variables
@@ -123,11 +119,7 @@ fn ssp_connections_name_existing_variables_with_the_right_causality() {
                 .iter()
                 .find(|v| &v.name == c)
                 .unwrap_or_else(|| panic!("{name}.{c} missing"));
-            let want = if kind == "output" {
-                Causality::Output
-            } else {
-                Causality::Input
-            };
+            let want = if kind == "output" { Causality::Output } else { Causality::Input };
             assert_eq!(v.causality, want, "{name}.{c}: connector kind {kind}");
             assert_eq!(ty, "Real", "{name}.{c}");
         }
@@ -140,14 +132,8 @@ fn ssp_connections_name_existing_variables_with_the_right_causality() {
         };
         assert_eq!(cau(se, sc), Some(Causality::Output), "start {se}.{sc}");
         assert_eq!(cau(ee, ec), Some(Causality::Input), "end {ee}.{ec}");
-        assert!(
-            ssd.components[se].1.contains_key(sc) && ssd.components[ee].1.contains_key(ec),
-            "connector declared"
-        );
-        assert!(
-            !ec.starts_with("cyl"),
-            "cylinder force connected: torque would be applied twice"
-        );
+        assert!(ssd.components[se].1.contains_key(sc) && ssd.components[ee].1.contains_key(ec), "connector declared");
+        assert!(!ec.starts_with("cyl"), "cylinder force connected: torque would be applied twice");
     }
     for i in 1..=7 {
         for (se, sc, ee, ec) in [
@@ -155,10 +141,7 @@ fn ssp_connections_name_existing_variables_with_the_right_causality() {
             ("plant", format!("dq[{i}]"), "controller", format!("dq[{i}]")),
             ("controller", format!("tau[{i}]"), "plant", format!("tau[{i}]")),
         ] {
-            assert!(
-                ssd.connections.contains(&[se.into(), sc, ee.into(), ec]),
-                "connection {se} -> {ee} for joint {i}"
-            );
+            assert!(ssd.connections.contains(&[se.into(), sc, ee.into(), ec]), "connection {se} -> {ee} for joint {i}");
         }
     }
 }
@@ -170,15 +153,7 @@ fn ssp_bytes_are_reproducible() {
     let b = common::tmp("ssp_b");
     for d in [&a, &b] {
         let st = common::bin()
-            .args([
-                "package",
-                "--no-build",
-                "--only",
-                "hydroarm_plant",
-                "--only",
-                "hydroarm_controller",
-                "--out",
-            ])
+            .args(["package", "--no-build", "--only", "hydroarm_plant", "--only", "hydroarm_controller", "--out"])
             .arg(d)
             .status()
             .unwrap();
@@ -187,10 +162,7 @@ fn ssp_bytes_are_reproducible() {
     let ra = std::fs::read(a.join("hydroarm_system.ssp")).unwrap();
     let rb = std::fs::read(b.join("hydroarm_system.ssp")).unwrap();
     assert!(ra.len() > 1000);
-    assert!(
-        ra == rb,
-        "two packagings of the same libraries give different .ssp bytes"
-    );
+    assert!(ra == rb, "two packagings of the same libraries give different .ssp bytes");
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }

@@ -40,19 +40,14 @@ impl FmuModel for Oscillator {
             description: "Damped mass-spring oscillator m a = F - k x - d v (example FMU of hydroarm-fmi-export)",
             author: "hydroarm",
             version: env!("CARGO_PKG_VERSION"),
-            start_time: 0.0,
             stop_time: 10.0,
-            tolerance: 1e-6,
             step_size: 0.01,
-            can_handle_variable_step: true,
             enum_types: vec![EnumType {
                 name: "Integrator",
                 description: "fixed-step integration method of the sub-steps",
-                items: vec![
-                    ("euler", EULER, "explicit Euler"),
-                    ("rk4", RK4, "classical Runge-Kutta 4"),
-                ],
+                items: vec![("euler", EULER, "explicit Euler"), ("rk4", RK4, "classical Runge-Kutta 4")],
             }],
+            ..ModelInfo::default()
         }
     }
 
@@ -77,34 +72,20 @@ impl FmuModel for Oscillator {
             .start(1e6)
             .unit("m")
             .min(0.0);
-        v.integer(
-            "substeps",
-            "integration sub-steps per communication step",
-            field!(substeps),
-        )
-        .parameter()
-        .start(10)
-        .min(1)
-        .max(10000);
+        v.integer("substeps", "integration sub-steps per communication step", field!(substeps))
+            .parameter()
+            .start(10)
+            .min(1)
+            .max(10000);
         v.integer("steps", "number of communication steps done", field!(steps))
             .output()
             .depends_on(&[])
             .initial_depends_on(&[]);
         v.boolean("damping_on", "damping switch", field!(damping_on)).tunable().start(true);
-        v.boolean(
-            "stop",
-            "true: the model ends the simulation at the next step",
-            field!(stop),
-        )
-        .input()
-        .start(false);
-        v.string(
-            "label",
-            "free text (\"panic\" makes doStep panic, for the tests)",
-            field!(label),
-        )
-        .parameter()
-        .start("oscillator");
+        v.boolean("stop", "true: the model ends the simulation at the next step", field!(stop)).input().start(false);
+        v.string("label", "free text (\"panic\" makes doStep panic, for the tests)", field!(label))
+            .parameter()
+            .start("oscillator");
         v.enumeration("method", "integration method", "Integrator", field!(method)).tunable().start(RK4);
     }
 
@@ -129,10 +110,7 @@ impl FmuModel for Oscillator {
         (self.x, self.v) = (self.x0, self.v0);
         self.initialized = true;
         let (x, v) = (self.x, self.v);
-        ctx.log_args(
-            Category::Events,
-            format_args!("oscillator initialised at t = {time} s: x = {x} m, v = {v} m/s"),
-        );
+        ctx.log_args(Category::Events, format_args!("oscillator initialised at t = {time} s: x = {x} m, v = {v} m/s"));
         Ok(())
     }
 
@@ -152,9 +130,7 @@ impl FmuModel for Oscillator {
         }
         if !(x.is_finite() && v.is_finite()) || x.abs() > self.x_max {
             let (ax, max) = (x.abs(), self.x_max);
-            return Err(FmuError::new(format!(
-                "step from t = {time} s: |x| = {ax} m exceeds x_max = {max} m"
-            )));
+            return Err(FmuError::new(format!("step from t = {time} s: |x| = {ax} m exceeds x_max = {max} m")));
         }
         (self.x, self.v) = (x, v);
         self.steps += 1;
@@ -187,10 +163,7 @@ impl Oscillator {
                 let (k2x, k2v) = (v + 0.5 * h * k1v, self.accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v));
                 let (k3x, k3v) = (v + 0.5 * h * k2v, self.accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v));
                 let (k4x, k4v) = (v + h * k3v, self.accel(x + h * k3x, v + h * k3v));
-                (
-                    x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x),
-                    v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v),
-                )
+                (x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x), v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v))
             }
         }
     }
@@ -206,10 +179,7 @@ impl Oscillator {
 /// label's buffer instead of allocating a new one per step.
 impl Clone for Oscillator {
     fn clone(&self) -> Self {
-        let mut c = Oscillator {
-            label: String::new(),
-            ..*self
-        };
+        let mut c = Oscillator { label: String::new(), ..*self };
         c.label.clone_from(&self.label);
         c
     }

@@ -77,12 +77,8 @@ fn outputs(f: &Instance) -> [u64; 4] {
 fn version_and_platform() {
     let fns = *fmu().functions();
     // SAFETY: both return a static NUL-terminated string.
-    let (version, platform) = unsafe {
-        (
-            CStr::from_ptr((fns.fmi2GetVersion)()),
-            CStr::from_ptr((fns.fmi2GetTypesPlatform)()),
-        )
-    };
+    let (version, platform) =
+        unsafe { (CStr::from_ptr((fns.fmi2GetVersion)()), CStr::from_ptr((fns.fmi2GetTypesPlatform)())) };
     assert_eq!(version.to_str().unwrap(), "2.0");
     assert_eq!(platform.to_str().unwrap(), "default");
 }
@@ -96,10 +92,8 @@ fn instantiate_rejects_bad_arguments_and_logs() {
         (Some(c""), fmi2CoSimulation, g.clone(), "empty"),
         (None, fmi2CoSimulation, g.clone(), "NULL"),
     ] {
-        let log = fmu()
-            .instantiate_with(name, ty, &guid, false)
-            .err()
-            .unwrap_or_else(|| panic!("{what}: instantiated"));
+        let log =
+            fmu().instantiate_with(name, ty, &guid, false).err().unwrap_or_else(|| panic!("{what}: instantiated"));
         assert_eq!(log.len(), 1, "{what}: {log:?}");
         assert_eq!(log[0].status, fmi2Error);
         assert!(
@@ -160,56 +154,28 @@ fn lifecycle_matches_the_model_in_process() {
 fn calls_out_of_order_are_errors_naming_call_and_state() {
     type Case = (&'static str, Box<dyn Fn(&Instance) -> fmi2Status>, &'static str);
     let cases: Vec<Case> = vec![
-        (
-            "instantiated",
-            Box::new(|f: &Instance| step(f, 0.0, 0.1)),
-            "fmi2DoStep: not allowed in state Instantiated",
-        ),
+        ("instantiated", Box::new(|f: &Instance| step(f, 0.0, 0.1)), "fmi2DoStep: not allowed in state Instantiated"),
         (
             "instantiated",
             Box::new(|f: &Instance| f.exit_initialization_mode()),
             "fmi2ExitInitializationMode: not allowed in state Instantiated",
         ),
-        (
-            "instantiated",
-            Box::new(|f: &Instance| f.terminate()),
-            "fmi2Terminate: not allowed in state Instantiated",
-        ),
+        ("instantiated", Box::new(|f: &Instance| f.terminate()), "fmi2Terminate: not allowed in state Instantiated"),
         (
             "instantiated",
             Box::new(|f: &Instance| f.get_real(&[vr("x")], &mut [0.0])),
             "fmi2GetReal: not allowed in state Instantiated",
         ),
-        (
-            "ready",
-            Box::new(|f: &Instance| setup(f)),
-            "fmi2SetupExperiment: not allowed in state StepComplete",
-        ),
+        ("ready", Box::new(|f: &Instance| setup(f)), "fmi2SetupExperiment: not allowed in state StepComplete"),
         (
             "ready",
             Box::new(|f: &Instance| f.enter_initialization_mode()),
             "fmi2EnterInitializationMode: not allowed in state StepComplete",
         ),
-        (
-            "ready",
-            Box::new(|f: &Instance| f.cancel_step()),
-            "fmi2CancelStep: not allowed in state StepComplete",
-        ),
-        (
-            "terminated",
-            Box::new(|f: &Instance| f.terminate()),
-            "fmi2Terminate: not allowed in state Terminated",
-        ),
-        (
-            "terminated",
-            Box::new(|f: &Instance| step(f, 0.0, 0.1)),
-            "fmi2DoStep: not allowed in state Terminated",
-        ),
-        (
-            "terminated",
-            Box::new(|f: &Instance| set(f, "F", 1.0)),
-            "fmi2SetReal: not allowed in state Terminated",
-        ),
+        ("ready", Box::new(|f: &Instance| f.cancel_step()), "fmi2CancelStep: not allowed in state StepComplete"),
+        ("terminated", Box::new(|f: &Instance| f.terminate()), "fmi2Terminate: not allowed in state Terminated"),
+        ("terminated", Box::new(|f: &Instance| step(f, 0.0, 0.1)), "fmi2DoStep: not allowed in state Terminated"),
+        ("terminated", Box::new(|f: &Instance| set(f, "F", 1.0)), "fmi2SetReal: not allowed in state Terminated"),
     ];
     for (start, call, msg) in cases {
         let f = if start == "instantiated" { new() } else { ready() };
@@ -245,11 +211,7 @@ fn rejected_sets_change_nothing() {
             vec![3.0, 1.0],
             "m (vr 1, causality parameter, variability fixed) cannot be set in state StepComplete",
         ),
-        (
-            vec![fv, vr("time")],
-            vec![3.0, 1.0],
-            "time (vr 0, causality independent",
-        ),
+        (vec![fv, vr("time")], vec![3.0, 1.0], "time (vr 0, causality independent"),
     ] {
         let f = ready();
         assert_eq!(set(&f, "F", 2.0), fmi2OK);
@@ -335,11 +297,7 @@ fn do_step_argument_checks() {
         (0.0, -f64::MIN_POSITIVE, "must be finite and > 0"),
         (f64::NAN, 0.1, "currentCommunicationPoint NaN does not match"),
         (f64::INFINITY, 0.1, "currentCommunicationPoint inf does not match"),
-        (
-            0.5,
-            0.1,
-            "currentCommunicationPoint 0.5 does not match the instance time 0",
-        ),
+        (0.5, 0.1, "currentCommunicationPoint 0.5 does not match the instance time 0"),
         (0.0, 10.5, "goes past the stop time 10"),
     ] {
         let f = ready();
@@ -380,11 +338,7 @@ fn panic_is_caught_logged_and_the_instance_errs() {
     f.enter_initialization_mode();
     f.exit_initialization_mode();
     assert_eq!(step(&f, 0.0, 0.1), fmi2Error);
-    assert!(
-        last_error(&f).contains("fmi2DoStep: internal error (panic: label is \"panic\""),
-        "{}",
-        last_error(&f)
-    );
+    assert!(last_error(&f).contains("fmi2DoStep: internal error (panic: label is \"panic\""), "{}", last_error(&f));
     assert_eq!(get(&f, "x"), 1.0);
 }
 
@@ -446,8 +400,7 @@ fn logging_filter_and_categories() {
     assert_eq!(f.terminate(), fmi2OK);
     let m = f.messages();
     assert!(
-        m.iter()
-            .any(|m| m.status == fmi2OK && m.category == "logEvents" && m.message.contains("terminated")),
+        m.iter().any(|m| m.status == fmi2OK && m.category == "logEvents" && m.message.contains("terminated")),
         "{m:?}"
     );
     assert!(!m.iter().any(|m| m.category == "logCalls"));
@@ -513,23 +466,14 @@ fn fmu_state_round_trip_replays_bit_identically() {
     let mut s3: fmi2FMUstate = null_mut();
     let mut bad = bytes.clone();
     bad[0] ^= 0x7f;
-    assert_eq!(
-        unsafe { (fns.fmi2DeSerializeFMUstate)(h.raw(), bad.as_ptr().cast(), size, &mut s3) },
-        fmi2Error
-    );
+    assert_eq!(unsafe { (fns.fmi2DeSerializeFMUstate)(h.raw(), bad.as_ptr().cast(), size, &mut s3) }, fmi2Error);
     assert!(last_error(&h).contains("bad magic"));
     let h = new();
-    assert_eq!(
-        unsafe { (fns.fmi2DeSerializeFMUstate)(h.raw(), bytes.as_ptr().cast(), size - 3, &mut s3) },
-        fmi2Error
-    );
+    assert_eq!(unsafe { (fns.fmi2DeSerializeFMUstate)(h.raw(), bytes.as_ptr().cast(), size - 3, &mut s3) }, fmi2Error);
     assert!(last_error(&h).contains("truncated"), "{}", last_error(&h));
     let h = new();
     let mut out = vec![0u8; size];
-    assert_eq!(
-        unsafe { (fns.fmi2SerializeFMUstate)(h.raw(), null_mut(), out.as_mut_ptr().cast(), size) },
-        fmi2Error
-    );
+    assert_eq!(unsafe { (fns.fmi2SerializeFMUstate)(h.raw(), null_mut(), out.as_mut_ptr().cast(), size) }, fmi2Error);
     assert!(s3.is_null());
 }
 

@@ -18,11 +18,7 @@ struct Extended {
 
 impl FmuModel for Extended {
     fn info() -> ModelInfo {
-        ModelInfo {
-            model_identifier: "extended",
-            model_name: "extended",
-            ..Oscillator::info()
-        }
+        ModelInfo { model_identifier: "extended", model_name: "extended", ..Oscillator::info() }
     }
     fn declare(v: &mut Declarations<Self>) {
         v.include(|e| &e.osc, |e| &mut e.osc, Oscillator::declare);
@@ -30,10 +26,7 @@ impl FmuModel for Extended {
         v.real("gain", "an added tunable parameter", field!(gain)).tunable().start(2.5).unit("1").min(0.0);
     }
     fn new() -> Self {
-        Extended {
-            osc: Oscillator::new(),
-            gain: 0.0,
-        }
+        Extended { osc: Oscillator::new(), gain: 0.0 }
     }
     fn update_outputs(&mut self, ctx: &Context, t: f64) -> Result<(), FmuError> {
         self.osc.update_outputs(ctx, t)
@@ -64,10 +57,7 @@ fn one_declaration_reaches_every_part_of_the_fmu() {
     // Value reference: the next after the oscillator's 16.
     let vars = variables::<Extended>().unwrap();
     let gain = vars.iter().find(|v| v.name == "gain").expect("declared");
-    assert_eq!(
-        (gain.vr, vars.len()),
-        (17, variables::<Oscillator>().unwrap().len() + 1)
-    );
+    assert_eq!((gain.vr, vars.len()), (17, variables::<Oscillator>().unwrap().len() + 1));
     // The descriptions.
     let xml = model_description_xml::<Extended>().unwrap();
     assert!(xml.contains(r#"<ScalarVariable name="gain" valueReference="17" description="an added tunable parameter" causality="parameter" variability="tunable" initial="exact">"#), "{xml}");
@@ -90,11 +80,7 @@ fn one_declaration_reaches_every_part_of_the_fmu() {
     // The serialized state: 8 bytes more than the oscillator's, read back with the value.
     let bytes = i.serialize(&i.snapshot());
     let plain = instance::<Oscillator>();
-    assert_eq!(
-        bytes.len(),
-        plain.serialize(&plain.snapshot()).len() + 8,
-        "GUIDs of the same length"
-    );
+    assert_eq!(bytes.len(), plain.serialize(&plain.snapshot()).len() + 8, "GUIDs of the same length");
     let s = i.deserialize(&bytes).unwrap();
     assert_eq!(s.model().gain, 3.25);
     let mut j = instance::<Extended>();

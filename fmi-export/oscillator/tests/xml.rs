@@ -19,10 +19,7 @@ fn elements(xml: &str) -> Vec<(String, HashMap<String, String>)> {
                     .attributes()
                     .map(|a| {
                         let a = a.unwrap();
-                        (
-                            String::from_utf8(a.key.as_ref().to_vec()).unwrap(),
-                            a.unescape_value().unwrap().into_owned(),
-                        )
+                        (String::from_utf8(a.key.as_ref().to_vec()).unwrap(), a.unescape_value().unwrap().into_owned())
                     })
                     .collect();
                 out.push((name, attrs));
@@ -39,10 +36,7 @@ fn elements(xml: &str) -> Vec<(String, HashMap<String, String>)> {
 
 #[test]
 fn table_is_valid() {
-    assert_eq!(
-        check_table(&Oscillator::info(), &variables::<Oscillator>().unwrap()),
-        Vec::<String>::new()
-    );
+    assert_eq!(check_table(&Oscillator::info(), &variables::<Oscillator>().unwrap()), Vec::<String>::new());
 }
 
 #[test]
@@ -64,11 +58,7 @@ fn xml_is_consistent_with_the_table() {
         assert_eq!(sv.1["name"], v.name);
         assert_eq!(sv.1["valueReference"], v.vr.to_string());
         assert_eq!(sv.1["causality"], v.causality.as_str());
-        assert_eq!(
-            sv.1["variability"],
-            v.variability.as_str(),
-            "explicit variability on every variable"
-        );
+        assert_eq!(sv.1["variability"], v.variability.as_str(), "explicit variability on every variable");
         assert_eq!(sv.1.get("initial").map(String::as_str), v.initial.map(|i| i.as_str()));
         let ty = &els[k + 1];
         assert!(["Real", "Integer", "Boolean", "String", "Enumeration"].contains(&ty.0.as_str()));
@@ -84,10 +74,7 @@ fn xml_is_consistent_with_the_table() {
     let n_outputs = vars.iter().filter(|v| v.causality == Causality::Output).count();
     assert_eq!(outs.len(), n_outputs);
     let dep = |list: &[&(String, HashMap<String, String>)], name: &str| {
-        list.iter()
-            .find(|e| e.1["index"] == idx(name).to_string())
-            .map(|e| e.1.get("dependencies").cloned())
-            .unwrap()
+        list.iter().find(|e| e.1["index"] == idx(name).to_string()).map(|e| e.1.get("dependencies").cloned()).unwrap()
     };
     assert_eq!(dep(&outs, "a"), Some(idx("F").to_string()));
     assert_eq!(dep(&outs, "x"), Some(String::new()));
@@ -105,13 +92,7 @@ fn xml_is_consistent_with_the_table() {
     }
     assert!(els.iter().any(|e| e.0 == "SimpleType" && e.1["name"] == "Integrator"));
     let cats: Vec<&str> = els.iter().filter(|e| e.0 == "Category").map(|e| e.1["name"].as_str()).collect();
-    for c in [
-        "logEvents",
-        "logStatusWarning",
-        "logStatusError",
-        "logStatusFatal",
-        "logAll",
-    ] {
+    for c in ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logAll"] {
         assert!(cats.contains(&c));
     }
     let cs = els.iter().find(|e| e.0 == "CoSimulation").unwrap();
@@ -169,7 +150,7 @@ impl FmuModel for Bad {
 
 #[test]
 fn invalid_declarations_are_reported() {
-    let errs = variables::<Bad>().err().expect("refused");
+    let errs = variables::<Bad>().expect_err("refused");
     for m in [
         "unknown unit furlong",
         "duplicate value reference 1",
@@ -195,10 +176,7 @@ fn fmi_schema_reads_it() {
     let xml = model_description_xml::<Oscillator>().unwrap();
     let md: fmi_schema::fmi2::Fmi2ModelDescription = fmi_schema::deserialize(&xml).expect("fmi-schema parses our XML");
     assert_eq!(md.guid, guid::<Oscillator>().unwrap());
-    assert_eq!(
-        md.model_variables.variables.len(),
-        variables::<Oscillator>().unwrap().len()
-    );
+    assert_eq!(md.model_variables.variables.len(), variables::<Oscillator>().unwrap().len());
     let n_out = variables::<Oscillator>().unwrap().iter().filter(|v| v.causality == Causality::Output).count();
     assert_eq!(md.model_structure.outputs.unknowns.len(), n_out);
 }

@@ -180,10 +180,7 @@ unsafe fn status_common<M: FmuModel, T>(
                 None => {
                     i.logger.log_args(
                         Category::StatusDiscard,
-                        format_args!(
-                            "{}: this status kind is not available (synchronous doStep)",
-                            call.name()
-                        ),
+                        format_args!("{}: this status kind is not available (synchronous doStep)", call.name()),
                     );
                     fmi2Discard
                 }

@@ -83,10 +83,7 @@ fn not_allowed<M: FmuModel>(inst: &mut Instance<M>, call: Call) -> fmi2Status {
 #[cold]
 #[inline(never)]
 fn log_call<M: FmuModel>(inst: &Instance<M>, call: Call) {
-    inst.logger.log(
-        Category::Calls,
-        &format!("{} (state {}, t = {} s)", call.name(), inst.state.name(), inst.time()),
-    );
+    inst.logger.log(Category::Calls, &format!("{} (state {}, t = {} s)", call.name(), inst.state.name(), inst.time()));
 }
 
 #[cold]

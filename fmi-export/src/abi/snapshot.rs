@@ -28,10 +28,7 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
                 match snapshot_ref::<M>(old) {
                     Some(s) => i.snapshot_into(s),
                     None => {
-                        return st(i.err(
-                            Call::GetFMUstate,
-                            "*FMUstate is not NULL and not an FMU state of this FMU",
-                        ))
+                        return st(i.err(Call::GetFMUstate, "*FMUstate is not NULL and not an FMU state of this FMU"))
                     }
                 }
             }

@@ -18,10 +18,7 @@ pub unsafe fn get_directional_derivative<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::GetDirectionalDerivative, |i| {
-            st(i.err(
-                Call::GetDirectionalDerivative,
-                "not provided (providesDirectionalDerivative = false)",
-            ))
+            st(i.err(Call::GetDirectionalDerivative, "not provided (providesDirectionalDerivative = false)"))
         })
     }
 }
@@ -35,10 +32,7 @@ pub unsafe fn set_real_input_derivatives<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::SetRealInputDerivatives, |i| {
-            st(i.err(
-                Call::SetRealInputDerivatives,
-                "not supported (canInterpolateInputs = false)",
-            ))
+            st(i.err(Call::SetRealInputDerivatives, "not supported (canInterpolateInputs = false)"))
         })
     }
 }
@@ -52,10 +46,7 @@ pub unsafe fn get_real_output_derivatives<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::GetRealOutputDerivatives, |i| {
-            st(i.err(
-                Call::GetRealOutputDerivatives,
-                "not supported (maxOutputDerivativeOrder = 0)",
-            ))
+            st(i.err(Call::GetRealOutputDerivatives, "not supported (maxOutputDerivativeOrder = 0)"))
         })
     }
 }

@@ -27,11 +27,7 @@ pub fn documentation_html<M: FmuModel>() -> Result<String, String> {
         info.start_time, info.stop_time, info.step_size, info.can_handle_variable_step
     ));
     for t in &info.enum_types {
-        h.push_str(&format!(
-            "<h2>Enumeration {}</h2>\n<p>{}</p>\n<ul>\n",
-            esc(t.name),
-            esc(t.description)
-        ));
+        h.push_str(&format!("<h2>Enumeration {}</h2>\n<p>{}</p>\n<ul>\n", esc(t.name), esc(t.description)));
         for (n, v, d) in &t.items {
             h.push_str(&format!("<li><code>{}</code> = {v}: {}</li>\n", esc(n), esc(d)));
         }
@@ -56,13 +52,9 @@ pub fn documentation_html<M: FmuModel>() -> Result<String, String> {
             ),
             Kind::Boolean { start } => ("Boolean".into(), start.map(|x| x.to_string()), None, None, None),
             Kind::String { start } => ("String".into(), start.clone(), None, None, None),
-            Kind::Enumeration { declared_type, start } => (
-                format!("Enumeration {declared_type}"),
-                start.map(|x| x.to_string()),
-                None,
-                None,
-                None,
-            ),
+            Kind::Enumeration { declared_type, start } => {
+                (format!("Enumeration {declared_type}"), start.map(|x| x.to_string()), None, None, None)
+            }
         };
         let o = |x: Option<String>| esc(&x.unwrap_or_default());
         h.push_str(&format!(

@@ -22,7 +22,7 @@ fn type_text(v: &Variable) -> String {
     match &v.kind {
         Kind::Real { .. } => "Real".into(),
         Kind::Integer { .. } => "Integer".into(),
-        Kind::Enumeration { declared_type, .. } => format!("{declared_type}"),
+        Kind::Enumeration { declared_type, .. } => declared_type.to_string(),
         Kind::Boolean { .. } => "Boolean".into(),
         Kind::String { .. } => "String".into(),
     }
@@ -60,11 +60,7 @@ pub fn markdown_table<M: FmuModel>() -> Result<String, String> {
             Some(_) if d.name.contains("{i}") => format!("`{}`, i = {}..{}", d.name, d.first, d.first + n - 1),
             Some(_) => format!("`{}[{}..{}]`", d.name, d.first, d.first + n - 1),
         };
-        let vr = if n == 1 {
-            first.vr.to_string()
-        } else {
-            format!("{}..{}", first.vr, last.vr)
-        };
+        let vr = if n == 1 { first.vr.to_string() } else { format!("{}..{}", first.vr, last.vr) };
         let starts: Vec<String> = t.vars[k..k + n].iter().filter_map(start_text).collect();
         let start = if starts.iter().all(|x| *x == starts[0]) {
             starts.first().cloned().unwrap_or_default()

@@ -67,10 +67,7 @@ pub fn check_table(info: &ModelInfo, vars: &[Variable]) -> Vec<String> {
                 .iter()
                 .any(|w| w.vr == *dep && (w.causality == Causality::Input || w.initial == Some(Initial::Exact)))
             {
-                errs.push(format!(
-                    "{}: initial dependency vr {dep} is not a known (input or initial=exact)",
-                    v.name
-                ));
+                errs.push(format!("{}: initial dependency vr {dep} is not a known (input or initial=exact)", v.name));
             }
         }
     }
@@ -101,20 +98,13 @@ fn scalar(v: &Variable, info: &ModelInfo) -> Result<md::ScalarVariable, md::Writ
             start: opt_real(*start)?,
             ..Default::default()
         }),
-        Kind::Integer { start, min, max } => md::VariableKind::Integer(md::IntegerAttrs {
-            start: *start,
-            min: *min,
-            max: *max,
-            ..Default::default()
-        }),
-        Kind::Boolean { start } => md::VariableKind::Boolean(md::BooleanAttrs {
-            start: *start,
-            ..Default::default()
-        }),
-        Kind::String { start } => md::VariableKind::String(md::StringAttrs {
-            start: start.clone(),
-            ..Default::default()
-        }),
+        Kind::Integer { start, min, max } => {
+            md::VariableKind::Integer(md::IntegerAttrs { start: *start, min: *min, max: *max, ..Default::default() })
+        }
+        Kind::Boolean { start } => md::VariableKind::Boolean(md::BooleanAttrs { start: *start, ..Default::default() }),
+        Kind::String { start } => {
+            md::VariableKind::String(md::StringAttrs { start: start.clone(), ..Default::default() })
+        }
         Kind::Enumeration { declared_type, start } => md::VariableKind::Enumeration(md::EnumerationAttrs {
             declared_type: declared_type.to_string(),
             start: *start,
@@ -176,10 +166,7 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
     unit_names.dedup();
     let units = unit_names
         .iter()
-        .map(|n| md::Unit {
-            name: n.to_string(),
-            base_unit: si_unit(n).expect("checked"),
-        })
+        .map(|n| md::Unit { name: n.to_string(), base_unit: si_unit(n).expect("checked") })
         .collect::<Vec<_>>();
 
     let types = info
@@ -231,10 +218,7 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
         log_categories: Some(md::LogCategories {
             categories: CATEGORIES
                 .iter()
-                .map(|(n, d)| md::Category {
-                    name: n.to_string(),
-                    description: Some(d.to_string()),
-                })
+                .map(|(n, d)| md::Category { name: n.to_string(), description: Some(d.to_string()) })
                 .collect(),
         }),
         default_experiment: Some(md::DefaultExperiment {
@@ -260,14 +244,7 @@ pub fn guid_of(info: &ModelInfo, vars: &[Variable]) -> Result<String, String> {
     let xml = build(info, vars, GUID_PLACEHOLDER)?.to_xml().map_err(|e| e.to_string())?;
     let h = Sha256::digest(xml.as_bytes());
     let x: String = h[..16].iter().map(|b| format!("{b:02x}")).collect();
-    Ok(format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &x[0..8],
-        &x[8..12],
-        &x[12..16],
-        &x[16..20],
-        &x[20..32]
-    ))
+    Ok(format!("{{{}-{}-{}-{}-{}}}", &x[0..8], &x[8..12], &x[12..16], &x[16..20], &x[20..32]))
 }
 
 /// The complete modelDescription.xml of model `M`.

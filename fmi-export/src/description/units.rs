@@ -3,13 +3,7 @@ use hydroarm_model_description as md;
 
 /// SI decomposition (kg, m, s, rad exponents) of the unit names the models use.
 pub fn si_unit(name: &str) -> Option<md::BaseUnit> {
-    let u = |kg, m, s, rad| md::BaseUnit {
-        kg,
-        m,
-        s,
-        rad,
-        ..Default::default()
-    };
+    let u = |kg, m, s, rad| md::BaseUnit { kg, m, s, rad, ..Default::default() };
     Some(match name {
         "1" => u(0, 0, 0, 0),
         "m" => u(0, 1, 0, 0),

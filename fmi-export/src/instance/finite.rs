@@ -52,19 +52,13 @@ mod tests {
                 assert!(check(&x), "n {n} fill {fill}");
                 if fill.abs() == f64::MAX && n >= 2 {
                     x.iter_mut().for_each(|v| *v = fill);
-                    assert!(
-                        !sum_is_finite(&x) && check(&x),
-                        "n {n}: overflowing sum of finite values"
-                    );
+                    assert!(!sum_is_finite(&x) && check(&x), "n {n}: overflowing sum of finite values");
                 }
                 for at in 0..n {
                     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                         let mut y = x.clone();
                         y[at] = bad;
-                        assert!(
-                            !sum_is_finite(&y) && !all_finite(&y),
-                            "n {n} fill {fill}: {bad} at {at}"
-                        );
+                        assert!(!sum_is_finite(&y) && !all_finite(&y), "n {n} fill {fill}: {bad} at {at}");
                     }
                 }
             }

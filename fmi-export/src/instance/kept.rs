@@ -3,12 +3,11 @@
 //! its runs (consecutive value references of one declaration stored in a field), through
 //! which the values are copied slice by slice instead of one lookup per value. A model author
 //! never sees this: it follows from the declarations.
-use crate::declare::{Access, Typed};
+use crate::declare::{Access, FieldGet, FieldGetMut, Typed};
 use crate::model::{FmuError, FmuModel};
 use crate::state::MachineState;
 use crate::table::{Slot, Table};
 use crate::variable::BaseType;
-use std::sync::Arc;
 
 /// A validated list of value references and its runs.
 pub(crate) struct KeptList<M> {
@@ -19,15 +18,9 @@ pub(crate) struct KeptList<M> {
 
 impl<M> Default for KeptList<M> {
     fn default() -> Self {
-        KeptList {
-            vrs: Vec::new(),
-            runs: Vec::new(),
-        }
+        KeptList { vrs: Vec::new(), runs: Vec::new() }
     }
 }
-
-type Get<M> = Arc<dyn Fn(&M) -> &[f64] + Send + Sync>;
-type GetMut<M> = Arc<dyn Fn(&mut M) -> &mut [f64] + Send + Sync>;
 
 /// One run of a kept list: `len` values at `vrs[at..]`, elements `elem..elem + len` of one
 /// declaration stored in a field (its accessors resolved when the list is kept); or (`field`
@@ -37,7 +30,7 @@ struct Run<M> {
     len: u32,
     elem: u32,
     vr: u32,
-    field: Option<(Get<M>, GetMut<M>)>,
+    field: Option<(FieldGet<M, f64>, FieldGetMut<M, f64>)>,
 }
 
 impl<M> Run<M> {
@@ -75,19 +68,10 @@ impl<M> KeptList<M> {
         while k < vrs.len() {
             let s = *table.get(vrs[k]).expect("a checked list");
             let field = match &table.decls[s.decl as usize].typed {
-                Typed::Real {
-                    access: Access::Field { get, get_mut },
-                    ..
-                } => Some((get.clone(), get_mut.clone())),
+                Typed::Real { access: Access::Field { get, get_mut }, .. } => Some((get.clone(), get_mut.clone())),
                 _ => None,
             };
-            let mut run = Run {
-                at: k as u32,
-                len: 1,
-                elem: s.elem,
-                vr: vrs[k],
-                field,
-            };
+            let mut run = Run { at: k as u32, len: 1, elem: s.elem, vr: vrs[k], field };
             if s.field {
                 // The next value references of the same declaration, element after element.
                 while k + (run.len as usize) < vrs.len() {
@@ -184,13 +168,7 @@ pub(crate) struct KeptInputs<M> {
 
 impl<M> Default for KeptInputs<M> {
     fn default() -> Self {
-        KeptInputs {
-            state: None,
-            list: KeptList::default(),
-            lo: Vec::new(),
-            hi: Vec::new(),
-            unbounded: false,
-        }
+        KeptInputs { state: None, list: KeptList::default(), lo: Vec::new(), hi: Vec::new(), unbounded: false }
     }
 }
 
@@ -306,20 +284,7 @@ mod tests {
     fn finite_bounds_check_is_real_ok() {
         let inf = f64::INFINITY;
         let bounds = [-inf, -f64::MAX, -1.0, -0.0, 0.0, 1e-300, 2.5, f64::MAX, inf, f64::NAN];
-        let xs = [
-            f64::NAN,
-            -inf,
-            inf,
-            -f64::MAX,
-            f64::MAX,
-            -1.0,
-            -0.0,
-            0.0,
-            1e-300,
-            2.5,
-            3.0,
-            -2.0,
-        ];
+        let xs = [f64::NAN, -inf, inf, -f64::MAX, f64::MAX, -1.0, -0.0, 0.0, 1e-300, 2.5, 3.0, -2.0];
         for &min in &bounds {
             for &max in &bounds {
                 let (lo, hi) = KeptInputs::<()>::finite_bounds(min, max);

@@ -47,19 +47,14 @@ impl<M: FmuModel> Instance<M> {
     pub fn exit_initialization(&mut self) -> Res {
         let call = Call::ExitInitializationMode;
         let ctx = Context { logger: &self.logger };
-        let r = self
-            .model
-            .exit_initialization(&ctx, self.time)
-            .and_then(|_| self.model.update_outputs(&ctx, self.time));
+        let r =
+            self.model.exit_initialization(&ctx, self.time).and_then(|_| self.model.update_outputs(&ctx, self.time));
         if let Err(e) = r {
             return self.model_err(call, e);
         }
         self.dirty = false;
         self.state = MachineState::StepComplete;
-        self.logger.log_args(
-            Category::Events,
-            format_args!("initialization done at t = {} s", self.time),
-        );
+        self.logger.log_args(Category::Events, format_args!("initialization done at t = {} s", self.time));
         Ok(())
     }
 
@@ -103,13 +98,8 @@ impl<M: FmuModel> Instance<M> {
             return self.err(call, format!("communicationStepSize {h} must be finite and > 0"));
         }
         if !t.is_finite() || (t - self.time).abs() > tol(self.time) {
-            return self.err(
-                call,
-                format!(
-                    "currentCommunicationPoint {t} does not match the instance time {}",
-                    self.time
-                ),
-            );
+            return self
+                .err(call, format!("currentCommunicationPoint {t} does not match the instance time {}", self.time));
         }
         if let Some(stop) = self.stop_time {
             if t + h > stop + tol(stop) {
@@ -117,13 +107,7 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         if !self.variable_step && (h - self.step_size).abs() > tol(self.step_size) {
-            return self.err(
-                call,
-                format!(
-                    "communicationStepSize {h} differs from the fixed step {}",
-                    self.step_size
-                ),
-            );
+            return self.err(call, format!("communicationStepSize {h} differs from the fixed step {}", self.step_size));
         }
         // The outputs are not computed here, neither before the step (the step recomputes
         // them) nor after it: a master sets new inputs before it reads most outputs, so they are
@@ -152,11 +136,7 @@ impl<M: FmuModel> Instance<M> {
                         fmi2Warning
                     }
                     StepOutcome::EndedAt(t_end) => {
-                        self.time = if t_end.is_finite() {
-                            t_end.clamp(self.time, t + h)
-                        } else {
-                            self.time
-                        };
+                        self.time = if t_end.is_finite() { t_end.clamp(self.time, t + h) } else { self.time };
                         self.terminated_by_model = true;
                         self.state = MachineState::StepFailed;
                         self.logger.log_args(

@@ -67,10 +67,7 @@ impl<M: FmuModel> Instance<M> {
         self.stop_time = s.stop_time;
         self.terminated_by_model = s.terminated_by_model;
         self.dirty = s.dirty;
-        self.logger.log_args(
-            Category::Events,
-            format_args!("FMU state restored (t = {} s)", self.time),
-        );
+        self.logger.log_args(Category::Events, format_args!("FMU state restored (t = {} s)", self.time));
     }
 
     /// The serialized form: magic, format version, GUID, machine state and time, model bytes.
@@ -160,16 +157,11 @@ impl<M: FmuModel> Instance<M> {
         r.u64()?;
         let version = r.u32()?;
         if version != SERIAL_VERSION {
-            return Err(FmuError::new(format!(
-                "serialized FMU state format {version}, expected {SERIAL_VERSION}"
-            )));
+            return Err(FmuError::new(format!("serialized FMU state format {version}, expected {SERIAL_VERSION}")));
         }
         let guid = r.string()?;
         if guid != self.guid {
-            return Err(FmuError::new(format!(
-                "serialized FMU state is of GUID {guid}, this FMU is {}",
-                self.guid
-            )));
+            return Err(FmuError::new(format!("serialized FMU state is of GUID {guid}, this FMU is {}", self.guid)));
         }
         let st = r.u8()?;
         let state = MachineState::from_u8(st).ok_or_else(|| FmuError::new(format!("invalid machine state {st}")))?;

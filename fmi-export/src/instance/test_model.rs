@@ -21,19 +21,7 @@ pub(crate) struct Sum<const FIELD: bool = true> {
 
 impl<const FIELD: bool> FmuModel for Sum<FIELD> {
     fn info() -> ModelInfo {
-        ModelInfo {
-            model_identifier: "sum",
-            model_name: "sum",
-            description: "",
-            author: "",
-            version: "1",
-            start_time: 0.0,
-            stop_time: 1.0,
-            tolerance: 1e-6,
-            step_size: 1e-3,
-            can_handle_variable_step: true,
-            enum_types: vec![],
-        }
+        ModelInfo { model_identifier: "sum", model_name: "sum", stop_time: 1.0, ..ModelInfo::default() }
     }
     fn declare(v: &mut Declarations<Self>) {
         v.time();
@@ -44,11 +32,9 @@ impl<const FIELD: bool> FmuModel for Sum<FIELD> {
             v.reals("u", NU - 1, "input {i}", place!(|m, i| m.u[i])).input().min(-1.0).max(1.0);
             v.real("u_free", "input without bounds", place!(|m, i| m.u[NU - 1 + i])).input();
         }
-        v.real("y", "k sum(u)", |at| {
-            at.computed(|m: &mut Self, _| Ok(m.k * m.u.iter().sum::<f64>()))
-        })
-        .output()
-        .depends_on(&["u", "u_free"]);
+        v.real("y", "k sum(u)", |at| at.computed(|m: &mut Self, _| Ok(m.k * m.u.iter().sum::<f64>())))
+            .output()
+            .depends_on(&["u", "u_free"]);
         v.real("k", "gain", field!(k)).tunable().start(1.0);
     }
     fn new() -> Self {

@@ -8,12 +8,7 @@ use crate::types::*;
 /// An instance of `Sum<FIELD>` whose messages go to `log` (or nowhere).
 fn instance<const FIELD: bool>(log: Option<&Log>) -> Instance<Sum<FIELD>> {
     let logger = match log {
-        Some(log) => Logger::new(
-            crate::testing::logger(),
-            log as *const Log as *mut std::ffi::c_void,
-            "t",
-            false,
-        ),
+        Some(log) => Logger::new(crate::testing::logger(), log as *const Log as *mut std::ffi::c_void, "t", false),
         None => Logger::new(None, std::ptr::null_mut(), "t", false),
     };
     let t = Table::<Sum<FIELD>>::new().unwrap();
@@ -124,11 +119,7 @@ fn repeated_input_sets_are_checked_every_time() {
             let mut v = vec![0.25; NU];
             v[at] = bad;
             assert!(i.set_real(&free, &v).is_err(), "{bad} at {at} accepted");
-            assert_eq!(
-                i.model.u.map(f64::to_bits),
-                before.map(f64::to_bits),
-                "{bad} at {at} wrote"
-            );
+            assert_eq!(i.model.u.map(f64::to_bits), before.map(f64::to_bits), "{bad} at {at} wrote");
         }
     }
     assert!(i.real_inputs.unbounded);
@@ -203,11 +194,7 @@ fn kept_runs_equal_per_value() {
             let vals = fresh_values(list.len(), &mut x);
             a.set_real(list, &vals).unwrap();
             b.set_real(list, &vals).unwrap();
-            assert_eq!(
-                a.model.u.map(f64::to_bits),
-                b.model.u.map(f64::to_bits),
-                "{list:?} {vals:?}"
-            );
+            assert_eq!(a.model.u.map(f64::to_bits), b.model.u.map(f64::to_bits), "{list:?} {vals:?}");
             let mut gets = list.clone();
             gets.extend([Y, K]);
             for _ in 0..2 {
@@ -268,20 +255,12 @@ fn bad_value_in_a_kept_list_is_rejected_and_nothing_written() {
     let kept = a.model.u;
     // list[0] is u_free, the input without bounds: only non-finite values are bad there.
     for at in [0, NU / 2, NU - 1] {
-        let out_of_range: &[f64] = if at == 0 {
-            &[]
-        } else {
-            &[1.0000000000000002, -1.5, f64::MAX]
-        };
+        let out_of_range: &[f64] = if at == 0 { &[] } else { &[1.0000000000000002, -1.5, f64::MAX] };
         for &bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY].iter().chain(out_of_range) {
             let mut v = good.clone();
             v[at] = bad;
             assert!(a.set_real(&list, &v).is_err(), "{bad} at {at} accepted");
-            assert_eq!(
-                a.model.u.map(f64::to_bits),
-                kept.map(f64::to_bits),
-                "{bad} at {at} wrote something"
-            );
+            assert_eq!(a.model.u.map(f64::to_bits), kept.map(f64::to_bits), "{bad} at {at} wrote something");
             // A fresh instance without fields, same list: the message of the per-value path.
             let mut fresh = ready::<false>(Some(&log_b));
             assert!(fresh.set_real(&list, &v).is_err());
@@ -289,11 +268,7 @@ fn bad_value_in_a_kept_list_is_rejected_and_nothing_written() {
             assert_eq!(la, lb, "{bad} at {at}");
             let (status, cat, msg) = la.unwrap();
             assert_eq!((status, cat.as_str()), (fmi2Error, "logStatusError"));
-            let name = if at == 0 {
-                "u_free".to_string()
-            } else {
-                format!("u[{}]", list[at])
-            };
+            let name = if at == 0 { "u_free".to_string() } else { format!("u[{}]", list[at]) };
             let head = format!("fmi2SetReal: {name} (vr {}): value ", list[at]);
             assert!(msg.starts_with(&head), "{msg}");
             a.set_real(&list, &good).unwrap();
@@ -347,10 +322,7 @@ fn non_finite_outputs_are_rejected() {
         i.model.u[at] = bad;
         assert!(i.get_real(&list, &mut out).is_err(), "{bad} in u[{at}] passed");
         let (_, _, msg) = log.lock().unwrap().pop().unwrap();
-        assert_eq!(
-            msg,
-            format!("fmi2GetReal: value reference {} is not finite ({bad})", at + 1)
-        );
+        assert_eq!(msg, format!("fmi2GetReal: value reference {} is not finite ({bad})", at + 1));
     }
     assert_eq!(i.plain_reals.vrs(), list.as_slice());
 }
@@ -368,10 +340,7 @@ fn serialized_state_holds_the_stored_variables() {
     let model = i.model_bytes(i.model());
     assert_eq!(model.len(), 8 * (NU + 1), "u and k, not y");
     let s = i.deserialize(&bytes).unwrap();
-    assert_eq!(
-        (s.model().u.map(f64::to_bits), s.model().k),
-        (i.model.u.map(f64::to_bits), 2.5)
-    );
+    assert_eq!((s.model().u.map(f64::to_bits), s.model().k), (i.model.u.map(f64::to_bits), 2.5));
     // Corrupt u[1] (bounded) and k, then cut and lengthen the state.
     let at = bytes.len() - model.len();
     for (off, x) in [(0, 1.5), (0, f64::NAN), (8 * NU, f64::INFINITY)] {

@@ -16,10 +16,7 @@ impl<M: FmuModel> Instance<M> {
         };
         let v = &self.table.vars[s.var as usize];
         if s.ty != ty {
-            return self.err(
-                call,
-                format!("value reference {vr} ({}) is a {:?}, not a {ty:?}", v.name, s.ty),
-            );
+            return self.err(call, format!("value reference {vr} ({}) is a {:?}, not a {ty:?}", v.name, s.ty));
         }
         Ok(v)
     }
@@ -219,13 +216,7 @@ impl<M: FmuModel> Instance<M> {
     /// The per-value checks of fmi2SetReal (`set`), with the messages of a rejected value.
     #[inline(always)]
     fn set_real_checked(&mut self, vrs: &[u32], vals: &[f64]) -> Res {
-        self.set(
-            Call::SetReal,
-            vrs,
-            vals,
-            |_, s, &x| s.real_ok(x),
-            |_, v, &x| real_check(v, x),
-        )
+        self.set(Call::SetReal, vrs, vals, |_, s, &x| s.real_ok(x), |_, v, &x| real_check(v, x))
     }
 
     /// fmi2SetReal of a long list: the kept list of inputs again in the same state is checked
@@ -241,9 +232,7 @@ impl<M: FmuModel> Instance<M> {
             let ok = if k.unbounded {
                 all_finite_fast(vals)
             } else {
-                vals.iter()
-                    .zip(k.lo.iter().zip(&k.hi))
-                    .fold(true, |ok, (&x, (&lo, &hi))| ok & (x >= lo) & (x <= hi))
+                vals.iter().zip(k.lo.iter().zip(&k.hi)).fold(true, |ok, (&x, (&lo, &hi))| ok & (x >= lo) & (x <= hi))
             };
             if ok {
                 // Inputs in fields: written without a rollback copy, as by `set`.
@@ -305,11 +294,7 @@ pub(super) fn integer_check<M: FmuModel>(i: &Instance<M>, v: &Variable, x: i32) 
     match &v.kind {
         Kind::Integer { min, max, .. } => {
             if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
-                Err(format!(
-                    "value {x} outside [{}, {}]",
-                    min.unwrap_or(i32::MIN),
-                    max.unwrap_or(i32::MAX)
-                ))
+                Err(format!("value {x} outside [{}, {}]", min.unwrap_or(i32::MIN), max.unwrap_or(i32::MAX)))
             } else {
                 Ok(())
             }

@@ -150,11 +150,7 @@ pub fn run_with_plant(f: &Instance, cfg: &ClosedLoopConfig) -> FmuRun {
         if k == n {
             break;
         }
-        let inputs = PlantInputs {
-            tau,
-            cylinder_force: [0.0; 5],
-            tau_ext: cfg.disturbance.at(t),
-        };
+        let inputs = PlantInputs { tau, cylinder_force: [0.0; 5], tau_ext: cfg.disturbance.at(t) };
         plant::advance(&cfg.plant_model, &cfg.plant_cfg, &mut state, &inputs, cfg.h).unwrap();
         assert_eq!(f.step_from(t, cfg.h), fmi2OK, "t = {t}: {:?}", f.messages().last());
     }

@@ -68,12 +68,7 @@ impl PlantCalls for Instance {
     }
     fn real(&self, name: &str) -> f64 {
         let mut v = [f64::NAN];
-        assert_eq!(
-            self.get_real(&[vr(name)], &mut v),
-            fmi2OK,
-            "{name}: {:?}",
-            self.messages()
-        );
+        assert_eq!(self.get_real(&[vr(name)], &mut v), fmi2OK, "{name}: {:?}", self.messages());
         v[0]
     }
     fn real7(&self, base: &str) -> Vec7 {
@@ -107,9 +102,7 @@ impl PlantCalls for Instance {
             .collect()
     }
     fn error(&self) -> String {
-        self.last_error()
-            .map(|m| m.message)
-            .unwrap_or_else(|| panic!("no error logged: {:?}", self.messages()))
+        self.last_error().map(|m| m.message).unwrap_or_else(|| panic!("no error logged: {:?}", self.messages()))
     }
 }
 

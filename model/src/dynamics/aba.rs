@@ -79,9 +79,7 @@ macro_rules! links {
 
 /// The [`Shape`]s of the D-H rows, link i in bits 8 i .. 8 i + 7.
 fn shape_code(model: &Model, frames: &[LinkFrame; N]) -> u64 {
-    (0..N).fold(0, |code, i| {
-        code | (Shape::of(&model.dh[i], frames[i].twist()).0 as u64) << (8 * i)
-    })
+    (0..N).fold(0, |code, i| code | (Shape::of(&model.dh[i], frames[i].twist()).0 as u64) << (8 * i))
 }
 
 /// Link i's shape in a code of [`shape_code`].
@@ -111,10 +109,7 @@ const PAPER_SHAPE: u64 = {
 /// The base's upward gravity acceleration `a_0` (rad/s^2, m/s^2) in frame {0}.
 #[inline(always)]
 fn gravity_acceleration(model: &Model) -> Spatial {
-    Spatial {
-        z: Pair::new(0.0, model.gravity),
-        ..Spatial::ZERO
-    }
+    Spatial { z: Pair::new(0.0, model.gravity), ..Spatial::ZERO }
 }
 
 impl Chain {
@@ -209,11 +204,7 @@ impl Articulated {
     fn pass_2a<const SHAPE: u64>(&mut self, arm: &Derived, q: &Vec7) -> Result<(), ModelError> {
         const L: usize = N - 1;
         let c = &arm.chain;
-        let base_fixed = if SHAPE != 0 {
-            link_shape(SHAPE, 0).has(Shape::ZERO_TWIST)
-        } else {
-            c.base_fixed
-        };
+        let base_fixed = if SHAPE != 0 { link_shape(SHAPE, 0).has(Shape::ZERO_TWIST) } else { c.base_fixed };
         if base_fixed {
             let (sq, cq) = crate::simd::sin_cos_after_first(&q.data.0[0]);
             for i in 1..N {
@@ -268,26 +259,14 @@ impl Articulated {
 #[inline(never)]
 #[allow(unused_assignments)]
 fn rate_passes<const SHAPE: u64>(chain: &Chain, art: &mut Articulated, dq: &Vec7, tau: &Vec7) -> Vec7 {
-    let Articulated {
-        rot,
-        big_u,
-        inv_d,
-        proj,
-        a0,
-        u0_a0,
-        c,
-        p,
-    } = art;
+    let Articulated { rot, big_u, inv_d, proj, a0, u0_a0, c, p } = art;
     let frames = &chain.frames;
     // Pass 1: link velocities, velocity-product accelerations c_i (x and y pairs; the z
     // components are zero) and bias forces p_i, to which the projected inertia's I^a_i c_i is
     // added (for pass 2b; its angular z component is zero, as I^a_i's angular z row, so u_i
     // below is unchanged by it). The base link's v_0 = e_z dq_0 gives c_0 = 0 and a p_0
     // without angular z component, which is all of p_0 that is used.
-    let mut v = Spatial {
-        z: Pair::new(dq[0], 0.0),
-        ..Spatial::ZERO
-    };
+    let mut v = Spatial { z: Pair::new(dq[0], 0.0), ..Spatial::ZERO };
     links!(i in [1 2 3 4 5 6] {
         v = frames[i].motion_to_child_as(&rot[i], &v, link_shape(SHAPE, i));
         let r = dq[i];
@@ -314,11 +293,7 @@ fn rate_passes<const SHAPE: u64>(chain: &Chain, art: &mut Articulated, dq: &Vec7
     });
     u[0] = tau[0] - pa.z.lo();
     // Pass 3: accelerations, base to tool (link 0's a'_0 and U_0 . a'_0 from pass 2a).
-    let base_fixed = if SHAPE != 0 {
-        link_shape(SHAPE, 0).has(Shape::ZERO_TWIST)
-    } else {
-        chain.base_fixed
-    };
+    let base_fixed = if SHAPE != 0 { link_shape(SHAPE, 0).has(Shape::ZERO_TWIST) } else { chain.base_fixed };
     let mut a = if base_fixed { chain.base_a0 } else { *a0 };
     let mut ddq = Vec7::zeros();
     let qdd = (u[0] - *u0_a0) * inv_d[0];
@@ -357,12 +332,7 @@ mod tests {
         let mut base_twisted = twisted.clone();
         base_twisted.dh[0].alpha_prev = 0.3;
         base_twisted.gravity = 9.0;
-        [
-            Model::paper(),
-            Model::paper().with_uncertainty(12.0, 1.15).unwrap(),
-            twisted,
-            base_twisted,
-        ]
+        [Model::paper(), Model::paper().with_uncertainty(12.0, 1.15).unwrap(), twisted, base_twisted]
     }
 
     /// Against the reference ABA, on random states within and beyond the joint limits, with
@@ -434,15 +404,9 @@ mod tests {
         model.links[6].mass = 0.0;
         model.links[6].inertia_com = crate::Mat3::zeros();
         let mut ws = Articulated::default();
-        assert_eq!(
-            ws.compute(&Derived::new(&model), &Vec7::zeros()),
-            Err(ModelError::NotPositiveDefinite)
-        );
+        assert_eq!(ws.compute(&Derived::new(&model), &Vec7::zeros()), Err(ModelError::NotPositiveDefinite));
         let mut model = Model::paper();
         model.links[3].mass = f64::NAN;
-        assert_eq!(
-            ws.compute(&Derived::new(&model), &Vec7::zeros()),
-            Err(ModelError::NotPositiveDefinite)
-        );
+        assert_eq!(ws.compute(&Derived::new(&model), &Vec7::zeros()), Err(ModelError::NotPositiveDefinite));
     }
 }

@@ -44,55 +44,31 @@ struct V2 {
 impl V2 {
     #[inline(always)]
     fn add(&self, o: &V2) -> V2 {
-        V2 {
-            x: self.x + o.x,
-            y: self.y + o.y,
-            z: self.z + o.z,
-        }
+        V2 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
     }
     #[inline(always)]
     fn sub(&self, o: &V2) -> V2 {
-        V2 {
-            x: self.x - o.x,
-            y: self.y - o.y,
-            z: self.z - o.z,
-        }
+        V2 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
     }
     /// Both lanes times one scalar.
     #[inline(always)]
     fn scale(&self, m: f64) -> V2 {
-        V2 {
-            x: self.x * m,
-            y: self.y * m,
-            z: self.z * m,
-        }
+        V2 { x: self.x * m, y: self.y * m, z: self.z * m }
     }
     /// `v s_k` in lane k.
     #[inline(always)]
     fn outer(v: &Vec3, s: Pair) -> V2 {
-        V2 {
-            x: s * v.x,
-            y: s * v.y,
-            z: s * v.z,
-        }
+        V2 { x: s * v.x, y: s * v.y, z: s * v.z }
     }
     /// `self x v` for one vector v in both lanes.
     #[inline(always)]
     fn cross_v(&self, v: &Vec3) -> V2 {
-        V2 {
-            x: self.y * v.z - self.z * v.y,
-            y: self.z * v.x - self.x * v.z,
-            z: self.x * v.y - self.y * v.x,
-        }
+        V2 { x: self.y * v.z - self.z * v.y, y: self.z * v.x - self.x * v.z, z: self.x * v.y - self.y * v.x }
     }
     /// `v x self` for one vector v in both lanes.
     #[inline(always)]
     fn v_cross(v: &Vec3, o: &V2) -> V2 {
-        V2 {
-            x: o.z * v.y - o.y * v.z,
-            y: o.x * v.z - o.z * v.x,
-            z: o.y * v.x - o.x * v.y,
-        }
+        V2 { x: o.z * v.y - o.y * v.z, y: o.x * v.z - o.z * v.x, z: o.y * v.x - o.x * v.y }
     }
     /// `M self` lane by lane (nalgebra's order: columns 0, 1, 2) for a symmetric M, read from
     /// its upper triangle (six broadcasts, not nine).
@@ -100,11 +76,7 @@ impl V2 {
     fn mat_mul(m: &Mat3, v: &V2) -> V2 {
         let m = |i: usize, j: usize| if i <= j { m[(i, j)] } else { m[(j, i)] };
         let row = |i: usize| v.x * m(i, 0) + v.y * m(i, 1) + v.z * m(i, 2);
-        V2 {
-            x: row(0),
-            y: row(1),
-            z: row(2),
-        }
+        V2 { x: row(0), y: row(1), z: row(2) }
     }
     /// `v . self` lane by lane.
     #[inline(always)]
@@ -143,10 +115,7 @@ fn pass_pair(work: &mut LinkWrenches, model: &Model, p: &Placements, dq: &Vec7, 
     // link origin, gravity as an upward acceleration of the base in both.
     let mut wr = V2::default();
     let mut al = V2::default();
-    let mut ao = V2 {
-        z: Pair::new(model.gravity, model.gravity),
-        ..V2::default()
-    };
+    let mut ao = V2 { z: Pair::new(model.gravity, model.gravity), ..V2::default() };
     for i in 0..N {
         let z = p.axis[i];
         let r = p.origin_step[i];
@@ -324,11 +293,7 @@ mod tests {
             let dag = coriolis_product(&model, &p, &dq, &z, &a, 1.0);
             worst_d = worst_d.max(rel(&dag, &(d * a + g)));
             let (full, rn) = with_bias(&model, &p, &dq, &x, &a);
-            assert!(
-                rel(&full, &(d * a + hm * x + g)) < 1e-12,
-                "D a + H x + G: {full} vs {}",
-                d * a + hm * x + g
-            );
+            assert!(rel(&full, &(d * a + hm * x + g)) < 1e-12, "D a + H x + G: {full} vs {}", d * a + hm * x + g);
             worst_r = worst_r.max(rel(&rn, &rnea::rnea(&model, &p, &dq, &z, 1.0)));
         }
         println!("relative: H x {worst_h:.1e}, D a + G {worst_d:.1e}, H dq + G vs RNEA {worst_r:.1e}");

@@ -76,11 +76,7 @@ impl PlantConfig {
     pub fn for_model(model: &Model) -> Self {
         let d = dynamics::mass_matrix(model, &crate::params::paper_waypoints()[0]);
         let (k, c) = Self::stops_for(&d.diagonal(), STOP_OMEGA, STOP_ZETA);
-        PlantConfig {
-            stop_stiffness: k,
-            stop_damping: c,
-            ..Self::default()
-        }
+        PlantConfig { stop_stiffness: k, stop_damping: c, ..Self::default() }
     }
 
     /// h_max and h_contact finite and > 0, stop stiffness and damping finite and >= 0 (checked
@@ -88,9 +84,7 @@ impl PlantConfig {
     pub fn validate(&self) -> Result<(), ModelError> {
         for (name, h) in [("h_max", self.h_max), ("h_contact", self.h_contact)] {
             if !(h.is_finite() && h > 0.0) {
-                return Err(ModelError::InvalidParameter(format!(
-                    "{name} must be finite and > 0, got {h}"
-                )));
+                return Err(ModelError::InvalidParameter(format!("{name} must be finite and > 0, got {h}")));
             }
         }
         let mut ok = true;
@@ -99,9 +93,7 @@ impl PlantConfig {
             ok &= k.is_finite() & (k >= 0.0) & c.is_finite() & (c >= 0.0);
         }
         if !ok {
-            return Err(ModelError::InvalidParameter(
-                "end-stop stiffness and damping must be finite and >= 0".into(),
-            ));
+            return Err(ModelError::InvalidParameter("end-stop stiffness and damping must be finite and >= 0".into()));
         }
         Ok(())
     }
@@ -166,12 +158,7 @@ pub struct Plant {
 
 impl Plant {
     pub fn new(model: &Model, cfg: &PlantConfig) -> Plant {
-        Plant {
-            arm: Derived::new(model),
-            cfg: *cfg,
-            checked: cfg.validate(),
-            remembered: None,
-        }
+        Plant { arm: Derived::new(model), cfg: *cfg, checked: cfg.validate(), remembered: None }
     }
 
     #[inline(always)]

@@ -88,9 +88,7 @@ fn finite_acceleration(a: Vec7) -> Result<Vec7, ModelError> {
     if all_finite(a.as_slice()) {
         Ok(a)
     } else {
-        Err(ModelError::NonFinite {
-            what: "plant acceleration",
-        })
+        Err(ModelError::NonFinite { what: "plant acceleration" })
     }
 }
 
@@ -201,11 +199,7 @@ impl<'a> HeldInputs<'a> {
         } else {
             self.applied_no_cylinders
         };
-        let stop = if stops {
-            stop_torque(model, cfg, q, dq)
-        } else {
-            Vec7::zeros()
-        };
+        let stop = if stops { stop_torque(model, cfg, q, dq) } else { Vec7::zeros() };
         let friction = match friction {
             Some(f) => *f,
             None if cfg.friction_on => arm.friction_torque(dq),
@@ -271,18 +265,10 @@ mod tests {
                     let got = held.acceleration(at, &mut kept, &q, &dq, true, None).unwrap();
                     assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, {at:?}");
                     let got = held.acceleration(at, &mut kept, &q, &dq, true, Some(&f)).unwrap();
-                    assert_eq!(
-                        got.map(f64::to_bits),
-                        want.map(f64::to_bits),
-                        "state {k}, {at:?}, friction given"
-                    );
+                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, {at:?}, friction given");
                     if free {
                         let got = held.acceleration(at, &mut kept, &q, &dq, false, None).unwrap();
-                        assert_eq!(
-                            got.map(f64::to_bits),
-                            want.map(f64::to_bits),
-                            "state {k}, {at:?}, no stop"
-                        );
+                        assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "state {k}, {at:?}, no stop");
                     }
                 }
                 // Again at the kept q, with other rates: as evaluated afresh.

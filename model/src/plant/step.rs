@@ -72,13 +72,7 @@ struct Slots {
 }
 
 impl Slots {
-    const NONE: Slots = Slots {
-        key: ([u64::MAX; 3], false),
-        n: 0,
-        dt: 0.0,
-        k: 0,
-        ds: 0.0,
-    };
+    const NONE: Slots = Slots { key: ([u64::MAX; 3], false), n: 0, dt: 0.0, k: 0, ds: 0.0 };
 
     /// For a step of `h` (s) under `cfg`.
     #[cold]
@@ -87,26 +81,13 @@ impl Slots {
         let n = substeps(h, cfg.h_max);
         let dt = h / n as f64;
         // Sub-steps of a slot in which a stop acts; 1: every slot is one unchecked RKN4 step.
-        let k = if cfg.end_stops_on {
-            substeps(dt, cfg.h_contact)
-        } else {
-            1
-        };
-        Slots {
-            key: Slots::key(cfg, h),
-            n,
-            dt,
-            k,
-            ds: dt / k as f64,
-        }
+        let k = if cfg.end_stops_on { substeps(dt, cfg.h_contact) } else { 1 };
+        Slots { key: Slots::key(cfg, h), n, dt, k, ds: dt / k as f64 }
     }
 
     #[inline(always)]
     fn key(cfg: &PlantConfig, h: f64) -> ([u64; 3], bool) {
-        (
-            [h.to_bits(), cfg.h_max.to_bits(), cfg.h_contact.to_bits()],
-            cfg.end_stops_on,
-        )
+        ([h.to_bits(), cfg.h_max.to_bits(), cfg.h_contact.to_bits()], cfg.end_stops_on)
     }
 }
 
@@ -123,10 +104,7 @@ pub struct Workspace {
 
 impl Default for Workspace {
     fn default() -> Self {
-        Workspace {
-            aba: aba::Articulated::default(),
-            slots: Slots::NONE,
-        }
+        Workspace { aba: aba::Articulated::default(), slots: Slots::NONE }
     }
 }
 
@@ -174,9 +152,7 @@ impl Plant {
     ) -> Result<AdvanceStats, ModelError> {
         // (`0 < h <= MAX` is `h` finite and > 0, NaN excluded.)
         if !(h > 0.0 && h <= f64::MAX) {
-            return Err(ModelError::InvalidParameter(format!(
-                "communication step must be finite and > 0, got {h}"
-            )));
+            return Err(ModelError::InvalidParameter(format!("communication step must be finite and > 0, got {h}")));
         }
         if let Err(e) = &self.checked {
             return Err(e.clone());
@@ -199,10 +175,7 @@ impl Plant {
         // The friction at the start state, if remembered.
         let start_friction = self.remembered_at(&state.dq);
         let held = HeldInputs::new(self, inputs);
-        let mut st = AdvanceStats {
-            slots: n,
-            ..Default::default()
-        };
+        let mut st = AdvanceStats { slots: n, ..Default::default() };
         let mut s = *state;
         for j in 0..n {
             // Friction at this slot's start state if known (only at the step's start).
@@ -227,11 +200,7 @@ impl Plant {
                     return Err(ModelError::NonFinite { what: "plant state" });
                 }
                 st.steps += 1;
-                observe(
-                    (j * k + i + 1) as f64 * ds,
-                    &s,
-                    cfg.end_stops_on && beyond_any_stop(model, &s.q),
-                );
+                observe((j * k + i + 1) as f64 * ds, &s, cfg.end_stops_on && beyond_any_stop(model, &s.q));
             }
         }
         *state = s;
@@ -332,11 +301,7 @@ mod tests {
             assert_eq!(bits(&step(&plant, &mut ws).0), bits(&want), "state {k}, other rates");
             plant.remember_friction_torque(&dq);
             plant.remembered.as_mut().unwrap().1 += Vec7::repeat(1.0);
-            assert_ne!(
-                step(&plant, &mut ws).0.dq,
-                want.dq,
-                "state {k}: the remembered friction is not used"
-            );
+            assert_ne!(step(&plant, &mut ws).0.dq, want.dq, "state {k}: the remembered friction is not used");
         }
         assert!(contact_seen, "no slot was redone for a stop");
     }
@@ -344,10 +309,7 @@ mod tests {
     #[test]
     fn plant_keeps_the_config_error() {
         let m = Model::paper();
-        let bad = PlantConfig {
-            h_contact: f64::NAN,
-            ..PlantConfig::default()
-        };
+        let bad = PlantConfig { h_contact: f64::NAN, ..PlantConfig::default() };
         let plant = Plant::new(&m, &bad);
         let mut ws = Workspace::default();
         let mut s = PlantState::at_rest(crate::params::paper_waypoints()[0]);

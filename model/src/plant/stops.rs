@@ -51,21 +51,12 @@ impl StopContacts {
         q: &Vec7,
         mut entered: impl FnMut(StopEntry),
     ) -> bool {
-        let now = if cfg.end_stops_on {
-            joints_beyond_stops(model, q)
-        } else {
-            [false; N]
-        };
+        let now = if cfg.end_stops_on { joints_beyond_stops(model, q) } else { [false; N] };
         let mut any = false;
         for i in (0..N).filter(|&i| now[i] && !self.inside[i]) {
             let (lo, hi) = (model.limits.q_min[i], model.limits.q_max[i]);
             let upper = q[i] > hi;
-            entered(StopEntry {
-                joint: i + 1,
-                upper,
-                q: q[i],
-                limit: if upper { hi } else { lo },
-            });
+            entered(StopEntry { joint: i + 1, upper, q: q[i], limit: if upper { hi } else { lo } });
             any = true;
         }
         self.inside = now;

@@ -169,11 +169,7 @@ mod tests {
             s ^= s >> 7;
             s ^= s << 17;
             let u = (s >> 11) as f64 / (1u64 << 53) as f64;
-            let x = if k % 2 == 0 {
-                -708.0 + 1417.0 * u
-            } else {
-                -40.0 + 80.0 * u
-            };
+            let x = if k % 2 == 0 { -708.0 + 1417.0 * u } else { -40.0 + 80.0 * u };
             worst = worst.max(ulps(exp(x), x.exp()));
         }
         println!("largest difference to libm exp: {worst} ulp");

@@ -155,13 +155,7 @@ mod tests {
         let h = core::f64::consts::FRAC_PI_2;
         for m in -8..=8 {
             let m = m as f64;
-            xs.extend([
-                m * h,
-                (m * h).next_up(),
-                (m * h).next_down(),
-                m * h + 1e-9,
-                m * h - 3e-7,
-            ]);
+            xs.extend([m * h, (m * h).next_up(), (m * h).next_down(), m * h + 1e-9, m * h - 3e-7]);
         }
         xs.extend([0.0, -0.0, 5e-324, 1.5708, 3.14, -3.14, 99_999.9, 1e5, 1.0000001e5, 1e22]);
         let mut worst = (0, 0.0);
@@ -183,10 +177,7 @@ mod tests {
                     if d > worst.0 {
                         worst = (d, x);
                     }
-                    assert!(
-                        d <= 1,
-                        "sin_cos({x:e}) = ({s:e}, {c:e}), libm ({ws:e}, {wc:e}), {d} ulp"
-                    );
+                    assert!(d <= 1, "sin_cos({x:e}) = ({s:e}, {c:e}), libm ({ws:e}, {wc:e}), {d} ulp");
                     assert!((s * s + c * c - 1.0).abs() < 4e-16);
                 }
             }
@@ -202,23 +193,11 @@ mod tests {
                 let ((s, c), (s1, c1)) = (sin_cos(&a), sin_cos_after_first(&a));
                 assert_eq!((s1[0].to_bits(), c1[0].to_bits()), (0.0f64.to_bits(), 1.0f64.to_bits()));
                 for i in 1..N {
-                    assert_eq!(
-                        (s1[i].to_bits(), c1[i].to_bits()),
-                        (s[i].to_bits(), c[i].to_bits()),
-                        "{a:?} lane {i}"
-                    );
+                    assert_eq!((s1[i].to_bits(), c1[i].to_bits()), (s[i].to_bits(), c[i].to_bits()), "{a:?} lane {i}");
                 }
             }
         }
-        let (s, c) = sin_cos(&[
-            f64::NAN,
-            f64::INFINITY,
-            -f64::INFINITY,
-            f64::NAN,
-            1e300,
-            -f64::INFINITY,
-            f64::NAN,
-        ]);
+        let (s, c) = sin_cos(&[f64::NAN, f64::INFINITY, -f64::INFINITY, f64::NAN, 1e300, -f64::INFINITY, f64::NAN]);
         let (s, c) = (&s[..3], &c[..3]);
         assert!(s.iter().chain(c.iter()).all(|v| v.is_nan()));
     }

@@ -51,9 +51,7 @@ impl Septic {
     /// General solution with arbitrary boundary values (Eq. 25): solves the 8x8 linear system.
     pub fn new(start: Boundary, end: Boundary, duration: f64) -> Result<Self, ModelError> {
         if !(duration.is_finite() && duration > 0.0) {
-            return Err(ModelError::InvalidParameter(format!(
-                "segment time must be > 0, got {duration}"
-            )));
+            return Err(ModelError::InvalidParameter(format!("segment time must be > 0, got {duration}")));
         }
         let t = duration;
         // c0..c3 follow from the start values directly.
@@ -77,18 +75,13 @@ impl Septic {
             end.dddq - 6.0 * c3,
         );
         let x = a.lu().solve(&rhs).ok_or_else(|| ModelError::InvalidParameter("singular septic system".into()))?;
-        Ok(Septic {
-            c: [c0, c1, c2, c3, x[0], x[1], x[2], x[3]],
-            duration,
-        })
+        Ok(Septic { c: [c0, c1, c2, c3, x[0], x[1], x[2], x[3]], duration })
     }
 
     /// Rest-to-rest segment (zero velocity, acceleration and jerk at both ends).
     pub fn rest_to_rest(q0: f64, qf: f64, duration: f64) -> Result<Self, ModelError> {
         if !(duration.is_finite() && duration > 0.0) {
-            return Err(ModelError::InvalidParameter(format!(
-                "segment time must be > 0, got {duration}"
-            )));
+            return Err(ModelError::InvalidParameter(format!("segment time must be > 0, got {duration}")));
         }
         let dq = qf - q0;
         let t = duration;
@@ -170,10 +163,7 @@ impl Trajectory {
         let mut t0 = 0.0;
         breaks.push(t0);
         for (s, &ts) in times.iter().enumerate() {
-            let mut seg = [Septic {
-                c: [0.0; 8],
-                duration: 1.0,
-            }; N];
+            let mut seg = [Septic { c: [0.0; 8], duration: 1.0 }; N];
             for j in 0..N {
                 seg[j] = Septic::rest_to_rest(waypoints[s][j], waypoints[s + 1][j], ts)?;
             }
@@ -222,18 +212,8 @@ mod tests {
 
     #[test]
     fn general_solution_matches_rest_to_rest() {
-        let a = Septic::new(
-            Boundary {
-                q: 0.3,
-                ..Default::default()
-            },
-            Boundary {
-                q: -0.7,
-                ..Default::default()
-            },
-            1.7,
-        )
-        .unwrap();
+        let a = Septic::new(Boundary { q: 0.3, ..Default::default() }, Boundary { q: -0.7, ..Default::default() }, 1.7)
+            .unwrap();
         let b = Septic::rest_to_rest(0.3, -0.7, 1.7).unwrap();
         for k in 0..8 {
             assert!((a.c[k] - b.c[k]).abs() < 1e-10, "c{k}: {} vs {}", a.c[k], b.c[k]);
@@ -242,18 +222,8 @@ mod tests {
 
     #[test]
     fn general_solution_meets_nonzero_boundaries() {
-        let s = Boundary {
-            q: 0.1,
-            dq: 0.2,
-            ddq: -0.3,
-            dddq: 0.4,
-        };
-        let e = Boundary {
-            q: 1.1,
-            dq: -0.5,
-            ddq: 0.6,
-            dddq: -0.7,
-        };
+        let s = Boundary { q: 0.1, dq: 0.2, ddq: -0.3, dddq: 0.4 };
+        let e = Boundary { q: 1.1, dq: -0.5, ddq: 0.6, dddq: -0.7 };
         let p = Septic::new(s, e, 2.3).unwrap();
         let a = p.eval(0.0);
         let b = p.eval(2.3);

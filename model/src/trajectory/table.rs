@@ -61,10 +61,7 @@ impl ReferenceTable {
                 t
             })
             .collect();
-        ReferenceTable {
-            breaks: tr.breaks.clone(),
-            segments,
-        }
+        ReferenceTable { breaks: tr.breaks.clone(), segments }
     }
 
     /// q, dq, ddq of [`Trajectory::sample`] of the trajectory the table was built from.
@@ -120,11 +117,7 @@ mod tests {
         let bits = |r: &Reference| [r.q, r.dq, r.ddq].map(|v| v.map(f64::to_bits));
         let sample = |tr: &Trajectory, t: f64| {
             let s = tr.sample(t);
-            Reference {
-                q: s.q,
-                dq: s.dq,
-                ddq: s.ddq,
-            }
+            Reference { q: s.q, dq: s.dq, ddq: s.ddq }
         };
         let w = crate::params::paper_waypoints();
         let uneven = Trajectory::through_waypoints(&w, &[1.3, 0.7, 2.9, 1.1, 0.45, 3.3, 1.9]).unwrap();
@@ -138,10 +131,7 @@ mod tests {
                 assert_eq!(bits(&table.reference(*t)), bits(&sample(&tr, *t)), "t = {t}");
             }
         }
-        let empty = Trajectory {
-            segments: vec![],
-            breaks: vec![0.0],
-        };
+        let empty = Trajectory { segments: vec![], breaks: vec![0.0] };
         assert_eq!(ReferenceTable::new(&empty).reference(1.0), Reference::default());
     }
 }

@@ -14,9 +14,8 @@ use std::sync::OnceLock;
 
 /// `<dir>/*.fmu`, sorted.
 fn fmus_in(dir: &Path) -> Vec<PathBuf> {
-    let mut fmus: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect())
-        .unwrap_or_default();
+    let mut fmus: Vec<PathBuf> =
+        std::fs::read_dir(dir).map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect()).unwrap_or_default();
     fmus.retain(|p| p.extension().is_some_and(|e| e == "fmu"));
     fmus.sort();
     fmus
@@ -76,10 +75,7 @@ fn fmi_schema_parses_every_model_description() {
         assert_eq!(md.fmi_version, "2.0");
         assert!(!md.guid.is_empty());
         let cs = md.co_simulation.as_ref().expect("a CoSimulation element");
-        assert_eq!(
-            Some(cs.model_identifier.as_str()),
-            fmu.file_stem().and_then(|s| s.to_str())
-        );
+        assert_eq!(Some(cs.model_identifier.as_str()), fmu.file_stem().and_then(|s| s.to_str()));
         // ModelStructure/Outputs lists exactly the outputs (1-based indices into ModelVariables)
         let outputs: Vec<usize> = md
             .model_variables
@@ -89,21 +85,9 @@ fn fmi_schema_parses_every_model_description() {
             .filter(|(_, v)| v.causality == Causality::Output)
             .map(|(i, _)| i + 1)
             .collect();
-        let listed: Vec<usize> = md
-            .model_structure
-            .outputs
-            .unknowns
-            .iter()
-            .map(|u| u.index as usize)
-            .collect();
+        let listed: Vec<usize> = md.model_structure.outputs.unknowns.iter().map(|u| u.index as usize).collect();
         assert_eq!(listed, outputs, "{}: ModelStructure/Outputs", fmu.display());
-        for dep in md
-            .model_structure
-            .outputs
-            .unknowns
-            .iter()
-            .flat_map(|u| u.dependencies.iter())
-        {
+        for dep in md.model_structure.outputs.unknowns.iter().flat_map(|u| u.dependencies.iter()) {
             assert!(
                 (1..=md.model_variables.variables.len() as u32).contains(dep),
                 "dependency index {dep} out of range"
@@ -138,16 +122,11 @@ fn two_instances_at_once_step_and_read_outputs() {
         let n = 40usize;
 
         let mut a = import.instantiate_cs("a", false, false).expect("instantiate a");
-        let mut b = import
-            .instantiate_cs("b", false, false)
-            .expect("instantiate b while a lives");
+        let mut b = import.instantiate_cs("b", false, false).expect("instantiate b while a lives");
         start(&mut a, t0);
         start(&mut b, t0);
-        let input = |k: usize| -> Vec<f64> {
-            (0..ins.len())
-                .map(|j| 0.1 * (0.37 * k as f64 + 1.3 * j as f64).sin())
-                .collect()
-        };
+        let input =
+            |k: usize| -> Vec<f64> { (0..ins.len()).map(|j| 0.1 * (0.37 * k as f64 + 1.3 * j as f64).sin()).collect() };
 
         // a runs the whole way; b lags half behind, then catches up: the two must not share state
         let mut ya = vec![vec![0.0; outs.len()]; n];
@@ -156,8 +135,7 @@ fn two_instances_at_once_step_and_read_outputs() {
             if !ins.is_empty() {
                 inst.set_real(&ins, &input(k)).expect("setReal inputs");
             }
-            inst.do_step(t0 + k as f64 * h, h, true)
-                .unwrap_or_else(|e| panic!("doStep {k}: {e:?}"));
+            inst.do_step(t0 + k as f64 * h, h, true).unwrap_or_else(|e| panic!("doStep {k}: {e:?}"));
             if !outs.is_empty() {
                 inst.get_real(&outs, y).expect("getReal outputs");
             }
@@ -173,11 +151,7 @@ fn two_instances_at_once_step_and_read_outputs() {
             step(&mut b, kb, y);
         }
         for (k, (ya, yb)) in ya.iter().zip(&yb).enumerate() {
-            assert!(
-                ya.iter().all(|x| x.is_finite()),
-                "{}: non-finite output at step {k}",
-                fmu.display()
-            );
+            assert!(ya.iter().all(|x| x.is_finite()), "{}: non-finite output at step {k}", fmu.display());
             assert_eq!(
                 ya.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
                 yb.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
@@ -195,11 +169,7 @@ fn fmu_state_rollback_replays_identically_through_the_fmi_crate() {
     for fmu in packaged_fmus() {
         let import: Fmi2Import = fmi::import::from_path(&fmu).expect("import");
         let md = import.model_description();
-        if md
-            .co_simulation
-            .as_ref()
-            .is_none_or(|c| c.can_get_and_set_fmu_state != Some(true))
-        {
+        if md.co_simulation.as_ref().is_none_or(|c| c.can_get_and_set_fmu_state != Some(true)) {
             continue;
         }
         let outs = real_vrs(md, Causality::Output);
@@ -225,9 +195,7 @@ fn fmu_state_rollback_replays_identically_through_the_fmi_crate() {
         a.set_fmu_state(&saved).ok().expect("setFMUstate");
         assert_eq!(run(&mut a), first, "{}: replay after setFMUstate", fmu.display());
         let restored = a.deserialize_fmu_state(&bytes).expect("deserialize");
-        a.set_fmu_state(&restored)
-            .ok()
-            .expect("setFMUstate of the deserialized state");
+        a.set_fmu_state(&restored).ok().expect("setFMUstate of the deserialized state");
         assert_eq!(run(&mut a), first, "{}: replay after deserialize", fmu.display());
     }
 }

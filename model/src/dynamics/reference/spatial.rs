@@ -29,10 +29,7 @@ pub fn blocks<T: RealField + Copy>(a: &Matrix3<T>, b: &Matrix3<T>, c: &Matrix3<T
 
 /// The motion cross product `v x` (Eq. 2.31): `[[w x, 0], [v x, w x]]`.
 pub fn cross_motion<T: RealField + Copy>(m: &Vector6<T>) -> Matrix6<T> {
-    let (w, v) = (
-        skew(&m.fixed_rows::<3>(0).into_owned()),
-        skew(&m.fixed_rows::<3>(3).into_owned()),
-    );
+    let (w, v) = (skew(&m.fixed_rows::<3>(0).into_owned()), skew(&m.fixed_rows::<3>(3).into_owned()));
     blocks(&w, &Matrix3::zeros(), &v, &w)
 }
 
@@ -67,12 +64,7 @@ pub fn rigid_inertia<T: RealField + Copy>(l: &LinkInertia) -> Matrix6<T> {
     let m: T = convert(l.mass);
     let cx = skew(&l.com.map(convert::<f64, T>));
     let ic = l.inertia_com.map(convert::<f64, T>);
-    blocks(
-        &(ic + cx * cx.transpose() * m),
-        &(cx * m),
-        &(cx.transpose() * m),
-        &(Matrix3::identity() * m),
-    )
+    blocks(&(ic + cx * cx.transpose() * m), &(cx * m), &(cx.transpose() * m), &(Matrix3::identity() * m))
 }
 
 /// The motion subspace of a revolute joint about its frame's z axis: `(e_z, 0)`.

@@ -52,17 +52,7 @@ impl ArticulatedInertia {
         let (c, h2) = (&self.hc, &self.h2);
         Inertia {
             a: sym(Pair::lo),
-            h: Mat3::new(
-                c[0].lo(),
-                c[1].lo(),
-                c[2].lo(),
-                c[0].hi(),
-                c[1].hi(),
-                c[2].hi(),
-                h2[0],
-                h2[1],
-                h2[2],
-            ),
+            h: Mat3::new(c[0].lo(), c[1].lo(), c[2].lo(), c[0].hi(), c[1].hi(), c[2].hi(), h2[0], h2[1], h2[2]),
             m: sym(Pair::hi),
         }
     }
@@ -107,11 +97,7 @@ impl ArticulatedInertia {
             xz: hi(self.xz - wx * u.z),
             yz: hi(self.yz - wy * u.z),
             zz: hi(self.zz - wz * u.z),
-            hc: [
-                self.hc[0] - w01 * u.x.dup_hi(),
-                self.hc[1] - w01 * u.y.dup_hi(),
-                self.hc[2] - w01 * u.z.dup_hi(),
-            ],
+            hc: [self.hc[0] - w01 * u.x.dup_hi(), self.hc[1] - w01 * u.y.dup_hi(), self.hc[2] - w01 * u.z.dup_hi()],
         }
     }
 
@@ -229,11 +215,7 @@ impl ProjectedInertia {
             xz: self.xy * s,
             yz: -self.yz,
             // H's new row 0 is (H_00, -s H_02, s H_01), row 1 zero, row 2 (s H_10, -H_12, H_11).
-            hc: [
-                h[0] * Pair::new(1.0, 0.0),
-                h[2] * Pair::new(-s, 0.0),
-                h[1] * Pair::new(s, 0.0),
-            ],
+            hc: [h[0] * Pair::new(1.0, 0.0), h[2] * Pair::new(-s, 0.0), h[1] * Pair::new(s, 0.0)],
             h2: [s * h[0].hi(), -h[2].hi(), h[1].hi()],
         }
     }

@@ -43,11 +43,7 @@ impl BiasForce {
         let gz = k[2][0] * wx + k[2][1] * wy + k[2][2] * v.z;
         let (fx, fy, fz) = (wy * gz - wz * gy, wz * gx - wx * gz, wx * gy - wy * gx);
         let (c, hx, hy, hz) = (&self.c, fx.dup_hi(), fy.dup_hi(), fz.dup_hi());
-        Spatial {
-            x: fx + c[1] * hz - c[2] * hy,
-            y: fy + c[2] * hx - c[0] * hz,
-            z: fz + c[0] * hy - c[1] * hx,
-        }
+        Spatial { x: fx + c[1] * hz - c[2] * hy, y: fy + c[2] * hx - c[0] * hz, z: fz + c[0] * hy - c[1] * hx }
     }
 }
 

@@ -44,14 +44,7 @@ impl RigidInertia {
         };
         let p = Pair::new;
         RigidInertia {
-            am: [
-                p(a.xx, m),
-                p(a.yy, m),
-                p(a.zz, m),
-                p(a.xy, 0.0),
-                p(a.xz, 0.0),
-                p(a.yz, 0.0),
-            ],
+            am: [p(a.xx, m), p(a.yy, m), p(a.zz, m), p(a.xy, 0.0), p(a.xz, 0.0), p(a.yz, 0.0)],
             hc: [p(0.0, mc.z), p(-mc.z, 0.0), p(mc.y, -mc.x)],
             h2: [-mc.y, mc.x, 0.0],
         }

@@ -21,21 +21,12 @@ impl Sym3 {
     /// The symmetric part's entries of `m` (m assumed symmetric).
     #[cfg(test)]
     pub fn from_mat(m: &Mat3) -> Sym3 {
-        Sym3 {
-            xx: m[(0, 0)],
-            yy: m[(1, 1)],
-            zz: m[(2, 2)],
-            xy: m[(0, 1)],
-            xz: m[(0, 2)],
-            yz: m[(1, 2)],
-        }
+        Sym3 { xx: m[(0, 0)], yy: m[(1, 1)], zz: m[(2, 2)], xy: m[(0, 1)], xz: m[(0, 2)], yz: m[(1, 2)] }
     }
 
     #[cfg(test)]
     pub fn to_mat(&self) -> Mat3 {
-        Mat3::new(
-            self.xx, self.xy, self.xz, self.xy, self.yy, self.yz, self.xz, self.yz, self.zz,
-        )
+        Mat3::new(self.xx, self.xy, self.xz, self.xy, self.yy, self.yz, self.xz, self.yz, self.zz)
     }
 
     #[inline(always)]

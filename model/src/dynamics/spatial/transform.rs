@@ -30,14 +30,7 @@ pub struct Rot {
 impl Rot {
     #[inline(always)]
     pub fn new(s: f64, c: f64) -> Rot {
-        Rot {
-            c,
-            s,
-            c2: c * c - s * s,
-            s2: 2.0 * s * c,
-            cp: Pair::new(c, c),
-            sp: Pair::new(s, s),
-        }
+        Rot { c, s, c2: c * c - s * s, s2: 2.0 * s * c, cp: Pair::new(c, c), sp: Pair::new(s, s) }
     }
 }
 
@@ -77,11 +70,7 @@ pub enum Twist {
 impl Twist {
     #[inline(always)]
     fn half(s: f64) -> Twist {
-        Twist::Half {
-            s,
-            sp: Pair::new(s, s),
-            nsp: Pair::new(-s, -s),
-        }
+        Twist::Half { s, sp: Pair::new(s, s), nsp: Pair::new(-s, -s) }
     }
 
     /// Of the twist angle `alpha` (rad).
@@ -228,11 +217,7 @@ impl LinkFrame {
             y -= wx * d;
         }
         let r = q;
-        Spatial {
-            x: x * r.cp + y * r.sp,
-            y: y * r.cp - x * r.sp,
-            z,
-        }
+        Spatial { x: x * r.cp + y * r.sp, y: y * r.cp - x * r.sp, z }
     }
 
     /// A force vector of frame {i} expressed in frame {i-1} (`X_i^T f`), `q` the joint's
@@ -318,11 +303,7 @@ impl LinkFrame {
 #[inline(never)]
 fn rot_x_any(o: &ProjectedInertia, r: &Rot) -> ArticulatedInertia {
     let f = o.to_full().to_inertia();
-    ArticulatedInertia::from_inertia(&Inertia {
-        a: f.a.rot_x(r),
-        h: mat_rot_x(&f.h, r),
-        m: f.m.rot_x(r),
-    })
+    ArticulatedInertia::from_inertia(&Inertia { a: f.a.rot_x(r), h: mat_rot_x(&f.h, r), m: f.m.rot_x(r) })
 }
 
 #[cfg(test)]
@@ -343,11 +324,7 @@ mod tests {
         let h = core::f64::consts::FRAC_PI_2;
         for alpha in [0.0, h, -h, 0.3, -2.0] {
             for (a, d) in [(0.0, 0.0), (0.87, 0.0), (0.0, 0.76), (0.21, -0.13)] {
-                let row = DhRow {
-                    alpha_prev: alpha,
-                    a_prev: a,
-                    d,
-                };
+                let row = DhRow { alpha_prev: alpha, a_prev: a, d };
                 let frame = LinkFrame::new(&row);
                 let own = Shape::of(&row, frame.twist());
                 assert_eq!(own.has(Shape::NO_A), a == 0.0);

@@ -14,19 +14,11 @@ pub struct Spatial {
 }
 
 impl Spatial {
-    pub const ZERO: Spatial = Spatial {
-        x: Pair::ZERO,
-        y: Pair::ZERO,
-        z: Pair::ZERO,
-    };
+    pub const ZERO: Spatial = Spatial { x: Pair::ZERO, y: Pair::ZERO, z: Pair::ZERO };
 
     #[inline(always)]
     pub fn new(ang: &Vec3, lin: &Vec3) -> Spatial {
-        Spatial {
-            x: Pair::new(ang.x, lin.x),
-            y: Pair::new(ang.y, lin.y),
-            z: Pair::new(ang.z, lin.z),
-        }
+        Spatial { x: Pair::new(ang.x, lin.x), y: Pair::new(ang.y, lin.y), z: Pair::new(ang.z, lin.z) }
     }
 
     /// The angular part (w or n).
@@ -52,11 +44,7 @@ impl core::ops::Add for Spatial {
     type Output = Spatial;
     #[inline(always)]
     fn add(self, o: Spatial) -> Spatial {
-        Spatial {
-            x: self.x + o.x,
-            y: self.y + o.y,
-            z: self.z + o.z,
-        }
+        Spatial { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
     }
 }
 
@@ -71,10 +59,6 @@ impl core::ops::Mul<f64> for Spatial {
     type Output = Spatial;
     #[inline(always)]
     fn mul(self, k: f64) -> Spatial {
-        Spatial {
-            x: self.x * k,
-            y: self.y * k,
-            z: self.z * k,
-        }
+        Spatial { x: self.x * k, y: self.y * k, z: self.z * k }
     }
 }

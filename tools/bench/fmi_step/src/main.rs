@@ -136,10 +136,7 @@ fn coupled(plant: &Fmu, ctrl: &Fmu, h_max: PlantSteps, timed: bool, max_steps: u
     for k in 0..=n {
         let t = k as f64 * H;
         timed!(sp.plant_get, ok(&p, p.get_real(&p_out_vr, &mut p_out), "fmi2GetReal"));
-        timed!(
-            sp.ctrl_set,
-            ok(&c, c.set_real(&c_in_vr, &p_out[..2 * N]), "fmi2SetReal")
-        );
+        timed!(sp.ctrl_set, ok(&c, c.set_real(&c_in_vr, &p_out[..2 * N]), "fmi2SetReal"));
         timed!(sp.ctrl_get, ok(&c, c.get_real(&c_out_vr, &mut c_out), "fmi2GetReal"));
         // Per joint (vectorised), the maximum over the joints after the loop; a NaN is
         // skipped, as by f64::max (the lanes start at 0 and never become NaN).

@@ -39,27 +39,16 @@ fn controller_steps_without_allocating() {
         assert_eq!(st, fmi2OK);
         let (d, st) = allocations(|| c.do_step(t, h, true));
         assert_eq!(st, fmi2OK);
-        let inputs = PlantInputs {
-            tau: Vec7::from_fn(|i, _| out[i]),
-            ..Default::default()
-        };
+        let inputs = PlantInputs { tau: Vec7::from_fn(|i, _| out[i]), ..Default::default() };
         plant::advance(&model, &cfg, &mut s, &inputs, h).unwrap();
         if k >= 100 {
             counted += 1;
-            assert_eq!(
-                (a, b, d),
-                (0, 0, 0),
-                "allocations at step {k}: set {a}, get {b}, doStep {d}"
-            );
+            assert_eq!((a, b, d), (0, 0, 0), "allocations at step {k}: set {a}, get {b}, doStep {d}");
         }
     }
     assert_eq!(counted, 1400);
     // Tracking (not a timing): the loop closed, |e| stays at the paper's millirad level.
-    assert!(
-        out[2 * N..3 * N].iter().all(|e| e.abs() < 0.05),
-        "{:?}",
-        &out[2 * N..3 * N]
-    );
+    assert!(out[2 * N..3 * N].iter().all(|e| e.abs() < 0.05), "{:?}", &out[2 * N..3 * N]);
     let (n, v) = allocations(|| vec![1u8; 16]);
     assert!(n >= 1 && v.len() == 16);
 }

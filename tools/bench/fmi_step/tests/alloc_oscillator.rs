@@ -19,10 +19,7 @@ fn oscillator_steps_without_allocating() {
     assert_eq!(c.enter_initialization_mode(), fmi2OK);
     assert_eq!(c.exit_initialization_mode(), fmi2OK);
     let (f, reals) = ([fmu.vr("F")], ["time", "x", "v", "a"].map(|n| fmu.vr(n)));
-    let (ints, bools) = (
-        ["steps", "substeps"].map(|n| fmu.vr(n)),
-        ["damping_on", "stop"].map(|n| fmu.vr(n)),
-    );
+    let (ints, bools) = (["steps", "substeps"].map(|n| fmu.vr(n)), ["damping_on", "stop"].map(|n| fmu.vr(n)));
     let (mut r, mut i, mut b) = ([0.0; 4], [0; 2], [0; 2]);
     let h = 1e-2;
     for k in 0..300 {

@@ -26,13 +26,8 @@ fn plant_steps_without_allocating() {
     let outs: [[u32; N]; 3] = [fmu.vrs("q"), fmu.vrs("dq"), fmu.vrs("tau_f")];
     let out_vr: [u32; 3 * N] = core::array::from_fn(|k| outs[k / N][k % N]);
     let ddq: [u32; N] = fmu.vrs("ddq");
-    let more_vr: [u32; N + 2] = core::array::from_fn(|k| {
-        if k < N {
-            ddq[k]
-        } else {
-            fmu.vr(["ee.x", "energy"][k - N])
-        }
-    });
+    let more_vr: [u32; N + 2] =
+        core::array::from_fn(|k| if k < N { ddq[k] } else { fmu.vr(["ee.x", "energy"][k - N]) });
     let (mut out, mut more) = ([0.0; 3 * N], [0.0; N + 2]);
     let h = 1e-3;
     let mut counted = 0;
