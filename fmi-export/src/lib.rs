@@ -17,8 +17,8 @@ pub mod model;
 pub mod package;
 pub mod state;
 pub(crate) mod table;
-#[cfg(any(test, feature = "testing"))]
-pub mod testing;
+#[cfg(test)]
+mod testing;
 pub mod types;
 pub mod variable;
 

@@ -1,5 +1,4 @@
-//! Test support (feature `testing`): a recording logger for driving an FMU through its exported
-//! C functions from a Rust test, shared by the tests of every FMU crate.
+//! Test support of the unit tests: a recording logger behind the host's callback.
 use crate::types::*;
 use std::ffi::{c_char, c_void, CStr};
 use std::sync::Mutex;
@@ -35,15 +34,4 @@ pub fn logger() -> fmi2CallbackLogger {
     type Variadic = unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
     // SAFETY: see `record`.
     Some(unsafe { std::mem::transmute::<Fixed, Variadic>(record) })
-}
-
-/// Callback functions that record into `log` (which must outlive the instance).
-pub fn callbacks(log: &Log) -> Box<fmi2CallbackFunctions> {
-    Box::new(fmi2CallbackFunctions {
-        logger: logger(),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
-    })
 }

@@ -3,7 +3,7 @@
 //! ([`crate::declare`]) by the table ([`crate::table`]).
 
 /// `causality` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Causality {
     Parameter,
     CalculatedParameter,
@@ -14,7 +14,7 @@ pub enum Causality {
 }
 
 /// `variability` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Variability {
     Constant,
     Fixed,
@@ -24,7 +24,7 @@ pub enum Variability {
 }
 
 /// `initial` attribute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Initial {
     Exact,
     Approx,
@@ -32,6 +32,18 @@ pub enum Initial {
 }
 
 impl Causality {
+    const ALL: [Causality; 6] = [
+        Causality::Parameter,
+        Causality::CalculatedParameter,
+        Causality::Input,
+        Causality::Output,
+        Causality::Local,
+        Causality::Independent,
+    ];
+    /// The causality an attribute value names.
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.as_str() == s)
+    }
     pub fn as_str(self) -> &'static str {
         match self {
             Causality::Parameter => "parameter",
@@ -45,6 +57,17 @@ impl Causality {
 }
 
 impl Variability {
+    const ALL: [Variability; 5] = [
+        Variability::Constant,
+        Variability::Fixed,
+        Variability::Tunable,
+        Variability::Discrete,
+        Variability::Continuous,
+    ];
+    /// The variability an attribute value names.
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|v| v.as_str() == s)
+    }
     pub fn as_str(self) -> &'static str {
         match self {
             Variability::Constant => "constant",
@@ -57,6 +80,10 @@ impl Variability {
 }
 
 impl Initial {
+    /// The initial an attribute value names.
+    pub fn from_name(s: &str) -> Option<Self> {
+        [Initial::Exact, Initial::Approx, Initial::Calculated].into_iter().find(|i| i.as_str() == s)
+    }
     pub fn as_str(self) -> &'static str {
         match self {
             Initial::Exact => "exact",

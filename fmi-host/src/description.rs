@@ -17,35 +17,7 @@ pub enum BaseType {
     Enumeration,
 }
 
-/// `causality` of a scalar variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
-
-/// `variability` of a scalar variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-/// `initial` of a scalar variable (absent: the standard's default for its causality and
-/// variability, left to the reader).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
-}
+pub use hydroarm_fmi_export::variable::{Causality, Initial, Variability};
 
 /// One `ScalarVariable`.
 #[derive(Debug, Clone, PartialEq)]
@@ -121,36 +93,17 @@ fn parse_f64(what: &str, v: Option<&String>) -> Result<Option<f64>, Error> {
 }
 
 fn causality(v: Option<&str>) -> Result<Causality, Error> {
-    Ok(match v.unwrap_or("local") {
-        "parameter" => Causality::Parameter,
-        "calculatedParameter" => Causality::CalculatedParameter,
-        "input" => Causality::Input,
-        "output" => Causality::Output,
-        "local" => Causality::Local,
-        "independent" => Causality::Independent,
-        x => return Err(Error::Description(format!("unknown causality {x:?}"))),
-    })
+    let v = v.unwrap_or("local");
+    Causality::from_name(v).ok_or_else(|| Error::Description(format!("unknown causality {v:?}")))
 }
 
 fn variability(v: Option<&str>) -> Result<Variability, Error> {
-    Ok(match v.unwrap_or("continuous") {
-        "constant" => Variability::Constant,
-        "fixed" => Variability::Fixed,
-        "tunable" => Variability::Tunable,
-        "discrete" => Variability::Discrete,
-        "continuous" => Variability::Continuous,
-        x => return Err(Error::Description(format!("unknown variability {x:?}"))),
-    })
+    let v = v.unwrap_or("continuous");
+    Variability::from_name(v).ok_or_else(|| Error::Description(format!("unknown variability {v:?}")))
 }
 
 fn initial(v: Option<&str>) -> Result<Option<Initial>, Error> {
-    Ok(match v {
-        None => None,
-        Some("exact") => Some(Initial::Exact),
-        Some("approx") => Some(Initial::Approx),
-        Some("calculated") => Some(Initial::Calculated),
-        Some(x) => return Err(Error::Description(format!("unknown initial {x:?}"))),
-    })
+    v.map(|v| Initial::from_name(v).ok_or_else(|| Error::Description(format!("unknown initial {v:?}")))).transpose()
 }
 
 fn base_type(element: &[u8]) -> Option<BaseType> {
