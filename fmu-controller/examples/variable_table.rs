@@ -1,0 +1,4 @@
+//! Print the README's variable table (markdown), generated from the declarations.
+fn main() {
+    print!("{}", hydroarm_controller::markdown_table().expect("valid declarations"));
+}
