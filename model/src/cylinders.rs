@@ -18,20 +18,23 @@
 //! `dL/dq = ab sin phi / L`. `gamma = q_mid - 90 deg` centres phi on 90 deg over the Table 2
 //! range, so the largest range (joint 5, 97 deg) keeps phi within 41..139 deg, far from the dead
 //! centres at 0 and 180 deg. `a > b` (base pin further from the axis) keeps
-//! `L_max / L_min <= 1.72`, which a real cylinder (retracted length > stroke) can do.
+//! `L_max / L_min` below 2 (at most 1.721, on joint 4), which a real cylinder (retracted length
+//! > stroke) can do.
 //!
-//! | joint | a (m) | b (m) | gamma (deg) | A in {i-1} (m) | B in {i} (m) | L range (m) | dL/dq range (m) |
-//! |---|---|---|---|---|---|---|---|
-//! | 2 | 0.80 | 0.45 | -159.33 | (-0.4785, 0, 0.2824) | (0.45, 0, 0) | 0.776 .. 1.040 | 0.326 .. 0.437 |
-//! | 3 | 0.70 | 0.50 | -30.42 | (1.4737, -0.3544, 0) | (0.50, 0, 0) | 0.707 .. 0.990 | 0.332 .. 0.465 |
-//! | 4 | 0.60 | 0.35 | -59.92 | (2.0877, -0.5192, 0) | (0.35, 0, 0) | 0.494 .. 0.849 | 0.203 .. 0.350 |
-//! | 5 | 0.50 | 0.18 | -55.05 | (1.3064, -0.4098, 0) | (0.18, 0, 0) | 0.384 .. 0.646 | 0.092 .. 0.180 |
-//! | 6 | 0.35 | 0.13 | 8.26 | (0.5564, -0.1300, 0.0503) | (0.13, 0, 0) | 0.285 .. 0.445 | 0.079 .. 0.130 |
+//! | joint | a (m) | b (m) | gamma (deg) | A in {i-1} (m) | B in {i} (m) | L range (m) | dL/dq range (m) | included angle (deg) |
+//! |---|---|---|---|---|---|---|---|---|
+//! | 2 | 0.80 | 0.45 | -159.33 | (-0.4785, 0, 0.2824) | (0.45, 0, 0) | 0.776 .. 1.040 | 0.326 .. 0.437 | 70.5 .. 109.5 |
+//! | 3 | 0.70 | 0.50 | -30.41 | (1.4737, -0.3544, 0) | (0.50, 0, 0) | 0.707 .. 0.990 | 0.332 .. 0.465 | 69.9 .. 110.1 |
+//! | 4 | 0.60 | 0.35 | -59.92 | (2.0877, -0.5192, 0) | (0.35, 0, 0) | 0.494 .. 0.849 | 0.203 .. 0.350 | 55.3 .. 124.7 |
+//! | 5 | 0.50 | 0.18 | -55.05 | (1.3064, -0.4098, 0) | (0.18, 0, 0) | 0.384 .. 0.646 | 0.092 .. 0.180 | 41.3 .. 138.7 |
+//! | 6 | 0.35 | 0.13 | 8.26 | (0.5564, -0.1300, 0.0503) | (0.13, 0, 0) | 0.285 .. 0.445 | 0.079 .. 0.130 | 50.2 .. 129.8 |
 //!
-//! (Table rows are what `default_pins` computes; the `cylinder_table` test prints them from the
-//! code. Arms are a few hundred mm on the big joints, so the 8000 / 7000 N m limits of joints
-//! 2 / 3 need about 18..24 kN, and the smallest arm anywhere in range, 79 mm on joint 6, keeps
-//! a 58 % margin over the 0.05 m floor.)
+//! (The rows are what `default_pins` gives over the Table 2 ranges ([`ranges`]), printed by
+//! `cargo run --release -p hydroarm-model --example cylinder_table`; the test
+//! `module_table_is_what_the_code_computes` checks every printed digit and the claims above.
+//! Arms are a few hundred mm on the big joints, so joint 2's 8000 N m limit needs 18..25 kN and
+//! joint 3's 7000 N m 15..21 kN, and the smallest arm anywhere in range, 78.6 mm on joint 6, is
+//! 57 % above the 0.05 m floor.)
 
 use crate::kinematics::dh_transform;
 use crate::params::DhRow;
@@ -157,6 +160,51 @@ pub fn forces_from_torques(model: &Model, q: &Vec7, tau: &Vec7) -> Result<[f64; 
         f[k] = tau[joint - 1] / arm;
     }
     Ok(f)
+}
+
+/// What a cylinder's pins give over its joint's range (the design check of the module docs'
+/// table): the smallest and largest pin-to-pin length L (m), moment arm dL/dq (m) and included
+/// angle at the joint axis between the two pins (rad; 0 and pi are the dead centres, where the
+/// arm vanishes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderRanges {
+    /// (min, max) of L (m).
+    pub length: (f64, f64),
+    /// (min, max) of dL/dq (m).
+    pub arm: (f64, f64),
+    /// (min, max) of the included angle (rad), in [0, pi].
+    pub included_angle: (f64, f64),
+}
+
+/// [`CylinderRanges`] of cylinder `k` (0 = joint 2) at `n + 1` evenly spaced angles over its
+/// joint's range `[q_min, q_max]` (the ends included); `None` if there is no cylinder `k` or it
+/// drives no joint 2..=7.
+pub fn ranges(model: &Model, k: usize, n: usize) -> Option<CylinderRanges> {
+    let pins = model.cylinders.get(k)?;
+    let j = pins.joint.checked_sub(1).filter(|j| (1..crate::N).contains(j))?;
+    let (lo, hi) = (model.limits.q_min[j], model.limits.q_max[j]);
+    let widen = |(a, b): (f64, f64), x: f64| (a.min(x), b.max(x));
+    let empty = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut r = CylinderRanges { length: empty, arm: empty, included_angle: empty };
+    for s in 0..=n {
+        let qj = lo + (hi - lo) * s as f64 / n.max(1) as f64;
+        let mut q = Vec7::zeros();
+        q[j] = qj;
+        let st = state(model, k, &q, &Vec7::zeros());
+        r.length = widen(r.length, st.length);
+        r.arm = widen(r.arm, st.arm);
+        r.included_angle = widen(r.included_angle, included_angle(&model.dh[j], qj, pins));
+    }
+    Some(r)
+}
+
+/// The angle (rad, in [0, pi]) at the axis of joint `pins.joint` between its two pins, both
+/// projected onto the plane perpendicular to the axis, at joint angle `q` (rad).
+fn included_angle(row: &DhRow, q: f64, pins: &CylinderPins) -> f64 {
+    let (o, z, pb) = joint_frame_point(row, q, &pins.rod);
+    let in_plane = |r: Vec3| r - z * z.dot(&r);
+    let (ra, rb) = (in_plane(pins.base - o), in_plane(pb - o));
+    ra.cross(&rb).norm().atan2(ra.dot(&rb))
 }
 
 /// Moment arms of the five cylinders as functions of their own joint angle, the pin geometry
@@ -286,25 +334,75 @@ mod tests {
         })
     }
 
-    #[test]
-    fn cylinder_table() {
-        let m = Model::paper();
-        println!("| joint | A in {{i-1}} (m) | B in {{i}} (m) | L range (m) | dL/dq range (m) |");
-        for k in 0..5 {
-            let p = m.cylinders[k];
-            let (mut lmin, mut lmax, mut amin, mut amax) = (f64::MAX, 0.0f64, f64::MAX, 0.0f64);
-            for q in grid(&m, k) {
-                let s = state(&m, k, &q, &Vec7::zeros());
-                lmin = lmin.min(s.length);
-                lmax = lmax.max(s.length);
-                amin = amin.min(s.arm);
-                amax = amax.max(s.arm);
-            }
-            println!(
-                "| {} | ({:.4}, {:.4}, {:.4}) | ({:.2}, {:.2}, {:.2}) | {lmin:.3} .. {lmax:.3} | {amin:.3} .. {amax:.3} |",
-                p.joint, p.base.x, p.base.y, p.base.z, p.rod.x, p.rod.y, p.rod.z
-            );
+    /// `x` agrees with `printed` to `decimals` decimals (within half a unit of the last one).
+    fn agrees(printed: &str, decimals: usize, x: f64) -> bool {
+        let p: f64 = printed.parse().unwrap_or_else(|_| panic!("not a number: {printed:?}"));
+        (x - p).abs() <= 0.5 * 10f64.powi(-(decimals as i32)) * (1.0 + 1e-9)
+    }
+
+    /// The numbers of one table cell (`x`, `(x, y, z)` or `lo .. hi`) agree with `want` to the
+    /// cell's printed digits (a bare `0` among decimals is read with its neighbours' digits).
+    fn check_cell(joint: &str, cell: &str, want: &[f64]) {
+        let parts: Vec<&str> = if cell.contains("..") {
+            cell.split("..").map(str::trim).collect()
+        } else if cell.starts_with('(') {
+            cell.trim_matches(|c| c == '(' || c == ')').split(',').map(str::trim).collect()
+        } else {
+            vec![cell]
+        };
+        let decimals = parts.iter().map(|p| p.split_once('.').map_or(0, |(_, f)| f.len())).max().unwrap();
+        assert_eq!(parts.len(), want.len(), "joint {joint}: cell {cell:?}");
+        for (p, &x) in parts.iter().zip(want) {
+            assert!(agrees(p, decimals, x), "joint {joint}: {p} in {cell:?} is not {x} to its digits");
         }
+    }
+
+    /// The module docs' table is what the code computes, to every printed digit, and its
+    /// claims hold: the included angle stays within 41..139 deg (no dead centre, the arm keeps
+    /// its sign), `L_max / L_min` is at most 1.721 (joint 4), joint 5 has the largest range
+    /// (97 deg), and the smallest arm, joint 6's 78.6 mm, is 57 % above the 0.05 m floor.
+    #[test]
+    fn module_table_is_what_the_code_computes() {
+        let m = Model::paper();
+        let rows: Vec<Vec<&str>> = include_str!("cylinders.rs")
+            .lines()
+            .filter_map(|l| l.strip_prefix("//! | "))
+            .map(|l| l.trim_end_matches(" |").split(" | ").map(str::trim).collect::<Vec<_>>())
+            .filter(|r| r[0].parse::<usize>().is_ok())
+            .collect();
+        assert_eq!(rows.iter().map(|r| r[0]).collect::<Vec<_>>(), ["2", "3", "4", "5", "6"]);
+        let (mut smallest_arm, mut largest_ratio) = ((f64::INFINITY, 0), (0.0, 0));
+        for (k, row) in rows.iter().enumerate() {
+            let (p, j) = (m.cylinders[k], row[0]);
+            assert_eq!(row.len(), 9, "joint {j}: {row:?}");
+            // The base pin in {i} at q_i = 0 is (a cos gamma, a sin gamma, 0).
+            let local = dh_transform(&m.dh[p.joint - 1], 0.0).inverse_transform_point(&p.base.into());
+            assert!(local.z.abs() < 1e-15, "joint {j}: base pin off the plane");
+            check_cell(j, row[1], &[local.x.hypot(local.y)]);
+            check_cell(j, row[2], &[p.rod.norm()]);
+            check_cell(j, row[3], &[local.y.atan2(local.x).to_degrees()]);
+            check_cell(j, row[4], p.base.as_slice());
+            check_cell(j, row[5], p.rod.as_slice());
+            let r = ranges(&m, k, 2000).unwrap();
+            check_cell(j, row[6], &[r.length.0, r.length.1]);
+            check_cell(j, row[7], &[r.arm.0, r.arm.1]);
+            let phi = (r.included_angle.0.to_degrees(), r.included_angle.1.to_degrees());
+            check_cell(j, row[8], &[phi.0, phi.1]);
+            assert!(41.0 <= phi.0 && phi.1 <= 139.0, "joint {j}: included angle {phi:?} deg");
+            assert!(r.arm.0 > 0.0, "joint {j}: the arm changes sign");
+            if r.length.1 / r.length.0 > largest_ratio.0 {
+                largest_ratio = (r.length.1 / r.length.0, p.joint);
+            }
+            if r.arm.0 < smallest_arm.0 {
+                smallest_arm = (r.arm.0, p.joint);
+            }
+        }
+        let range = |j: usize| (m.limits.q_max[j - 1] - m.limits.q_min[j - 1]).to_degrees();
+        assert!((2..=6).all(|j| range(j) <= range(5)) && agrees("97", 0, range(5)), "joint 5: {} deg", range(5));
+        let (ratio, joint) = largest_ratio;
+        assert!(joint == 4 && agrees("1.721", 3, ratio), "joint {joint}: L_max / L_min = {ratio}");
+        let (arm, joint) = smallest_arm;
+        assert!(joint == 6 && agrees("78.6", 1, 1e3 * arm) && agrees("57", 0, 100.0 * (arm / 0.05 - 1.0)), "{arm} m");
     }
 
     /// L > 0 and |dL/dq| > 0.05 m everywhere in range; a stroke a real cylinder can make.
