@@ -1,5 +1,7 @@
 //! The FMI 2.0 C types (fmi2TypesPlatform.h, fmi2FunctionTypes.h), declared here so that the
-//! FMU does not link any binding crate. Checked against `fmi-sys` at compile time in the tests.
+//! FMU does not link any binding crate. Checked at compile time against the standard's header
+//! (`fmi-sys`'s bindings) in `tests/fmi-import/tests/signatures.rs`, which tests/run.sh runs
+//! (it needs libclang, so it is outside the workspace).
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 use std::ffi::{c_char, c_double, c_int, c_uint, c_void};
 
