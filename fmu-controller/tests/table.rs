@@ -7,7 +7,7 @@ fn readme_lists_every_variable() {
     let table = hydroarm_controller::markdown_table().unwrap();
     assert!(
         readme.contains(&table),
-        "README.md's variable table is out of date: regenerate it with\n  cargo run --release -p hydroarm-fmu-controller --example variable_table\n"
+        "README.md's variable table is out of date: regenerate it with\n  cargo run --release -p hydroarm-fmu-controller --example controller_variable_table\n"
     );
     for name in
         ["`q[1..7]`", "`cyl{i}.F`, i = 2..6", "`F_RL[1..7]`", "`rl_layer[1..7]`", "`wp[8].q[1..7]`", "`t_seg[7]`"]
