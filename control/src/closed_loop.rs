@@ -49,7 +49,7 @@ impl Disturbance {
     }
 }
 
-/// The scenarios of issue 5.
+/// The scenarios of the paper's evaluation: nominal, robustness, observer check.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scenario {
     /// Paper scenario: nominal plant, friction on.

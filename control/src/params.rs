@@ -69,9 +69,9 @@ pub struct ControllerParams {
     pub tau_max: Vec7,
 }
 
-/// One per-joint gain of [`ControllerParams`] as a host names it (the controller FMU's
-/// parameter arrays, `--set` of the command line): name, unit (an SI unit name, `None` where
-/// the unit depends on an exponent), description and the field.
+/// One per-joint gain of [`ControllerParams`] as a host names it (the controller FMU declares
+/// one parameter array per gain, `C[1]`..`C[7]`, ...): name, unit (an SI unit name, `None`
+/// where the unit depends on an exponent), description and the field.
 pub struct Gain {
     pub name: &'static str,
     pub unit: Option<&'static str>,

@@ -1,4 +1,4 @@
-//! Closed-loop acceptance tests of issue 5 (in-process library plant + sampled controller,
+//! Closed-loop acceptance tests (in-process library plant + sampled controller,
 //! 1 ms communication step, friction on). Run with
 //! `cargo test --release -p hydroarm-control -- --nocapture` to see the numbers.
 

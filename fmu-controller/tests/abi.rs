@@ -74,7 +74,7 @@ fn table_is_valid() {
 /// Every start value in the table is what a fresh instance reports and what the library's
 /// defaults are (ControllerParams::paper, Tables 5/6, the GA segment times, Table 2 limits).
 #[test]
-fn starts_match_the_library() {
+fn starts_are_the_library_defaults() {
     let p = ControllerParams::paper(Method::Afsmc).unwrap();
     // The FMU has one set of starts for all methods: the library must agree.
     for m in Method::ALL {

@@ -1,5 +1,5 @@
 //! fmi2GetReal of many value references at once (the machinery copies runs of consecutive
-//! references, `FmuModel::real_run`) returns exactly what one-by-one calls return, whatever
+//! references of one declaration) returns exactly what one-by-one calls return, whatever
 //! the order: whole blocks, reversed, runs cut short or crossing a block's end, repeats,
 //! the independent variable and stored variables between the runs.
 mod common;

@@ -426,7 +426,7 @@ fn end_stop_switch_and_initial_contact() {
 }
 
 /// Tunable parameters set between steps take effect at the next step, also those behind the
-/// FMU's kept `plant::Prepared` (the links' rigid inertias from mass scale and payload, the
+/// FMU's kept `plant::Plant` (the links' rigid inertias from mass scale and payload, the
 /// validated h_max): the FMU equals the library with the changed model and config, bit for bit.
 #[test]
 fn parameters_set_mid_run_take_effect_at_the_next_step() {

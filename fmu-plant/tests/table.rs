@@ -23,7 +23,7 @@ fn table_is_valid_and_xml_builds() {
 
 /// Counts: 19 inputs, 7 x 4 joint outputs, 3 x 5 cylinder outputs, pose, energy, stop flags.
 #[test]
-fn table_has_the_variables_of_issue_4() {
+fn table_has_every_variable_of_the_interface() {
     let vars = vars();
     let names: Vec<&str> = vars.iter().map(|v| v.name.as_str()).collect();
     let count = |c: Causality| vars.iter().filter(|v| v.causality == c).count();
@@ -181,7 +181,7 @@ fn readme_lists_every_variable() {
     let table = hydroarm_plant::markdown_table().unwrap();
     assert!(
         readme.contains(&table),
-        "README.md's variable table is out of date: regenerate it with\n  cargo run --release -p hydroarm-fmu-plant --example variable_table\n"
+        "README.md's variable table is out of date: regenerate it with\n  cargo run --release -p hydroarm-fmu-plant --example plant_variable_table\n"
     );
     for name in ["`tau[1..7]`", "`cyl{i}.F`, i = 2..6", "`ee.qz`", "`friction.b3[1..7]`", "`cyl6.rod.z`"] {
         assert!(readme.contains(name), "{name} not in README");

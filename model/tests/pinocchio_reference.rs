@@ -1,4 +1,4 @@
-//! Independent cross-check of our dynamics against Pinocchio 4 (issue 8).
+//! Independent cross-check of our dynamics against Pinocchio 4.
 //!
 //! `tools/bench/pinocchio_reference.json` is written by `tools/bench/pinocchio_bench --reference`
 //! (build it with `tools/bench/run.sh --reference`), which builds the arm in Pinocchio from the

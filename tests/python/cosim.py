@@ -2,7 +2,7 @@
 
 It uses fmpy's low-level FMU2Slave API only (no ``simulate_fmu``): each FMU is extracted once
 per process, instantiated, ``setupExperiment``, parameters set, enter/exit initialization, then
-the fixed-step loop of issue 6 (the controller's outputs depend on its inputs at the same
+the fixed-step loop (the controller's outputs depend on its inputs at the same
 instant, the plant's q, dq on none of its inputs):
 
     for k = 0..n, t_k = k h (a product, never accumulated), n = round(t_end / h):
@@ -59,8 +59,8 @@ CYL_NAMES = tuple(f"cyl{j}.F" for j in range(2, 2 + NCYL))
 
 
 # --------------------------------------------------------------------------- the trajectory
-# Written here independently of model/src/trajectory.rs (issue 6: "an independent evaluation
-# of the 7th-order trajectory written in the harness itself").
+# Written here independently of model/src/trajectory.rs: an independent evaluation of the
+# 7th-order trajectory, in the harness itself.
 # Tables 5 and 6 of the paper: rows are joints 1..7, columns waypoints 1..8 (rad).
 WAYPOINTS_BY_JOINT = (
     (0.0, 0.1745, 0.3491, 0.5236, 0.6981, 0.7854, 0.8727, 1.0472),

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The "ours / Pinocchio" table of tools/bench/run.sh (issue 8).
+"""The "ours / Pinocchio" table of tools/bench/run.sh.
 
 Reads Pinocchio's timing lines (JSON, one per line, from pinocchio_bench), criterion's
 target/criterion/<bench>/new/estimates.json (median, ns), optional callgrind lines
@@ -160,7 +160,7 @@ def main():
             md.append(f"| {r['quantity']} | {fmt_ns(r['ours_ir'])} | {fmt_ns(r['pinocchio_ir']['header-only'])} | "
                       f"{fmt_ns(r['pinocchio_ir']['wheel-lib'])} | {ratio} |")
     md.append("")
-    # ---- co-simulation (issue 8, phase 2): the table of cosim_report.py --------------------------
+    # ---- co-simulation: the table of cosim_report.py --------------------------
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import cosim_report  # noqa: E402  (tools/bench/cosim_report.py)
     md.append(cosim_report.table(cosim))

@@ -1,5 +1,5 @@
 //! `fmi_step`: what one communication step of the paper scenario costs through the FMI 2.0
-//! C ABI of the packaged FMUs (issue 8, phase 2). Not a test: timings only.
+//! C ABI of the packaged FMUs. Not a test: timings only.
 //!
 //! The `.fmu` archives of `dist/` are opened with `hydroarm-fmi-host` (unzipped, their
 //! `binaries/linux64/<id>.so` loaded with `dlopen`), exactly what the `hydroarm` master does;
