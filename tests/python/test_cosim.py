@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import pathlib
 import subprocess
 import sys
@@ -193,7 +194,9 @@ def test_reference_equals_the_independent_trajectory():
 
 # --------------------------------------------------------------------- fmpy vs hydroarm simulate
 def hydroarm_bin() -> pathlib.Path:
-    return REPO / "target" / "release" / "hydroarm"
+    """The release `hydroarm` that tests/run.sh built (in $CARGO_TARGET_DIR if set)."""
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    return target / "release" / "hydroarm"
 
 
 @pytest.mark.parametrize("method,scenario", [("afsmc", "nominal"), ("tsmc_leso", "robustness")])
