@@ -149,7 +149,7 @@ impl FmuModel for Oscillator {
 
 impl Oscillator {
     /// Acceleration (m/s^2) at (x, v).
-    pub fn accel(&self, x: f64, v: f64) -> f64 {
+    fn accel(&self, x: f64, v: f64) -> f64 {
         let d = if self.damping_on { self.d } else { 0.0 };
         (self.f - self.k * x - d * v) / self.m
     }
@@ -166,11 +166,6 @@ impl Oscillator {
                 (x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x), v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v))
             }
         }
-    }
-
-    /// Position (m) and velocity (m/s), for comparisons with a model stepped in process.
-    pub fn state(&self) -> (f64, f64) {
-        (self.x, self.v)
     }
 }
 
