@@ -352,6 +352,9 @@ pub struct Declaration<M> {
     pub(crate) start: Option<Starts>,
     pub(crate) dependencies: Option<Deps>,
     pub(crate) initial_dependencies: Option<Deps>,
+    /// State derivative: the declaration (or scalar) whose elements this one's are the time
+    /// derivatives of, element by element.
+    pub(crate) derivative: Option<String>,
     /// Misuse of a builder method found while declaring (reported with the table's errors).
     pub(crate) errors: Vec<String>,
 }
@@ -375,6 +378,7 @@ impl<M> Declaration<M> {
             start: None,
             dependencies: None,
             initial_dependencies: None,
+            derivative: None,
             errors: Vec::new(),
         }
     }
@@ -478,8 +482,8 @@ impl<M> Declaration<M> {
         self.start = Some(Starts::Each(Arc::new(move |i| f(i).into())));
         self
     }
-    /// Outputs: the inputs (declaration or element names) this one depends on directly;
-    /// `&[]` = none; never called = all inputs.
+    /// Outputs and state derivatives: the inputs and continuous states (declaration or
+    /// element names) this one depends on directly; `&[]` = none; never called = all.
     pub fn depends_on(&mut self, names: &[&str]) -> &mut Self {
         self.dependencies = Some(Deps::Names(names.iter().map(|s| s.to_string()).collect()));
         self
@@ -498,6 +502,17 @@ impl<M> Declaration<M> {
     /// [`Declaration::initial_depends_on`] by element number.
     pub fn initial_depends_on_each(&mut self, f: impl Fn(usize) -> Vec<String> + Send + Sync + 'static) -> &mut Self {
         self.initial_dependencies = Some(Deps::Each(Arc::new(f)));
+        self
+    }
+
+    /// Model Exchange: element `k` of this declaration is the time derivative of element `k`
+    /// of the declaration `state` (of the same length; or a scalar of a scalar): `state`'s
+    /// elements are continuous states, in the order of the derivatives in the
+    /// modelDescription (`derivative` attribute, ModelStructure/Derivatives). A state may
+    /// itself be the derivative of another (`dq` of `q`, `ddq` of `dq`). Its dependencies
+    /// ([`Declaration::depends_on`]) name the inputs and states it depends on.
+    pub fn derivative_of(&mut self, state: &str) -> &mut Self {
+        self.derivative = Some(state.to_string());
         self
     }
 
@@ -531,6 +546,7 @@ impl<M> Clone for Declaration<M> {
             start: self.start.clone(),
             dependencies: self.dependencies.clone(),
             initial_dependencies: self.initial_dependencies.clone(),
+            derivative: self.derivative.clone(),
             errors: self.errors.clone(),
         }
     }
@@ -658,6 +674,7 @@ impl<M: 'static> Declarations<M> {
                 start: d.start,
                 dependencies: d.dependencies,
                 initial_dependencies: d.initial_dependencies,
+                derivative: d.derivative,
                 errors: d.errors,
             });
         }

@@ -90,11 +90,20 @@ pub struct ModelInfo {
     /// True if do_step accepts any positive step size (declared in the XML).
     pub can_handle_variable_step: bool,
     pub enum_types: Vec<EnumType>,
+    /// Model Exchange (FMI 2.0 chapter 3) beside Co-Simulation, in the same binary: the
+    /// modelDescription gets a `<ModelExchange>` element and fmi2Instantiate accepts
+    /// fmi2ModelExchange. The continuous states are the variables that others are declared
+    /// derivatives of ([`crate::Declaration::derivative_of`]); the FMU crate exports the ME
+    /// functions with `export_fmi2!(Model, model_exchange)`.
+    pub model_exchange: bool,
+    /// Model Exchange: the number of event indicators (numberOfEventIndicators), computed by
+    /// [`FmuModel::event_indicators`].
+    pub event_indicators: usize,
 }
 
 impl Default for ModelInfo {
     /// Nothing named; default experiment 0 to 1 s with steps of 1 ms, tolerance 1e-6, any step
-    /// size accepted; no enumeration type.
+    /// size accepted; no enumeration type; Co-Simulation only.
     fn default() -> Self {
         ModelInfo {
             model_identifier: "",
@@ -108,6 +117,8 @@ impl Default for ModelInfo {
             step_size: 1e-3,
             can_handle_variable_step: true,
             enum_types: Vec::new(),
+            model_exchange: false,
+            event_indicators: 0,
         }
     }
 }
@@ -165,6 +176,19 @@ pub trait FmuModel: Clone + Send + 'static {
     /// [`FmuModel::parameters_changed`] was called; `Err` if the state is not one the model
     /// can continue from.
     fn deserialize_state(&mut self, _input: &mut ByteReader) -> Result<(), FmuError> {
+        Ok(())
+    }
+
+    /// Model Exchange ([`ModelInfo::model_exchange`]): the event indicators at `time` (s) into
+    /// `z` (of length [`ModelInfo::event_indicators`]), at the current states and inputs. The
+    /// machinery reads and writes the continuous states and reads their derivatives through
+    /// the declarations; only this hook and the next are the model's.
+    fn event_indicators(&mut self, _ctx: &Context, _time: f64, _z: &mut [f64]) -> Result<(), FmuError> {
+        Ok(())
+    }
+    /// Model Exchange: fmi2CompletedIntegratorStep, the host's integrator accepted the states
+    /// at `time` (s) (where a model notes what happened in the step: contacts, say).
+    fn completed_integrator_step(&mut self, _ctx: &Context, _time: f64) -> Result<(), FmuError> {
         Ok(())
     }
 }

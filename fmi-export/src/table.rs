@@ -27,7 +27,7 @@ pub(crate) struct Slot {
     plain: u8,
     /// `MachineState::bit()` of every state in which fmi2Set* may write the variable
     /// (exactly [`Variable::settable_in`] of each state).
-    settable: u8,
+    settable: u16,
     /// The independent variable: its value is the instance time, not the model's.
     pub independent: bool,
     /// Causality input: written without a rollback copy of the model when stored as a field.
@@ -55,7 +55,7 @@ impl Slot {
     };
 
     fn of<M>(var: usize, v: &Variable, decl: usize, elem: usize, d: &Declaration<M>) -> Self {
-        let settable = ALL.iter().filter(|&&s| v.settable_in(s)).fold(0u8, |m, &s| m | s.bit() as u8);
+        let settable = ALL.iter().filter(|&&s| v.settable_in(s)).fold(0u16, |m, &s| m | s.bit());
         let (lo, hi) = match v.kind {
             Kind::Real { min, max, .. } => (min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY)),
             _ => (f64::NEG_INFINITY, f64::INFINITY),
@@ -87,7 +87,7 @@ impl Slot {
     /// Whether fmi2Set* may write the variable in `state`.
     #[inline]
     pub fn settable_in(&self, state: MachineState) -> bool {
-        u16::from(self.settable) & state.bit() != 0
+        self.settable & state.bit() != 0
     }
 
     /// Whether `x` may be written into this Real: finite and within [min, max].
@@ -110,6 +110,9 @@ pub(crate) struct Table<M> {
     /// Per scalar: its declaration and element (parallel to `vars`).
     pub places: Vec<(u32, u32)>,
     pub decls: Vec<Declaration<M>>,
+    /// Model Exchange: the continuous states in the order of their derivatives in `vars`
+    /// (the state vector's order): (index of the state, index of its derivative) in `vars`.
+    pub states: Vec<(u32, u32)>,
     /// Starts written into a new model: (scalar index, value).
     starts: Vec<(usize, Start)>,
     index: Index,
@@ -325,6 +328,7 @@ impl<M: FmuModel> Table<M> {
                     kind,
                     dependencies: None,
                     initial_dependencies: None,
+                    derivative: None,
                 });
                 places.push((di as u32, k as u32));
             }
@@ -355,13 +359,33 @@ impl<M: FmuModel> Table<M> {
             if let Some(n) = deps_of(&d.initial_dependencies, d.first, k as usize) {
                 v.initial_dependencies = Some(resolve(n, &v.name, &mut errs));
             }
+            if let Some(state) = &d.derivative {
+                let n = d.count();
+                let of = match (by_key.get(state), by_name.get(state)) {
+                    (Some(all), _) if all.len() == n => Some(all[k as usize]),
+                    (_, Some(&vr)) if n == 1 => Some(vr),
+                    _ => None,
+                };
+                match of {
+                    Some(vr) => v.derivative = Some(vr),
+                    None => {
+                        errs.push(format!("{}: derivative of {state}: no variable of that name and length", v.name))
+                    }
+                }
+            }
+        }
+        let mut states = Vec::new();
+        for (i, v) in vars.iter().enumerate() {
+            if let Some(s) = v.derivative.and_then(|vr| vars.iter().position(|w| w.vr == vr)) {
+                states.push((s as u32, i as u32));
+            }
         }
         errs.extend(check_table(&M::info(), &vars));
         if !errs.is_empty() {
             return Err(errs);
         }
         let index = Self::index(&vars, &places, &decls);
-        let t = Table { vars, places, decls, starts, index };
+        let t = Table { vars, places, decls, states, starts, index };
         // The declared starts must be writable (an enumeration's setter may refuse one).
         let mut m = M::new();
         if let Err(e) = t.write_starts(&mut m) {

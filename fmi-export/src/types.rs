@@ -57,6 +57,18 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
+/// `fmi2EventInfo` of fmi2NewDiscreteStates (fmi2FunctionTypes.h).
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct fmi2EventInfo {
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    pub terminateSimulation: fmi2Boolean,
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    pub nextEventTimeDefined: fmi2Boolean,
+    pub nextEventTime: fmi2Real,
+}
+
 /// `fmi2TypesPlatform` returned by fmi2GetTypesPlatform.
 pub const TYPES_PLATFORM: &std::ffi::CStr = c"default";
 /// `fmi2Version` returned by fmi2GetVersion.

@@ -165,6 +165,9 @@ pub struct Variable {
     /// Initial unknowns: value references of the knowns (inputs, `initial = exact` variables)
     /// the initial value depends on. `None` = depends on all knowns.
     pub initial_dependencies: Option<Vec<u32>>,
+    /// A state derivative: the value reference of the continuous state it is the time
+    /// derivative of (the `derivative` attribute, there as the state's index).
+    pub derivative: Option<u32>,
 }
 
 impl Variable {
@@ -214,16 +217,19 @@ impl Variable {
                 return Err(format!("{}: non-finite start", self.name));
             }
         }
-        if self.dependencies.is_some() && self.causality != C::Output {
-            return Err(format!("{}: dependencies are only for outputs", self.name));
+        if self.dependencies.is_some() && self.causality != C::Output && self.derivative.is_none() {
+            return Err(format!("{}: dependencies are only for outputs and state derivatives", self.name));
+        }
+        if self.derivative.is_some() && (self.kind.base_type() != BaseType::Real || self.variability != V::Continuous) {
+            return Err(format!("{}: a state derivative must be a continuous Real", self.name));
         }
         Ok(())
     }
 
     /// Whether `fmi2Set*` may change this variable in machine state `state`
-    /// (FMI 2.0 CS, section 4.2.4: Instantiated: variability != constant with initial exact or
-    /// approx; InitializationMode: initial exact, or input; StepComplete: input or tunable
-    /// parameter).
+    /// (FMI 2.0 CS, section 4.2.4, and ME, 3.2.3: Instantiated: variability != constant with
+    /// initial exact or approx; InitializationMode: initial exact, or input; StepComplete and
+    /// EventMode: input or tunable parameter; ContinuousTimeMode: continuous input).
     pub fn settable_in(&self, state: crate::state::MachineState) -> bool {
         use crate::state::MachineState as S;
         if self.variability == Variability::Constant || self.causality == Causality::Independent {
@@ -233,9 +239,10 @@ impl Variable {
         match state {
             S::Instantiated => is_input || matches!(self.initial, Some(Initial::Exact | Initial::Approx)),
             S::InitializationMode => is_input || self.initial == Some(Initial::Exact),
-            S::StepComplete => {
+            S::StepComplete | S::EventMode => {
                 is_input || (self.causality == Causality::Parameter && self.variability == Variability::Tunable)
             }
+            S::ContinuousTimeMode => is_input && self.variability == Variability::Continuous,
             _ => false,
         }
     }

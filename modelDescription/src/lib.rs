@@ -1,10 +1,10 @@
 //! FMI 2.0 `modelDescription.xml`: serde structs mirroring the schema (fmi2ModelDescription.xsd)
 //! and the quick-xml writer.
 //!
-//! Only what an FMI 2.0 Co-Simulation FMU needs is modelled. Element order follows the schema's
-//! `xs:sequence` (CoSimulation, UnitDefinitions, TypeDefinitions, LogCategories,
-//! DefaultExperiment, ModelVariables, ModelStructure); XML attributes are the fields renamed
-//! with `@`; optional attributes are skipped when `None`. Numbers are stored as strings formatted
+//! Only what an FMI 2.0 Model Exchange and Co-Simulation FMU needs is modelled. Element order
+//! follows the schema's `xs:sequence` (ModelExchange, CoSimulation, UnitDefinitions,
+//! TypeDefinitions, LogCategories, DefaultExperiment, ModelVariables, ModelStructure); XML
+//! attributes are the fields renamed with `@`; optional attributes are skipped when `None`. Numbers are stored as strings formatted
 //! by [`fmt_real`] so that the XML holds the exact (round-trip) value of every `f64`.
 use serde::Serialize;
 
@@ -32,6 +32,8 @@ pub struct ModelDescription {
     pub variable_naming_convention: String,
     #[serde(rename = "@numberOfEventIndicators")]
     pub number_of_event_indicators: u32,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    pub model_exchange: Option<ModelExchange>,
     #[serde(rename = "CoSimulation")]
     pub co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
@@ -46,6 +48,27 @@ pub struct ModelDescription {
     pub model_variables: ModelVariables,
     #[serde(rename = "ModelStructure")]
     pub model_structure: ModelStructure,
+}
+
+/// `ModelExchange` element: model identifier and capability flags.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ModelExchange {
+    #[serde(rename = "@modelIdentifier")]
+    pub model_identifier: String,
+    #[serde(rename = "@needsExecutionTool")]
+    pub needs_execution_tool: bool,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    pub completed_integrator_step_not_needed: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    pub can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    pub can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    pub can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    pub can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    pub provides_directional_derivative: bool,
 }
 
 /// `CoSimulation` element: model identifier and capability flags.
@@ -225,6 +248,9 @@ pub struct RealAttrs {
     pub nominal: Option<String>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     pub start: Option<String>,
+    /// A state derivative: the 1-based index of its state in ModelVariables.
+    #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+    pub derivative: Option<usize>,
 }
 
 #[derive(Debug, Clone, Default, Serialize, PartialEq)]
@@ -267,11 +293,13 @@ pub struct EnumerationAttrs {
     pub start: Option<i32>,
 }
 
-/// `ModelStructure`; `Outputs` and `InitialUnknowns` are omitted when empty.
+/// `ModelStructure`; `Outputs`, `Derivatives` and `InitialUnknowns` are omitted when empty.
 #[derive(Debug, Clone, Default, Serialize, PartialEq)]
 pub struct ModelStructure {
     #[serde(rename = "Outputs", skip_serializing_if = "Option::is_none")]
     pub outputs: Option<Unknowns>,
+    #[serde(rename = "Derivatives", skip_serializing_if = "Option::is_none")]
+    pub derivatives: Option<Unknowns>,
     #[serde(rename = "InitialUnknowns", skip_serializing_if = "Option::is_none")]
     pub initial_unknowns: Option<Unknowns>,
 }
@@ -357,6 +385,7 @@ mod tests {
             generation_tool: Some("t".into()),
             variable_naming_convention: "structured".into(),
             number_of_event_indicators: 0,
+            model_exchange: None,
             co_simulation: CoSimulation {
                 model_identifier: "m".into(),
                 needs_execution_tool: false,

@@ -84,7 +84,7 @@ fn one_declaration_reaches_every_part_of_the_fmu() {
     let s = i.deserialize(&bytes).unwrap();
     assert_eq!(s.model().gain, 3.25);
     let mut j = instance::<Extended>();
-    j.restore(&s);
+    j.restore(&s).unwrap();
     j.get_real(&[17], &mut x).unwrap();
     assert_eq!(x[0], 3.25);
 }

@@ -35,9 +35,85 @@ pub unsafe fn artifact<M: FmuModel>(kind: std::ffi::c_int, buf: *mut c_char, len
 /// Emit the 34 FMI 2.0 common + Co-Simulation functions for `$model` (a type implementing
 /// [`FmuModel`]) as `#[no_mangle] extern "C"` symbols, plus `model_description()`,
 /// `documentation_html()` and `MODEL_IDENTIFIER`-style accessors for the packager.
-/// Invoke once, at the root of the FMU crate (a `cdylib` + `rlib`).
+/// `export_fmi2!(Model, model_exchange)` adds the 10 Model Exchange functions (for a model
+/// whose [`crate::ModelInfo::model_exchange`] is true). Invoke once, at the root of the FMU
+/// crate (a `cdylib` + `rlib`).
 #[macro_export]
 macro_rules! export_fmi2 {
+    ($model:ty, model_exchange) => {
+        $crate::export_fmi2!($model);
+
+        /// The Model Exchange functions of fmi2Functions.h.
+        #[allow(non_snake_case, clippy::missing_safety_doc)]
+        pub mod fmi2_me_abi {
+            use super::*;
+            use $crate::abi as a;
+            use $crate::types::*;
+            type M = $model;
+
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+                unsafe { a::enter_event_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, e: *mut fmi2EventInfo) -> fmi2Status {
+                unsafe { a::new_discrete_states::<M>(c, e) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+                unsafe { a::enter_continuous_time_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: fmi2Component,
+                no_prior: fmi2Boolean,
+                enter_event_mode: *mut fmi2Boolean,
+                terminate: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                unsafe { a::completed_integrator_step::<M>(c, no_prior, enter_event_mode, terminate) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, t: fmi2Real) -> fmi2Status {
+                unsafe { a::set_time::<M>(c, t) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: fmi2Component,
+                x: *const fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                unsafe { a::set_continuous_states::<M>(c, x, nx) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, dx: *mut fmi2Real, nx: usize) -> fmi2Status {
+                unsafe { a::get_derivatives::<M>(c, dx, nx) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: fmi2Component,
+                z: *mut fmi2Real,
+                ni: usize,
+            ) -> fmi2Status {
+                unsafe { a::get_event_indicators::<M>(c, z, ni) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: fmi2Component,
+                x: *mut fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                unsafe { a::get_continuous_states::<M>(c, x, nx) }
+            }
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: fmi2Component,
+                x: *mut fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                unsafe { a::get_nominals_of_continuous_states::<M>(c, x, nx) }
+            }
+        }
+    };
     ($model:ty) => {
         /// modelDescription.xml of this FMU, generated from its variable table.
         pub fn model_description() -> ::std::result::Result<::std::string::String, ::std::string::String> {

@@ -5,7 +5,7 @@ use crate::description::guid_of;
 use crate::instance::{Instance, INSTANCE_MAGIC};
 use crate::logging::{Category, Logger};
 use crate::model::FmuModel;
-use crate::state::Call;
+use crate::state::{Call, Interface};
 use crate::table::Table;
 use crate::types::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -40,11 +40,15 @@ pub unsafe fn instantiate<M: FmuModel>(
             Some("") => return fail("instanceName is empty".into()),
             Some(_) => {}
         }
-        if fmu_type != fmi2CoSimulation {
-            return fail(format!(
-                "fmuType {fmu_type} is not supported: this FMU is Co-Simulation only (fmi2CoSimulation = 1)"
-            ));
-        }
+        let interface = if fmu_type == fmi2CoSimulation {
+            Interface::CoSimulation
+        } else if fmu_type == fmi2ModelExchange && M::info().model_exchange {
+            Interface::ModelExchange
+        } else if fmu_type == fmi2ModelExchange {
+            return fail("fmuType fmi2ModelExchange (0): this FMU is Co-Simulation only (fmi2CoSimulation = 1)".into());
+        } else {
+            return fail(format!("fmuType {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
+        };
         let table = match Table::<M>::new() {
             Ok(t) => t,
             Err(errs) => return fail(format!("invalid variable table: {}", errs.join("; "))),
@@ -62,8 +66,8 @@ pub unsafe fn instantiate<M: FmuModel>(
             Ok(m) => m,
             Err(e) => return fail(e.0),
         };
-        let inst = Box::new(Instance::<M>::new(logger, ours, table, model));
-        inst.logger.log(Category::Events, "instantiated");
+        let inst = Box::new(Instance::<M>::new(logger, ours, table, model, interface));
+        inst.logger.log_args(Category::Events, format_args!("instantiated for {}", interface.name()));
         Box::into_raw(inst) as fmi2Component
     }));
     r.unwrap_or(std::ptr::null_mut())

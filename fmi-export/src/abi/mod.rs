@@ -1,5 +1,6 @@
 //! The pointer-checking layer: one generic function per FMI 2.0 call, by concept:
 //! [`lifecycle`] (instantiation, setup, initialisation, steps, termination, status),
+//! [`model_exchange`] (the Model Exchange modes, time, states and derivatives),
 //! [`values`] (fmi2Get*/fmi2Set*), [`snapshot`] (FMU state), [`unsupported`] (the optional
 //! capabilities this FMU does not provide) and [`export`] (the `export_fmi2!` macro that emits
 //! the `extern "C"` shims). Each function checks the instance pointer and the state table,
@@ -10,12 +11,14 @@
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
 mod export;
 mod lifecycle;
+mod model_exchange;
 mod snapshot;
 mod unsupported;
 mod values;
 
 pub use export::artifact;
 pub use lifecycle::*;
+pub use model_exchange::*;
 pub use snapshot::*;
 pub use unsupported::*;
 pub use values::*;
@@ -54,7 +57,7 @@ pub(crate) unsafe fn with<M: FmuModel>(
     if inst.magic != INSTANCE_MAGIC {
         return fmi2Error;
     }
-    if !call.allowed_in(inst.state) {
+    if !call.allowed(inst.interface, inst.state) {
         return not_allowed(inst, call);
     }
     if inst.logger.is_enabled(Category::Calls) {
@@ -73,7 +76,15 @@ pub(crate) unsafe fn with<M: FmuModel>(
 #[cold]
 #[inline(never)]
 fn not_allowed<M: FmuModel>(inst: &mut Instance<M>, call: Call) -> fmi2Status {
-    inst.logger.error(&format!("{}: not allowed in state {}", call.name(), inst.state.name()));
+    match call.interface() {
+        Some(i) if i != inst.interface => inst.logger.error(&format!(
+            "{}: a {} function, but this instance was instantiated for {}",
+            call.name(),
+            i.name(),
+            inst.interface.name()
+        )),
+        _ => inst.logger.error(&format!("{}: not allowed in state {}", call.name(), inst.state.name())),
+    }
     if inst.state != MachineState::Fatal {
         inst.state = MachineState::Error;
     }

@@ -40,10 +40,10 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
 pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::SetFMUstate, |i| match snapshot_ref::<M>(state) {
-            Some(s) => {
-                i.restore(s);
-                fmi2OK
-            }
+            Some(s) => match i.restore(s) {
+                Ok(()) => fmi2OK,
+                Err(m) => st(i.err(Call::SetFMUstate, m)),
+            },
             None => st(i.err(Call::SetFMUstate, "FMUstate is NULL or not an FMU state of this FMU")),
         })
     }

@@ -13,7 +13,7 @@ pub use units::si_unit;
 use crate::logging::CATEGORIES;
 use crate::model::{FmuModel, ModelInfo};
 use crate::table::Table;
-use crate::variable::{Causality, Initial, Kind, Variable};
+use crate::variable::{BaseType, Causality, Initial, Kind, Variability, Variable};
 use hydroarm_model_description as md;
 use sha2::{Digest, Sha256};
 
@@ -23,8 +23,14 @@ pub fn variables<M: FmuModel>() -> Result<Vec<Variable>, String> {
     Table::<M>::new().map(|t| t.vars).map_err(|e| e.join("; "))
 }
 
+/// Whether `v` is a continuous state: some variable is declared its derivative.
+fn is_state(v: &Variable, vars: &[Variable]) -> bool {
+    vars.iter().any(|w| w.derivative == Some(v.vr))
+}
+
 /// Problems of a variable table: an invalid combination, duplicate vr or name, unknown unit
-/// or enumeration type, dependency on a non-input. Empty = valid.
+/// or enumeration type, dependency on a non-input (or non-state), a derivative of a variable
+/// that cannot be a state, or of a state that has another. Empty = valid.
 pub fn check_table(info: &ModelInfo, vars: &[Variable]) -> Vec<String> {
     let mut errs = Vec::new();
     let mut vrs = std::collections::HashSet::new();
@@ -58,8 +64,20 @@ pub fn check_table(info: &ModelInfo, vars: &[Variable]) -> Vec<String> {
             _ => {}
         }
         for dep in v.dependencies.iter().flatten() {
-            if !vars.iter().any(|w| w.vr == *dep && w.causality == Causality::Input) {
-                errs.push(format!("{}: output dependency vr {dep} is not an input", v.name));
+            if !vars.iter().any(|w| w.vr == *dep && (w.causality == Causality::Input || is_state(w, vars))) {
+                errs.push(format!("{}: dependency vr {dep} is not an input or a continuous state", v.name));
+            }
+        }
+        if let Some(of) = v.derivative {
+            match vars.iter().find(|w| w.vr == of) {
+                Some(w)
+                    if w.kind.base_type() == BaseType::Real
+                        && w.variability == Variability::Continuous
+                        && matches!(w.causality, Causality::Output | Causality::Local) => {}
+                _ => errs.push(format!("{}: derivative of vr {of}, not a continuous Real output or local", v.name)),
+            }
+            if vars.iter().filter(|w| w.derivative == Some(of)).count() > 1 {
+                errs.push(format!("{}: vr {of} is declared the state of more than one derivative", v.name));
             }
         }
         for dep in v.initial_dependencies.iter().flatten() {
@@ -88,14 +106,19 @@ fn opt_real(x: Option<f64>) -> Result<Option<String>, md::WriteError> {
     x.map(md::fmt_real).transpose()
 }
 
-fn scalar(v: &Variable, info: &ModelInfo) -> Result<md::ScalarVariable, md::WriteError> {
-    let _ = info;
+/// The 1-based index in `vars` of the variable of value reference `vr`.
+fn index_of_vr(vars: &[Variable], vr: u32) -> Option<usize> {
+    vars.iter().position(|w| w.vr == vr).map(|i| i + 1)
+}
+
+fn scalar(v: &Variable, vars: &[Variable]) -> Result<md::ScalarVariable, md::WriteError> {
     let kind = match &v.kind {
         Kind::Real { start, unit, min, max } => md::VariableKind::Real(md::RealAttrs {
             unit: unit.map(str::to_string),
             min: opt_real(*min)?,
             max: opt_real(*max)?,
             start: opt_real(*start)?,
+            derivative: v.derivative.and_then(|vr| index_of_vr(vars, vr)),
             ..Default::default()
         }),
         Kind::Integer { start, min, max } => {
@@ -129,6 +152,8 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
         return Err(errs.join("; "));
     }
     let e = |x: md::WriteError| x.to_string();
+    // providesDirectionalDerivative of both interfaces, set in this one place.
+    let directional = false;
     // 1-based index of a value reference (dependencies are on inputs/exact: unique per vr among those).
     let index_of =
         |vr: u32, pred: &dyn Fn(&Variable) -> bool| vars.iter().position(|w| w.vr == vr && pred(w)).map(|i| i + 1);
@@ -140,7 +165,8 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
             d
         })
     };
-    let is_input = |w: &Variable| w.causality == Causality::Input;
+    // The knowns of Outputs and Derivatives: inputs, and in Model Exchange the continuous states.
+    let is_input = |w: &Variable| w.causality == Causality::Input || is_state(w, vars);
     let is_known = |w: &Variable| w.causality == Causality::Input || w.initial == Some(Initial::Exact);
     let outputs: Vec<md::Unknown> = vars
         .iter()
@@ -148,10 +174,22 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(i, v)| md::Unknown::new(i + 1, deps(&v.dependencies, &is_input).as_deref()))
         .collect();
+    let derivatives: Vec<md::Unknown> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.derivative.is_some())
+        .map(|(i, v)| md::Unknown::new(i + 1, deps(&v.dependencies, &is_input).as_deref()))
+        .collect();
+    // Model Exchange adds the continuous states and their derivatives (initial approx or
+    // calculated) to the initial unknowns.
     let initial: Vec<md::Unknown> = vars
         .iter()
         .enumerate()
-        .filter(|(_, v)| is_initial_unknown(v))
+        .filter(|(_, v)| {
+            is_initial_unknown(v)
+                || ((v.derivative.is_some() || is_state(v, vars))
+                    && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+        })
         .map(|(i, v)| md::Unknown::new(i + 1, deps(&v.initial_dependencies, &is_known).as_deref()))
         .collect();
 
@@ -199,7 +237,17 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
         license: None,
         generation_tool: Some(concat!("hydroarm-fmi-export ", env!("CARGO_PKG_VERSION")).into()),
         variable_naming_convention: "structured".into(),
-        number_of_event_indicators: 0,
+        number_of_event_indicators: info.event_indicators as u32,
+        model_exchange: info.model_exchange.then(|| md::ModelExchange {
+            model_identifier: info.model_identifier.into(),
+            needs_execution_tool: false,
+            completed_integrator_step_not_needed: false,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: directional,
+        }),
         co_simulation: md::CoSimulation {
             model_identifier: info.model_identifier.into(),
             needs_execution_tool: false,
@@ -211,7 +259,7 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
             can_not_use_memory_management_functions: true,
             can_get_and_set_fmu_state: true,
             can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
+            provides_directional_derivative: directional,
         },
         unit_definitions: (!units.is_empty()).then_some(md::UnitDefinitions { units }),
         type_definitions: (!types.is_empty()).then_some(md::TypeDefinitions { simple_types: types }),
@@ -228,10 +276,11 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
             step_size: Some(md::fmt_real(info.step_size).map_err(e)?),
         }),
         model_variables: md::ModelVariables {
-            variables: vars.iter().map(|v| scalar(v, info)).collect::<Result<_, _>>().map_err(e)?,
+            variables: vars.iter().map(|v| scalar(v, vars)).collect::<Result<_, _>>().map_err(e)?,
         },
         model_structure: md::ModelStructure {
             outputs: (!outputs.is_empty()).then_some(md::Unknowns { unknowns: outputs }),
+            derivatives: (!derivatives.is_empty()).then_some(md::Unknowns { unknowns: derivatives }),
             initial_unknowns: (!initial.is_empty()).then_some(md::Unknowns { unknowns: initial }),
         },
     })

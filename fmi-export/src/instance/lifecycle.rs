@@ -1,10 +1,11 @@
 //! The life of an instance: experiment setup, initialisation, communication steps,
-//! termination, reset, and the status queries of a finished step.
+//! termination, reset, and the status queries of a finished step (the Model Exchange modes
+//! are in [`super::model_exchange`]).
 use super::kept::{KeptInputs, KeptList};
 use super::{Instance, Res, TIME_TOL};
 use crate::logging::Category;
 use crate::model::{Context, FmuError, FmuModel, StepOutcome};
-use crate::state::{Call, MachineState};
+use crate::state::{Call, Interface, MachineState};
 use crate::types::*;
 
 fn tol(t: f64) -> f64 {
@@ -29,6 +30,7 @@ impl<M: FmuModel> Instance<M> {
         }
         self.start_time = start;
         self.time = start;
+        self.accepted_time = start;
         self.stop_time = stop;
         Ok(())
     }
@@ -53,7 +55,12 @@ impl<M: FmuModel> Instance<M> {
             return self.model_err(call, e);
         }
         self.dirty = false;
-        self.state = MachineState::StepComplete;
+        // Model Exchange continues in EventMode (the initial event), Co-Simulation steps.
+        self.state = match self.interface {
+            Interface::CoSimulation => MachineState::StepComplete,
+            Interface::ModelExchange => MachineState::EventMode,
+        };
+        self.accepted_time = self.time;
         self.logger.log_args(Category::Events, format_args!("initialization done at t = {} s", self.time));
         Ok(())
     }
@@ -79,6 +86,7 @@ impl<M: FmuModel> Instance<M> {
         self.model = model;
         self.state = MachineState::Instantiated;
         self.time = info.start_time;
+        self.accepted_time = info.start_time;
         self.start_time = info.start_time;
         self.stop_time = None;
         self.terminated_by_model = false;

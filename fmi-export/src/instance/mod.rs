@@ -1,11 +1,13 @@
 //! One FMU instance: the model, its machine state, time and logger, and the checked operations
 //! behind every FMI call, by concept: [`values`] (fmi2Get*/fmi2Set*), [`kept`] (the fast path
 //! of the value lists a master passes every step), [`lifecycle`] (setup, initialisation,
-//! steps, termination, status) and [`snapshot`] (FMU state). Everything here is safe Rust on
+//! steps, termination, status), [`model_exchange`] (the Model Exchange calls) and
+//! [`snapshot`] (FMU state). Everything here is safe Rust on
 //! slices; [`crate::abi`] turns C pointers into slices and calls these.
 mod finite;
 mod kept;
 mod lifecycle;
+mod model_exchange;
 mod snapshot;
 mod values;
 
@@ -13,7 +15,7 @@ pub use snapshot::Snapshot;
 
 use crate::logging::Logger;
 use crate::model::{EnumType, FmuError, FmuModel};
-use crate::state::{Call, MachineState};
+use crate::state::{Call, Interface, MachineState};
 use crate::table::Table;
 use kept::{KeptInputs, KeptList};
 use std::ffi::CString;
@@ -46,7 +48,12 @@ pub struct Instance<M: FmuModel> {
     /// the value lives.
     table: Table<M>,
     pub(crate) state: MachineState,
+    /// fmuType of fmi2Instantiate: the state machine the instance follows.
+    pub(crate) interface: Interface,
     time: f64,
+    /// Model Exchange: the time of the last accepted point (end of initialisation, an event,
+    /// fmi2CompletedIntegratorStep): fmi2SetTime may not go back before it.
+    accepted_time: f64,
     start_time: f64,
     stop_time: Option<f64>,
     terminated_by_model: bool,
@@ -69,7 +76,7 @@ pub struct Instance<M: FmuModel> {
 
 impl<M: FmuModel> Instance<M> {
     /// A new instance of a valid table and a model made by its [`Table::new_model`].
-    pub(crate) fn new(logger: Logger, guid: String, table: Table<M>, model: M) -> Self {
+    pub(crate) fn new(logger: Logger, guid: String, table: Table<M>, model: M, interface: Interface) -> Self {
         let info = M::info();
         Instance {
             magic: INSTANCE_MAGIC,
@@ -77,7 +84,9 @@ impl<M: FmuModel> Instance<M> {
             model,
             table,
             state: MachineState::Instantiated,
+            interface,
             time: info.start_time,
+            accepted_time: info.start_time,
             start_time: info.start_time,
             stop_time: None,
             terminated_by_model: false,
@@ -93,13 +102,29 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// An instance without the C ABI (for in-process use and tests): the checks of
-    /// fmi2Instantiate on the declarations, the GUID computed, messages to `logger`.
+    /// A Co-Simulation instance without the C ABI (for in-process use and tests): the checks
+    /// of fmi2Instantiate on the declarations, the GUID computed, messages to `logger`.
     pub fn in_process(logger: Logger) -> Result<Self, String> {
+        Self::in_process_as(logger, Interface::CoSimulation)
+    }
+
+    /// [`Instance::in_process`] of either interface (Model Exchange only for a model that
+    /// declares it, [`crate::ModelInfo::model_exchange`]).
+    pub fn in_process_as(logger: Logger, interface: Interface) -> Result<Self, String> {
+        if interface == Interface::ModelExchange && !M::info().model_exchange {
+            return Err("this FMU is Co-Simulation only (ModelInfo::model_exchange is false)".into());
+        }
         let table = Table::<M>::new().map_err(|e| e.join("; "))?;
         let guid = crate::description::guid_of(&M::info(), &table.vars)?;
         let model = table.new_model().map_err(|e| e.0)?;
-        Ok(Self::new(logger, guid, table, model))
+        Ok(Self::new(logger, guid, table, model, interface))
+    }
+
+    pub fn interface(&self) -> Interface {
+        self.interface
+    }
+    pub fn state(&self) -> MachineState {
+        self.state
     }
 
     pub fn model(&self) -> &M {

@@ -12,8 +12,9 @@ use crate::state::MachineState;
 use crate::variable::Causality;
 
 const SERIAL_MAGIC: &[u8; 8] = b"HYDROFMU";
-/// 2: the model's bytes are its stored variables in table order, then its own state.
-const SERIAL_VERSION: u32 = 2;
+/// 3: the model's bytes are its stored variables in table order, then its own state; the
+/// last accepted time of Model Exchange follows the time.
+const SERIAL_VERSION: u32 = 3;
 
 /// Everything that fmi2GetFMUstate saves.
 #[derive(Clone)]
@@ -22,6 +23,7 @@ pub struct Snapshot<M> {
     model: M,
     state: MachineState,
     time: f64,
+    accepted_time: f64,
     start_time: f64,
     stop_time: Option<f64>,
     terminated_by_model: bool,
@@ -42,6 +44,7 @@ impl<M: FmuModel> Instance<M> {
             model: self.model.clone(),
             state: self.state,
             time: self.time,
+            accepted_time: self.accepted_time,
             start_time: self.start_time,
             stop_time: self.stop_time,
             terminated_by_model: self.terminated_by_model,
@@ -53,21 +56,33 @@ impl<M: FmuModel> Instance<M> {
         s.model.clone_from(&self.model);
         s.state = self.state;
         s.time = self.time;
+        s.accepted_time = self.accepted_time;
         s.start_time = self.start_time;
         s.stop_time = self.stop_time;
         s.terminated_by_model = self.terminated_by_model;
         s.dirty = self.dirty;
     }
 
-    pub fn restore(&mut self, s: &Snapshot<M>) {
+    /// fmi2SetFMUstate: refused (`Err` with the message) if the state is one of the other
+    /// interface's machine (a Co-Simulation state set into a Model Exchange instance).
+    pub fn restore(&mut self, s: &Snapshot<M>) -> Result<(), String> {
+        if !s.state.occurs_in(self.interface) {
+            return Err(format!(
+                "the FMU state is in state {}, which a {} instance has not",
+                s.state.name(),
+                self.interface.name()
+            ));
+        }
         self.model.clone_from(&s.model);
         self.state = s.state;
         self.time = s.time;
+        self.accepted_time = s.accepted_time;
         self.start_time = s.start_time;
         self.stop_time = s.stop_time;
         self.terminated_by_model = s.terminated_by_model;
         self.dirty = s.dirty;
         self.logger.log_args(Category::Events, format_args!("FMU state restored (t = {} s)", self.time));
+        Ok(())
     }
 
     /// The serialized form: magic, format version, GUID, machine state and time, model bytes.
@@ -78,6 +93,7 @@ impl<M: FmuModel> Instance<M> {
         w.str(&self.guid);
         w.u8(s.state.to_u8());
         w.f64(s.time);
+        w.f64(s.accepted_time);
         w.f64(s.start_time);
         w.bool(s.stop_time.is_some());
         w.f64(s.stop_time.unwrap_or(0.0));
@@ -165,13 +181,21 @@ impl<M: FmuModel> Instance<M> {
         }
         let st = r.u8()?;
         let state = MachineState::from_u8(st).ok_or_else(|| FmuError::new(format!("invalid machine state {st}")))?;
+        if !state.occurs_in(self.interface) {
+            return Err(FmuError::new(format!(
+                "serialized FMU state is in state {}, which a {} instance has not",
+                state.name(),
+                self.interface.name()
+            )));
+        }
         let time = r.f64()?;
+        let accepted_time = r.f64()?;
         let start_time = r.f64()?;
         let has_stop = r.bool()?;
         let stop = r.f64()?;
         let terminated_by_model = r.bool()?;
         let dirty = r.bool()?;
-        if !time.is_finite() || !start_time.is_finite() || !stop.is_finite() {
+        if !time.is_finite() || !accepted_time.is_finite() || !start_time.is_finite() || !stop.is_finite() {
             return Err(FmuError::new("serialized FMU state holds a non-finite time"));
         }
         let model_bytes = r.bytes()?;
@@ -184,6 +208,7 @@ impl<M: FmuModel> Instance<M> {
             model,
             state,
             time,
+            accepted_time,
             start_time,
             stop_time: has_stop.then_some(stop),
             terminated_by_model,

@@ -13,7 +13,7 @@ fn instance<const FIELD: bool>(log: Option<&Log>) -> Instance<Sum<FIELD>> {
     };
     let t = Table::<Sum<FIELD>>::new().unwrap();
     let m = t.new_model().unwrap();
-    Instance::new(logger, String::new(), t, m)
+    Instance::new(logger, String::new(), t, m, crate::state::Interface::CoSimulation)
 }
 
 fn ready<const FIELD: bool>(log: Option<&Log>) -> Instance<Sum<FIELD>> {
@@ -226,7 +226,7 @@ fn kept_runs_equal_per_value() {
     }
     a.get_real(&gets, &mut out).unwrap();
     assert_eq!(&out[..NU], vals.as_slice());
-    a.restore(&snap);
+    a.restore(&snap).unwrap();
     a.get_real(&gets, &mut out).unwrap();
     assert_eq!(bits(&out[..NU]), bits(&snap.model().u), "after the restore");
     assert!(a.plain_reals.is(&gets));

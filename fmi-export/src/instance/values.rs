@@ -30,6 +30,8 @@ impl<M: FmuModel> Instance<M> {
                     | MachineState::StepComplete
                     | MachineState::StepFailed
                     | MachineState::Terminated
+                    | MachineState::EventMode
+                    | MachineState::ContinuousTimeMode
             )
         {
             let ctx = Context { logger: &self.logger };
