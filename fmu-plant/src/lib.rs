@@ -1,12 +1,19 @@
-//! The plant FMU: the 7-DOF hydraulic manipulator as an FMI 2.0 Co-Simulation slave.
+//! The plant FMU: the 7-DOF hydraulic manipulator as an FMI 2.0 Co-Simulation and Model
+//! Exchange FMU (one binary, one modelDescription).
 //!
 //! All physics is [`hydroarm_model::plant`]: this crate declares the variables ([`variables`])
-//! and steps the library's plant with the inputs held over each communication step, one
-//! `Plant::advance(h)` per doStep (slots of at most `h_max`, one RKN4 step each away from the
-//! end stops, `h_contact` sub-steps where a stop acts). A joint entering an end stop is logged
-//! once per entry (logStatusWarning) and that doStep returns fmi2Warning. The result is bit
-//! for bit an in-process simulation that calls the library with the same steps.
-use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome};
+//! and, in Co-Simulation, steps the library's plant with the inputs held over each
+//! communication step, one `Plant::advance(h)` per doStep (slots of at most `h_max`, one RKN4
+//! step each away from the end stops, `h_contact` sub-steps where a stop acts). The result is
+//! bit for bit an in-process simulation that calls the library with the same steps. In Model
+//! Exchange the continuous states are q and dq (14): der(q) = dq, der(dq) = ddq, the same
+//! right-hand side (`plant::acceleration`, which the RKN4 stages equal bit for bit), the host
+//! integrates. A joint entering an end stop is logged once per entry (at the sub-step of a
+//! doStep, at fmi2CompletedIntegratorStep in ME): as logEvents and the step stays fmi2OK, or
+//! with `stop_warning` as logStatusWarning and that doStep returns fmi2Warning.
+use hydroarm_fmi_export::{
+    export_fmi2, ByteReader, ByteWriter, Category, Context, FmuError, FmuModel, ModelInfo, StepOutcome,
+};
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantOutputs, PlantState, StopContacts};
 use hydroarm_model::{params, Model, ModelError, Vec7, N};
 
@@ -36,6 +43,11 @@ pub struct Plant {
     tau_f: Vec7,
     /// The other outputs at `state` and `inputs`, computed when first read (`None` until then).
     out: Option<PlantOutputs>,
+    /// ddq (rad/s^2) alone at `state` and `inputs`, when read without the other outputs (the
+    /// derivative a Model Exchange host asks for at every right-hand side evaluation).
+    ddq: Option<Vec7>,
+    /// An entry into an end stop makes doStep return fmi2Warning (else fmi2OK, logged as an event).
+    stop_warning: bool,
     /// Joints beyond a stop at the last sub-step.
     contacts: StopContacts,
     initialized: bool,
@@ -55,6 +67,19 @@ impl Plant {
             self.out = Some(o.map_err(|e| model_err("plant outputs", e))?);
         }
         Ok(self.out.as_ref().expect("just computed"))
+    }
+
+    /// ddq (rad/s^2) at the current state and inputs: from the outputs if computed, else
+    /// alone (`plant::acceleration`, the right-hand side of the RKN4 stages bit for bit).
+    fn acceleration(&mut self) -> Result<Vec7, FmuError> {
+        if let Some(o) = &self.out {
+            return Ok(o.ddq);
+        }
+        if self.ddq.is_none() {
+            let a = plant::acceleration(&self.model, &self.cfg, &self.state, &self.inputs);
+            self.ddq = Some(a.map_err(|e| model_err("plant acceleration", e))?);
+        }
+        Ok(self.ddq.expect("just computed"))
     }
 
     /// Rebuild `plant` from the parameters if one changed.
@@ -81,22 +106,24 @@ impl Plant {
         Ok(())
     }
 
-    /// Note the joints that entered a stop at `q` (time `t`, s), one warning each.
+    /// Note the joints that entered a stop at `q` (time `t`, s), one message each: an event,
+    /// or with `warning` a warning.
     #[inline(always)]
     fn note_stops(
         p: &plant::Plant,
         contacts: &mut StopContacts,
         ctx: &Context,
-        q: &Vec7,
-        t: f64,
-        stopped: bool,
+        (q, t, stopped): (&Vec7, f64, bool),
+        warning: bool,
     ) -> bool {
         contacts.update(p.model(), p.config(), q, stopped, |e| {
             let side = if e.upper { "upper" } else { "lower" };
             let (j, q, lim) = (e.joint, e.q, e.limit);
-            ctx.warning(&format!(
-                "joint {j} hit its {side} end stop at t = {t:.6} s (q = {q:.6} rad, stop at {lim} rad)"
-            ));
+            let category = if warning { Category::StatusWarning } else { Category::Events };
+            ctx.log_args(
+                category,
+                format_args!("joint {j} hit its {side} end stop at t = {t:.6} s (q = {q:.6} rad, stop at {lim} rad)"),
+            );
         })
     }
 }
@@ -114,6 +141,7 @@ impl FmuModel for Plant {
             author: "hydroarm",
             version: env!("CARGO_PKG_VERSION"),
             stop_time: 5.0,
+            model_exchange: true,
             ..ModelInfo::default()
         }
     }
@@ -140,6 +168,8 @@ impl FmuModel for Plant {
             state: PlantState::at_rest(q0),
             tau_f: Vec7::zeros(),
             out: None,
+            ddq: None,
+            stop_warning: false,
             contacts: StopContacts::default(),
             initialized: false,
             stale: true,
@@ -157,6 +187,7 @@ impl FmuModel for Plant {
         }
         self.tau_f = self.plant.remember_friction_torque(&self.state.dq);
         self.out = None;
+        self.ddq = None;
         Ok(())
     }
 
@@ -172,7 +203,7 @@ impl FmuModel for Plant {
         self.contacts = StopContacts::default();
         let q = self.state.q;
         let stopped = self.cfg.end_stops_on && plant::beyond_any_stop(&self.model, &q);
-        Self::note_stops(&self.plant, &mut self.contacts, ctx, &q, time, stopped);
+        Self::note_stops(&self.plant, &mut self.contacts, ctx, (&q, time, stopped), self.stop_warning);
         self.initialized = true;
         let (payload, scale, friction, stops) =
             (self.payload_mass, self.mass_scale, self.cfg.friction_on, self.cfg.end_stops_on);
@@ -187,10 +218,10 @@ impl FmuModel for Plant {
         self.rebuild()?;
         let (mut warned, mut done, mut t_done) = (false, 0usize, 0.0);
         let before = self.contacts;
-        let (p, contacts) = (&self.plant, &mut self.contacts);
+        let (p, contacts, warning) = (&self.plant, &mut self.contacts, self.stop_warning);
         // In place: on error `advance` leaves the state unchanged.
         let r = p.advance(&mut self.ws, &mut self.state, &self.inputs, step, |t, s, stopped| {
-            warned |= Self::note_stops(p, contacts, ctx, &s.q, time + t, stopped);
+            warned |= Self::note_stops(p, contacts, ctx, (&s.q, time + t, stopped), warning);
             (done, t_done) = (done + 1, t);
         });
         if let Err(e) = r {
@@ -201,7 +232,17 @@ impl FmuModel for Plant {
                 e,
             ));
         }
-        Ok(if warned { StepOutcome::Warning } else { StepOutcome::Ok })
+        Ok(if warned && warning { StepOutcome::Warning } else { StepOutcome::Ok })
+    }
+
+    /// Model Exchange: the stop contacts at the accepted state, as doStep notes them at its
+    /// sub-steps (one message per entry).
+    fn completed_integrator_step(&mut self, ctx: &Context, time: f64) -> Result<(), FmuError> {
+        self.rebuild()?;
+        let q = self.state.q;
+        let stopped = self.cfg.end_stops_on && plant::beyond_any_stop(&self.model, &q);
+        Self::note_stops(&self.plant, &mut self.contacts, ctx, (&q, time, stopped), self.stop_warning);
+        Ok(())
     }
 
     /// Besides the stored variables: which joints are in a stop, and whether initialised.
@@ -216,8 +257,9 @@ impl FmuModel for Plant {
         }
         self.initialized = r.bool()?;
         self.out = None;
+        self.ddq = None;
         self.rebuild()
     }
 }
 
-export_fmi2!(Plant);
+export_fmi2!(Plant, model_exchange);

@@ -36,33 +36,43 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     v.reals("tau_ext", N, "external disturbance torque (joint {i})", field!(inputs.tau_ext)).vr(30).input().unit("N.m");
 
     // Outputs: q, dq and tau_f stored, the others computed when read.
+    // Outputs and, in Model Exchange, the continuous states (q, dq) and their derivatives:
+    // der(q) = dq, der(dq) = ddq. An output's dependencies are on the inputs (Co-Simulation)
+    // and the states (Model Exchange, where a state output is its state).
     v.reals("q", N, "joint angle (joint {i})", field!(state.q))
         .vr(100)
         .output()
         .unit("rad")
-        .depends_on(&[])
+        .depends_on_each(|i| vec![format!("q[{i}]")])
         .initial_depends_on_each(|i| vec![format!("q0[{i}]")]);
     v.reals("dq", N, "joint velocity (joint {i})", field!(state.dq))
         .output()
         .vr(110)
         .unit("rad/s")
-        .depends_on(&[])
+        .derivative_of("q")
+        .depends_on_each(|i| vec![format!("dq[{i}]")])
         .initial_depends_on_each(|i| vec![format!("dq0[{i}]")]);
+    // ddq = D(q)^-1 (tau + tau_ext + F dL/dq(q) - Ff(dq) + tau_stop(q, dq) - H(q, dq) dq - G(q)):
+    // D^-1 is full, so every element on every state and input (the parameters are not knowns).
     let ddq = "joint acceleration at the current state and inputs (direct feedthrough) (joint {i})";
-    v.reals("ddq", N, ddq, |at| at.computed(|p: &mut Plant, i| Ok(p.outputs()?.ddq[i])))
+    v.reals("ddq", N, ddq, |at| at.computed(|p: &mut Plant, i| Ok(p.acceleration()?[i])))
         .vr(120)
         .output()
         .unit("rad/s2")
-        .depends_on(&["tau", "cyl{i}.F", "tau_ext"]);
+        .derivative_of("dq")
+        .depends_on(&["q", "dq", "tau", "cyl{i}.F", "tau_ext"]);
     let tau_f =
         "friction torque Ff(dq) of Eq. 47, subtracted from the applied torque (0 if friction_on = false) (joint {i})";
-    v.reals("tau_f", N, tau_f, field!(tau_f)).vr(130).output().unit("N.m").depends_on(&[]).initial_depends_on_each(
-        |i| {
+    v.reals("tau_f", N, tau_f, field!(tau_f))
+        .vr(130)
+        .output()
+        .unit("N.m")
+        .depends_on_each(|i| vec![format!("dq[{i}]")])
+        .initial_depends_on_each(|i| {
             let mut d = vec![format!("dq0[{i}]"), "friction_on".into()];
             d.extend((1..=3).flat_map(|k| [format!("friction.a{k}[{i}]"), format!("friction.b{k}[{i}]")]));
             d
-        },
-    );
+        });
     v.reals("cyl{i}.L", NCYL, "cylinder pin-to-pin length L (joint {i})", |at| {
         at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cylinders[k].length))
     })
@@ -71,7 +81,7 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     .output()
     .unit("m")
     .min(0.0)
-    .depends_on(&[])
+    .depends_on_each(|j| vec![format!("q[{j}]")])
     .initial_depends_on_each(pins_and_q0);
     v.reals("cyl{i}.v", NCYL, "cylinder extension rate dL/dt (joint {i})", |at| {
         at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cylinders[k].velocity))
@@ -80,7 +90,7 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     .first(2)
     .output()
     .unit("m/s")
-    .depends_on(&[])
+    .depends_on_each(|j| vec![format!("q[{j}]"), format!("dq[{j}]")])
     .initial_depends_on_each(|j| [pins_and_q0(j), vec![format!("dq0[{j}]")]].concat());
     let arm = "cylinder moment arm dL/dq (m per rad = N.m per N) (joint {i})";
     v.reals("cyl{i}.arm", NCYL, arm, |at| at.computed(|p: &mut Plant, k| Ok(p.outputs()?.cylinders[k].arm)))
@@ -88,7 +98,7 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
         .first(2)
         .output()
         .unit("m")
-        .depends_on(&[])
+        .depends_on_each(|j| vec![format!("q[{j}]")])
         .initial_depends_on_each(pins_and_q0);
     let ee = [
         ("x", "m", "tool (frame {7}) origin x in the base frame {0}"),
@@ -109,14 +119,14 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
         .vr(170 + k as u32)
         .output()
         .unit(unit)
-        .depends_on(&[])
+        .depends_on(&["q"])
         .initial_depends_on(&["q0"]);
     }
     let energy = "total mechanical energy: kinetic + gravitational (zero at z0 = 0) + end-stop springs";
     v.real("energy", energy, |at| at.computed(|p: &mut Plant, _| Ok(p.outputs()?.energy)))
         .output()
         .unit("J")
-        .depends_on(&[]);
+        .depends_on(&["q", "dq"]);
     let stop = "joint {i} is beyond an end stop (end_stops_on and q outside [stop.q_min, stop.q_max])";
     v.booleans("stop_active", N, stop, |at| {
         at.computed(|p: &mut Plant, i| {
@@ -126,7 +136,7 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     })
     .vr(190)
     .output()
-    .depends_on(&[])
+    .depends_on_each(|i| vec![format!("q[{i}]")])
     .initial_depends_on_each(|i| {
         vec![format!("q0[{i}]"), "end_stops_on".into(), format!("stop.q_min[{i}]"), format!("stop.q_max[{i}]")]
     });
@@ -195,4 +205,6 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
             v.real(&format!("cyl{j}.rod.{axis}"), &d, field!(model.cylinders[k].rod[c])).tunable().unit("m");
         }
     }
+    let warn = "a joint entering an end stop makes that fmi2DoStep return fmi2Warning (logStatusWarning); false: fmi2OK, the contact logged as logEvents (a strict master, which stops at any status above fmi2OK, runs through)";
+    v.boolean("stop_warning", warn, field!(stop_warning)).vr(240).tunable();
 }

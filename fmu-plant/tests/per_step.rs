@@ -76,9 +76,9 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
             f.put_bool("friction_on", on);
             r.cfg.friction_on = on;
         }
-        // (A warning: a joint entered an end stop, which the library's run goes through too.)
+        // (A joint enters an end stop, which the library's run goes through too: an event.)
         let st = f.step(1e-3);
-        assert!(st == fmi2OK || st == fmi2Warning, "step {k}: {st} {:?}", f.messages().last());
+        assert_eq!(st, fmi2OK, "step {k}: {:?}", f.messages().last());
         r.step(1e-3);
         assert_eq!(f.get_real(&vrs, &mut out), fmi2OK);
         let expect_f = plant::friction_torque(&r.model, &r.cfg, &r.state.dq);
@@ -95,7 +95,7 @@ fn tau_f_is_the_friction_at_the_new_state_after_every_step() {
         assert_eq!(expect_f == Vec7::zeros(), (150..250).contains(&k), "friction at step {k}: {expect_f:?}");
     }
     assert_eq!(moving, 300);
-    assert!(f.warnings().iter().any(|w| w.contains("end stop")), "{:?}", f.warnings());
+    assert!(!f.stop_events().is_empty() && f.warnings().is_empty(), "{:?}", f.messages());
 }
 
 /// At a state whose other outputs cannot be computed (a huge torque: non-finite ddq), tau_f is
@@ -119,7 +119,7 @@ fn saved_state_keeps_tau_f_where_the_outputs_fail() {
     let bytes = f.serialize_fmu_state(&s).unwrap(); // size, then the bytes: both fmi2OK
                                                     // The outputs at that state fail indeed (so serialize took its fallback).
     assert_eq!(f.get_real(&[common::vr("ddq[1]")], &mut [0.0]), fmi2Error);
-    assert!(f.error().contains("plant outputs"), "{}", f.error());
+    assert!(f.error().contains("plant acceleration"), "{}", f.error());
     let g = ready();
     let s2 = g.deserialize_fmu_state(&bytes).unwrap();
     assert_eq!(g.set_fmu_state(&s2), fmi2OK);

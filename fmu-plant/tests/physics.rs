@@ -59,25 +59,22 @@ fn without_friction_energy_is_conserved() {
     assert_eq!(f.real7("tau_f"), Vec7::zeros());
 }
 
-/// Over 5 s with zero input every step is OK or Warning (never an error), the boom (joints 2
-/// and 3, which carry most of the arm) falls onto its upper end stops and comes to rest there,
-/// and each entry into a stop is logged once (not once per step spent in it). The wrist
-/// (joints 4..7) is still swinging at 5 s: the paper's friction (a2 = 0.2 N m, a3 = 0.02 N m s
-/// against D_66 = 26 kg m^2) barely damps it; see `heavy_friction_brings_everything_to_rest`.
+/// Over 5 s with zero input every step is fmi2OK (a strict master, which stops at the first
+/// status above fmi2OK, runs through), the boom (joints 2 and 3, which carry most of the arm)
+/// falls onto its upper end stops and comes to rest there, and each entry into a stop is
+/// logged once as an event (not once per step spent in it). The wrist (joints 4..7) is still
+/// swinging at 5 s: the paper's friction (a2 = 0.2 N m, a3 = 0.02 N m s against D_66 = 26 kg
+/// m^2) barely damps it; see `heavy_friction_brings_everything_to_rest`.
 #[test]
 fn five_seconds_boom_comes_to_rest_on_its_stops() {
     let f = ready();
     let e0 = f.real("energy");
-    let mut warned_steps = 0;
     let mut steps_in_stop = 0;
     let mut entries = 0;
     let mut prev = [false; N];
     for k in 0..5000 {
-        match f.step(1e-3) {
-            s if s == fmi2OK => {}
-            s if s == fmi2Warning => warned_steps += 1,
-            s => panic!("step {k}: status {s}, {:?}", f.error()),
-        }
+        let s = f.step(1e-3);
+        assert_eq!(s, fmi2OK, "step {k}: a strict master stops here: {:?}", f.messages().last());
         for (i, was) in prev.iter_mut().enumerate() {
             let a = f.boolean(&format!("stop_active[{}]", i + 1));
             steps_in_stop += a as usize;
@@ -87,9 +84,9 @@ fn five_seconds_boom_comes_to_rest_on_its_stops() {
     }
     let (q, dq) = (f.q(), f.dq());
     let lim = params::paper_limits();
-    let w = f.warnings();
+    let w = f.stop_events();
     println!(
-        "q(5 s) = {:?}\ndq(5 s) = {:?}\nenergy {e0:.3} -> {:.3} J\n{} warnings in {warned_steps} steps, {entries} entries seen at communication points, {steps_in_stop} joint-steps in a stop",
+        "q(5 s) = {:?}\ndq(5 s) = {:?}\nenergy {e0:.3} -> {:.3} J\n{} entries logged, {entries} seen at communication points, {steps_in_stop} joint-steps in a stop",
         q.as_slice(),
         dq.as_slice(),
         f.real("energy"),
@@ -102,13 +99,36 @@ fn five_seconds_boom_comes_to_rest_on_its_stops() {
         assert!(dq[i].abs() < 1e-3, "joint {}: dq = {}", i + 1, dq[i]);
     }
     assert!(f.real("energy") < e0 - 100.0);
-    // One warning per entry: entries seen at communication points are a lower bound (a joint
+    // One event per entry: entries seen at communication points are a lower bound (a joint
     // may touch and leave within a step), the joint-steps spent in stops far more.
-    assert!(w.iter().all(|m| m.contains("end stop")), "{w:?}");
-    assert!(w.len() >= entries && warned_steps >= 1 && warned_steps <= w.len(), "{w:?}");
-    assert!(w.len() < steps_in_stop / 100, "{} warnings for {steps_in_stop} joint-steps in a stop", w.len());
-    let all_ok = f.messages().iter().all(|m| m.status == fmi2OK || m.status == fmi2Warning);
-    assert!(all_ok);
+    assert!(w.len() >= entries && entries >= 2, "{w:?}");
+    assert!(w.len() < steps_in_stop / 100, "{} entries logged for {steps_in_stop} joint-steps in a stop", w.len());
+    assert!(f.warnings().is_empty(), "{:?}", f.warnings());
+    assert!(f.messages().iter().all(|m| m.status == fmi2OK));
+}
+
+/// With `stop_warning` the step in which a joint enters a stop returns fmi2Warning, its entry
+/// logged as logStatusWarning; the other steps stay fmi2OK, and the state is that of the
+/// default run (the parameter changes the status, not the physics).
+#[test]
+fn stop_warning_makes_the_entry_step_a_warning() {
+    let (f, g) = (init_mode(), ready());
+    f.put_bool("stop_warning", true);
+    f.exit_init();
+    let mut warned = 0;
+    for k in 0..1000 {
+        match f.step(1e-3) {
+            s if s == fmi2Warning => warned += 1,
+            s => assert_eq!(s, fmi2OK, "step {k}"),
+        }
+        assert_eq!(g.step(1e-3), fmi2OK);
+    }
+    let w = f.warnings();
+    println!("{warned} steps of 1000 returned fmi2Warning, {} warnings: {w:?}", w.len());
+    assert!(warned >= 1 && warned <= w.len() && w.iter().all(|m| m.contains("end stop")), "{w:?}");
+    assert!(f.stop_events().is_empty());
+    assert_eq!(g.stop_events().len(), w.len());
+    assert_eq!((f.q(), f.dq()), (g.q(), g.dq()));
 }
 
 /// With heavy viscous friction (friction.a3 = 200 N m s/rad) the whole arm comes to rest
@@ -408,12 +428,12 @@ fn end_stop_switch_and_initial_contact() {
     let lim = params::paper_limits();
     let q = f.q();
     assert!((0..N).any(|i| q[i] > lim.q_max[i] || q[i] < lim.q_min[i]), "the arm must leave its range: {q:?}");
-    assert!(f.warnings().is_empty());
+    assert!(f.warnings().is_empty() && f.stop_events().is_empty());
 
     let g = init_mode();
     g.put_ok("q0[3]", lim.q_max[2] + 0.01);
     g.exit_init();
-    let w = g.warnings();
+    let w = g.stop_events();
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(w[0].contains("joint 3 hit its upper end stop"), "{w:?}");
     assert!(g.boolean("stop_active[3]"));

@@ -94,7 +94,12 @@ fn starts_are_the_library_defaults() {
         let want = match (&v.kind, v.name.as_str()) {
             (Kind::Real { start: None, .. } | Kind::Boolean { start: None }, _) => continue,
             (Kind::Boolean { start: Some(s) }, name) => {
-                assert_eq!(*s, if name == "friction_on" { cfg.friction_on } else { cfg.end_stops_on }, "{name}");
+                let want = match name {
+                    "friction_on" => cfg.friction_on,
+                    "end_stops_on" => cfg.end_stops_on,
+                    _ => false, // stop_warning: fmi2OK at an end stop
+                };
+                assert_eq!(*s, want, "{name}");
                 n += 1;
                 continue;
             }
@@ -132,31 +137,61 @@ fn starts_are_the_library_defaults() {
         assert_eq!(s.to_bits(), want.to_bits(), "{}", v.name);
         n += 1;
     }
-    assert_eq!(n, 19 + 14 + 5 + 2 + 42 + 28 + 30);
+    assert_eq!(n, 19 + 14 + 5 + 3 + 42 + 28 + 30);
 }
 
-/// ModelStructure: ddq depends on every input (listed), the other outputs on none.
+/// ModelStructure: ddq depends on every state and input (listed), the other outputs on no
+/// input and on the states their physics reads (Model Exchange); the states are q and dq,
+/// der(q) = dq and der(dq) = ddq, in that order, with the outputs' dependencies.
 #[test]
 fn model_structure_dependencies() {
     let vars = vars();
     let md = build(&Plant::info(), &vars, "{x}").unwrap();
     let index_of = |name: &str| vars.iter().position(|v| v.name == name).unwrap() + 1;
-    let mut all_inputs: Vec<usize> =
-        vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Input).map(|(i, _)| i + 1).collect();
-    assert_eq!(all_inputs.len(), 19);
-    all_inputs.sort_unstable();
-    let all = all_inputs.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ");
+    let list = |names: &[String]| {
+        let mut i: Vec<usize> = names.iter().map(|n| index_of(n)).collect();
+        i.sort_unstable();
+        i.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
+    };
+    let all7 = |b: &str| (1..=7).map(|i| format!("{b}[{i}]")).collect::<Vec<_>>();
+    let inputs: Vec<String> = vars.iter().filter(|v| v.causality == Causality::Input).map(|v| v.name.clone()).collect();
+    assert_eq!(inputs.len(), 19);
+    let ddq_deps = list(&[all7("q"), all7("dq"), inputs].concat());
     let outputs = md.model_structure.outputs.unwrap().unknowns;
     assert_eq!(outputs.len(), 61);
     for u in &outputs {
         let v = &vars[u.index - 1];
         assert_eq!(v.causality, Causality::Output);
-        let deps = u.dependencies.as_deref();
-        if v.name.starts_with("ddq[") {
-            assert_eq!(deps, Some(all.as_str()), "{}", v.name);
-        } else {
-            assert_eq!(deps, Some(""), "{} must not depend on the inputs", v.name);
-        }
+        let name = v.name.as_str();
+        let (base, j) = match name.find('[') {
+            Some(k) => (&name[..k], name[k + 1..name.len() - 1].to_string()),
+            None if name.starts_with("cyl") => (&name[4..], name[3..4].to_string()),
+            None => (name, String::new()),
+        };
+        let want: Vec<String> = match base {
+            "ddq" => {
+                assert_eq!(u.dependencies.as_deref(), Some(ddq_deps.as_str()), "{name}");
+                continue;
+            }
+            "q" | "stop_active" | ".L" | ".arm" => vec![format!("q[{j}]")],
+            "dq" | "tau_f" => vec![format!("dq[{j}]")],
+            ".v" => vec![format!("q[{j}]"), format!("dq[{j}]")],
+            "energy" => [all7("q"), all7("dq")].concat(),
+            _ if name.starts_with("ee.") => all7("q"),
+            _ => panic!("{name}: unexpected output"),
+        };
+        assert_eq!(u.dependencies.as_deref(), Some(list(&want).as_str()), "{name}");
+    }
+    // Derivatives: dq[1..7] then ddq[1..7], whose derivative attributes name q and dq.
+    let ders = md.model_structure.derivatives.unwrap().unknowns;
+    let names: Vec<&str> = ders.iter().map(|u| vars[u.index - 1].name.as_str()).collect();
+    assert_eq!(names, [all7("dq"), all7("ddq")].concat());
+    for (k, u) in ders.iter().enumerate() {
+        let v = &vars[u.index - 1];
+        let state = if k < 7 { format!("q[{}]", k + 1) } else { format!("dq[{}]", k - 6) };
+        assert_eq!(v.derivative, Some(vars[index_of(&state) - 1].vr), "{}", v.name);
+        let want = if k < 7 { index_of(&format!("dq[{}]", k + 1)).to_string() } else { ddq_deps.clone() };
+        assert_eq!(u.dependencies.as_deref(), Some(want.as_str()), "{}", v.name);
     }
     // Initial unknowns: q[i] from q0[i] only.
     let init = md.model_structure.initial_unknowns.unwrap().unknowns;

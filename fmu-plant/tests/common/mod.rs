@@ -53,6 +53,9 @@ pub trait PlantCalls {
     fn put_bool(&self, name: &str, v: bool);
     /// The messages of status fmi2Warning (category logStatusWarning).
     fn warnings(&self) -> Vec<String>;
+    /// The messages of the entries into an end stop, of status fmi2OK (category logEvents)
+    /// unless `stop_warning` is set (then the warnings).
+    fn stop_events(&self) -> Vec<String>;
     fn error(&self) -> String;
     fn q(&self) -> Vec7 {
         self.real7("q")
@@ -98,6 +101,14 @@ impl PlantCalls for Instance {
             .into_iter()
             .filter(|m| m.status == fmi2Warning)
             .inspect(|m| assert_eq!(m.category, "logStatusWarning"))
+            .map(|m| m.message)
+            .collect()
+    }
+    fn stop_events(&self) -> Vec<String> {
+        self.messages()
+            .into_iter()
+            .filter(|m| m.status == fmi2OK && m.message.contains(" end stop at t = "))
+            .inspect(|m| assert_eq!(m.category, "logEvents"))
             .map(|m| m.message)
             .collect()
     }
