@@ -146,6 +146,8 @@ impl<M: FmuModel> Instance<M> {
 }
 
 #[cfg(test)]
+mod me_tests;
+#[cfg(test)]
 pub(crate) mod test_model;
 #[cfg(test)]
 mod tests;

@@ -44,3 +44,45 @@ impl<const FIELD: bool> FmuModel for Sum<FIELD> {
         Ok(StepOutcome::Ok)
     }
 }
+
+/// The Model Exchange test model: a mass on a spring, states x (m) and v (m/s), der(x) = v,
+/// der(v) = a = u - k x with the input force u and the tunable stiffness k.
+#[derive(Clone, Default, Debug)]
+pub(crate) struct Spring {
+    pub x: f64,
+    pub v: f64,
+    pub u: f64,
+    pub k: f64,
+    /// fmi2CompletedIntegratorStep calls seen.
+    pub completed: u32,
+}
+
+impl FmuModel for Spring {
+    fn info() -> ModelInfo {
+        ModelInfo { model_identifier: "spring", model_name: "spring", model_exchange: true, ..ModelInfo::default() }
+    }
+    fn declare(v: &mut Declarations<Self>) {
+        v.time();
+        v.real("u", "force", field!(u)).input().start(0.0);
+        v.real("x", "position", field!(x)).output().depends_on(&["x"]);
+        v.real("v", "velocity", field!(v)).output().derivative_of("x").depends_on(&["v"]);
+        v.real("a", "acceleration", |at| at.computed(|m: &mut Self, _| Ok(m.u - m.k * m.x)))
+            .output()
+            .derivative_of("v")
+            .depends_on(&["x", "u"]);
+        v.real("k", "stiffness", field!(k)).tunable().start(4.0);
+    }
+    fn new() -> Self {
+        Spring { x: 1.0, ..Spring::default() }
+    }
+    fn do_step(&mut self, _: &Context, _: f64, h: f64) -> Result<StepOutcome, FmuError> {
+        // Semi-implicit Euler: the CS side of the same model.
+        self.v += h * (self.u - self.k * self.x);
+        self.x += h * self.v;
+        Ok(StepOutcome::Ok)
+    }
+    fn completed_integrator_step(&mut self, _: &Context, _: f64) -> Result<(), FmuError> {
+        self.completed += 1;
+        Ok(())
+    }
+}
