@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
@@ -40,7 +41,8 @@ def test_fmutool_check(fmu_path):
 
 
 def test_binary_exports_every_fmi2_function(fmu):
-    """fmpy looks every function up; list the 34 of the common + Co-Simulation interface."""
+    """fmpy looks every function up; list the 34 of the common + Co-Simulation interface, and
+    the 10 of Model Exchange where the FMU declares it."""
     import ctypes
     names = ("GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInstance SetupExperiment "
              "EnterInitializationMode ExitInitializationMode Terminate Reset GetReal GetInteger GetBoolean "
@@ -49,6 +51,10 @@ def test_binary_exports_every_fmi2_function(fmu):
              "SetRealInputDerivatives GetRealOutputDerivatives DoStep CancelStep GetStatus GetRealStatus "
              "GetIntegerStatus GetBooleanStatus GetStringStatus").split()
     assert len(names) == 34
+    if fmu.md.modelExchange is not None:
+        names += ("EnterEventMode NewDiscreteStates EnterContinuousTimeMode CompletedIntegratorStep SetTime "
+                  "SetContinuousStates GetDerivatives GetEventIndicators GetContinuousStates "
+                  "GetNominalsOfContinuousStates").split()
     lib = ctypes.CDLL(str(fmu.so))
     missing = [n for n in names if not hasattr(lib, "fmi2" + n)]
     assert not missing, f"{fmu.so.name} lacks " + ", ".join("fmi2" + n for n in missing)
@@ -83,6 +89,23 @@ def test_fmpy_simulate(fmu):
     res = simulate_fmu(str(fmu.path), start_time=fmu.start, stop_time=stop, step_size=fmu.step,
                        output_interval=fmu.step, fmi_type="CoSimulation")
     assert len(res) >= 2
+    assert abs(res["time"][-1] - stop) <= 1e-9 * max(1.0, abs(stop))
+    for name in res.dtype.names:
+        col = res[name]
+        if np.issubdtype(col.dtype, np.floating):
+            assert np.all(np.isfinite(col)), f"{name} has non-finite values"
+
+
+def test_fmpy_simulate_model_exchange(fmu):
+    """An FMU with a ModelExchange element runs under fmpy's CVode too; fmpy refuses to run a
+    Co-Simulation-only one as Model Exchange."""
+    if fmu.md.modelExchange is None:
+        with pytest.raises(Exception, match="ModelExchange.* not supported"):
+            simulate_fmu(str(fmu.path), stop_time=fmu.start + fmu.step, fmi_type="ModelExchange")
+        return
+    stop = min(fmu.stop, fmu.start + 200 * fmu.step)
+    res = simulate_fmu(str(fmu.path), start_time=fmu.start, stop_time=stop,
+                       output_interval=fmu.step, fmi_type="ModelExchange")
     assert abs(res["time"][-1] - stop) <= 1e-9 * max(1.0, abs(stop))
     for name in res.dtype.names:
         col = res[name]
