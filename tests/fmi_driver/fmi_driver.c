@@ -1,4 +1,5 @@
-/* fmi_driver: drives a packaged FMI 2.0 Co-Simulation binary through its real C ABI.
+/* fmi_driver: drives a packaged FMI 2.0 Co-Simulation (and Model Exchange) binary through its
+ * real C ABI.
  *
  * Modes
  *   fmi_driver matrix      key=value...   misuse matrix, one line per case:
@@ -7,7 +8,7 @@
  *                                          "CONCURRENCY PASS|FAIL <detail>"
  * Small and dependency-free so that it runs under valgrind (memcheck) with zero errors.
  * The FMI 2.0 C types below are declared here from the standard (FMI 2.0.x, sec. 2.1),
- * the expected statuses follow the standard's state table (sec. 4.2.4) and issue 3.
+ * the expected statuses follow the standard's state tables (secs. 4.2.4, 3.2.3) and issue 3.
  * The keys are written by tests/python/fmu_info.py from the FMU's modelDescription.xml. */
 #define _GNU_SOURCE
 #include <dlfcn.h>
@@ -43,6 +44,14 @@ typedef struct {
     void (*stepFinished)(fmi2ComponentEnvironment, fmi2Status);
     fmi2ComponentEnvironment componentEnvironment;
 } fmi2CallbackFunctions;
+typedef struct {
+    fmi2Boolean newDiscreteStatesNeeded;
+    fmi2Boolean terminateSimulation;
+    fmi2Boolean nominalsOfContinuousStatesChanged;
+    fmi2Boolean valuesOfContinuousStatesChanged;
+    fmi2Boolean nextEventTimeDefined;
+    fmi2Real nextEventTime;
+} fmi2EventInfo;
 
 /* ---- the binary's entry points ---- */
 static struct {
@@ -73,7 +82,20 @@ static struct {
     fmi2Status (*DoStep)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
     fmi2Status (*CancelStep)(fmi2Component);
     fmi2Status (*GetRealStatus)(fmi2Component, const fmi2StatusKind, fmi2Real *);
+    /* Model Exchange (loaded when the FMU declares it) */
+    fmi2Status (*EnterEventMode)(fmi2Component);
+    fmi2Status (*NewDiscreteStates)(fmi2Component, fmi2EventInfo *);
+    fmi2Status (*EnterContinuousTimeMode)(fmi2Component);
+    fmi2Status (*CompletedIntegratorStep)(fmi2Component, fmi2Boolean, fmi2Boolean *, fmi2Boolean *);
+    fmi2Status (*SetTime)(fmi2Component, fmi2Real);
+    fmi2Status (*SetContinuousStates)(fmi2Component, const fmi2Real[], size_t);
+    fmi2Status (*GetDerivatives)(fmi2Component, fmi2Real[], size_t);
+    fmi2Status (*GetEventIndicators)(fmi2Component, fmi2Real[], size_t);
+    fmi2Status (*GetContinuousStates)(fmi2Component, fmi2Real[], size_t);
+    fmi2Status (*GetNominalsOfContinuousStates)(fmi2Component, fmi2Real[], size_t);
 } F;
+
+static int cfg_me; /* the FMU declares ModelExchange: a key=value argument, below */
 
 static int load(const char *so) {
     void *h = dlopen(so, RTLD_NOW | RTLD_LOCAL);
@@ -96,6 +118,11 @@ static int load(const char *so) {
     SYM(SetString); SYM(GetFMUstate); SYM(SetFMUstate); SYM(FreeFMUstate);
     SYM(SerializedFMUstateSize); SYM(SerializeFMUstate); SYM(DeSerializeFMUstate);
     SYM(DoStep); SYM(CancelStep); SYM(GetRealStatus);
+    if (cfg_me) {
+        SYM(EnterEventMode); SYM(NewDiscreteStates); SYM(EnterContinuousTimeMode);
+        SYM(CompletedIntegratorStep); SYM(SetTime); SYM(SetContinuousStates); SYM(GetDerivatives);
+        SYM(GetEventIndicators); SYM(GetContinuousStates); SYM(GetNominalsOfContinuousStates);
+    }
 #undef SYM
     /* the handle is kept open for the process' lifetime (no dlclose) */
     return 1;
@@ -108,6 +135,7 @@ static const char *cfg_so, *cfg_guid = "", *cfg_res = "";
 static int cfg_case_timeout = 30; /* s, per case */
 static int cfg_me = 0, cfg_can_state = 0, cfg_can_serialize = 0, cfg_steps = 50, cfg_threads = 8;
 static double cfg_h = 1e-3, cfg_start = 0.0, cfg_amp = 0.1;
+static int cfg_nx = 0, cfg_ni = 0; /* Model Exchange: continuous states, event indicators */
 static VrList real_out, real_in, real_fixed, real_tunable, real_only, int_only, bool_only, str_only;
 static VrList int_in, bool_in, str_in;
 static fmi2ValueReference cfg_unknown = 4000000000u;
@@ -136,6 +164,8 @@ static int parse_arg(const char *a) {
     else if (KEY("guid")) cfg_guid = v;
     else if (KEY("res")) cfg_res = v;
     else if (KEY("me")) cfg_me = atoi(v);
+    else if (KEY("nx")) cfg_nx = atoi(v);
+    else if (KEY("ni")) cfg_ni = atoi(v);
     else if (KEY("can_state")) cfg_can_state = atoi(v);
     else if (KEY("can_serialize")) cfg_can_serialize = atoi(v);
     else if (KEY("steps")) cfg_steps = atoi(v);
@@ -973,6 +1003,230 @@ static void c_set_null_fmustate(void) {
 done: drop(&I);
 }
 
+/* ===================== Model Exchange (FMI 2.0 sec. 3.2.3) ===================== */
+#define MAXX 256
+static int make_me(Inst *I) {
+    memset(I, 0, sizeof *I);
+    I->cb = callbacks_for(&I->env);
+    I->c = F.Instantiate("me", fmi2ModelExchange, cfg_guid, cfg_res, &I->cb, 0, 1);
+    return I->c != NULL;
+}
+/* An ME instance initialised, through the initial event, in ContinuousTimeMode (ct) or EventMode. */
+static int me_ready(Inst *I, int ct) {
+    fmi2EventInfo e;
+    if (!make_me(I) || F.SetupExperiment(I->c, 0, 0.0, cfg_start, 0, 0.0) != fmi2OK ||
+        F.EnterInitializationMode(I->c) != fmi2OK || F.ExitInitializationMode(I->c) != fmi2OK)
+        return 0;
+    if (F.NewDiscreteStates(I->c, &e) != fmi2OK || e.newDiscreteStatesNeeded) return 0;
+    return !ct || F.EnterContinuousTimeMode(I->c) == fmi2OK;
+}
+#define NEED_ME(I, ct)                                                                  \
+    do {                                                                                \
+        SKIP_IF(!cfg_me, "the FMU is Co-Simulation only");                              \
+        CHECK(cfg_nx > 0 && cfg_nx <= MAXX - 1 && cfg_ni >= 0 && cfg_ni <= MAXX - 1, "nx %d / ni %d out of range", cfg_nx, cfg_ni); \
+        CHECK(me_ready(&(I), ct), "ME instantiate/initialise failed (%s)", (I).env.last); \
+    } while (0)
+
+/* The whole life of an ME instance: states, derivatives, nominals, indicators, a completed
+ * step, an event, termination; every value finite. */
+static void c_me_lifecycle(void) {
+    Inst I = {0}; double x[MAXX], dx[MAXX], nom[MAXX], z[MAXX], y[MAXV]; fmi2Boolean ev = 1, term = 1;
+    NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2OK);
+    EXPECT(&I.env, F.GetNominalsOfContinuousStates(I.c, nom, (size_t)cfg_nx), fmi2OK);
+    for (int k = 0; k < 10; k++) {
+        double t = cfg_start + (k + 1) * cfg_h;
+        set_inputs(I.c, k);
+        EXPECT(&I.env, F.SetTime(I.c, t), fmi2OK);
+        EXPECT(&I.env, F.GetDerivatives(I.c, dx, (size_t)cfg_nx), fmi2OK);
+        for (int i = 0; i < cfg_nx; i++) x[i] += cfg_h * dx[i]; /* explicit Euler */
+        EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2OK);
+        EXPECT(&I.env, F.CompletedIntegratorStep(I.c, 1, &ev, &term), fmi2OK);
+        CHECK(!ev && !term, "CompletedIntegratorStep asked for an event (%d) or the end (%d)", ev, term);
+    }
+    EXPECT(&I.env, F.GetEventIndicators(I.c, z, (size_t)cfg_ni), fmi2OK);
+    for (int i = 0; i < cfg_nx; i++) {
+        CHECK(isfinite(dx[i]) && isfinite(x[i]), "state %d or its derivative not finite", i);
+        CHECK(nom[i] > 0 && isfinite(nom[i]), "nominal %d = %g", i, nom[i]);
+    }
+    CHECK(read_out(&I, y), "fmi2GetReal of the outputs in ContinuousTimeMode failed (%s)", I.env.last);
+    EXPECT(&I.env, F.EnterEventMode(I.c), fmi2OK);
+    EXPECT(&I.env, F.Terminate(I.c), fmi2OK);
+    EXPECT(&I.env, F.GetDerivatives(I.c, dx, (size_t)cfg_nx), fmi2OK);
+done: drop(&I);
+}
+
+/* ME calls outside their states (each on a fresh instance: an error leaves it in Error). */
+static void c_me_calls_out_of_state(void) {
+    Inst I = {0}; double x[MAXX]; fmi2EventInfo e; fmi2Boolean ev, term;
+    SKIP_IF(!cfg_me, "the FMU is Co-Simulation only");
+    CHECK(make_me(&I), "ME instantiate failed (%s)", I.env.last);
+    EXPECT(&I.env, F.SetTime(I.c, cfg_start), fmi2Error); /* Instantiated */
+    drop(&I);
+    CHECK(make_me(&I), "ME instantiate failed (%s)", I.env.last);
+    EXPECT(&I.env, F.GetDerivatives(I.c, x, (size_t)cfg_nx), fmi2Error); /* Instantiated */
+    drop(&I);
+    NEED_ME(I, 0); /* EventMode */
+    EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2Error);
+    drop(&I);
+    NEED_ME(I, 0);
+    EXPECT(&I.env, F.CompletedIntegratorStep(I.c, 1, &ev, &term), fmi2Error);
+    drop(&I);
+    NEED_ME(I, 1); /* ContinuousTimeMode */
+    EXPECT(&I.env, F.NewDiscreteStates(I.c, &e), fmi2Error);
+    drop(&I);
+    NEED_ME(I, 1);
+    EXPECT(&I.env, F.EnterContinuousTimeMode(I.c), fmi2Error);
+    drop(&I);
+    NEED_ME(I, 1);
+    EXPECT(&I.env, F.ExitInitializationMode(I.c), fmi2Error);
+    drop(&I);
+    NEED_ME(I, 1);
+    if (bool_in.n) { /* only continuous Reals may be set in ContinuousTimeMode */
+        fmi2Boolean b = 1;
+        EXPECT(&I.env, F.SetBoolean(I.c, bool_in.v, 1, &b), fmi2Error);
+    }
+done: drop(&I);
+}
+
+/* NULL arrays with nx > 0 and NULL out-pointers are errors; nx/ni = 0 with NULL is not a call
+ * of this FMU's sizes (an error too unless ni is 0). */
+static void c_me_null_arrays(void) {
+    Inst I = {0}; fmi2Boolean b;
+    NEED_ME(I, 1);
+    EXPECT(&I.env, F.SetContinuousStates(I.c, NULL, (size_t)cfg_nx), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetDerivatives(I.c, NULL, (size_t)cfg_nx), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetContinuousStates(I.c, NULL, (size_t)cfg_nx), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetNominalsOfContinuousStates(I.c, NULL, (size_t)cfg_nx), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.CompletedIntegratorStep(I.c, 1, NULL, &b), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetEventIndicators(I.c, NULL, (size_t)cfg_ni), cfg_ni == 0 ? fmi2OK : fmi2Error);
+    drop(&I); NEED_ME(I, 0);
+    EXPECT(&I.env, F.NewDiscreteStates(I.c, NULL), fmi2Error);
+done: drop(&I);
+}
+
+/* nx and ni other than the FMU's are errors with a message, and the instance recovers by reset. */
+static void c_me_wrong_nx_ni(void) {
+    Inst I = {0}; double x[MAXX] = {0};
+    NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetDerivatives(I.c, x, (size_t)cfg_nx + 1), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetContinuousStates(I.c, x, (size_t)cfg_nx - 1), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetEventIndicators(I.c, x, (size_t)cfg_ni + 1), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetNominalsOfContinuousStates(I.c, x, (size_t)cfg_nx + 1), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2OK);
+    EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx - 1), fmi2Error);
+    EXPECT(&I.env, F.Reset(I.c), fmi2OK);
+    CHECK(F.SetupExperiment(I.c, 0, 0.0, cfg_start, 0, 0.0) == fmi2OK && F.EnterInitializationMode(I.c) == fmi2OK &&
+          F.ExitInitializationMode(I.c) == fmi2OK, "re-initialisation after reset failed (%s)", I.env.last);
+done: drop(&I);
+}
+
+/* A NaN or infinite state is refused, and the states stay as they were. */
+static void c_me_nan_state(void) {
+    Inst I = {0}; double x[MAXX], x0[MAXX];
+    NEED_ME(I, 1);
+    EXPECT(&I.env, F.GetContinuousStates(I.c, x0, (size_t)cfg_nx), fmi2OK);
+    memcpy(x, x0, sizeof x);
+    x[cfg_nx - 1] = NAN;
+    EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2Error);
+    EXPECT(&I.env, F.GetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2OK); /* allowed in Error */
+    CHECK(same(x, x0, (size_t)cfg_nx), "a refused NaN state changed the states");
+    drop(&I); NEED_ME(I, 1);
+    memcpy(x, x0, sizeof x);
+    x[0] = -INFINITY;
+    EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2Error);
+done: drop(&I);
+}
+
+/* fmi2SetTime: NaN, and back before the last completed integrator step, are errors; back
+ * within a step not yet completed is not. */
+static void c_me_settime_backwards(void) {
+    Inst I = {0}; fmi2Boolean ev, term;
+    NEED_ME(I, 1);
+    EXPECT(&I.env, F.SetTime(I.c, cfg_start + 2 * cfg_h), fmi2OK);
+    EXPECT(&I.env, F.SetTime(I.c, cfg_start + cfg_h), fmi2OK);
+    EXPECT(&I.env, F.CompletedIntegratorStep(I.c, 1, &ev, &term), fmi2OK);
+    EXPECT(&I.env, F.SetTime(I.c, cfg_start + 0.5 * cfg_h), fmi2Error);
+    drop(&I); NEED_ME(I, 1);
+    EXPECT(&I.env, F.SetTime(I.c, NAN), fmi2Error);
+done: drop(&I);
+}
+
+/* Co-Simulation calls on an ME instance and ME calls on a CS instance: errors naming the
+ * interface, in every state where the call would otherwise be allowed. */
+static void c_me_cs_calls_on_me(void) {
+    Inst I = {0}; double r;
+    NEED_ME(I, 1);
+    EXPECT(&I.env, F.DoStep(I.c, cfg_start, cfg_h, 1), fmi2Error);
+    CHECK(strstr(I.env.last, "Co-Simulation") != NULL, "message does not name the interface: '%s'", I.env.last);
+    drop(&I); NEED_ME(I, 1);
+    CHECK(F.Terminate(I.c) == fmi2OK, "terminate failed");
+    EXPECT(&I.env, F.GetRealStatus(I.c, fmi2LastSuccessfulTime, &r), fmi2Error);
+done: drop(&I);
+}
+static void c_me_calls_on_cs(void) {
+    Inst I = {0}; double x[MAXX]; fmi2Boolean ev, term;
+    SKIP_IF(!cfg_me, "the FMU is Co-Simulation only");
+    NEED_READY(I);
+    EXPECT(&I.env, F.SetTime(I.c, cfg_start), fmi2Error);
+    CHECK(strstr(I.env.last, "Model Exchange") != NULL, "message does not name the interface: '%s'", I.env.last);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.GetDerivatives(I.c, x, (size_t)cfg_nx), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.EnterEventMode(I.c), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.CompletedIntegratorStep(I.c, 1, &ev, &term), fmi2Error);
+    drop(&I);
+    CHECK(make(&I, 1), "instantiate failed");
+    EXPECT(&I.env, F.GetNominalsOfContinuousStates(I.c, x, (size_t)cfg_nx), fmi2Error); /* Instantiated */
+done: drop(&I);
+}
+
+/* The FMU state of an ME instance: saved, states changed, restored (bit for bit), serialized
+ * and read back; a CS instance's serialized state is refused by an ME instance. */
+static void c_me_fmustate(void) {
+    Inst I = {0}, J = {0}; double x0[MAXX], x[MAXX]; fmi2FMUstate s = NULL, s2 = NULL, s3 = NULL;
+    char *buf = NULL, *cbuf = NULL; size_t n = 0, cn = 0;
+    SKIP_IF(!cfg_can_state || !cfg_can_serialize, "no FMU state");
+    NEED_ME(I, 1);
+    EXPECT(&I.env, F.SetTime(I.c, cfg_start + cfg_h), fmi2OK);
+    EXPECT(&I.env, F.GetContinuousStates(I.c, x0, (size_t)cfg_nx), fmi2OK);
+    EXPECT(&I.env, F.GetFMUstate(I.c, &s), fmi2OK);
+    for (int i = 0; i < cfg_nx; i++) x[i] = x0[i] + 0.01;
+    EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2OK);
+    EXPECT(&I.env, F.SetFMUstate(I.c, s), fmi2OK);
+    EXPECT(&I.env, F.GetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2OK);
+    CHECK(same(x, x0, (size_t)cfg_nx), "SetFMUstate did not restore the states");
+    EXPECT(&I.env, F.SerializedFMUstateSize(I.c, s, &n), fmi2OK);
+    buf = malloc(n);
+    EXPECT(&I.env, F.SerializeFMUstate(I.c, s, buf, n), fmi2OK);
+    EXPECT(&I.env, F.DeSerializeFMUstate(I.c, buf, n, &s2), fmi2OK);
+    EXPECT(&I.env, F.SetFMUstate(I.c, s2), fmi2OK);
+    EXPECT(&I.env, F.SetContinuousStates(I.c, x0, (size_t)cfg_nx), fmi2OK); /* still ContinuousTimeMode */
+    NEED_READY(J);
+    EXPECT(&J.env, F.GetFMUstate(J.c, &s3), fmi2OK);
+    EXPECT(&J.env, F.SerializedFMUstateSize(J.c, s3, &cn), fmi2OK);
+    cbuf = malloc(cn);
+    EXPECT(&J.env, F.SerializeFMUstate(J.c, s3, cbuf, cn), fmi2OK);
+    F.FreeFMUstate(I.c, &s2);
+    EXPECT(&I.env, F.DeSerializeFMUstate(I.c, cbuf, cn, &s2), fmi2Error); /* a StepComplete state */
+done:
+    if (I.c && s) F.FreeFMUstate(I.c, &s);
+    if (I.c && s2) F.FreeFMUstate(I.c, &s2);
+    if (J.c && s3) F.FreeFMUstate(J.c, &s3);
+    free(buf); free(cbuf);
+    drop(&I); drop(&J);
+}
+
 typedef struct { const char *name; void (*fn)(void); } Case;
 static const Case CASES[] = {
 #define C(n) {#n, c_##n}
@@ -995,7 +1249,8 @@ static const Case CASES[] = {
     C(debug_logging_null_categories), C(error_logged_logging_off), C(fmustate_roundtrip),
     C(fmustate_serialize_roundtrip), C(fmustate_corrupted), C(fmustate_garbage),
     C(serialize_small_buffer), C(free_null_fmustate), C(set_null_fmustate),
-    C(log_format_safe),
+    C(log_format_safe), C(me_lifecycle), C(me_calls_out_of_state), C(me_null_arrays), C(me_wrong_nx_ni),
+    C(me_nan_state), C(me_settime_backwards), C(me_cs_calls_on_me), C(me_calls_on_cs), C(me_fmustate),
 #undef C
 };
 

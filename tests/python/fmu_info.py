@@ -82,6 +82,8 @@ def load(path: pathlib.Path, unzip_root: pathlib.Path) -> FmuInfo:
         "guid": md.guid,
         "res": (unzip_dir / "resources").as_uri(),
         "me": int(md.modelExchange is not None),
+        "nx": len(md.derivatives),
+        "ni": int(md.numberOfEventIndicators or 0),
         "can_state": int(bool(md.coSimulation.canGetAndSetFMUstate)),
         "can_serialize": int(bool(md.coSimulation.canSerializeFMUstate)),
         "h": repr(step),

@@ -89,6 +89,19 @@ fn callback_field_types_match(o: hydroarm_fmi_export::types::fmi2CallbackFunctio
     }
 }
 
+// Model Exchange's fmi2NewDiscreteStates fills an fmi2EventInfo: the same fields and types.
+#[allow(dead_code)]
+fn event_info_field_types_match(o: hydroarm_fmi_export::types::fmi2EventInfo) -> h::fmi2EventInfo {
+    h::fmi2EventInfo {
+        newDiscreteStatesNeeded: o.newDiscreteStatesNeeded,
+        terminateSimulation: o.terminateSimulation,
+        nominalsOfContinuousStatesChanged: o.nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged: o.valuesOfContinuousStatesChanged,
+        nextEventTimeDefined: o.nextEventTimeDefined,
+        nextEventTime: o.nextEventTime,
+    }
+}
+
 // Same layout and same constants as the header.
 const _: () = {
     use hydroarm_fmi_export::types as t;
@@ -105,6 +118,9 @@ const _: () = {
             && t::fmi2Pending == h::fmi2Status_fmi2Pending
     );
     assert!(t::fmi2CoSimulation == h::fmi2Type_fmi2CoSimulation);
+    assert!(t::fmi2ModelExchange == h::fmi2Type_fmi2ModelExchange);
+    assert!(std::mem::size_of::<t::fmi2EventInfo>() == std::mem::size_of::<h::fmi2EventInfo>());
+    assert!(std::mem::align_of::<t::fmi2EventInfo>() == std::mem::align_of::<h::fmi2EventInfo>());
     assert!(
         t::fmi2LastSuccessfulTime == h::fmi2StatusKind_fmi2LastSuccessfulTime
             && t::fmi2Terminated == h::fmi2StatusKind_fmi2Terminated
