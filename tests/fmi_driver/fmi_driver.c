@@ -1020,6 +1020,17 @@ static int me_ready(Inst *I, int ct) {
     if (F.NewDiscreteStates(I->c, &e) != fmi2OK || e.newDiscreteStatesNeeded) return 0;
     return !ct || F.EnterContinuousTimeMode(I->c) == fmi2OK;
 }
+/* The same instance again after an error: fmi2Reset and initialised anew (cheaper than a new
+ * instance, whose fmi2Instantiate builds the variable table and the GUID). */
+static int me_again(Inst *I, int ct) {
+    fmi2EventInfo e;
+    if (F.Reset(I->c) != fmi2OK || F.SetupExperiment(I->c, 0, 0.0, cfg_start, 0, 0.0) != fmi2OK ||
+        F.EnterInitializationMode(I->c) != fmi2OK || F.ExitInitializationMode(I->c) != fmi2OK)
+        return 0;
+    if (F.NewDiscreteStates(I->c, &e) != fmi2OK || e.newDiscreteStatesNeeded) return 0;
+    return !ct || F.EnterContinuousTimeMode(I->c) == fmi2OK;
+}
+#define AGAIN_ME(I, ct) CHECK(me_again(&(I), ct), "reset and re-initialisation failed (%s)", (I).env.last)
 #define NEED_ME(I, ct)                                                                  \
     do {                                                                                \
         SKIP_IF(!cfg_me, "the FMU is Co-Simulation only");                              \
@@ -1056,32 +1067,25 @@ static void c_me_lifecycle(void) {
 done: drop(&I);
 }
 
-/* ME calls outside their states (each on a fresh instance: an error leaves it in Error). */
+/* ME calls outside their states (an error leaves the instance in Error: reset after each). */
 static void c_me_calls_out_of_state(void) {
     Inst I = {0}; double x[MAXX]; fmi2EventInfo e; fmi2Boolean ev, term;
     SKIP_IF(!cfg_me, "the FMU is Co-Simulation only");
     CHECK(make_me(&I), "ME instantiate failed (%s)", I.env.last);
     EXPECT(&I.env, F.SetTime(I.c, cfg_start), fmi2Error); /* Instantiated */
-    drop(&I);
-    CHECK(make_me(&I), "ME instantiate failed (%s)", I.env.last);
+    EXPECT(&I.env, F.Reset(I.c), fmi2OK);
     EXPECT(&I.env, F.GetDerivatives(I.c, x, (size_t)cfg_nx), fmi2Error); /* Instantiated */
-    drop(&I);
-    NEED_ME(I, 0); /* EventMode */
+    AGAIN_ME(I, 0); /* EventMode */
     EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2Error);
-    drop(&I);
-    NEED_ME(I, 0);
+    AGAIN_ME(I, 0);
     EXPECT(&I.env, F.CompletedIntegratorStep(I.c, 1, &ev, &term), fmi2Error);
-    drop(&I);
-    NEED_ME(I, 1); /* ContinuousTimeMode */
+    AGAIN_ME(I, 1); /* ContinuousTimeMode */
     EXPECT(&I.env, F.NewDiscreteStates(I.c, &e), fmi2Error);
-    drop(&I);
-    NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.EnterContinuousTimeMode(I.c), fmi2Error);
-    drop(&I);
-    NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.ExitInitializationMode(I.c), fmi2Error);
-    drop(&I);
-    NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     if (bool_in.n) { /* only continuous Reals may be set in ContinuousTimeMode */
         fmi2Boolean b = 1;
         EXPECT(&I.env, F.SetBoolean(I.c, bool_in.v, 1, &b), fmi2Error);
@@ -1095,33 +1099,33 @@ static void c_me_null_arrays(void) {
     Inst I = {0}; fmi2Boolean b;
     NEED_ME(I, 1);
     EXPECT(&I.env, F.SetContinuousStates(I.c, NULL, (size_t)cfg_nx), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.GetDerivatives(I.c, NULL, (size_t)cfg_nx), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.GetContinuousStates(I.c, NULL, (size_t)cfg_nx), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.GetNominalsOfContinuousStates(I.c, NULL, (size_t)cfg_nx), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.CompletedIntegratorStep(I.c, 1, NULL, &b), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.GetEventIndicators(I.c, NULL, (size_t)cfg_ni), cfg_ni == 0 ? fmi2OK : fmi2Error);
-    drop(&I); NEED_ME(I, 0);
+    AGAIN_ME(I, 0);
     EXPECT(&I.env, F.NewDiscreteStates(I.c, NULL), fmi2Error);
 done: drop(&I);
 }
 
-/* nx and ni other than the FMU's are errors with a message, and the instance recovers by reset. */
+/* nx and ni other than the FMU's are errors with a message; the instance recovers by reset. */
 static void c_me_wrong_nx_ni(void) {
     Inst I = {0}; double x[MAXX] = {0};
     NEED_ME(I, 1);
     EXPECT(&I.env, F.GetDerivatives(I.c, x, (size_t)cfg_nx + 1), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.GetContinuousStates(I.c, x, (size_t)cfg_nx - 1), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.GetEventIndicators(I.c, x, (size_t)cfg_ni + 1), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.GetNominalsOfContinuousStates(I.c, x, (size_t)cfg_nx + 1), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.GetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2OK);
     EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx - 1), fmi2Error);
     EXPECT(&I.env, F.Reset(I.c), fmi2OK);
@@ -1140,7 +1144,7 @@ static void c_me_nan_state(void) {
     EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2Error);
     EXPECT(&I.env, F.GetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2OK); /* allowed in Error */
     CHECK(same(x, x0, (size_t)cfg_nx), "a refused NaN state changed the states");
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     memcpy(x, x0, sizeof x);
     x[0] = -INFINITY;
     EXPECT(&I.env, F.SetContinuousStates(I.c, x, (size_t)cfg_nx), fmi2Error);
@@ -1156,7 +1160,7 @@ static void c_me_settime_backwards(void) {
     EXPECT(&I.env, F.SetTime(I.c, cfg_start + cfg_h), fmi2OK);
     EXPECT(&I.env, F.CompletedIntegratorStep(I.c, 1, &ev, &term), fmi2OK);
     EXPECT(&I.env, F.SetTime(I.c, cfg_start + 0.5 * cfg_h), fmi2Error);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     EXPECT(&I.env, F.SetTime(I.c, NAN), fmi2Error);
 done: drop(&I);
 }
@@ -1168,7 +1172,7 @@ static void c_me_cs_calls_on_me(void) {
     NEED_ME(I, 1);
     EXPECT(&I.env, F.DoStep(I.c, cfg_start, cfg_h, 1), fmi2Error);
     CHECK(strstr(I.env.last, "Co-Simulation") != NULL, "message does not name the interface: '%s'", I.env.last);
-    drop(&I); NEED_ME(I, 1);
+    AGAIN_ME(I, 1);
     CHECK(F.Terminate(I.c) == fmi2OK, "terminate failed");
     EXPECT(&I.env, F.GetRealStatus(I.c, fmi2LastSuccessfulTime, &r), fmi2Error);
 done: drop(&I);
@@ -1179,14 +1183,15 @@ static void c_me_calls_on_cs(void) {
     NEED_READY(I);
     EXPECT(&I.env, F.SetTime(I.c, cfg_start), fmi2Error);
     CHECK(strstr(I.env.last, "Model Exchange") != NULL, "message does not name the interface: '%s'", I.env.last);
-    drop(&I); NEED_READY(I);
+#define AGAIN_CS() CHECK(F.Reset(I.c) == fmi2OK && init(&I), "reset and re-initialisation failed (%s)", I.env.last)
+    AGAIN_CS();
     EXPECT(&I.env, F.GetDerivatives(I.c, x, (size_t)cfg_nx), fmi2Error);
-    drop(&I); NEED_READY(I);
+    AGAIN_CS();
     EXPECT(&I.env, F.EnterEventMode(I.c), fmi2Error);
-    drop(&I); NEED_READY(I);
+    AGAIN_CS();
     EXPECT(&I.env, F.CompletedIntegratorStep(I.c, 1, &ev, &term), fmi2Error);
-    drop(&I);
-    CHECK(make(&I, 1), "instantiate failed");
+#undef AGAIN_CS
+    EXPECT(&I.env, F.Reset(I.c), fmi2OK);
     EXPECT(&I.env, F.GetNominalsOfContinuousStates(I.c, x, (size_t)cfg_nx), fmi2Error); /* Instantiated */
 done: drop(&I);
 }
