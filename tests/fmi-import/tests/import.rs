@@ -3,7 +3,7 @@
 //! `$HYDROARM_DIST/*.fmu` when set (tests/run.sh packages them first), else packaged by this
 //! test with the workspace's `hydroarm package`.
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS, ModelExchange};
 use fmi::schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariableElement};
 use fmi::traits::{FmiImport, FmiStatus};
 use std::io::Read;
@@ -198,4 +198,67 @@ fn fmu_state_rollback_replays_identically_through_the_fmi_crate() {
         a.set_fmu_state(&restored).ok().expect("setFMUstate of the deserialized state");
         assert_eq!(run(&mut a), first, "{}: replay after deserialize", fmu.display());
     }
+}
+
+/// Every FMU that declares Model Exchange runs as ME through the `fmi` crate: its state vector
+/// and derivatives are the variables its modelDescription names (the `derivative` attributes
+/// and ModelStructure/Derivatives, in that order), read back through fmi2GetReal; an FMU
+/// without the ModelExchange element refuses an ME instance.
+#[test]
+fn model_exchange_states_and_derivatives_are_the_declared_variables() {
+    let mut with_me = 0;
+    for fmu in packaged_fmus() {
+        let import: Fmi2Import = fmi::import::from_path(&fmu).expect("import");
+        let md = import.model_description();
+        if md.model_exchange.is_none() {
+            assert!(
+                import.instantiate_me("me", false, false).is_err(),
+                "{}: ME instance of a CS-only FMU",
+                fmu.display()
+            );
+            continue;
+        }
+        with_me += 1;
+        let vars = &md.model_variables.variables;
+        let der = |i: u32| &vars[i as usize - 1];
+        let ders: Vec<u32> = md.model_structure.derivatives.unknowns.iter().map(|u| u.index).collect();
+        let der_vr: Vec<u32> = ders.iter().map(|&i| der(i).value_reference).collect();
+        let state_vr: Vec<u32> = ders
+            .iter()
+            .map(|&i| match &der(i).elem {
+                ScalarVariableElement::Real(r) => der(r.derivative.expect("a derivative attribute")).value_reference,
+                _ => panic!("a state derivative must be a Real"),
+            })
+            .collect();
+        let nx = ders.len();
+        assert!(nx > 0, "{}: ModelExchange without states", fmu.display());
+        let t0 = md.default_experiment.as_ref().and_then(|d| d.start_time).unwrap_or(0.0);
+        let mut me = import.instantiate_me("me", false, false).expect("instantiate ME");
+        me.setup_experiment(None, t0, None).expect("setupExperiment");
+        me.enter_initialization_mode().expect("enterInitializationMode");
+        me.exit_initialization_mode().expect("exitInitializationMode");
+        let mut flags = fmi::EventFlags::default();
+        me.new_discrete_states(&mut flags).expect("newDiscreteStates");
+        assert!(!flags.discrete_states_need_update);
+        me.enter_continuous_time_mode().expect("enterContinuousTimeMode");
+        let mut x = vec![0.0; nx];
+        me.get_continuous_states(&mut x).expect("getContinuousStates");
+        for (k, v) in x.iter_mut().enumerate() {
+            *v += 0.01 * (k + 1) as f64;
+        }
+        me.set_time(t0 + 1e-3).expect("setTime");
+        me.set_continuous_states(&x).expect("setContinuousStates");
+        let mut dx = vec![f64::NAN; nx];
+        me.get_derivatives(&mut dx).expect("getDerivatives");
+        let (mut xs, mut ds) = (vec![0.0; nx], vec![0.0; nx]);
+        me.get_real(&state_vr, &mut xs).expect("getReal of the states");
+        me.get_real(&der_vr, &mut ds).expect("getReal of the derivatives");
+        assert_eq!(xs, x, "{}: the states are the derivative attributes' variables", fmu.display());
+        assert_eq!(ds, dx, "{}: the derivatives are the Derivatives' variables", fmu.display());
+        assert!(dx.iter().all(|d| d.is_finite()));
+        let (mut event, mut stop) = (true, true);
+        me.completed_integrator_step(true, &mut event, &mut stop).expect("completedIntegratorStep");
+        assert!(!event && !stop);
+    }
+    assert!(with_me >= 1, "no packaged FMU declares Model Exchange");
 }
