@@ -1,16 +1,41 @@
-//! Writing the `.fmu` archive: modelDescription.xml, binaries/linux64/<id>.so,
-//! documentation/index.html, reproducibly (entries sorted by name, fixed 1980-01-01 timestamps,
+//! Writing the `.fmu` archive: modelDescription.xml, one binary per platform
+//! (binaries/linux64/<id>.so, binaries/win64/<id>.dll), documentation/index.html, reproducibly (entries sorted by name, fixed 1980-01-01 timestamps,
 //! fixed permissions, deflate at a fixed level: same inputs, same bytes).
 use std::io::Write;
 use std::path::Path;
+
+/// A platform an FMU binary is built for (FMI 2.0 sec. 2.3: `binaries/<platform>/`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Platform {
+    /// x86_64 Linux, `binaries/linux64/<id>.so`.
+    Linux64,
+    /// x86_64 Windows, `binaries/win64/<id>.dll`.
+    Win64,
+}
+
+impl Platform {
+    /// The archive path of the binary of `model_identifier` for this platform.
+    pub fn archive_path(self, model_identifier: &str) -> String {
+        match self {
+            Platform::Linux64 => format!("binaries/linux64/{model_identifier}.so"),
+            Platform::Win64 => format!("binaries/win64/{model_identifier}.dll"),
+        }
+    }
+}
+
+/// One built shared library and the platform it runs on.
+pub struct Binary<'a> {
+    pub platform: Platform,
+    pub path: &'a Path,
+}
 
 /// The files of one FMU archive.
 pub struct FmuFiles<'a> {
     pub model_identifier: &'a str,
     pub model_description: &'a str,
     pub documentation_html: &'a str,
-    /// The built shared library (target/release/lib<name>.so).
-    pub shared_library: &'a Path,
+    /// The built shared libraries, at most one per platform.
+    pub binaries: &'a [Binary<'a>],
 }
 
 /// modelDescription.xml and documentation/index.html read from a built FMU library (its
@@ -40,12 +65,18 @@ pub fn artifacts_from_library(so: &Path) -> Result<(String, String), String> {
 
 /// The archive as bytes.
 pub fn fmu_bytes(f: &FmuFiles) -> std::io::Result<Vec<u8>> {
-    let so = std::fs::read(f.shared_library)?;
+    let libraries = f.binaries.iter().map(|b| std::fs::read(b.path)).collect::<std::io::Result<Vec<_>>>()?;
     let mut entries: Vec<(String, &[u8], u32)> = vec![
         ("modelDescription.xml".into(), f.model_description.as_bytes(), 0o644),
-        (format!("binaries/linux64/{}.so", f.model_identifier), &so, 0o755),
         ("documentation/index.html".into(), f.documentation_html.as_bytes(), 0o644),
     ];
+    for (b, bytes) in f.binaries.iter().zip(&libraries) {
+        let name = b.platform.archive_path(f.model_identifier);
+        if entries.iter().any(|(n, _, _)| *n == name) {
+            return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("two binaries for {name}")));
+        }
+        entries.push((name, bytes, 0o755));
+    }
     entries.sort_by(|a, b| a.0.cmp(&b.0));
     let mut buf = std::io::Cursor::new(Vec::new());
     {
@@ -81,11 +112,15 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let so = dir.join("libx.so");
         std::fs::write(&so, b"\x7fELF fake library").unwrap();
+        let dll = dir.join("x.dll");
+        std::fs::write(&dll, b"MZ fake library").unwrap();
+        let binaries =
+            [Binary { platform: Platform::Win64, path: &dll }, Binary { platform: Platform::Linux64, path: &so }];
         let files = FmuFiles {
             model_identifier: "x",
             model_description: "<a/>",
             documentation_html: "<html/>",
-            shared_library: &so,
+            binaries: &binaries,
         };
         let a = fmu_bytes(&files).unwrap();
         std::thread::sleep(std::time::Duration::from_millis(1100));
@@ -93,10 +128,16 @@ mod tests {
         assert_eq!(a, b);
         let mut z = zip::ZipArchive::new(std::io::Cursor::new(a)).unwrap();
         let names: Vec<String> = (0..z.len()).map(|i| z.by_index(i).unwrap().name().to_string()).collect();
-        assert_eq!(names, ["binaries/linux64/x.so", "documentation/index.html", "modelDescription.xml"]);
+        assert_eq!(
+            names,
+            ["binaries/linux64/x.so", "binaries/win64/x.dll", "documentation/index.html", "modelDescription.xml"]
+        );
         let mut s = String::new();
         std::io::Read::read_to_string(&mut z.by_name("modelDescription.xml").unwrap(), &mut s).unwrap();
         assert_eq!(s, "<a/>");
+        let twice =
+            [Binary { platform: Platform::Linux64, path: &so }, Binary { platform: Platform::Linux64, path: &so }];
+        assert!(fmu_bytes(&FmuFiles { binaries: &twice, ..files }).is_err(), "two linux64 binaries accepted");
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -1,7 +1,7 @@
 //! `Fmu::open` on a real archive: the example oscillator's shared library, built and packaged
 //! by this test as `hydroarm package` does, unpacked into a temporary directory, its functions
 //! found by `dlsym`; the directory is gone once the last user is.
-use hydroarm_fmi_export::package::{artifacts_from_library, fmu_bytes, FmuFiles};
+use hydroarm_fmi_export::package::{artifacts_from_library, fmu_bytes, Binary, FmuFiles, Platform};
 use hydroarm_fmi_export::types::*;
 use hydroarm_fmi_host::{Error, Fmu};
 use std::path::{Path, PathBuf};
@@ -26,7 +26,7 @@ fn package_oscillator(tmp: &Path) -> PathBuf {
         model_identifier: "hydroarm_oscillator",
         model_description: &xml,
         documentation_html: &html,
-        shared_library: &so,
+        binaries: &[Binary { platform: Platform::Linux64, path: &so }],
     })
     .unwrap();
     let path = tmp.join("hydroarm_oscillator.fmu");

@@ -26,7 +26,7 @@ cargo build --release -q -p hydroarm-fmu-plant -p hydroarm-fmu-controller -p hyd
 cargo build --release -q --bin hydroarm
 WORK="$(mktemp -d /tmp/hydroarm_profile.XXXXXX)"
 trap 'rm -rf "$WORK"' EXIT
-./target/release/hydroarm package --out "$WORK/dist" >/dev/null
+./target/release/hydroarm package --no-build --linux host --win64 no --out "$WORK/dist" >/dev/null
 [ -f "$WORK/dist/hydroarm_oscillator.fmu" ] || cp dist/hydroarm_oscillator.fmu "$WORK/dist/" 2>/dev/null || true
 for n in 1000 3000; do
   valgrind --tool=callgrind --toggle-collect='fmi_step::coupled' --callgrind-out-file="$WORK/cg.$n.out" \

@@ -87,7 +87,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let t0 = Instant::now();
     if !args.no_package {
         println!("== packaging the FMUs (cargo build --release of the FMU crates)");
-        package::run(package::Args { out: args.dist.clone(), only: Vec::new(), no_build: false })?;
+        package::run(package::Args::all_into(args.dist.clone()))?;
     }
     let model = Model::paper();
     let traj = Trajectory::paper();

@@ -5,6 +5,7 @@ mod cosim;
 mod demo;
 mod package;
 mod plan;
+mod platforms;
 mod plots;
 mod series;
 mod simulate;
@@ -22,7 +23,7 @@ struct Cli {
 enum Cmd {
     /// The main job: package both FMUs, co-simulate the paper's scenario, print the table, plot.
     Demo(demo::Args),
-    /// Build the release cdylibs and write dist/hydroarm_plant.fmu, dist/hydroarm_controller.fmu.
+    /// Build the cdylibs (linux64, win64 when possible) and write dist/*.fmu and the SSP.
     Package(package::Args),
     /// Co-simulate the two packaged FMUs through the FMI C ABI.
     Simulate(simulate::Args),

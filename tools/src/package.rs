@@ -1,16 +1,42 @@
-//! `hydroarm package [--out dist] [--only ID]...`: build each FMU crate's release cdylib and
-//! zip it with its modelDescription.xml and documentation/index.html into
-//! `<out>/<modelIdentifier>.fmu`. The XML and the documentation are read from the built library
+//! `hydroarm package [--out dist] [--only ID]... [--linux auto|portable|host] [--win64 auto|yes|no]`:
+//! build each FMU crate's cdylib for every platform this machine can build ([`crate::platforms`]:
+//! linux64 always, portable to glibc 2.17 when cargo-zigbuild and zig are there; win64 when the
+//! Rust target and mingw-w64 are there) and zip them with the modelDescription.xml and
+//! documentation/index.html into `<out>/<modelIdentifier>.fmu`. It prints which platforms it
+//! packaged; `--linux portable` and `--win64 yes` make a missing toolchain an error instead of a
+//! note (tests/run.sh passes both). The XML and the documentation are read from the built library
 //! itself (`hydroarm_fmi_export::package::artifacts_from_library`): generated from the same
 //! variable table its C ABI serves, by the same binary, so the two cannot drift. (The FMU crates
 //! are not linked into this tool: two of them in one binary would clash on their `fmi2*` symbols.)
 //! Adding an FMU crate = one line in [`FMUS`]. When both the plant and the controller are in
 //! the output folder, the coupled system is written beside them as `hydroarm_system.ssp`
 //! (SSP 1.0, [`crate::ssp`]).
+use crate::platforms::{cargo, Build};
 use anyhow::{bail, Context as _};
-use hydroarm_fmi_export::package::{artifacts_from_library, fmu_bytes, FmuFiles};
+use hydroarm_fmi_export::package::{artifacts_from_library, fmu_bytes, Binary, FmuFiles, Platform};
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+/// Which linux64 binary to package.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Linux {
+    /// portable when cargo-zigbuild and zig are found, else the host build
+    Auto,
+    /// glibc 2.17 (cargo zigbuild); an error if the tools are missing
+    Portable,
+    /// the host toolchain's build (target/release): needs this machine's glibc or newer
+    Host,
+}
+
+/// Whether to package the win64 DLLs.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Win64 {
+    /// when the Rust target x86_64-pc-windows-gnu and the mingw-w64 linker are found
+    Auto,
+    /// always; an error if the target or the linker is missing
+    Yes,
+    No,
+}
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -20,9 +46,22 @@ pub struct Args {
     /// Package only these model identifiers (default: all).
     #[arg(long)]
     pub only: Vec<String>,
-    /// Do not run `cargo build` (use the libraries already in target/release).
+    /// Do not run `cargo build` (use the libraries already built; `auto` takes what exists).
     #[arg(long)]
     pub no_build: bool,
+    /// The linux64 binary.
+    #[arg(long, value_enum, default_value_t = Linux::Auto)]
+    pub linux: Linux,
+    /// The win64 DLLs.
+    #[arg(long, value_enum, default_value_t = Win64::Auto)]
+    pub win64: Win64,
+}
+
+impl Args {
+    /// Package everything of the workspace into `out` with the defaults (`auto`).
+    pub fn all_into(out: PathBuf) -> Self {
+        Args { out, only: Vec::new(), no_build: false, linux: Linux::Auto, win64: Win64::Auto }
+    }
 }
 
 /// Every FMU crate of the workspace: (cargo package, model identifier = its `[lib] name`).
@@ -34,10 +73,6 @@ pub const FMUS: &[(&str, &str)] = &[
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tools/ is in the workspace").to_path_buf()
-}
-
-fn cargo() -> String {
-    std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
 }
 
 fn target_dir(root: &Path) -> anyhow::Result<PathBuf> {
@@ -68,6 +103,46 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The builds to package: `(build, why)` where `why` explains a fallback. With `--no-build`,
+/// `auto` picks a build whose libraries all exist under `target`.
+fn choose(args: &Args, target: &Path, ids: &[&str]) -> anyhow::Result<(Vec<Build>, Vec<String>)> {
+    let built = |b: Build| ids.iter().all(|id| b.library(target, id).exists());
+    let usable = |b: Build| {
+        if args.no_build {
+            if built(b) {
+                Ok(())
+            } else {
+                Err("not built".to_string())
+            }
+        } else {
+            b.available()
+        }
+    };
+    let mut notes = Vec::new();
+    let linux = match args.linux {
+        Linux::Host => Build::Host,
+        Linux::Portable => {
+            usable(Build::Portable).map_err(|e| anyhow::anyhow!("--linux portable: {e}"))?;
+            Build::Portable
+        }
+        Linux::Auto => match usable(Build::Portable) {
+            Ok(()) => Build::Portable,
+            Err(e) => {
+                notes.push(format!("linux64 is the host build, not portable: {e}"));
+                Build::Host
+            }
+        },
+    };
+    let mut builds = vec![linux];
+    match (args.win64, usable(Build::Windows)) {
+        (Win64::No, _) => {}
+        (_, Ok(())) => builds.push(Build::Windows),
+        (Win64::Yes, Err(e)) => bail!("--win64 yes: {e}"),
+        (Win64::Auto, Err(e)) => notes.push(format!("no win64 DLLs: {e}")),
+    }
+    Ok((builds, notes))
+}
+
 pub fn run(args: Args) -> anyhow::Result<()> {
     let root = workspace_root();
     let selected: Vec<(&str, &str)> =
@@ -75,35 +150,44 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if selected.is_empty() {
         bail!("no FMU crate matches {:?}", args.only);
     }
+    let target = target_dir(&root)?;
+    let ids: Vec<&str> = selected.iter().map(|(_, id)| *id).collect();
+    let (builds, notes) = choose(&args, &target, &ids)?;
     if !args.no_build {
-        let mut cmd = Command::new(cargo());
-        cmd.args(["build", "--release", "--lib"]).current_dir(&root);
-        for (package, _) in &selected {
-            cmd.args(["-p", package]);
-        }
-        let status = cmd.status().context("running cargo build")?;
-        if !status.success() {
-            bail!("cargo build failed");
+        let packages: Vec<&str> = selected.iter().map(|(p, _)| *p).collect();
+        for b in &builds {
+            b.build(&root, &packages)?;
         }
     }
-    let target = target_dir(&root)?;
     let out = if args.out.is_absolute() { args.out.clone() } else { std::env::current_dir()?.join(&args.out) };
     for (package, id) in selected {
-        let so = target.join("release").join(format!("lib{id}.so"));
-        if !so.exists() {
-            bail!("{} not found (is [lib] name = \"{id}\" in {package}?)", so.display());
+        let libs: Vec<(Platform, PathBuf)> = builds
+            .iter()
+            .map(|b| (if *b == Build::Windows { Platform::Win64 } else { Platform::Linux64 }, b.library(&target, id)))
+            .collect();
+        if let Some((_, missing)) = libs.iter().find(|(_, l)| !l.exists()) {
+            bail!("{} not found (is [lib] name = \"{id}\" in {package}?)", missing.display());
         }
-        let (xml, html) = artifacts_from_library(&so).map_err(|e| anyhow::anyhow!("{id}: {e}"))?;
+        // The XML and the documentation come from the linux64 library (loadable here); the
+        // DLL is built from the same sources and serves the same table.
+        let so = &libs[0].1;
+        let (xml, html) = artifacts_from_library(so).map_err(|e| anyhow::anyhow!("{id}: {e}"))?;
+        let binaries: Vec<Binary> = libs.iter().map(|(platform, path)| Binary { platform: *platform, path }).collect();
         let bytes = fmu_bytes(&FmuFiles {
             model_identifier: id,
             model_description: &xml,
             documentation_html: &html,
-            shared_library: &so,
+            binaries: &binaries,
         })
         .with_context(|| format!("building {id}.fmu"))?;
         let path = out.join(format!("{id}.fmu"));
         write_atomically(&path, &bytes)?;
         println!("{}", path.display());
+    }
+    let described: Vec<String> = builds.iter().map(|b| b.describe()).collect();
+    println!("platforms: {}", described.join(", "));
+    for n in notes {
+        println!("note: {n}");
     }
     // The coupled system (SSP 1.0) whenever both FMUs of the closed loop are in `out`.
     let (p, c) = (crate::ssp::PLANT.1, crate::ssp::CONTROLLER.1);
