@@ -5,21 +5,47 @@
  *                                          "CASE <name> PASS|FAIL|SKIP <detail>"
  *   fmi_driver concurrency key=value...   N instances in N threads vs one alone:
  *                                          "CONCURRENCY PASS|FAIL <detail>"
+ *   fmi_driver cosim       key=value...   two FMUs coupled at a fixed step (the plant so=,
+ *                                          the controller so2=), one line per step:
+ *                                          "COSIM <k> <t> <out1 values, %.17g>"
  * Small and dependency-free so that it runs under valgrind (memcheck) with zero errors.
+ * Portable: POSIX (dlopen, fork per case) and Windows (LoadLibrary; built with mingw-w64 and
+ * run under wine by tests/python/test_windows.py), see the platform layer below.
  * The FMI 2.0 C types below are declared here from the standard (FMI 2.0.x, sec. 2.1),
  * the expected statuses follow the standard's state table (sec. 4.2.4) and issue 3.
  * The keys are written by tests/python/fmu_info.py from the FMU's modelDescription.xml. */
 #define _GNU_SOURCE
+#ifdef _WIN32
+#define __USE_MINGW_ANSI_STDIO 1 /* C99 printf (%zu, %.17g) as on Linux, not msvcrt's */
+#include <windows.h>
+#else
 #include <dlfcn.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#endif
 #include <math.h>
-#include <pthread.h>
+#include <pthread.h> /* on Windows: mingw-w64's winpthreads, linked statically */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
+
+/* ---- platform layer: load a library, find a symbol, its last error ---- */
+#ifdef _WIN32
+static void *lib_open(const char *path) { return (void *)LoadLibraryA(path); }
+static void *lib_sym(void *h, const char *name) { return (void *)GetProcAddress((HMODULE)h, name); }
+static const char *lib_error(void) {
+    static char buf[64];
+    snprintf(buf, sizeof buf, "Windows error %lu", (unsigned long)GetLastError());
+    return buf;
+}
+#define strtok_r strtok_s /* same contract */
+#else
+static void *lib_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *lib_sym(void *h, const char *name) { return dlsym(h, name); }
+static const char *lib_error(void) { return dlerror(); }
+#endif
 
 /* ---- FMI 2.0 types (platform "default") ---- */
 typedef void *fmi2Component;
@@ -76,14 +102,14 @@ static struct {
 } F;
 
 static int load(const char *so) {
-    void *h = dlopen(so, RTLD_NOW | RTLD_LOCAL);
+    void *h = lib_open(so);
     if (!h) {
-        fprintf(stderr, "dlopen %s: %s\n", so, dlerror());
+        fprintf(stderr, "loading %s: %s\n", so, lib_error());
         return 0;
     }
 #define SYM(n)                                                       \
     do {                                                             \
-        *(void **)(&F.n) = dlsym(h, "fmi2" #n);                      \
+        *(void **)(&F.n) = lib_sym(h, "fmi2" #n);                    \
         if (!F.n) {                                                  \
             fprintf(stderr, "missing symbol fmi2%s in %s\n", #n, so); \
             return 0;                                                \
@@ -97,7 +123,7 @@ static int load(const char *so) {
     SYM(SerializedFMUstateSize); SYM(SerializeFMUstate); SYM(DeSerializeFMUstate);
     SYM(DoStep); SYM(CancelStep); SYM(GetRealStatus);
 #undef SYM
-    /* the handle is kept open for the process' lifetime (no dlclose) */
+    /* the handle is kept open for the process' lifetime (no dlclose/FreeLibrary) */
     return 1;
 }
 
@@ -210,7 +236,7 @@ static char g_detail[1024];
 static int g_status; /* 0 pass, 1 fail, 2 skip */
 static int g_failures = 0;
 
-static void fail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static void fail(const char *fmt, ...) __attribute__((format(gnu_printf, 1, 2)));
 static void fail(const char *fmt, ...) {
     if (g_status == 1) return;
     g_status = 1;
@@ -999,9 +1025,31 @@ static const Case CASES[] = {
 #undef C
 };
 
+/* Runs case i and reports it; returns its status (0 pass, 1 fail, 2 skip). */
+static int run_case(size_t i) {
+    g_status = 0;
+    g_detail[0] = 0;
+    g_unsafe_format = 0;
+    CASES[i].fn();
+    printf("CASE %s %s %s\n", CASES[i].name, g_status == 0 ? "PASS" : g_status == 1 ? "FAIL" : "SKIP", g_detail);
+    fflush(stdout);
+    return g_status;
+}
+
+#ifdef _WIN32
+/* Windows has no fork: the cases run one after another in this process, without watchdog.
+ * A crash ends the run; the test then names the cases that did not report. */
+static int run_matrix(const char *only) {
+    size_t n = sizeof CASES / sizeof CASES[0];
+    for (size_t i = 0; i < n; i++) {
+        if (only && strcmp(only, CASES[i].name) != 0) continue;
+        if (run_case(i) == 1) g_failures++;
+    }
+    return g_failures ? 1 : 0;
+}
+#else
 /* Each case runs in a forked child with a watchdog: a crash or a hang of the FMU is reported as
  * that case's failure and the other cases still run. */
-
 static int run_matrix(const char *only) {
     size_t n = sizeof CASES / sizeof CASES[0];
     for (size_t i = 0; i < n; i++) {
@@ -1010,12 +1058,7 @@ static int run_matrix(const char *only) {
         pid_t pid = fork();
         if (pid == 0) {
             alarm((unsigned)cfg_case_timeout);
-            g_status = 0;
-            g_detail[0] = 0;
-            CASES[i].fn();
-            printf("CASE %s %s %s\n", CASES[i].name, g_status == 0 ? "PASS" : g_status == 1 ? "FAIL" : "SKIP", g_detail);
-            fflush(stdout);
-            exit(g_status == 1 ? 1 : 0);
+            exit(run_case(i) == 1 ? 1 : 0);
         }
         int ws = 0;
         if (pid < 0 || waitpid(pid, &ws, 0) < 0) {
@@ -1033,6 +1076,7 @@ static int run_matrix(const char *only) {
     }
     return g_failures ? 1 : 0;
 }
+#endif
 
 /* ===================== concurrency ===================== */
 typedef struct {
@@ -1113,9 +1157,93 @@ static int run_concurrency(void) {
     return bad;
 }
 
+/* ===================== cosim ===================== */
+/* Two FMUs at a fixed communication step h, in the order of tests/python/cosim.py (and of
+ * control/src/closed_loop.rs): FMU 1 (the plant: its outputs do not depend on its inputs) and
+ * FMU 2 (the controller: direct feedthrough). Per step k, t_k = start + k h:
+ *   out1 = FMU1.getReal; FMU2.setReal(in2 = out1); out2 = FMU2.getReal; print k, t_k, out1;
+ *   FMU1.setReal(in1 = out2); FMU1.doStep(t_k, h); FMU2.doStep(t_k, h).
+ * The printed values (%.17g: round-trip exact) are compared across platforms by the tests. */
+static const char *cfg_so2, *cfg_guid2 = "", *cfg_res2 = "";
+static VrList out1, in1, out2, in2;
+
+static int parse_cosim_arg(const char *a) {
+    const char *eq = strchr(a, '=');
+    if (!eq) return 0;
+    size_t k = (size_t)(eq - a);
+    const char *v = eq + 1;
+#define KEY(name) (k == strlen(name) && strncmp(a, name, k) == 0)
+    if (KEY("so2")) cfg_so2 = v;
+    else if (KEY("guid2")) cfg_guid2 = v;
+    else if (KEY("res2")) cfg_res2 = v;
+    else if (KEY("out1")) parse_list(&out1, v);
+    else if (KEY("in1")) parse_list(&in1, v);
+    else if (KEY("out2")) parse_list(&out2, v);
+    else if (KEY("in2")) parse_list(&in2, v);
+    else return 0;
+#undef KEY
+    return 1;
+}
+
+typedef __typeof__(F) Api; /* the entry points of one loaded binary */
+
+static fmi2Component cosim_start(const Api *api, const char *name, const char *guid, const char *res,
+                                 fmi2CallbackFunctions *cb, Env *env) {
+    *cb = callbacks_for(env);
+    fmi2Component c = api->Instantiate(name, fmi2CoSimulation, guid, res, cb, 0, 0);
+    if (!c) return NULL;
+    if (api->SetupExperiment(c, 0, 0.0, cfg_start, 0, 0.0) != fmi2OK || api->EnterInitializationMode(c) != fmi2OK ||
+        api->ExitInitializationMode(c) != fmi2OK) {
+        fprintf(stderr, "%s: initialization failed: %s\n", name, env->last);
+        api->FreeInstance(c);
+        return NULL;
+    }
+    return c;
+}
+
+static int run_cosim(void) {
+    Api p, q;
+    Env ep = {0}, eq = {0};
+    fmi2CallbackFunctions cbp, cbq;
+    double y1[MAXV], y2[MAXV];
+    int rc = 1;
+    if (!cfg_so2 || out1.n != in2.n || out2.n != in1.n || out1.n == 0 || out2.n == 0) {
+        fprintf(stderr, "cosim needs so2= and out1/in2, out2/in1 lists of equal, non-zero lengths\n");
+        return 2;
+    }
+    p = F;
+    if (!load(cfg_so2)) return 2;
+    q = F;
+    fmi2Component a = cosim_start(&p, "plant", cfg_guid, cfg_res, &cbp, &ep);
+    fmi2Component b = a ? cosim_start(&q, "controller", cfg_guid2, cfg_res2, &cbq, &eq) : NULL;
+    if (!a || !b) goto done;
+    for (int k = 0;; k++) {
+        double t = cfg_start + k * cfg_h;
+        if (p.GetReal(a, out1.v, out1.n, y1) != fmi2OK || q.SetReal(b, in2.v, in2.n, y1) != fmi2OK ||
+            q.GetReal(b, out2.v, out2.n, y2) != fmi2OK) {
+            fprintf(stderr, "step %d: exchange failed: %s | %s\n", k, ep.last, eq.last);
+            goto done;
+        }
+        printf("COSIM %d %.17g", k, t);
+        for (size_t j = 0; j < out1.n; j++) printf(" %.17g", y1[j]);
+        printf("\n");
+        if (k == cfg_steps) break;
+        if (p.SetReal(a, in1.v, in1.n, y2) != fmi2OK || p.DoStep(a, t, cfg_h, 1) != fmi2OK ||
+            q.DoStep(b, t, cfg_h, 1) != fmi2OK) {
+            fprintf(stderr, "step %d: doStep failed: %s | %s\n", k, ep.last, eq.last);
+            goto done;
+        }
+    }
+    rc = 0;
+done:
+    if (b) { q.Terminate(b); q.FreeInstance(b); }
+    if (a) { p.Terminate(a); p.FreeInstance(a); }
+    return rc;
+}
+
 int main(int argc, char **argv) {
     if (argc < 2) {
-        fprintf(stderr, "usage: %s matrix|concurrency|list key=value...\n", argv[0]);
+        fprintf(stderr, "usage: %s matrix|concurrency|cosim|list key=value...\n", argv[0]);
         return 2;
     }
     if (strcmp(argv[1], "list") == 0) {
@@ -1125,11 +1253,12 @@ int main(int argc, char **argv) {
     const char *only = NULL;
     for (int i = 2; i < argc; i++) {
         if (strncmp(argv[i], "only=", 5) == 0) only = argv[i] + 5;
-        else if (!parse_arg(argv[i])) { fprintf(stderr, "bad argument %s\n", argv[i]); return 2; }
+        else if (!parse_arg(argv[i]) && !parse_cosim_arg(argv[i])) { fprintf(stderr, "bad argument %s\n", argv[i]); return 2; }
     }
     if (!cfg_so || !load(cfg_so)) return 2;
     if (strcmp(argv[1], "matrix") == 0) return run_matrix(only);
     if (strcmp(argv[1], "concurrency") == 0) return run_concurrency();
+    if (strcmp(argv[1], "cosim") == 0) return run_cosim();
     fprintf(stderr, "unknown mode %s\n", argv[1]);
     return 2;
 }
