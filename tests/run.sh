@@ -3,17 +3,22 @@
 #   bash tests/run.sh
 # 1. installs the Debian packages the tests need, if missing (apt-get update once, only then)
 # 2. creates tests/.venv with tests/requirements.txt (reused while the requirements are unchanged)
-# 3. packages the FMUs into dist/ (`hydroarm package --out dist`)
+# 3. packages the FMUs into dist/ (`hydroarm package --out dist`): linux64 portable to glibc 2.17
+#    (cargo-zigbuild + ziglang from the venv) and win64 (rustup target x86_64-pc-windows-gnu,
+#    installed here if missing, and Debian's mingw-w64), both required
 # 4. cargo test --workspace --release; cargo fmt --check and cargo clippy -D warnings
 # 5. tests/fmi-import (its own workspace: it needs libclang): the `fmi`-crate importer on
 #    dist/*.fmu and the signature checks against the standard's header (fmi-sys)
 # 6. pytest tests/python: fmpy + fmutool conformance, misuse matrix through the C ABI, the same
-#    matrix under valgrind memcheck, eight concurrent instances, the co-simulation harness
+#    matrix under valgrind memcheck, eight concurrent instances, the co-simulation harness, the
+#    win64 DLLs under wine (matrix, threads, plant + controller = Linux), the glibc 2.17 check
 # Works non-interactively (CI=true, no stdin). Exits non-zero if any stage fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 export HYDROARM_DIST="$ROOT/dist"
+# every platform must be packaged and tested: a missing toolchain fails instead of skipping
+export HYDROARM_REQUIRE_PLATFORMS=1
 exec </dev/null
 
 T0=$(date +%s)
@@ -55,9 +60,14 @@ debian_packages() {
     # bindgen (fmi-sys, used by tests/fmi-import: the `fmi` importer and the signature checks) needs libclang
     have_pkg libclang-dev || ls /usr/lib/llvm-*/lib/libclang.so >/dev/null 2>&1 || missing+=(libclang-dev)
     command -v python3 >/dev/null || missing+=(python3)
+    # the win64 DLLs: mingw-w64 links them (and the test driver), wine64 runs them
+    command -v x86_64-w64-mingw32-gcc >/dev/null || missing+=(gcc-mingw-w64-x86-64)
+    have_pkg wine64 || missing+=(wine64)
+    # the SSP schema check (tests/python/test_ssp_schema.py)
+    command -v xmllint >/dev/null || missing+=(libxml2-utils)
     python3 -c 'import venv, ensurepip' 2>/dev/null || missing+=(python3-venv)
     if [ "${#missing[@]}" -eq 0 ]; then
-        echo "all present (gcc, valgrind, libclang, python3 venv)"
+        echo "all present (gcc, valgrind, libclang, python3 venv, mingw-w64, wine64, xmllint)"
         return 0
     fi
     echo "installing: ${missing[*]}"
@@ -84,8 +94,12 @@ python_venv() {
 
 # ---------------------------------------------------------------- 3. package the FMUs
 package_fmus() {
+    local win=x86_64-pc-windows-gnu
+    rustup target list --installed | grep -qx "$win" || rustup target add "$win"
     rm -rf "$HYDROARM_DIST"
-    cargo run --release --bin hydroarm -- package --out "$HYDROARM_DIST"
+    # cargo-zigbuild and zig (ziglang) come from the venv
+    PATH="$VENV/bin:$PATH" cargo run --release --bin hydroarm -- package --out "$HYDROARM_DIST" \
+        --linux portable --win64 yes
     ls -l "$HYDROARM_DIST"/*.fmu
 }
 
