@@ -12,6 +12,13 @@
 //! Every connector's kind and type are taken from the FMUs' own modelDescription.xml, and a
 //! connection is only written if its start is an output and its end an input there. The
 //! archive's bytes depend only on the two .fmu files (fixed timestamps, fixed order).
+//!
+//! OpenModelica's OMSimulator (2.1.3) reads a system's kind (weakly coupled co-simulation, its
+//! step) only from its vendor annotation, SSP 1.0 sec. 2.3's tool-specific `ssc:Annotation`
+//! of `type="org.openmodelica"`, and refuses a system without it. So the system carries the
+//! form OMSimulator itself writes for a fixed-step master ([`oms_annotation`]); the standard
+//! part stays valid against the SSP 1.0 schema (tests/ssp-schema, checked with xmllint by
+//! tests/python/test_ssp_schema.py).
 
 use anyhow::{anyhow, bail, Context as _};
 use hydroarm_fmi_host::{BaseType, Causality, ModelDescription};
@@ -62,11 +69,36 @@ fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
+/// The namespace OMSimulator binds to the prefix `oms` in the SSDs it writes.
+const OMS_NAMESPACE: &str = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
+
+/// OMSimulator's annotation of a system (the last child of `ssd:System`): a weakly coupled
+/// system with its fixed-step master `oms-ma` at the communication step `step_size` (s). The
+/// tolerances are OMSimulator's defaults; a fixed-step master does not use them.
+fn oms_annotation(step_size: f64) -> String {
+    format!(
+        "    <ssd:Annotations>\n\
+         \x20     <ssc:Annotation type=\"org.openmodelica\">\n\
+         \x20       <oms:Annotations>\n\
+         \x20         <oms:SimulationInformation>\n\
+         \x20           <oms:FixedStepMaster description=\"oms-ma\" stepSize=\"{step_size}\" absoluteTolerance=\"0.0001\" relativeTolerance=\"0.0001\"/>\n\
+         \x20         </oms:SimulationInformation>\n\
+         \x20       </oms:Annotations>\n\
+         \x20     </ssc:Annotation>\n\
+         \x20   </ssd:Annotations>\n"
+    )
+}
+
 /// SystemStructure.ssd for the plant and controller modelDescriptions; `stop_time` (s) goes
-/// into the DefaultExperiment.
+/// into the DefaultExperiment, the controller's DefaultExperiment stepSize (its sampling
+/// period) is the communication step.
 pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::Result<String> {
     let plant = ModelDescription::parse(plant_md).map_err(|e| anyhow!("plant modelDescription: {e}"))?;
     let ctrl = ModelDescription::parse(controller_md).map_err(|e| anyhow!("controller modelDescription: {e}"))?;
+    let step_size = ctrl
+        .default_experiment
+        .and_then(|d| d.step_size)
+        .context("the controller's modelDescription has no DefaultExperiment stepSize (its sampling period)")?;
     let md_of = |el: &str| if el == PLANT.0 { &plant } else { &ctrl };
     let conns = connections();
     // Connectors per component, in first-use order: (name, kind, type).
@@ -87,12 +119,13 @@ pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::R
     }
     let mut x = String::new();
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    x.push_str(
+    x.push_str(&format!(
         "<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
-         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" version=\"1.0\" \
+         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
+         xmlns:oms=\"{OMS_NAMESPACE}\" version=\"1.0\" \
          name=\"hydroarm\" generationTool=\"hydroarm package\" \
-         description=\"7-DOF hydraulic manipulator plant and its adaptive fuzzy sliding mode controller, coupled at a fixed communication step (1 ms default)\">\n",
-    );
+         description=\"7-DOF hydraulic manipulator plant and its adaptive fuzzy sliding mode controller, coupled at a fixed communication step (1 ms default)\">\n"
+    ));
     x.push_str(
         "  <ssd:System name=\"hydroarm_closed_loop\" description=\"plant q, dq to controller q, dq; controller tau to plant tau (joint torques, N.m). \
          The controller's cylN.F outputs are not connected: the plant adds cylN.F dL/dq to tau, so connecting both would apply the torque twice\">\n",
@@ -124,6 +157,7 @@ pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::R
         ));
     }
     x.push_str("    </ssd:Connections>\n");
+    x.push_str(&oms_annotation(step_size));
     x.push_str("  </ssd:System>\n");
     x.push_str(&format!("  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop_time}\"/>\n"));
     x.push_str("</ssd:SystemStructureDescription>\n");
@@ -173,7 +207,8 @@ mod tests {
     fn md(name: &str, vars: &str) -> String {
         format!(
             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{name}\" guid=\"{{0}}\">\
-             <CoSimulation modelIdentifier=\"{name}\"/><ModelVariables>{vars}</ModelVariables><ModelStructure/></fmiModelDescription>"
+             <CoSimulation modelIdentifier=\"{name}\"/><DefaultExperiment stepSize=\"0.002\"/>\
+             <ModelVariables>{vars}</ModelVariables><ModelStructure/></fmiModelDescription>"
         )
     }
 
@@ -199,6 +234,16 @@ mod tests {
         assert_eq!(x.matches("<ssd:Connector ").count(), 6 * N);
         assert!(x.contains("version=\"1.0\"") && x.contains("stopTime=\"13.87\""));
         assert!(!x.contains("Connector=\"cyl") && !x.contains("name=\"cyl"), "cylinder forces must not be connected");
+        // OMSimulator's system annotation, last in ssd:System, with the controller's step
+        let sim =
+            "<oms:SimulationInformation>\n            <oms:FixedStepMaster description=\"oms-ma\" stepSize=\"0.002\"";
+        assert!(x.contains(sim), "{x}");
+        assert!(
+            x.contains("<ssc:Annotation type=\"org.openmodelica\">")
+                && x.contains(&format!("xmlns:oms=\"{OMS_NAMESPACE}\""))
+        );
+        assert!(x.find("</ssd:Connections>") < x.find("<ssd:Annotations>"));
+        assert!(x.find("</ssd:Annotations>") < x.find("</ssd:System>"));
         // controller tau declared as an input: the connection controller.tau -> plant.tau is wrong
         let bad = md("c", &vars(&[("q", "input"), ("dq", "input"), ("tau", "input")]));
         assert!(ssd_xml(&plant, &bad, 13.87).is_err());
