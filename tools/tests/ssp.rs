@@ -47,13 +47,17 @@ fn parse(xml: &str) -> Ssd {
     let mut ssd = Ssd::default();
     let mut component: Option<String> = None;
     let mut connector: Option<(String, String)> = None;
+    // inside ssd:Annotations: tool-specific content (SSP 1.0 sec. 2.3), any namespace
+    let mut in_annotations = false;
     loop {
         let (ns, ev) = r.read_resolved_event().expect("well-formed XML");
         let (start, e) = match ev {
+            Event::Start(_) | Event::Empty(_) if in_annotations => continue,
             Event::Start(e) => (true, e),
             Event::Empty(e) => (false, e),
             Event::End(e) => {
                 match e.local_name().as_ref() {
+                    b"Annotations" if ns == ResolveResult::Bound(Namespace(SSD)) => in_annotations = false,
                     b"Component" => component = None,
                     b"Connector" => connector = None,
                     _ => {}
@@ -91,6 +95,7 @@ fn parse(xml: &str) -> Ssd {
                 assert!(start, "Connector {} has no type element", c.0);
                 connector = Some(c);
             }
+            "Annotations" => in_annotations = start,
             "Connection" => ssd
                 .connections
                 .push(["startElement", "startConnector", "endElement", "endConnector"].map(|k| attr(&e, k).expect(k))),
