@@ -28,6 +28,8 @@ enum Cmd {
     Simulate(simulate::Args),
     /// Plan the trajectory: IK of the waypoints and the GA over segment times.
     Plan(plan::Args),
+    /// Write the SSP systems (hydroarm_system.ssp, hydroarm_hydraulic.ssp) of the FMUs in a folder.
+    Ssp(ssp::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -36,5 +38,6 @@ fn main() -> anyhow::Result<()> {
         Cmd::Package(a) => package::run(a),
         Cmd::Simulate(a) => simulate::run(a),
         Cmd::Plan(a) => plan::run(a),
+        Cmd::Ssp(a) => ssp::run(a),
     }
 }

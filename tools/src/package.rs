@@ -110,6 +110,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if out.join(format!("{p}.fmu")).exists() && out.join(format!("{c}.fmu")).exists() {
         let stop = hydroarm_model::trajectory::Trajectory::paper().duration();
         println!("{}", crate::ssp::write_ssp(&out, stop)?.display());
+        if out.join(format!("{}.fmu", crate::ssp::CIRCUIT.1)).exists() {
+            println!("{}", crate::ssp::write_hydraulic_ssp(&out, stop)?.display());
+        }
     }
     Ok(())
 }

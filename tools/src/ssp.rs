@@ -39,6 +39,187 @@ pub fn connections() -> Vec<Connection> {
     c
 }
 
+/// The hydraulic system (issue 18): `hydroarm_hydraulic.ssp` with the circuit FMU built by
+/// pythonfmu (`tools/hydraulic_circuit/`), written when `hydraulic_circuit.fmu` is in the folder.
+pub const HYDRAULIC_SSP_FILE: &str = "hydroarm_hydraulic.ssp";
+/// The circuit component and the FMU it loads.
+pub const CIRCUIT: (&str, &str) = ("circuit", "hydraulic_circuit");
+/// Joints driven by cylinders in the hydraulic system (the plant's cylN.* variables).
+const CYLINDER_JOINTS: core::ops::RangeInclusive<usize> = 2..=6;
+
+/// Connections of the hydraulic system: plant q, dq -> controller; controller tau[1], tau[7] ->
+/// plant (joints 1 and 7 stay torque-driven); per cylinder N = 2..6 plant cylN.L, cylN.v ->
+/// circuit cylN.L, cylN.v, controller cylN.F -> circuit cylN.F_demand, circuit cylN.F -> plant
+/// cylN.F. The plant's tau[2..6] stay unconnected (0): the cylinders alone drive those joints.
+pub fn hydraulic_connections() -> Vec<Connection> {
+    let mut c = Vec::new();
+    for i in 1..=N {
+        c.push((PLANT.0, format!("q[{i}]"), CONTROLLER.0, format!("q[{i}]")));
+        c.push((PLANT.0, format!("dq[{i}]"), CONTROLLER.0, format!("dq[{i}]")));
+    }
+    for i in [1, N] {
+        c.push((CONTROLLER.0, format!("tau[{i}]"), PLANT.0, format!("tau[{i}]")));
+    }
+    for j in CYLINDER_JOINTS {
+        c.push((PLANT.0, format!("cyl{j}.L"), CIRCUIT.0, format!("cyl{j}.L")));
+        c.push((PLANT.0, format!("cyl{j}.v"), CIRCUIT.0, format!("cyl{j}.v")));
+        c.push((CONTROLLER.0, format!("cyl{j}.F"), CIRCUIT.0, format!("cyl{j}.F_demand")));
+        c.push((CIRCUIT.0, format!("cyl{j}.F"), PLANT.0, format!("cyl{j}.F")));
+    }
+    c
+}
+
+/// One component of a system: element name, FMU model identifier (`resources/<id>.fmu`), and
+/// its modelDescription.xml.
+pub struct Component<'a> {
+    pub name: &'static str,
+    pub id: &'static str,
+    pub model_description: &'a str,
+}
+
+/// SystemStructure.ssd of `components` wired by `conns` (a generic writer over N components;
+/// every connector's kind and type from the FMUs' own modelDescriptions, start = output, end =
+/// input checked there). `system` = (name, description) of the ssd:System.
+pub fn system_ssd_xml(
+    components: &[Component],
+    conns: &[Connection],
+    system: (&str, &str),
+    stop_time: f64,
+) -> anyhow::Result<String> {
+    let mds = components
+        .iter()
+        .map(|c| ModelDescription::parse(c.model_description).map_err(|e| anyhow!("{} modelDescription: {e}", c.name)))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let index_of = |el: &str| {
+        components.iter().position(|c| c.name == el).ok_or_else(|| anyhow!("connection names no component {el}"))
+    };
+    let mut connectors: Vec<Vec<(String, &str, &str)>> = vec![Vec::new(); components.len()];
+    for (se, sc, ee, ec) in conns {
+        for (el, name, want) in [(se, sc, Causality::Output), (ee, ec, Causality::Input)] {
+            let k = index_of(el)?;
+            let v = mds[k].variable(name).ok_or_else(|| anyhow!("{el}: no variable {name} in its modelDescription"))?;
+            if v.causality != want {
+                bail!("{el}.{name} has causality {:?}, the connection needs {want:?}", v.causality);
+            }
+            let kind = if want == Causality::Output { "output" } else { "input" };
+            if !connectors[k].iter().any(|(n, _, _)| n == name) {
+                connectors[k].push((name.clone(), kind, type_tag(v.base_type)));
+            }
+        }
+    }
+    let mut x = String::new();
+    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    x.push_str(&format!(
+        "<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
+         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" version=\"1.0\" \
+         name=\"{}\" generationTool=\"hydroarm package\">\n",
+        escape(system.0)
+    ));
+    x.push_str(&format!("  <ssd:System name=\"{}\" description=\"{}\">\n", escape(system.0), escape(system.1)));
+    x.push_str("    <ssd:Elements>\n");
+    for ((c, md), list) in components.iter().zip(&mds).zip(&connectors) {
+        x.push_str(&format!(
+            "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}.fmu\" implementation=\"CoSimulation\" description=\"{}\">\n",
+            c.name,
+            c.id,
+            escape(md.description.as_deref().unwrap_or(c.id))
+        ));
+        x.push_str("        <ssd:Connectors>\n");
+        for (name, kind, ty) in list {
+            x.push_str(&format!(
+                "          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{ty}/></ssd:Connector>\n",
+                escape(name)
+            ));
+        }
+        x.push_str("        </ssd:Connectors>\n      </ssd:Component>\n");
+    }
+    x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
+    for (se, sc, ee, ec) in conns {
+        x.push_str(&format!(
+            "      <ssd:Connection startElement=\"{se}\" startConnector=\"{}\" endElement=\"{ee}\" endConnector=\"{}\"/>\n",
+            escape(sc),
+            escape(ec)
+        ));
+    }
+    x.push_str("    </ssd:Connections>\n  </ssd:System>\n");
+    x.push_str(&format!("  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop_time}\"/>\n"));
+    x.push_str("</ssd:SystemStructureDescription>\n");
+    Ok(x)
+}
+
+/// An .ssp archive: `ssd` (deflated) and the FMUs (stored), fixed timestamps, the given order.
+pub fn archive_bytes(ssd: &str, fmus: &[(&str, &[u8])]) -> anyhow::Result<Vec<u8>> {
+    let mut buf = std::io::Cursor::new(Vec::new());
+    {
+        let mut z = zip::ZipWriter::new(&mut buf);
+        let base = zip::write::SimpleFileOptions::default()
+            .last_modified_time(zip::DateTime::default())
+            .unix_permissions(0o644);
+        z.start_file("SystemStructure.ssd", base.compression_method(zip::CompressionMethod::Deflated))?;
+        z.write_all(ssd.as_bytes())?;
+        for (id, bytes) in fmus {
+            z.start_file(format!("resources/{id}.fmu"), base.compression_method(zip::CompressionMethod::Stored))?;
+            z.write_all(bytes)?;
+        }
+        z.finish()?;
+    }
+    Ok(buf.into_inner())
+}
+
+/// Write `<dist>/hydroarm_hydraulic.ssp` from the plant, controller and circuit FMUs in `dist`.
+pub fn write_hydraulic_ssp(dist: &Path, stop_time: f64) -> anyhow::Result<PathBuf> {
+    let parts = [PLANT, CONTROLLER, CIRCUIT]
+        .iter()
+        .map(|&(name, id)| {
+            let p = dist.join(format!("{id}.fmu"));
+            let bytes = std::fs::read(&p).with_context(|| format!("reading {}", p.display()))?;
+            let md = model_description_of(&bytes)?;
+            Ok((name, id, bytes, md))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let components: Vec<Component> =
+        parts.iter().map(|(name, id, _, md)| Component { name, id, model_description: md }).collect();
+    let ssd = system_ssd_xml(
+        &components,
+        &hydraulic_connections(),
+        (
+            "hydroarm_hydraulic",
+            "joints 2..6 on valve-controlled cylinders: plant cylN.L, cylN.v to circuit; controller cylN.F to circuit \
+             cylN.F_demand; circuit cylN.F to plant cylN.F; joints 1 and 7 torque-driven (controller tau[1], tau[7] to \
+             plant); plant q, dq to controller",
+        ),
+        stop_time,
+    )?;
+    let fmus: Vec<(&str, &[u8])> = parts.iter().map(|(_, id, b, _)| (*id, b.as_slice())).collect();
+    let path = dist.join(HYDRAULIC_SSP_FILE);
+    crate::package::write_atomically(&path, &archive_bytes(&ssd, &fmus)?)?;
+    Ok(path)
+}
+
+/// `hydroarm ssp [--dir dist]`: (re)write the SSP systems whose FMUs are in the folder, without
+/// repackaging them (the circuit FMU is built by pythonfmu after `hydroarm package`).
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Folder with the .fmu files; the .ssp files are written there.
+    #[arg(long, default_value = "dist")]
+    pub dir: PathBuf,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let stop = hydroarm_model::trajectory::Trajectory::paper().duration();
+    let has = |id: &str| args.dir.join(format!("{id}.fmu")).exists();
+    if !(has(PLANT.1) && has(CONTROLLER.1)) {
+        bail!("{}: {}.fmu and {}.fmu needed (hydroarm package)", args.dir.display(), PLANT.1, CONTROLLER.1);
+    }
+    println!("{}", write_ssp(&args.dir, stop)?.display());
+    if has(CIRCUIT.1) {
+        println!("{}", write_hydraulic_ssp(&args.dir, stop)?.display());
+    } else {
+        println!("no {}.fmu in {}: {HYDRAULIC_SSP_FILE} not written", CIRCUIT.1, args.dir.display());
+    }
+    Ok(())
+}
+
 /// modelDescription.xml of an .fmu (zip) given as bytes.
 pub fn model_description_of(fmu: &[u8]) -> anyhow::Result<String> {
     let mut z = zip::ZipArchive::new(std::io::Cursor::new(fmu)).context("an .fmu is a zip archive")?;
@@ -188,6 +369,52 @@ mod tests {
             }
         }
         s
+    }
+
+    #[test]
+    fn hydraulic_ssd_wires_three_components_and_checks_causality() {
+        let mut p = vars(&[("tau", "input"), ("q", "output"), ("dq", "output")]);
+        let mut h = String::new();
+        for (k, j) in CYLINDER_JOINTS.enumerate() {
+            let var = |name: &str, caus: &str, vr: usize| {
+                format!("<ScalarVariable name=\"cyl{j}.{name}\" valueReference=\"{vr}\" causality=\"{caus}\"><Real/></ScalarVariable>")
+            };
+            p += &(var("L", "output", 100 + k) + &var("v", "output", 110 + k) + &var("F", "input", 120 + k));
+            h += &(var("L", "input", 10 * k) + &var("v", "input", 10 * k + 1));
+            h += &(var("F_demand", "input", 10 * k + 2) + &var("F", "output", 10 * k + 3));
+        }
+        let mut c = vars(&[("q", "input"), ("dq", "input"), ("tau", "output")]);
+        for (k, j) in CYLINDER_JOINTS.enumerate() {
+            c += &format!(
+                "<ScalarVariable name=\"cyl{j}.F\" valueReference=\"{}\" causality=\"output\"><Real/></ScalarVariable>",
+                200 + k
+            );
+        }
+        let (plant, ctrl, circ) = (md("p", &p), md("c", &c), md("h", &h));
+        let comps = |circ: &str| {
+            [(PLANT, plant.clone()), (CONTROLLER, ctrl.clone()), (CIRCUIT, circ.to_string())]
+                .map(|((name, id), model_description)| (name, id, model_description))
+        };
+        let parts = comps(&circ);
+        let components: Vec<Component> =
+            parts.iter().map(|(name, id, md)| Component { name, id, model_description: md }).collect();
+        let x = system_ssd_xml(&components, &hydraulic_connections(), ("s", "d"), 13.87).unwrap();
+        // 14 q/dq + 2 tau + 4 per cylinder
+        assert_eq!(x.matches("<ssd:Connection ").count(), 2 * N + 2 + 4 * 5);
+        assert!(x.contains(
+            "startElement=\"circuit\" startConnector=\"cyl6.F\" endElement=\"plant\" endConnector=\"cyl6.F\""
+        ));
+        assert!(!x.contains("endConnector=\"tau[3]\""), "tau[2..6] must stay unconnected");
+        // circuit force declared an input: the connection circuit.cylN.F -> plant.cylN.F is wrong
+        let bad = circ.replace(
+            "cyl4.F\" valueReference=\"23\" causality=\"output\"",
+            "cyl4.F\" valueReference=\"23\" causality=\"input\"",
+        );
+        assert_ne!(bad, circ);
+        let parts = comps(&bad);
+        let components: Vec<Component> =
+            parts.iter().map(|(name, id, md)| Component { name, id, model_description: md }).collect();
+        assert!(system_ssd_xml(&components, &hydraulic_connections(), ("s", "d"), 13.87).is_err());
     }
 
     #[test]
