@@ -3,7 +3,8 @@
 #   bash tests/run.sh
 # 1. installs the Debian packages the tests need, if missing (apt-get update once, only then)
 # 2. creates tests/.venv with tests/requirements.txt (reused while the requirements are unchanged)
-# 3. packages the FMUs into dist/ (`hydroarm package --out dist`)
+# 3. packages the FMUs into dist/ (`hydroarm package --out dist`), builds the hydraulic circuit
+#    FMU with pythonfmu and the three-FMU SSP (tools/hydraulic_circuit/build.sh, `hydroarm ssp`)
 # 4. cargo test --workspace --release; cargo fmt --check and cargo clippy -D warnings
 # 5. tests/fmi-import (its own workspace: it needs libclang): the `fmi`-crate importer on
 #    dist/*.fmu and the signature checks against the standard's header (fmi-sys)
@@ -89,6 +90,14 @@ package_fmus() {
     ls -l "$HYDROARM_DIST"/*.fmu
 }
 
+# ---------------------------------------------------------------- 3b. the hydraulic circuit FMU
+# dist/hydraulic_circuit.fmu by pythonfmu (tools/hydraulic_circuit), then the SSP systems again
+# with it: dist/hydroarm_hydraulic.ssp (plant + controller + circuit).
+circuit_fmu() {
+    bash "$ROOT/tools/hydraulic_circuit/build.sh" "$VENV/bin/python" "$HYDROARM_DIST"
+    cargo run --release --bin hydroarm -- ssp --dir "$HYDROARM_DIST"
+}
+
 # ---------------------------------------------------------------- 4. Rust tests
 rust_tests() { cargo test --workspace --release --no-fail-fast; }
 
@@ -129,6 +138,7 @@ run_stage "debian packages" debian_packages
 run_stage "python venv" python_venv
 venv_rc=$?
 run_stage "hydroarm package" package_fmus
+if [ "$venv_rc" -eq 0 ]; then run_stage "circuit fmu" circuit_fmu; else NFAIL=$((NFAIL + 1)); fi
 run_stage "cargo test" rust_tests
 run_stage "fmt + clippy" style
 run_stage "fmi-import" fmi_import_tests

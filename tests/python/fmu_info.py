@@ -18,8 +18,10 @@ def dist_dir() -> pathlib.Path:
 
 
 def packaged_fmus() -> list[pathlib.Path]:
-    """Every FMU in dist/: new FMUs are picked up without touching the tests."""
-    return sorted(dist_dir().glob("*.fmu"))
+    """Every FMU this project exports (dist/hydroarm_*.fmu): new ones are picked up without
+    touching the tests. dist/hydraulic_circuit.fmu is built by pythonfmu, not by us, and has its
+    own tests (test_hydraulic_system.py)."""
+    return sorted(dist_dir().glob("hydroarm_*.fmu"))
 
 
 @dataclass

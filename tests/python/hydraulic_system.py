@@ -160,9 +160,13 @@ def run(
         hf.fmi2GetReal(hc, h_out, nh, hy)
 
         rec = np.empty((n + 1, ny + nu + nh + nc))
+        # t_k from an integer count of nanoseconds and h_k = t_{k+1} - t_k in double, as libcosim
+        # computes them, so the two masters hand the FMUs bit-identical communication points.
+        step_ns = round(step * 1e9)
         t0 = time.perf_counter()
         for k in range(n + 1):
-            t = k * step
+            t = k * step_ns / 1e9
+            h = (k + 1) * step_ns / 1e9 - t
             if schedule == "gauss_seidel" or k == 0:
                 pf.fmi2GetReal(pc, p_out, ny, y)
                 cf.fmi2SetReal(cc, c_in, 2 * N, y)
@@ -178,9 +182,9 @@ def run(
             circuit_inputs()
             if schedule == "jacobi":
                 cf.fmi2SetReal(cc, c_in, 2 * N, y)
-            pf.fmi2DoStep(pc, t, step, fmi2True)
-            cf.fmi2DoStep(cc, t, step, fmi2True)
-            hf.fmi2DoStep(hc, t, step, fmi2True)
+            pf.fmi2DoStep(pc, t, h, fmi2True)
+            cf.fmi2DoStep(cc, t, h, fmi2True)
+            hf.fmi2DoStep(hc, t, h, fmi2True)
             if schedule == "jacobi":
                 # libcosim: every output read after the step, before any input moves on.
                 pf.fmi2GetReal(pc, p_out, ny, y)

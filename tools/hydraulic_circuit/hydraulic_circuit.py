@@ -50,7 +50,7 @@ class HydraulicCircuit(Fmi2Slave):
         super().__init__(**kwargs)
         self.modelName = "hydraulic_circuit"
         self.fluid = hy.Fluid()
-        self.h_max = 1e-4
+        self.h_max = 2e-4
         self.cyl = [hy.Cylinder(hy.Geometry(**vars(g)), self.fluid) for g in hy.DEFAULT_GEOMETRY]
         self.inputs = [[g.l_min + 0.5 * g.stroke, 0.0, 0.0] for g in hy.DEFAULT_GEOMETRY]  # L, v, F_d
 

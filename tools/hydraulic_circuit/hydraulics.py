@@ -7,8 +7,11 @@ Per cylinder, states (p_A, p_B, x_v), inputs L, v (plant) and F_d (controller):
 
     piston position      x = clip(L - L_min, 0, stroke)                       (m, 0 = retracted)
     chamber volumes      V_A = V_A0 + A_A x,  V_B = V_B0 + A_B (stroke - x)
-    4/3 valve, critically centred, x_v > 0: P -> A, B -> T; x_v < 0: A -> T, P -> B:
-        Q = Cd w |x_v| sqrt(2/rho) g(dp),  g(dp) = sign(dp) sqrt(|dp|) (turbulent), and
+    4/3 valve, critically centred, x_v > 0: P -> A, B -> T; x_v < 0: A -> T, P -> B, with an
+    asymmetric spool matched to the area ratio (edges of port B w_B = w A_B / A_A: the flows
+    A_A v and A_B v then need equal drops on both edges, so the chamber pressures settle at the
+    same level extending and retracting instead of drifting towards tank on one side):
+        Q = Cd w_port |x_v| sqrt(2/rho) g(dp),  g(dp) = sign(dp) sqrt(|dp|) (turbulent), and
         g(dp) = dp / sqrt(dp_lam) for |dp| < dp_lam (laminar transition: keeps dQ/dp finite at
         dp -> 0, which bounds the circuit's stiffness: see ``stiffness_bound``)
     internal leakage     Q_L = C_L (p_A - p_B)                                (A -> B)
@@ -49,7 +52,7 @@ class Fluid:
     beta: float = 1.2e9  # effective bulk modulus of oil + hoses (Pa)
     rho: float = 860.0  # oil density (kg/m^3)
     cd: float = 0.61  # discharge coefficient of the metering edges
-    dp_lam: float = 0.2e6  # laminar-turbulent transition pressure drop of the edges (Pa)
+    dp_lam: float = 0.5e6  # laminar-turbulent transition pressure drop of the edges (Pa)
     c_leak: float = 2e-13  # internal cross-piston leakage (m^3/(s Pa))
     tau_v: float = 2e-3  # spool time constant (s): an 80 Hz proportional valve
     omega_f: float = 1000.0  # force-loop bandwidth (rad/s), well above the joint loops
@@ -114,26 +117,28 @@ class Cylinder:
         g, f = self.g, self.f
         self.a_a = math.pi / 4.0 * g.bore**2
         self.a_b = math.pi / 4.0 * (g.bore**2 - g.rod**2)
-        self.k_edge = f.cd * g.w * SQRT_2 / math.sqrt(f.rho)
+        self.k_edge = f.cd * g.w * SQRT_2 / math.sqrt(f.rho)  # edges of port A
+        self.k_edge_b = self.k_edge * self.a_b / self.a_a  # edges of port B (matched spool)
         # Force-loop gain: dF/dt = beta x_v (A_A K_q / V_A + A_B K_q / V_B) with the edges'
         # K_q = k_edge sqrt(dp) at dp = p_s / 2 and mid-stroke volumes, so the proportional loop
         # x_v = k_F (F_d - F) closes at omega_F.
-        kq = self.k_edge * math.sqrt(0.5 * (f.p_s - f.p_t))
+        root_dp = math.sqrt(0.5 * (f.p_s - f.p_t))
         va = g.v_a0 + self.a_a * 0.5 * g.stroke
         vb = g.v_b0 + self.a_b * 0.5 * g.stroke
-        self.k_f = f.omega_f / (f.beta * kq * (self.a_a / va + self.a_b / vb))
+        self.k_f = f.omega_f / (f.beta * root_dp * (self.a_a * self.k_edge / va + self.a_b * self.k_edge_b / vb))
 
     def force(self) -> float:
         """Rod force F = p_A A_A - p_B A_B (N), > 0 pushes the pins apart."""
         return self.pa * self.a_a - self.pb * self.a_b
 
     def equilibrium(self, f0: float) -> None:
-        """Start at rest, spool centred, in static balance with the rod force f0 (N): the load
-        pressure shared between the chambers as p_A = p_s/2 + f0 / (A_A + A_B), p_B from the
-        balance (both clamped into [p_t, p_s])."""
+        """Start at rest, spool centred, in static balance with the rod force f0 (N), at the
+        pressure level the matched valve holds in motion (equal drops on both metering edges,
+        p_s - p_A = p_B - p_t): p_B = ((p_s + p_t) A_A - f0) / (A_A + A_B), p_A = p_s + p_t - p_B
+        (clamped into [p_t, p_s])."""
         f = self.f
-        self.pa = min(f.p_s, max(f.p_t, 0.5 * f.p_s + f0 / (self.a_a + self.a_b)))
-        self.pb = min(f.p_s, max(f.p_t, (self.pa * self.a_a - f0) / self.a_b))
+        self.pb = min(f.p_s, max(f.p_t, ((f.p_s + f.p_t) * self.a_a - f0) / (self.a_a + self.a_b)))
+        self.pa = min(f.p_s, max(f.p_t, f.p_s + f.p_t - self.pb))
         self.xv = 0.0
         self.x_cmd = 0.0
         self.peak_p = max(self.pa, self.pb)
@@ -141,7 +146,8 @@ class Cylinder:
 
     def stiffness_bound(self) -> float:
         """Largest |d(dp/dt)/dp| (1/s) of the chamber equations at full opening, smallest
-        volume: beta / V0 (k_edge x_max / sqrt(dp_lam) + C_L + K_R), the sub-step's limit."""
+        volume: beta / V0 (k_edge x_max / sqrt(dp_lam) + C_L + K_R), the sub-step's limit (port
+        A's edges, the wider ones)."""
         g, f = self.g, self.f
         cond = self.k_edge * g.x_max / math.sqrt(f.dp_lam) + f.c_leak + f.k_relief
         return f.beta / min(g.v_a0, g.v_b0) * cond
@@ -152,7 +158,7 @@ class Cylinder:
         g, f = self.g, self.f
         n = max(1, math.ceil(h / h_max - 1e-9))
         dt = h / n
-        a_a, a_b, k_edge, k_f = self.a_a, self.a_b, self.k_edge, self.k_f
+        a_a, a_b, k_edge, k_edge_b, k_f = self.a_a, self.a_b, self.k_edge, self.k_edge_b, self.k_f
         p_s, p_t, p_cr, k_r, p_cav = f.p_s, f.p_t, f.p_cr, f.k_relief, f.p_cav
         beta, c_leak, dp_lam, tau_v, x_max = f.beta, f.c_leak, f.dp_lam, f.tau_v, g.x_max
         stroke, v_a0, v_b0 = g.stroke, g.v_a0, g.v_b0
@@ -167,10 +173,10 @@ class Cylinder:
             x = min(stroke, max(0.0, x))
             if xv >= 0.0:
                 qa = edge_flow(k_edge, xv, p_s - pa, dp_lam)
-                qb = -edge_flow(k_edge, xv, pb - p_t, dp_lam)
+                qb = -edge_flow(k_edge_b, xv, pb - p_t, dp_lam)
             else:
                 qa = -edge_flow(k_edge, -xv, pa - p_t, dp_lam)
-                qb = edge_flow(k_edge, -xv, p_s - pb, dp_lam)
+                qb = edge_flow(k_edge_b, -xv, p_s - pb, dp_lam)
             ql = c_leak * (pa - pb)
             qra = k_r * (pa - p_cr) if pa > p_cr else 0.0
             qrb = k_r * (pb - p_cr) if pb > p_cr else 0.0
