@@ -33,6 +33,10 @@ pub struct Args {
     pub no_csv: bool,
 }
 
+/// CSV of the hydraulic run (afsmc, nominal) under the output folder, written by
+/// `tests/python/hydraulic_study.py --out <out>/hydraulic`.
+const HYDRAULIC_CSV: &str = "hydraulic/hydraulic_afsmc.csv";
+
 /// EC of the planned trajectory itself: inverse dynamics + friction, 10 ms samples.
 fn planned_ec(m: &Model, traj: &Trajectory) -> PaperMetrics {
     let h = 1e-3;
@@ -80,6 +84,19 @@ fn figures(results: &[RunResult], traj: &Trajectory, out: &Path) -> anyhow::Resu
     let obs = find(results, Method::Afsmc, Scenario::ObserverCheck)?;
     let f = p("observer_check_afsmc.png");
     put(f.clone(), plots::observer(obs, &f))?;
+    // The hydraulic page plots the three-FMU run of tests/python/hydraulic_study.py (the
+    // circuit FMU is pythonfmu's and needs the Python venv, which the demo does not).
+    let csv = out.join(HYDRAULIC_CSV);
+    if csv.exists() {
+        let f = p("hydraulic_afsmc.png");
+        put(f.clone(), plots::hydraulic(&csv, &f))?;
+    } else {
+        println!(
+            "  (no {}: the hydraulic page needs dist/hydraulic_circuit.fmu and tests/python/hydraulic_study.py --out {})",
+            csv.display(),
+            out.join("hydraulic").display()
+        );
+    }
     Ok(written)
 }
 

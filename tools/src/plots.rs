@@ -293,3 +293,99 @@ pub fn methods(results: &[&RunResult], path: &Path) -> anyhow::Result<()> {
     let scen = results.first().map(|r| r.scenario.name()).unwrap_or("");
     grid(path, &format!("Methods compared, {scen}"), 2, 1, &panels)
 }
+
+/// Columns of the hydraulic run's CSV (written by `tests/python/hydraulic_study.py`): name ->
+/// values, `t` (s) and per cylinder `cylN.pA`, `cylN.pB` (MPa), `cylN.x_spool` (mm), `cylN.F`,
+/// `cylN.F_demand` (kN); `#` lines are comments.
+fn read_columns(csv_path: &Path) -> anyhow::Result<Vec<(String, Vec<f64>)>> {
+    let mut r = csv::ReaderBuilder::new().comment(Some(b'#')).from_path(csv_path)?;
+    let mut cols: Vec<(String, Vec<f64>)> = r.headers()?.iter().map(|h| (h.to_string(), Vec::new())).collect();
+    for rec in r.records() {
+        let rec = rec?;
+        for ((_, v), x) in cols.iter_mut().zip(rec.iter()) {
+            v.push(x.trim().parse()?);
+        }
+    }
+    Ok(cols)
+}
+
+/// The hydraulic page: per cylinder of joints 2..6, the chamber pressures, the spool position and
+/// the rod force against the controller's demand, from the CSV of the three-FMU run (plant,
+/// controller, pythonfmu circuit).
+pub fn hydraulic(csv_path: &Path, path: &Path) -> anyhow::Result<()> {
+    let cols = read_columns(csv_path)?;
+    let col = |name: &str| -> anyhow::Result<&Vec<f64>> {
+        cols.iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v)
+            .ok_or_else(|| anyhow::anyhow!("{}: no column {name}", csv_path.display()))
+    };
+    let t = col("t")?;
+    let series = |name: &str| -> anyhow::Result<Vec<(f64, f64)>> {
+        Ok(t.iter().copied().zip(col(name)?.iter().copied()).collect())
+    };
+    let mut panels = Vec::new();
+    for j in 2..=6 {
+        let c = |x: &str| format!("cyl{j}.{x}");
+        panels.push(Panel {
+            title: format!("cylinder {j}: chamber pressures"),
+            y_desc: "MPa".into(),
+            lines: vec![
+                line("p_A (piston side)", color(0), false, series(&c("pA"))?),
+                line("p_B (rod side)", color(1), false, series(&c("pB"))?),
+            ],
+        });
+        panels.push(Panel {
+            title: format!("cylinder {j}: spool position"),
+            y_desc: "mm".into(),
+            lines: vec![line("x_spool", color(2), false, series(&c("x_spool"))?)],
+        });
+        panels.push(Panel {
+            title: format!("cylinder {j}: rod force"),
+            y_desc: "kN".into(),
+            lines: vec![
+                line("F (circuit)", color(0), false, series(&c("F"))?),
+                line("F demand (controller)", color(3), true, series(&c("F_demand"))?),
+            ],
+        });
+    }
+    grid(path, "Hydraulics: joints 2..6 on valve-controlled cylinders (afsmc / nominal)", 5, 3, &panels)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hydraulic_page_reads_the_study_csv_and_names_a_missing_column() {
+        let dir = std::env::temp_dir().join(format!("hydroarm_plots_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut text = String::from("t");
+        for j in 2..=6 {
+            for x in ["pA", "pB", "x_spool", "F", "F_demand"] {
+                text.push_str(&format!(",cyl{j}.{x}"));
+            }
+        }
+        text.push_str("\n# units: s, MPa, MPa, mm, kN, kN per cylinder\n");
+        for k in 0..3 {
+            text.push_str(&format!("{}", 0.01 * k as f64));
+            for c in 0..25 {
+                text.push_str(&format!(",{}", c as f64 + 0.5 * k as f64));
+            }
+            text.push('\n');
+        }
+        let csv = dir.join("h.csv");
+        std::fs::write(&csv, &text).unwrap();
+        let cols = read_columns(&csv).unwrap();
+        assert_eq!(cols.len(), 26);
+        assert_eq!(cols[0].1, vec![0.0, 0.01, 0.02]);
+        assert_eq!(cols[25], ("cyl6.F_demand".to_string(), vec![24.0, 24.5, 25.0]));
+        let png = dir.join("h.png");
+        hydraulic(&csv, &png).unwrap();
+        assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+        std::fs::write(&csv, text.replace("cyl4.x_spool", "cyl4.x")).unwrap();
+        let e = hydraulic(&csv, &png).unwrap_err().to_string();
+        assert!(e.contains("no column cyl4.x_spool"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
