@@ -74,7 +74,7 @@ def step_study(out: pathlib.Path, schedule: str) -> list[dict]:
     for ms in STEPS_MS:
         try:
             r = hs.run("afsmc", "nominal", step=ms * 1e-3, schedule=schedule)
-            ce, peak, sat, fin = r.metrics.ce, float(np.max(r.circuit["p_peak"])), r.summary()["valve_saturation_s"], True
+            ce, peak, sat = r.metrics.ce, float(np.max(r.circuit["p_peak"])), r.summary()["valve_saturation_s"]
             fin = bool(np.all(np.isfinite(r.q)))
         except Exception as exc:  # a diverged run: the FMUs report it as an error
             ce, peak, sat, fin = float("nan"), float("nan"), float("nan"), False
@@ -82,9 +82,11 @@ def step_study(out: pathlib.Path, schedule: str) -> list[dict]:
         if ref is None:
             ref = ce
         rel = abs(ce - ref) / ref if fin else float("nan")
-        rows.append({"step_ms": ms, "schedule": schedule, "ce": ce, "rel_to_0.1ms": rel,
+        torque = cosim.run("afsmc", "nominal", ms * 1e-3).metrics.ce if schedule == "gauss_seidel" else float("nan")
+        rows.append({"step_ms": ms, "schedule": schedule, "ce": ce, "rel_to_0.1ms": rel, "torque_ce": torque,
                      "peak_pressure_MPa": peak / 1e6, "valve_saturation_s": sat, "finite": fin})
-        print(f"{schedule} {ms:5.1f} ms CE {ce:.5f} ({rel * 100:.2f} %) peak {peak / 1e6:.2f} MPa sat {sat}", flush=True)
+        print(f"{schedule} {ms:5.1f} ms CE {ce:.5f} ({rel * 100:.2f} %) torque {torque:.5f} peak {peak / 1e6:.2f} MPa "
+              f"sat {sat}", flush=True)
     return rows
 
 
@@ -97,10 +99,11 @@ def main(argv=None) -> int:
     res = {"table": scenario_table(a.out)}
     if not a.skip_steps:
         res["steps"] = step_study(a.out, "gauss_seidel") + step_study(a.out, "jacobi")
-        lines = ["| step (ms) | schedule | CE (rad) | vs 0.1 ms | peak p (MPa) | valve sat. (s) |", "|---|---|---|---|---|---|"]
+        lines = ["| step (ms) | schedule | CE (rad) | vs 0.1 ms | CE torque-driven (rad) | peak p (MPa) | valve sat. (s) |",
+                 "|---|---|---|---|---|---|---|"]
         for s in res["steps"]:
             lines.append(f"| {s['step_ms']} | {s['schedule']} | {s['ce']:.5f} | {s['rel_to_0.1ms'] * 100:.2f} % | "
-                         f"{s['peak_pressure_MPa']:.2f} | {s['valve_saturation_s']:.3f} |")
+                         f"{s['torque_ce']:.5f} | {s['peak_pressure_MPa']:.2f} | {s['valve_saturation_s']:.3f} |")
         (a.out / "steps.md").write_text("\n".join(lines) + "\n")
     (a.out / "results.json").write_text(json.dumps(res, indent=1))
     return 0

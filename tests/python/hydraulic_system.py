@@ -19,7 +19,8 @@ Two schedules per communication step h (t_k = k h):
   ``run_libcosim`` runs the same system in libcosim from dist/hydroarm_hydraulic.ssp and
   ``run(..., schedule="jacobi")`` reproduces it in fmpy (the cross-check).
 
-Metrics as cosim.paper_metrics (CE, EC from the controller's tau demands, RMS/max |e| per joint),
+Metrics as cosim.paper_metrics (CE and RMS/max |e| per joint from the plant's q against the
+reference at t_k, EC from the controller's tau demands),
 plus the circuit's peak chamber pressure and valve saturation time (the sub-steps with the
 spool command beyond +-x_max, summed over cylinders: s).
 
@@ -56,7 +57,7 @@ class HydRun:
     schedule: str
     t: np.ndarray
     q: np.ndarray  # (n+1, 7) rad
-    e: np.ndarray  # controller e = q - q_d (rad)
+    e: np.ndarray  # q - q_d(t_k) (rad), q_d evaluated by cosim.reference
     tau: np.ndarray  # controller tau demands (N m)
     f_demand: np.ndarray  # (n+1, 5) controller cylN.F (N)
     f_plant: np.ndarray  # (n+1, 5) the plant's cylN.F input applied over the step from t_k (N)
@@ -203,7 +204,11 @@ def _result(method, scenario, step, schedule, t_end, rec, ny, nu, nh, wall) -> H
     tt = np.arange(n + 1) * step
     u0, h0, nc = ny, ny + nu, len(JOINTS)
     tau = rec[:, u0 : u0 + N]
-    e = rec[:, u0 + N : u0 + 2 * N]
+    # The tracking error from the plant's q and the reference evaluated here at t_k: under the
+    # Jacobi schedule the controller's e output read after its step is q(t_{k-1}) - q_d(t_k),
+    # off by about dq_d h (it is the same as the controller's e under Gauss-Seidel).
+    q_d, _, _ = cosim.reference(tt)
+    e = rec[:, :N] - q_d
     circuit = {name: rec[:, h0 + nc * i : h0 + nc * (i + 1)] for i, name in enumerate(CIRCUIT_OUT)}
     return HydRun(
         method=method, scenario=scenario, step=step, schedule=schedule, t=tt,

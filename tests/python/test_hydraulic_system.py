@@ -87,6 +87,27 @@ def test_blocked_piston_and_open_valve_stay_between_tank_and_supply_and_saturate
     assert sat == pytest.approx(0.3, rel=1e-9), "the command stays beyond x_max all along"
 
 
+def test_sub_steps_shrink_at_a_stroke_end_and_keep_rk4_accurate():
+    """Piston fully retracted (chamber A only its 0.1 L dead volume), valve driven to full
+    opening and back, 1 ms steps asked as single sub-steps: the stiffness bound (beta / V times
+    the open edges' laminar conductance, 17e3 1/s here) asks for 7 sub-steps, and the pressures
+    follow a 10 us-sub-step reference to 0.01 MPa (a single RK4 step is outside RK4's stability
+    interval there: 1.9 MPa off, measured)."""
+
+    def run(h_max: float) -> np.ndarray:
+        c = cylinder()
+        c.equilibrium(0.0)
+        out = []
+        for k in range(100):
+            c.advance(c.g.l_min, 0.0, (-1) ** (k // 20) * 1e7, 1e-3, h_max)
+            out.append((c.pa, c.pb))
+        return np.array(out)
+
+    assert cylinder().stiffness(0.0, 0.0) * 1e-3 > 2.785
+    err = np.max(np.abs(run(1e-3) - run(1e-5)))
+    assert err < 0.01e6, f"{err / 1e6:.3f} MPa off the reference"
+
+
 def test_cavitation_clamps_and_relief_limits_the_chamber_pressures():
     """The piston driven out at 0.05 m/s against a blocked valve (spool travel 0): chamber B is
     compressed up to the relief valves, chamber A is emptied down to the vapour pressure, never

@@ -13,7 +13,7 @@ Per cylinder, states (p_A, p_B, x_v), inputs L, v (plant) and F_d (controller):
     same level extending and retracting instead of drifting towards tank on one side):
         Q = Cd w_port |x_v| sqrt(2/rho) g(dp),  g(dp) = sign(dp) sqrt(|dp|) (turbulent), and
         g(dp) = dp / sqrt(dp_lam) for |dp| < dp_lam (laminar transition: keeps dQ/dp finite at
-        dp -> 0, which bounds the circuit's stiffness: see ``stiffness_bound``)
+        dp -> 0, which bounds the circuit's stiffness: see ``Cylinder.stiffness``)
     internal leakage     Q_L = C_L (p_A - p_B)                                (A -> B)
     port relief valves   Q_R = K_R max(p - p_cr, 0)                           (chamber -> tank)
     chambers             dp_A/dt = beta / V_A (Q_A - A_A v - Q_L - Q_RA)
@@ -28,7 +28,7 @@ Per cylinder, states (p_A, p_B, x_v), inputs L, v (plant) and F_d (controller):
     rod force            F = p_A A_A - p_B A_B                                (> 0 extends)
 
 ``Cylinder.advance`` integrates (p_A, p_B, x_v) over one communication step with classical RK4
-sub-steps of at most ``h_max``, with v held and x = x_k + v t (the plant holds F the same way).
+sub-steps of at most ``h_max`` (and fewer near a stroke end: ``Cylinder.stiffness``), with v held and x = x_k + v t (the plant holds F the same way).
 The five cylinders are independent inside the circuit (ideal supply), so each runs its own
 sub-step loop on local floats.
 """
@@ -38,6 +38,9 @@ import math
 from dataclasses import dataclass
 
 SQRT_2 = math.sqrt(2.0)
+# Largest stiffness * sub-step (|lambda h|) the sub-stepping allows: RK4 is stable on the
+# negative real axis up to 2.785.
+RK4_STABLE = 2.5
 
 
 @dataclass
@@ -144,19 +147,26 @@ class Cylinder:
         self.peak_p = max(self.pa, self.pb)
         self.saturated = 0.0
 
-    def stiffness_bound(self) -> float:
-        """Largest |d(dp/dt)/dp| (1/s) of the chamber equations at full opening, smallest
-        volume: beta / V0 (k_edge x_max / sqrt(dp_lam) + C_L + K_R), the sub-step's limit (port
-        A's edges, the wider ones)."""
+    def stiffness(self, x_lo: float, x_hi: float) -> float:
+        """Bound on |d(dp/dt)/dp| (1/s) of the chamber equations for the piston in [x_lo, x_hi]
+        (m): beta / V_min (k_edge x_max / sqrt(dp_lam) + C_L + K_R), the valve fully open with a
+        drop inside the laminar transition (the edges' largest conductance; port A's edges are
+        the wider ones)."""
         g, f = self.g, self.f
+        x_lo, x_hi = min(g.stroke, max(0.0, x_lo)), min(g.stroke, max(0.0, x_hi))
+        v_min = min(g.v_a0 + self.a_a * x_lo, g.v_b0 + self.a_b * (g.stroke - x_hi))
         cond = self.k_edge * g.x_max / math.sqrt(f.dp_lam) + f.c_leak + f.k_relief
-        return f.beta / min(g.v_a0, g.v_b0) * cond
+        return f.beta / v_min * cond
 
     def advance(self, length: float, v: float, f_d: float, h: float, h_max: float) -> None:
         """Integrate (p_A, p_B, x_v) over h (s) with RK4 sub-steps <= h_max (s): v (m/s) and
-        the force demand f_d (N) held, the piston moving as x = (length - L_min) + v t."""
+        the force demand f_d (N) held, the piston moving as x = (length - L_min) + v t. Near a
+        stroke end (small chamber) the sub-steps shrink further so that stiffness * sub-step
+        stays <= RK4_STABLE (inside RK4's real stability interval, |lambda h| < 2.785)."""
         g, f = self.g, self.f
-        n = max(1, math.ceil(h / h_max - 1e-9))
+        x0 = length - g.l_min
+        lam = self.stiffness(min(x0, x0 + v * h), max(x0, x0 + v * h))
+        n = max(1, math.ceil(h / h_max - 1e-9), math.ceil(h * lam / RK4_STABLE))
         dt = h / n
         a_a, a_b, k_edge, k_edge_b, k_f = self.a_a, self.a_b, self.k_edge, self.k_edge_b, self.k_f
         p_s, p_t, p_cr, k_r, p_cav = f.p_s, f.p_t, f.p_cr, f.k_relief, f.p_cav
@@ -165,7 +175,6 @@ class Cylinder:
         # Velocity feed-forward gain of the metering edge of chamber A (held over the step).
         dp_ff = (p_s - self.pa) if v >= 0.0 else (self.pa - p_t)
         ff = a_a * v / (k_edge * math.sqrt(max(dp_ff, f.dp_ff_min)))
-        x0 = length - g.l_min
         sat_count = 0
         peak = max(self.pa, self.pb)
 
