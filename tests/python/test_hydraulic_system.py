@@ -6,6 +6,7 @@ master and in libcosim, on the paper scenario.
 """
 from __future__ import annotations
 
+import importlib.util
 import json
 import math
 import os
@@ -20,10 +21,22 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tools" / "hydraulic_circuit"))
 import cosim  # noqa: E402
 import hydraulic_system as hs  # noqa: E402
-import hydraulics as hy  # noqa: E402
+
+
+def _physics_module():
+    """tools/hydraulic_circuit/hydroarm_hydraulics.py under another module name: the circuit FMU
+    imports its own copy (from its resources/) by the plain name in this same process."""
+    path = pathlib.Path(__file__).resolve().parents[2] / "tools" / "hydraulic_circuit" / "hydroarm_hydraulics.py"
+    spec = importlib.util.spec_from_file_location("hydraulics_under_test", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up while the class is made
+    spec.loader.exec_module(module)
+    return module
+
+
+hy = _physics_module()
 
 _runs: dict = {}
 

@@ -13,6 +13,6 @@ mkdir -p "$out"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 # pythonfmu names the archive after the model class's modelName (hydraulic_circuit).
-(cd "$here" && "$py" -m pythonfmu build -f hydraulic_circuit.py hydraulics.py -d "$tmp" --no-external-tool)
+(cd "$here" && "$py" -m pythonfmu build -f hydroarm_hydraulic_circuit.py hydroarm_hydraulics.py -d "$tmp" --no-external-tool)
 mv "$tmp/hydraulic_circuit.fmu" "$out/hydraulic_circuit.fmu"
 echo "$out/hydraulic_circuit.fmu"

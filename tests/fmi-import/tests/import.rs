@@ -12,11 +12,15 @@ use std::process::Command;
 use std::str::FromStr;
 use std::sync::OnceLock;
 
-/// `<dir>/*.fmu`, sorted.
+/// `<dir>/hydroarm_*.fmu` (the FMUs this project exports; dist/hydraulic_circuit.fmu is
+/// pythonfmu's, an embedded Python interpreter, tested in tests/python), sorted.
 fn fmus_in(dir: &Path) -> Vec<PathBuf> {
     let mut fmus: Vec<PathBuf> =
         std::fs::read_dir(dir).map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect()).unwrap_or_default();
-    fmus.retain(|p| p.extension().is_some_and(|e| e == "fmu"));
+    fmus.retain(|p| {
+        p.extension().is_some_and(|e| e == "fmu")
+            && p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("hydroarm_"))
+    });
     fmus.sort();
     fmus
 }

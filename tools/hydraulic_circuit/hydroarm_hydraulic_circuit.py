@@ -1,7 +1,11 @@
 """hydraulic_circuit.fmu: the valve-controlled cylinders of joints 2..6, an FMI 2.0 co-simulation
 FMU built by pythonfmu (not by this project's fmi-export): ``tools/hydraulic_circuit/build.sh``.
 
-Interface per cylinder N = 2..6 (the physics and the force controller: ``hydraulics.py``):
+The FMU imports this file and ``hydroarm_hydraulics.py`` by module name inside the host's Python
+process, so both carry names no host module has (a plain ``hydraulic_circuit`` collided with
+tests/python/hydraulic_circuit.py in the same pytest process).
+
+Interface per cylinder N = 2..6 (the physics and the force controller: ``hydroarm_hydraulics.py``):
 
     inputs      cylN.L (m), cylN.v (m/s)        from the plant's cylN.L, cylN.v
                 cylN.F_demand (N)               from the controller's cylN.F
@@ -25,7 +29,7 @@ from xml.etree.ElementTree import Element, SubElement
 
 from pythonfmu import Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Real
 
-import hydraulics as hy
+import hydroarm_hydraulics as hy
 
 JOINTS = (2, 3, 4, 5, 6)
 _GEOMETRY_PARAMS = (
