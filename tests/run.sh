@@ -5,7 +5,9 @@
 # 2. creates tests/.venv with tests/requirements.txt (reused while the requirements are unchanged)
 # 3. packages the FMUs into dist/ (`hydroarm package --out dist`): linux64 portable to glibc 2.17
 #    (cargo-zigbuild + ziglang from the venv) and win64 (rustup target x86_64-pc-windows-gnu,
-#    installed here if missing, and Debian's mingw-w64), both required
+#    installed here if missing, and Debian's mingw-w64), both required;
+#    then builds the hydraulic circuit FMU with pythonfmu and the three-FMU SSP
+#    (tools/hydraulic_circuit/build.sh, `hydroarm ssp`)
 # 4. cargo test --workspace --release; cargo fmt --check and cargo clippy -D warnings
 # 5. tests/fmi-import (its own workspace: it needs libclang): the `fmi`-crate importer on
 #    dist/*.fmu and the signature checks against the standard's header (fmi-sys)
@@ -103,6 +105,14 @@ package_fmus() {
     ls -l "$HYDROARM_DIST"/*.fmu
 }
 
+# ---------------------------------------------------------------- 3b. the hydraulic circuit FMU
+# dist/hydraulic_circuit.fmu by pythonfmu (tools/hydraulic_circuit), then the SSP systems again
+# with it: dist/hydroarm_hydraulic.ssp (plant + controller + circuit).
+circuit_fmu() {
+    bash "$ROOT/tools/hydraulic_circuit/build.sh" "$VENV/bin/python" "$HYDROARM_DIST"
+    cargo run --release --bin hydroarm -- ssp --dir "$HYDROARM_DIST"
+}
+
 # ---------------------------------------------------------------- 4. Rust tests
 rust_tests() { cargo test --workspace --release --no-fail-fast; }
 
@@ -143,6 +153,7 @@ run_stage "debian packages" debian_packages
 run_stage "python venv" python_venv
 venv_rc=$?
 run_stage "hydroarm package" package_fmus
+if [ "$venv_rc" -eq 0 ]; then run_stage "circuit fmu" circuit_fmu; else NFAIL=$((NFAIL + 1)); fi
 run_stage "cargo test" rust_tests
 run_stage "fmt + clippy" style
 run_stage "fmi-import" fmi_import_tests
