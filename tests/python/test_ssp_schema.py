@@ -1,7 +1,8 @@
-"""dist/hydroarm_system.ssp: its SystemStructure.ssd is valid against the SSP 1.0 schema
+"""dist/hydroarm_system.ssp and dist/hydroarm_hydraulic.ssp: each SystemStructure.ssd is valid against the SSP 1.0 schema
 (tests/ssp-schema, modelica/ssp-standard v1.0.1, BSD-2-Clause: see the LICENSE.txt there),
 checked with xmllint, and each system carries the vendor annotation OpenModelica's OMSimulator
-reads its kind from (a fixed-step master at the controller's sampling step)."""
+reads its kind from (a fixed-step master at the controller's sampling step, 0.5 ms for the
+hydraulic system: the step its accuracy needs)."""
 from __future__ import annotations
 
 import os
@@ -25,11 +26,20 @@ NS = {
 }
 
 
+# (archive, the master's step: None = the controller's sampling step)
+SYSTEMS = [("hydroarm_system.ssp", None), ("hydroarm_hydraulic.ssp", 5e-4)]
+
+
+@pytest.fixture(scope="module", params=SYSTEMS, ids=[s for s, _ in SYSTEMS])
+def system(request) -> tuple[str, float | None]:
+    return request.param
+
+
 @pytest.fixture(scope="module")
-def ssd_text() -> str:
-    ssp = fmu_info.dist_dir() / "hydroarm_system.ssp"
+def ssd_text(system) -> str:
+    ssp = fmu_info.dist_dir() / system[0]
     if not ssp.exists():
-        pytest.fail(f"{ssp} missing: run `hydroarm package --out dist`")
+        pytest.fail(f"{ssp} missing: run `hydroarm package --out dist` (and tools/hydraulic_circuit/build.sh, `hydroarm ssp`)")
     with zipfile.ZipFile(ssp) as z:
         return z.read("SystemStructure.ssd").decode("utf-8")
 
@@ -62,12 +72,12 @@ def test_schema_check_rejects_a_misplaced_annotation(ssd_text, tmp_path):
     assert xmllint_errors(moved, tmp_path) is not None, "a misplaced ssd:Annotations validated"
 
 
-def test_every_system_has_the_openmodelica_annotation(ssd_text, unzip_root):
+def test_every_system_has_the_openmodelica_annotation(ssd_text, system, unzip_root):
     root = ET.fromstring(ssd_text)
     assert root.get("version") == "1.0"
     systems = root.findall(".//ssd:System", NS)
     assert systems
-    ctrl = fmu_info.load(fmu_info.dist_dir() / "hydroarm_controller.fmu", unzip_root)
+    step = system[1] or fmu_info.load(fmu_info.dist_dir() / "hydroarm_controller.fmu", unzip_root).step
     for system in systems:
         last = list(system)[-1]
         assert last.tag == f"{{{NS['ssd']}}}Annotations", f"{system.get('name')}: ssd:Annotations is not last"
@@ -76,4 +86,4 @@ def test_every_system_has_the_openmodelica_annotation(ssd_text, unzip_root):
         master = vendor[0].find("oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster", NS)
         assert master is not None, f"{system.get('name')}: no oms:SimulationInformation/oms:FixedStepMaster"
         assert master.get("description") == "oms-ma"
-        assert float(master.get("stepSize")) == ctrl.step, (master.get("stepSize"), ctrl.step)
+        assert float(master.get("stepSize")) == step, (master.get("stepSize"), step)

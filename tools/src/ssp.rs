@@ -51,6 +51,10 @@ pub fn connections() -> Vec<Connection> {
 pub const HYDRAULIC_SSP_FILE: &str = "hydroarm_hydraulic.ssp";
 /// The circuit component and the FMU it loads.
 pub const CIRCUIT: (&str, &str) = ("circuit", "hydraulic_circuit");
+/// The hydraulic system's communication step (s): the largest at which its CE stays within 5 %
+/// of a 0.1 ms run (0.43 % at 0.5 ms, 20.6 % at 1 ms: the circuit's force loop, see
+/// tools/hydraulic_circuit/README.md).
+pub const HYDRAULIC_STEP: f64 = 5e-4;
 /// Joints driven by cylinders in the hydraulic system (the plant's cylN.* variables).
 const CYLINDER_JOINTS: core::ops::RangeInclusive<usize> = 2..=6;
 
@@ -84,15 +88,24 @@ pub struct Component<'a> {
     pub model_description: &'a str,
 }
 
-/// SystemStructure.ssd of `components` wired by `conns` (a generic writer over N components;
+/// Names, descriptions and steps of one SSP system.
+pub struct SystemInfo<'a> {
+    /// The SystemStructureDescription's name and description.
+    pub name: &'a str,
+    pub description: &'a str,
+    /// The ssd:System's name and description.
+    pub system_name: &'a str,
+    pub system_description: &'a str,
+    /// The communication step (s) of OMSimulator's fixed-step master ([`oms_annotation`]).
+    pub step_size: f64,
+    /// The DefaultExperiment's stop time (s).
+    pub stop_time: f64,
+}
+
+/// SystemStructure.ssd of `components` wired by `conns` (one writer for every system we ship;
 /// every connector's kind and type from the FMUs' own modelDescriptions, start = output, end =
-/// input checked there). `system` = (name, description) of the ssd:System.
-pub fn system_ssd_xml(
-    components: &[Component],
-    conns: &[Connection],
-    system: (&str, &str),
-    stop_time: f64,
-) -> anyhow::Result<String> {
+/// input checked there), with OMSimulator's system annotation.
+pub fn system_ssd_xml(components: &[Component], conns: &[Connection], info: &SystemInfo) -> anyhow::Result<String> {
     let mds = components
         .iter()
         .map(|c| ModelDescription::parse(c.model_description).map_err(|e| anyhow!("{} modelDescription: {e}", c.name)))
@@ -118,11 +131,17 @@ pub fn system_ssd_xml(
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     x.push_str(&format!(
         "<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
-         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" version=\"1.0\" \
-         name=\"{}\" generationTool=\"hydroarm package\">\n",
-        escape(system.0)
+         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
+         xmlns:oms=\"{OMS_NAMESPACE}\" version=\"1.0\" \
+         name=\"{}\" generationTool=\"hydroarm package\" description=\"{}\">\n",
+        escape(info.name),
+        escape(info.description)
     ));
-    x.push_str(&format!("  <ssd:System name=\"{}\" description=\"{}\">\n", escape(system.0), escape(system.1)));
+    x.push_str(&format!(
+        "  <ssd:System name=\"{}\" description=\"{}\">\n",
+        escape(info.system_name),
+        escape(info.system_description)
+    ));
     x.push_str("    <ssd:Elements>\n");
     for ((c, md), list) in components.iter().zip(&mds).zip(&connectors) {
         x.push_str(&format!(
@@ -148,8 +167,10 @@ pub fn system_ssd_xml(
             escape(ec)
         ));
     }
-    x.push_str("    </ssd:Connections>\n  </ssd:System>\n");
-    x.push_str(&format!("  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop_time}\"/>\n"));
+    x.push_str("    </ssd:Connections>\n");
+    x.push_str(&oms_annotation(info.step_size));
+    x.push_str("  </ssd:System>\n");
+    x.push_str(&format!("  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{}\"/>\n", info.stop_time));
     x.push_str("</ssd:SystemStructureDescription>\n");
     Ok(x)
 }
@@ -186,17 +207,18 @@ pub fn write_hydraulic_ssp(dist: &Path, stop_time: f64) -> anyhow::Result<PathBu
         .collect::<anyhow::Result<Vec<_>>>()?;
     let components: Vec<Component> =
         parts.iter().map(|(name, id, _, md)| Component { name, id, model_description: md }).collect();
-    let ssd = system_ssd_xml(
-        &components,
-        &hydraulic_connections(),
-        (
-            "hydroarm_hydraulic",
+    let info = SystemInfo {
+        name: "hydroarm_hydraulic",
+        description: "the plant, its controller and a hydraulic circuit (pythonfmu) driving joints 2..6",
+        system_name: "hydroarm_hydraulic",
+        system_description:
             "joints 2..6 on valve-controlled cylinders: plant cylN.L, cylN.v to circuit; controller cylN.F to circuit \
              cylN.F_demand; circuit cylN.F to plant cylN.F; joints 1 and 7 torque-driven (controller tau[1], tau[7] to \
              plant); plant q, dq to controller",
-        ),
+        step_size: HYDRAULIC_STEP,
         stop_time,
-    )?;
+    };
+    let ssd = system_ssd_xml(&components, &hydraulic_connections(), &info)?;
     let fmus: Vec<(&str, &[u8])> = parts.iter().map(|(_, id, b, _)| (*id, b.as_slice())).collect();
     let path = dist.join(HYDRAULIC_SSP_FILE);
     crate::package::write_atomically(&path, &archive_bytes(&ssd, &fmus)?)?;
@@ -274,98 +296,32 @@ fn oms_annotation(step_size: f64) -> String {
 /// into the DefaultExperiment, the controller's DefaultExperiment stepSize (its sampling
 /// period) is the communication step.
 pub fn ssd_xml(plant_md: &str, controller_md: &str, stop_time: f64) -> anyhow::Result<String> {
-    let plant = ModelDescription::parse(plant_md).map_err(|e| anyhow!("plant modelDescription: {e}"))?;
     let ctrl = ModelDescription::parse(controller_md).map_err(|e| anyhow!("controller modelDescription: {e}"))?;
     let step_size = ctrl
         .default_experiment
         .and_then(|d| d.step_size)
         .context("the controller's modelDescription has no DefaultExperiment stepSize (its sampling period)")?;
-    let md_of = |el: &str| if el == PLANT.0 { &plant } else { &ctrl };
-    let conns = connections();
-    // Connectors per component, in first-use order: (name, kind, type).
-    let mut connectors: [Vec<(String, &str, &str)>; 2] = [Vec::new(), Vec::new()];
-    for (se, sc, ee, ec) in &conns {
-        for (el, name, want) in [(se, sc, Causality::Output), (ee, ec, Causality::Input)] {
-            let md = md_of(el);
-            let v = md.variable(name).ok_or_else(|| anyhow!("{el}: no variable {name} in its modelDescription"))?;
-            if v.causality != want {
-                bail!("{el}.{name} has causality {:?}, the connection needs {want:?}", v.causality);
-            }
-            let kind = if want == Causality::Output { "output" } else { "input" };
-            let list = &mut connectors[usize::from(*el == CONTROLLER.0)];
-            if !list.iter().any(|(n, _, _)| n == name) {
-                list.push((name.clone(), kind, type_tag(v.base_type)));
-            }
-        }
-    }
-    let mut x = String::new();
-    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    x.push_str(&format!(
-        "<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
-         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
-         xmlns:oms=\"{OMS_NAMESPACE}\" version=\"1.0\" \
-         name=\"hydroarm\" generationTool=\"hydroarm package\" \
-         description=\"7-DOF hydraulic manipulator plant and its adaptive fuzzy sliding mode controller, coupled at a fixed communication step (1 ms default)\">\n"
-    ));
-    x.push_str(
-        "  <ssd:System name=\"hydroarm_closed_loop\" description=\"plant q, dq to controller q, dq; controller tau to plant tau (joint torques, N.m). \
-         The controller's cylN.F outputs are not connected: the plant adds cylN.F dL/dq to tau, so connecting both would apply the torque twice\">\n",
-    );
-    x.push_str("    <ssd:Elements>\n");
-    for (k, (el, id)) in [PLANT, CONTROLLER].iter().enumerate() {
-        let md = md_of(el);
-        x.push_str(&format!(
-            "      <ssd:Component name=\"{el}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{id}.fmu\" implementation=\"CoSimulation\" description=\"{}\">\n",
-            escape(md.description.as_deref().unwrap_or(id))
-        ));
-        x.push_str("        <ssd:Connectors>\n");
-        for (name, kind, ty) in &connectors[k] {
-            x.push_str(&format!(
-                "          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{ty}/></ssd:Connector>\n",
-                escape(name)
-            ));
-        }
-        x.push_str("        </ssd:Connectors>\n");
-        x.push_str("      </ssd:Component>\n");
-    }
-    x.push_str("    </ssd:Elements>\n");
-    x.push_str("    <ssd:Connections>\n");
-    for (se, sc, ee, ec) in &conns {
-        x.push_str(&format!(
-            "      <ssd:Connection startElement=\"{se}\" startConnector=\"{}\" endElement=\"{ee}\" endConnector=\"{}\"/>\n",
-            escape(sc),
-            escape(ec)
-        ));
-    }
-    x.push_str("    </ssd:Connections>\n");
-    x.push_str(&oms_annotation(step_size));
-    x.push_str("  </ssd:System>\n");
-    x.push_str(&format!("  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop_time}\"/>\n"));
-    x.push_str("</ssd:SystemStructureDescription>\n");
-    Ok(x)
+    let components = [
+        Component { name: PLANT.0, id: PLANT.1, model_description: plant_md },
+        Component { name: CONTROLLER.0, id: CONTROLLER.1, model_description: controller_md },
+    ];
+    let info = SystemInfo {
+        name: "hydroarm",
+        description: "7-DOF hydraulic manipulator plant and its adaptive fuzzy sliding mode controller, coupled at a fixed communication step (1 ms default)",
+        system_name: "hydroarm_closed_loop",
+        system_description: "plant q, dq to controller q, dq; controller tau to plant tau (joint torques, N.m). \
+             The controller's cylN.F outputs are not connected: the plant adds cylN.F dL/dq to tau, so connecting both would apply the torque twice",
+        step_size,
+        stop_time,
+    };
+    system_ssd_xml(&components, &connections(), &info)
 }
 
 /// The .ssp archive as bytes: SystemStructure.ssd (deflated) and the two FMUs (stored:
 /// already compressed), fixed timestamps and order.
 pub fn ssp_bytes(plant_fmu: &[u8], controller_fmu: &[u8], stop_time: f64) -> anyhow::Result<Vec<u8>> {
     let ssd = ssd_xml(&model_description_of(plant_fmu)?, &model_description_of(controller_fmu)?, stop_time)?;
-    let mut buf = std::io::Cursor::new(Vec::new());
-    {
-        let mut z = zip::ZipWriter::new(&mut buf);
-        let base = zip::write::SimpleFileOptions::default()
-            .last_modified_time(zip::DateTime::default())
-            .unix_permissions(0o644);
-        let deflate = base.compression_method(zip::CompressionMethod::Deflated).compression_level(Some(6));
-        let stored = base.compression_method(zip::CompressionMethod::Stored);
-        z.start_file("SystemStructure.ssd", deflate)?;
-        z.write_all(ssd.as_bytes())?;
-        z.start_file(format!("resources/{}.fmu", CONTROLLER.1), stored)?;
-        z.write_all(controller_fmu)?;
-        z.start_file(format!("resources/{}.fmu", PLANT.1), stored)?;
-        z.write_all(plant_fmu)?;
-        z.finish()?;
-    }
-    Ok(buf.into_inner())
+    archive_bytes(&ssd, &[(CONTROLLER.1, controller_fmu), (PLANT.1, plant_fmu)])
 }
 
 /// Write `<dist>/hydroarm_system.ssp` from `<dist>/hydroarm_plant.fmu` and
@@ -406,6 +362,11 @@ mod tests {
         s
     }
 
+    fn test_info() -> SystemInfo<'static> {
+        let (name, description, system_name, system_description) = ("s", "d", "s", "d");
+        SystemInfo { name, description, system_name, system_description, step_size: 5e-4, stop_time: 13.87 }
+    }
+
     #[test]
     fn hydraulic_ssd_wires_three_components_and_checks_causality() {
         let mut p = vars(&[("tau", "input"), ("q", "output"), ("dq", "output")]);
@@ -433,13 +394,15 @@ mod tests {
         let parts = comps(&circ);
         let components: Vec<Component> =
             parts.iter().map(|(name, id, md)| Component { name, id, model_description: md }).collect();
-        let x = system_ssd_xml(&components, &hydraulic_connections(), ("s", "d"), 13.87).unwrap();
+        let x = system_ssd_xml(&components, &hydraulic_connections(), &test_info()).unwrap();
         // 14 q/dq + 2 tau + 4 per cylinder
         assert_eq!(x.matches("<ssd:Connection ").count(), 2 * N + 2 + 4 * 5);
         assert!(x.contains(
             "startElement=\"circuit\" startConnector=\"cyl6.F\" endElement=\"plant\" endConnector=\"cyl6.F\""
         ));
         assert!(!x.contains("endConnector=\"tau[3]\""), "tau[2..6] must stay unconnected");
+        // every system carries OMSimulator's annotation, here with the hydraulic step
+        assert!(x.contains("<oms:FixedStepMaster description=\"oms-ma\" stepSize=\"0.0005\""), "{x}");
         // circuit force declared an input: the connection circuit.cylN.F -> plant.cylN.F is wrong
         let bad = circ.replace(
             "cyl4.F\" valueReference=\"23\" causality=\"output\"",
@@ -449,7 +412,7 @@ mod tests {
         let parts = comps(&bad);
         let components: Vec<Component> =
             parts.iter().map(|(name, id, md)| Component { name, id, model_description: md }).collect();
-        assert!(system_ssd_xml(&components, &hydraulic_connections(), ("s", "d"), 13.87).is_err());
+        assert!(system_ssd_xml(&components, &hydraulic_connections(), &test_info()).is_err());
     }
 
     #[test]
