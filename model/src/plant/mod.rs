@@ -25,6 +25,7 @@
 //! is the scratch space of the steps. The free functions ([`advance`], [`acceleration`],
 //! [`outputs`], ...) take the parameters and build what they need per call.
 
+pub mod jacobian;
 pub mod ode;
 pub mod step;
 pub mod stops;
