@@ -10,6 +10,7 @@
 pub mod abi;
 pub mod bytes;
 pub mod declare;
+pub mod derivatives;
 pub mod description;
 pub mod instance;
 pub mod logging;
@@ -24,6 +25,7 @@ pub mod variable;
 
 pub use bytes::{ByteReader, ByteWriter};
 pub use declare::{Access, At, Declaration, Declarations};
+pub use derivatives::{Capabilities, DerivativeMode};
 pub use logging::Category;
 pub use model::{Context, EnumType, FmuError, FmuModel, ModelInfo, StepOutcome};
 pub use variable::{Causality, Initial, Variability};

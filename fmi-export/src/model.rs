@@ -1,6 +1,7 @@
 //! The safe trait a model implements to become an FMU, and what it gets from the machinery.
 use crate::bytes::{ByteReader, ByteWriter};
 use crate::declare::Declarations;
+use crate::derivatives::{not_provided, Capabilities, DerivativeMode};
 use crate::logging::{Category, Logger};
 
 /// An error of the model; the machinery logs `.0` and returns fmi2Error.
@@ -90,11 +91,14 @@ pub struct ModelInfo {
     /// True if do_step accepts any positive step size (declared in the XML).
     pub can_handle_variable_step: bool,
     pub enum_types: Vec<EnumType>,
+    /// The optional derivative capabilities ([`crate::derivatives`]); each flag set needs its
+    /// method of [`FmuModel`] implemented.
+    pub capabilities: Capabilities,
 }
 
 impl Default for ModelInfo {
     /// Nothing named; default experiment 0 to 1 s with steps of 1 ms, tolerance 1e-6, any step
-    /// size accepted; no enumeration type.
+    /// size accepted; no enumeration type; no optional capability.
     fn default() -> Self {
         ModelInfo {
             model_identifier: "",
@@ -108,6 +112,7 @@ impl Default for ModelInfo {
             step_size: 1e-3,
             can_handle_variable_step: true,
             enum_types: Vec::new(),
+            capabilities: Capabilities::default(),
         }
     }
 }
@@ -166,5 +171,45 @@ pub trait FmuModel: Clone + Send + 'static {
     /// can continue from.
     fn deserialize_state(&mut self, _input: &mut ByteReader) -> Result<(), FmuError> {
         Ok(())
+    }
+
+    /// fmi2GetDirectionalDerivative (if `capabilities.provides_directional_derivative`):
+    /// `out[i] = sum_j d unknowns[i] / d knowns[j] * seed[j]` at the current state and inputs
+    /// (the outputs are up to date, [`FmuModel::update_outputs`] has run). The machinery has
+    /// checked that every unknown and known is a Real allowed in `mode` ([`DerivativeMode`]),
+    /// that the seed is finite and the lengths agree; it checks `out` for finiteness after.
+    /// A partial the model cannot give is an `Err` naming it; a pair without a declared
+    /// dependency must give exactly 0.
+    fn directional_derivative(
+        &mut self,
+        _ctx: &Context,
+        _mode: DerivativeMode,
+        _unknowns: &[u32],
+        _knowns: &[u32],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        Err(not_provided("providesDirectionalDerivative = false"))
+    }
+
+    /// fmi2GetRealOutputDerivatives (if `capabilities.max_output_derivative_order > 0`): the
+    /// `orders[i]`-th time derivative of output `vrs[i]` at the current time. The machinery
+    /// has checked that each vr is a Real output and each order is in `1..=max`.
+    fn output_derivatives(
+        &mut self,
+        _ctx: &Context,
+        _vrs: &[u32],
+        _orders: &[i32],
+        _out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        Err(not_provided("maxOutputDerivativeOrder = 0"))
+    }
+
+    /// fmi2SetRealInputDerivatives (if `capabilities.can_interpolate_inputs`): the first time
+    /// derivative (per s) of each continuous Real input `vrs[i]`, used by the steps that follow
+    /// until it is set again (FMI 2.0, 4.2.1). Checked by the machinery: every vr a continuous
+    /// Real input, order 1, every value finite.
+    fn set_input_derivatives(&mut self, _vrs: &[u32], _values: &[f64]) -> Result<(), FmuError> {
+        Err(not_provided("canInterpolateInputs = false"))
     }
 }

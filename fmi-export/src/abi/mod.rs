@@ -1,23 +1,23 @@
 //! The pointer-checking layer: one generic function per FMI 2.0 call, by concept:
 //! [`lifecycle`] (instantiation, setup, initialisation, steps, termination, status),
-//! [`values`] (fmi2Get*/fmi2Set*), [`snapshot`] (FMU state), [`unsupported`] (the optional
-//! capabilities this FMU does not provide) and [`export`] (the `export_fmi2!` macro that emits
+//! [`values`] (fmi2Get*/fmi2Set*), [`snapshot`] (FMU state), [`derivatives`] (the optional
+//! derivative capabilities, [`crate::derivatives`]) and [`export`] (the `export_fmi2!` macro that emits
 //! the `extern "C"` shims). Each function checks the instance pointer and the state table,
 //! turns C arrays into slices (nvr = 0 with NULL arrays is fine), runs the safe operation under
 //! `catch_unwind`, logs, and returns the status. A call that returns fmi2Error leaves the
 //! instance in the Error state (FMI 2.0, 2.1.3); from there fmi2SetFMUstate, fmi2Reset or
 //! fmi2FreeInstance continue.
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
+mod derivatives;
 mod export;
 mod lifecycle;
 mod snapshot;
-mod unsupported;
 mod values;
 
+pub use derivatives::*;
 pub use export::artifact;
 pub use lifecycle::*;
 pub use snapshot::*;
-pub use unsupported::*;
 pub use values::*;
 
 use crate::instance::{Instance, INSTANCE_MAGIC};

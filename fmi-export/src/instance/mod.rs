@@ -3,6 +3,7 @@
 //! of the value lists a master passes every step), [`lifecycle`] (setup, initialisation,
 //! steps, termination, status) and [`snapshot`] (FMU state). Everything here is safe Rust on
 //! slices; [`crate::abi`] turns C pointers into slices and calls these.
+mod derivatives;
 mod finite;
 mod kept;
 mod lifecycle;
