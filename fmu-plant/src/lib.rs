@@ -6,10 +6,14 @@
 //! end stops, `h_contact` sub-steps where a stop acts). A joint entering an end stop is logged
 //! once per entry (logStatusWarning) and that doStep returns fmi2Warning. The result is bit
 //! for bit an in-process simulation that calls the library with the same steps.
-use hydroarm_fmi_export::{export_fmi2, ByteReader, ByteWriter, Context, FmuError, FmuModel, ModelInfo, StepOutcome};
+use hydroarm_fmi_export::{
+    export_fmi2, ByteReader, ByteWriter, Capabilities, Context, DerivativeMode, FmuError, FmuModel, ModelInfo,
+    StepOutcome,
+};
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantOutputs, PlantState, StopContacts};
 use hydroarm_model::{params, Model, ModelError, Vec7, N};
 
+mod derivatives;
 mod variables;
 
 /// Number of hydraulic cylinders (joints 2..6).
@@ -30,6 +34,9 @@ pub struct Plant {
     q0: Vec7,
     dq0: Vec7,
     inputs: PlantInputs,
+    /// The inputs' first time derivatives (N m/s, N/s) set by fmi2SetRealInputDerivatives:
+    /// the steps ramp the inputs while any is nonzero (`None`: all zero) ([`derivatives`]).
+    ramp: Option<PlantInputs>,
     state: PlantState,
     /// Friction torque Ff(dq) (N m) at `state`: what a master reads every step, computed by
     /// `update_outputs` (and remembered by `plant` for the next step's first stage).
@@ -114,6 +121,11 @@ impl FmuModel for Plant {
             author: "hydroarm",
             version: env!("CARGO_PKG_VERSION"),
             stop_time: 5.0,
+            capabilities: Capabilities {
+                provides_directional_derivative: true,
+                can_interpolate_inputs: true,
+                max_output_derivative_order: 1,
+            },
             ..ModelInfo::default()
         }
     }
@@ -137,6 +149,7 @@ impl FmuModel for Plant {
             q0,
             dq0: Vec7::zeros(),
             inputs: PlantInputs::default(),
+            ramp: None,
             state: PlantState::at_rest(q0),
             tau_f: Vec7::zeros(),
             out: None,
@@ -189,10 +202,14 @@ impl FmuModel for Plant {
         let before = self.contacts;
         let (p, contacts) = (&self.plant, &mut self.contacts);
         // In place: on error `advance` leaves the state unchanged.
-        let r = p.advance(&mut self.ws, &mut self.state, &self.inputs, step, |t, s, stopped| {
+        let observe = |t: f64, s: &PlantState, stopped: bool| {
             warned |= Self::note_stops(p, contacts, ctx, &s.q, time + t, stopped);
             (done, t_done) = (done + 1, t);
-        });
+        };
+        let r = match &self.ramp {
+            None => p.advance(&mut self.ws, &mut self.state, &self.inputs, step, observe),
+            Some(rates) => p.advance_ramped(&mut self.ws, &mut self.state, &self.inputs, rates, step, observe),
+        };
         if let Err(e) = r {
             self.contacts = before;
             let (k, t0) = (done + 1, time + t_done);
@@ -204,10 +221,13 @@ impl FmuModel for Plant {
         Ok(if warned { StepOutcome::Warning } else { StepOutcome::Ok })
     }
 
-    /// Besides the stored variables: which joints are in a stop, and whether initialised.
+    /// Besides the stored variables: which joints are in a stop, whether initialised, and the
+    /// input derivatives.
     fn serialize_state(&self, w: &mut ByteWriter) {
         self.contacts.inside.iter().for_each(|&b| w.bool(b));
         w.bool(self.initialized);
+        let r = self.ramp.unwrap_or_default();
+        r.tau.iter().chain(&r.cylinder_force).chain(r.tau_ext.iter()).for_each(|&x| w.f64(x));
     }
 
     fn deserialize_state(&mut self, r: &mut ByteReader) -> Result<(), FmuError> {
@@ -215,8 +235,33 @@ impl FmuModel for Plant {
             *b = r.bool()?;
         }
         self.initialized = r.bool()?;
+        let mut ramp = PlantInputs::default();
+        for x in ramp.tau.iter_mut().chain(&mut ramp.cylinder_force).chain(ramp.tau_ext.iter_mut()) {
+            *x = r.f64()?;
+        }
+        self.ramp = (ramp != PlantInputs::default()).then_some(ramp);
         self.out = None;
         self.rebuild()
+    }
+
+    fn directional_derivative(
+        &mut self,
+        _ctx: &Context,
+        mode: DerivativeMode,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        self.partial_derivatives(mode, unknowns, knowns, seed, out)
+    }
+
+    fn output_derivatives(&mut self, ctx: &Context, vrs: &[u32], _: &[i32], out: &mut [f64]) -> Result<(), FmuError> {
+        self.first_output_derivatives(ctx, vrs, out)
+    }
+
+    fn set_input_derivatives(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmuError> {
+        self.set_input_rates(vrs, values)
     }
 }
 

@@ -142,11 +142,45 @@ impl Plant {
     /// taken as one RKN4 step, which never ends beyond a stop). On error (h not finite or not
     /// positive, a bad config, a non-finite input or state, a non-positive-definite inertia)
     /// `state` is left unchanged.
+    #[inline]
     pub fn advance(
         &self,
         ws: &mut Workspace,
         state: &mut PlantState,
         inputs: &PlantInputs,
+        h: f64,
+        observe: impl FnMut(f64, &PlantState, bool),
+    ) -> Result<AdvanceStats, ModelError> {
+        self.advance_with::<false>(ws, state, inputs, &PlantInputs::default(), h, observe)
+    }
+
+    /// [`Plant::advance`] with the inputs ramping over the step: at time `t` (s) since its
+    /// start every RKN4 stage sees `inputs + rates * t` (`rates` in N m/s, N/s). Rates all
+    /// zero give [`Plant::advance`]'s result (the same held values, up to the sign of a zero).
+    pub fn advance_ramped(
+        &self,
+        ws: &mut Workspace,
+        state: &mut PlantState,
+        inputs: &PlantInputs,
+        rates: &PlantInputs,
+        h: f64,
+        observe: impl FnMut(f64, &PlantState, bool),
+    ) -> Result<AdvanceStats, ModelError> {
+        if !inputs_finite(rates) {
+            return Err(ModelError::NonFinite { what: "plant input rates" });
+        }
+        self.advance_with::<true>(ws, state, inputs, rates, h, observe)
+    }
+
+    /// The step of [`Plant::advance`] (`RAMP` false: `rates` unused, the stages see `inputs`)
+    /// and of [`Plant::advance_ramped`].
+    #[inline(always)]
+    fn advance_with<const RAMP: bool>(
+        &self,
+        ws: &mut Workspace,
+        state: &mut PlantState,
+        inputs: &PlantInputs,
+        rates: &PlantInputs,
         h: f64,
         mut observe: impl FnMut(f64, &PlantState, bool),
     ) -> Result<AdvanceStats, ModelError> {
@@ -160,10 +194,7 @@ impl Plant {
         if !state.is_finite() {
             return Err(ModelError::NonFinite { what: "plant state" });
         }
-        let inputs_finite = all_finite(inputs.tau.as_slice())
-            & all_finite(inputs.tau_ext.as_slice())
-            & all_finite(&inputs.cylinder_force);
-        if !inputs_finite {
+        if !inputs_finite(inputs) {
             return Err(ModelError::NonFinite { what: "plant inputs" });
         }
         let (model, cfg) = (self.model(), &self.cfg);
@@ -175,13 +206,14 @@ impl Plant {
         // The friction at the start state, if remembered.
         let start_friction = self.remembered_at(&state.dq);
         let held = HeldInputs::new(self, inputs);
+        let stages = Stages::<RAMP> { held, inputs, rates };
         let mut st = AdvanceStats { slots: n, ..Default::default() };
         let mut s = *state;
         for j in 0..n {
             // Friction at this slot's start state if known (only at the step's start).
             let start = if j == 0 { start_friction } else { None };
             if k > 1 {
-                if let Some(next) = free_step(&held, aba, &s, dt, start, &mut st.stages) {
+                if let Some(next) = free_step(&stages, aba, &s, j as f64 * dt, dt, start, &mut st.stages) {
                     s = next;
                     st.steps += 1;
                     observe((j + 1) as f64 * dt, &s, false);
@@ -191,9 +223,12 @@ impl Plant {
             }
             for i in 0..k {
                 let mut first = if i == 0 { start } else { None };
+                let t0 = (j * k + i) as f64 * ds;
+                let mut stage = 0;
                 let (q, dq) = rkn4_step(&s.q, &s.dq, ds, |at, q, dq| {
                     st.stages += 1;
-                    held.acceleration(at, aba, q, dq, true, first.take())
+                    let t = stage_time::<RAMP>(t0, ds, &mut stage);
+                    stages.acceleration(t, at, aba, q, dq, true, first.take())
                 })?;
                 s = PlantState { q, dq };
                 if !s.is_finite() {
@@ -205,6 +240,62 @@ impl Plant {
         }
         *state = s;
         Ok(st)
+    }
+}
+
+/// Every input finite.
+#[inline(always)]
+fn inputs_finite(u: &PlantInputs) -> bool {
+    all_finite(u.tau.as_slice()) & all_finite(u.tau_ext.as_slice()) & all_finite(&u.cylinder_force)
+}
+
+/// RKN4's stage times as fractions of the step: stage 1 at the start, 2 and 3 at the middle,
+/// 4 at the end.
+const STAGE_AT: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
+
+/// The time (s since the start of the communication step) of the next stage of an RKN4 step
+/// of `h` from `t0`, `stage` counting the stages; 0 (unused) unless `RAMP`.
+#[inline(always)]
+fn stage_time<const RAMP: bool>(t0: f64, h: f64, stage: &mut usize) -> f64 {
+    if !RAMP {
+        return 0.0;
+    }
+    let t = t0 + STAGE_AT[*stage & 3] * h;
+    *stage += 1;
+    t
+}
+
+/// The right-hand side at the stages of a step: the held inputs, or (`RAMP`) `inputs + rates t`.
+struct Stages<'a, const RAMP: bool> {
+    held: HeldInputs<'a>,
+    inputs: &'a PlantInputs,
+    rates: &'a PlantInputs,
+}
+
+impl<const RAMP: bool> Stages<'_, RAMP> {
+    /// [`HeldInputs::acceleration`] with the inputs at time `t` (s since the step's start).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn acceleration(
+        &self,
+        t: f64,
+        at: Position,
+        aba: &mut aba::Articulated,
+        q: &Vec7,
+        dq: &Vec7,
+        stops: bool,
+        friction: Option<&Vec7>,
+    ) -> Result<Vec7, ModelError> {
+        if !RAMP {
+            return self.held.acceleration(at, aba, q, dq, stops, friction);
+        }
+        let (u, r) = (self.inputs, self.rates);
+        let now = PlantInputs {
+            tau: u.tau + r.tau * t,
+            cylinder_force: core::array::from_fn(|k| u.cylinder_force[k] + r.cylinder_force[k] * t),
+            tau_ext: u.tau_ext + r.tau_ext * t,
+        };
+        HeldInputs::new(self.held.plant, &now).acceleration(at, aba, q, dq, stops, friction)
     }
 }
 
@@ -220,32 +311,35 @@ pub fn advance(
     Plant::new(model, cfg).advance(&mut Workspace::default(), state, inputs, h, |_, _, _| {})
 }
 
-/// One RKN4 step of `dt` from `s` if no stage and not the end has a joint beyond a stop and
-/// everything stays finite; `None` (at the first stage beyond a stop, before its forward
-/// dynamics) otherwise.
+/// One RKN4 step of `dt` from `s` (at `t0` s into the communication step) if no stage and
+/// not the end has a joint beyond a stop and everything stays finite; `None` (at the first
+/// stage beyond a stop, before its forward dynamics) otherwise.
 #[inline]
-fn free_step(
-    held: &HeldInputs,
+fn free_step<const RAMP: bool>(
+    stages: &Stages<RAMP>,
     aba: &mut aba::Articulated,
     s: &PlantState,
+    t0: f64,
     dt: f64,
     start_friction: Option<&Vec7>,
-    stages: &mut usize,
+    count: &mut usize,
 ) -> Option<PlantState> {
-    let model = held.plant.model();
+    let model = stages.held.plant.model();
     let mut first = start_friction;
+    let mut stage = 0;
     let (q, dq) = rkn4_step(
         &s.q,
         &s.dq,
         dt,
         #[inline(always)]
         |at, q, dq| {
+            let t = stage_time::<RAMP>(t0, dt, &mut stage);
             // (Stage 3 is at stage 2's position, already checked.)
             if at != Position::Again && beyond_any_stop(model, q) {
                 return Err(());
             }
-            *stages += 1;
-            held.acceleration(at, aba, q, dq, false, first.take()).map_err(|_| ())
+            *count += 1;
+            stages.acceleration(t, at, aba, q, dq, false, first.take()).map_err(|_| ())
         },
     )
     .ok()?;
@@ -304,6 +398,66 @@ mod tests {
             assert_ne!(step(&plant, &mut ws).0.dq, want.dq, "state {k}: the remembered friction is not used");
         }
         assert!(contact_seen, "no slot was redone for a stop");
+    }
+
+    /// Zero rates give the held step bit for bit (inside and across a stop contact, several
+    /// slots); a rate changes the step, and the ramp of a constant rate over one step equals
+    /// two half steps, the second starting from the ramp's value at the middle.
+    #[test]
+    fn ramped_inputs() {
+        let model = Model::paper();
+        let plant = Plant::new(&model, &PlantConfig::default());
+        let lim = model.limits;
+        let mut r = rand::rngs::SmallRng::seed_from_u64(0x4a3);
+        for k in 0..20 {
+            let mut q = Vec7::from_fn(|i, _| r.gen_range(lim.q_min[i] + 0.1..lim.q_max[i] - 0.1));
+            if k % 2 == 0 {
+                q[3] = lim.q_max[3] - 1e-4;
+            }
+            let s0 = PlantState { q, dq: Vec7::from_fn(|i, _| if i == 3 { 0.4 } else { 0.0 }) };
+            let inputs = PlantInputs {
+                tau: Vec7::from_fn(|i, _| r.gen_range(-0.3 * lim.tau_max[i]..0.3 * lim.tau_max[i])),
+                cylinder_force: core::array::from_fn(|_| r.gen_range(-1e4..1e4)),
+                tau_ext: Vec7::from_fn(|_, _| r.gen_range(-50.0..50.0)),
+            };
+            let step = |u: &PlantInputs, rates: Option<&PlantInputs>, h: f64, s: &PlantState| {
+                let mut s = *s;
+                let mut ws = Workspace::default();
+                match rates {
+                    None => plant.advance(&mut ws, &mut s, u, h, |_, _, _| {}).unwrap(),
+                    Some(d) => plant.advance_ramped(&mut ws, &mut s, u, d, h, |_, _, _| {}).unwrap(),
+                };
+                s
+            };
+            let bits = |s: &PlantState| (s.q.map(f64::to_bits), s.dq.map(f64::to_bits));
+            let h = 5e-3;
+            assert_eq!(bits(&step(&inputs, Some(&PlantInputs::default()), h, &s0)), bits(&step(&inputs, None, h, &s0)));
+            let rates = PlantInputs {
+                tau: Vec7::from_fn(|i, _| 1e3 * (i as f64 - 3.0)),
+                cylinder_force: [2e4; 5],
+                tau_ext: Vec7::repeat(-40.0),
+            };
+            let whole = step(&inputs, Some(&rates), 1e-3, &s0);
+            assert_ne!(bits(&whole), bits(&step(&inputs, None, 1e-3, &s0)), "state {k}");
+            // One slot of 1 ms = two of 0.5 ms: the same RKN4 stages only if the slots are
+            // the same, so compare with h_max = 0.5 ms on both sides.
+            let fine = PlantConfig { h_max: 5e-4, ..PlantConfig::default() };
+            let plant2 = Plant::new(&model, &fine);
+            let run = |u: &PlantInputs, h: f64, s: &PlantState| {
+                let mut s = *s;
+                plant2.advance_ramped(&mut Workspace::default(), &mut s, u, &rates, h, |_, _, _| {}).unwrap();
+                s
+            };
+            let mid = PlantInputs {
+                tau: inputs.tau + rates.tau * 5e-4,
+                cylinder_force: core::array::from_fn(|c| inputs.cylinder_force[c] + rates.cylinder_force[c] * 5e-4),
+                tau_ext: inputs.tau_ext + rates.tau_ext * 5e-4,
+            };
+            let two = run(&mid, 5e-4, &run(&inputs, 5e-4, &s0));
+            let one = run(&inputs, 1e-3, &s0);
+            let d = (two.q - one.q).amax().max((two.dq - one.dq).amax());
+            assert!(d < 1e-12, "state {k}: {d:e}");
+        }
     }
 
     #[test]
