@@ -213,7 +213,9 @@ impl Plant {
             // Friction at this slot's start state if known (only at the step's start).
             let start = if j == 0 { start_friction } else { None };
             if k > 1 {
-                if let Some(next) = free_step(&stages, aba, &s, j as f64 * dt, dt, start, &mut st.stages) {
+                // (The slot's start time only where the stages need it.)
+                let t0 = if RAMP { j as f64 * dt } else { 0.0 };
+                if let Some(next) = free_step(&stages, aba, &s, t0, dt, start, &mut st.stages) {
                     s = next;
                     st.steps += 1;
                     observe((j + 1) as f64 * dt, &s, false);
@@ -223,7 +225,7 @@ impl Plant {
             }
             for i in 0..k {
                 let mut first = if i == 0 { start } else { None };
-                let t0 = (j * k + i) as f64 * ds;
+                let t0 = if RAMP { (j * k + i) as f64 * ds } else { 0.0 };
                 let mut stage = 0;
                 let (q, dq) = rkn4_step(&s.q, &s.dq, ds, |at, q, dq| {
                     st.stages += 1;
