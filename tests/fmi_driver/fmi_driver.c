@@ -73,6 +73,12 @@ static struct {
     fmi2Status (*DoStep)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
     fmi2Status (*CancelStep)(fmi2Component);
     fmi2Status (*GetRealStatus)(fmi2Component, const fmi2StatusKind, fmi2Real *);
+    fmi2Status (*GetDirectionalDerivative)(fmi2Component, const fmi2ValueReference[], size_t,
+                                           const fmi2ValueReference[], size_t, const fmi2Real[], fmi2Real[]);
+    fmi2Status (*SetRealInputDerivatives)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Integer[],
+                                          const fmi2Real[]);
+    fmi2Status (*GetRealOutputDerivatives)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Integer[],
+                                           fmi2Real[]);
 } F;
 
 static int load(const char *so) {
@@ -96,6 +102,7 @@ static int load(const char *so) {
     SYM(SetString); SYM(GetFMUstate); SYM(SetFMUstate); SYM(FreeFMUstate);
     SYM(SerializedFMUstateSize); SYM(SerializeFMUstate); SYM(DeSerializeFMUstate);
     SYM(DoStep); SYM(CancelStep); SYM(GetRealStatus);
+    SYM(GetDirectionalDerivative); SYM(SetRealInputDerivatives); SYM(GetRealOutputDerivatives);
 #undef SYM
     /* the handle is kept open for the process' lifetime (no dlclose) */
     return 1;
@@ -107,6 +114,8 @@ typedef struct { fmi2ValueReference v[MAXV]; size_t n; } VrList;
 static const char *cfg_so, *cfg_guid = "", *cfg_res = "";
 static int cfg_case_timeout = 30; /* s, per case */
 static int cfg_me = 0, cfg_can_state = 0, cfg_can_serialize = 0, cfg_steps = 50, cfg_threads = 8;
+/* providesDirectionalDerivative, canInterpolateInputs, maxOutputDerivativeOrder */
+static int cfg_dd = 0, cfg_interp = 0, cfg_out_order = 0;
 static double cfg_h = 1e-3, cfg_start = 0.0, cfg_amp = 0.1;
 static VrList real_out, real_in, real_fixed, real_tunable, real_only, int_only, bool_only, str_only;
 static VrList int_in, bool_in, str_in;
@@ -138,6 +147,9 @@ static int parse_arg(const char *a) {
     else if (KEY("me")) cfg_me = atoi(v);
     else if (KEY("can_state")) cfg_can_state = atoi(v);
     else if (KEY("can_serialize")) cfg_can_serialize = atoi(v);
+    else if (KEY("dd")) cfg_dd = atoi(v);
+    else if (KEY("interp")) cfg_interp = atoi(v);
+    else if (KEY("out_order")) cfg_out_order = atoi(v);
     else if (KEY("steps")) cfg_steps = atoi(v);
     else if (KEY("threads")) cfg_threads = atoi(v);
     else if (KEY("case_timeout")) cfg_case_timeout = atoi(v);
@@ -973,6 +985,106 @@ static void c_set_null_fmustate(void) {
 done: drop(&I);
 }
 
+/* -- the derivative calls: refused with a message where the capability is not declared;
+ *    where it is, a valid call is fmi2OK and NULL arrays, unknown value references, wrong
+ *    orders and calls out of state are fmi2Error with a message -- */
+static void c_dirder_checked(void) {
+    Inst I = {0};
+    fmi2Real seed = 1.0, out = 0.0;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_out.n == 0 || real_in.n == 0, "no Real output or input");
+    NEED_READY(I);
+    if (!cfg_dd) {
+        EXPECT(&I.env, F.GetDirectionalDerivative(I.c, real_out.v, 1, real_in.v, 1, &seed, &out), fmi2Error);
+        goto done;
+    }
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, real_out.v, 1, real_in.v, 1, &seed, &out), fmi2OK);
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, NULL, 0, NULL, 0, NULL, NULL), fmi2OK);
+done: drop(&I);
+}
+static void c_dirder_null_arrays(void) {
+    Inst I = {0};
+    fmi2ValueReference bad = cfg_unknown;
+    fmi2Real seed = 1.0, out = 0.0;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(!cfg_dd, "providesDirectionalDerivative is false");
+    SKIP_IF(real_out.n == 0 || real_in.n == 0, "no Real output or input");
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, NULL, 1, real_in.v, 1, &seed, &out), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, real_out.v, 1, NULL, 1, &seed, &out), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, real_out.v, 1, real_in.v, 1, NULL, &out), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, real_out.v, 1, real_in.v, 1, &seed, NULL), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, &bad, 1, real_in.v, 1, &seed, &out), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, real_out.v, 1, &bad, 1, &seed, &out), fmi2Error);
+    drop(&I); NEED_READY(I);
+    /* an input is no unknown, an output no known */
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, real_in.v, 1, real_out.v, 1, &seed, &out), fmi2Error);
+done: drop(&I);
+}
+static void c_dirder_wrong_state(void) {
+    Inst I = {0};
+    fmi2Real seed = 1.0, out = 0.0;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_out.n == 0 || real_in.n == 0, "no Real output or input");
+    CHECK(make(&I, 1), "fmi2Instantiate returned NULL");
+    EXPECT(&I.env, F.GetDirectionalDerivative(I.c, real_out.v, 1, real_in.v, 1, &seed, &out), fmi2Error);
+done: drop(&I);
+}
+static void c_output_derivatives_checked(void) {
+    Inst I = {0};
+    fmi2Integer one = 1, over = cfg_out_order + 1;
+    fmi2ValueReference bad = cfg_unknown;
+    fmi2Real out = 0.0;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_out.n == 0, "no Real output");
+    NEED_READY(I);
+    if (cfg_out_order == 0) {
+        EXPECT(&I.env, F.GetRealOutputDerivatives(I.c, real_out.v, 1, &one, &out), fmi2Error);
+        goto done;
+    }
+    EXPECT(&I.env, F.GetRealOutputDerivatives(I.c, real_out.v, 1, &one, &out), fmi2OK);
+    EXPECT(&I.env, F.GetRealOutputDerivatives(I.c, real_out.v, 1, &over, &out), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.GetRealOutputDerivatives(I.c, real_out.v, 1, NULL, &out), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.GetRealOutputDerivatives(I.c, real_out.v, 1, &one, NULL), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.GetRealOutputDerivatives(I.c, &bad, 1, &one, &out), fmi2Error);
+    drop(&I);
+    CHECK(make(&I, 1), "fmi2Instantiate returned NULL");
+    EXPECT(&I.env, F.GetRealOutputDerivatives(I.c, real_out.v, 1, &one, &out), fmi2Error); /* Instantiated */
+done: drop(&I);
+}
+static void c_input_derivatives_checked(void) {
+    Inst I = {0};
+    fmi2Integer one = 1, two = 2;
+    fmi2ValueReference bad = cfg_unknown;
+    fmi2Real d = 0.5, t = cfg_start;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(real_in.n == 0, "no Real input");
+    NEED_READY(I);
+    if (!cfg_interp) {
+        EXPECT(&I.env, F.SetRealInputDerivatives(I.c, real_in.v, 1, &one, &d), fmi2Error);
+        goto done;
+    }
+    EXPECT(&I.env, F.SetRealInputDerivatives(I.c, real_in.v, 1, &one, &d), fmi2OK);
+    CHECK(run_steps(I.c, &t, 0, 3), "steps with an input derivative set failed (%s)", I.env.last);
+    EXPECT(&I.env, F.SetRealInputDerivatives(I.c, real_in.v, 1, &two, &d), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.SetRealInputDerivatives(I.c, real_in.v, 1, NULL, &d), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.SetRealInputDerivatives(I.c, &bad, 1, &one, &d), fmi2Error);
+    drop(&I); NEED_READY(I);
+    EXPECT(&I.env, F.Terminate(I.c), fmi2OK);
+    EXPECT(&I.env, F.SetRealInputDerivatives(I.c, real_in.v, 1, &one, &d), fmi2Error); /* Terminated */
+done: drop(&I);
+}
+
 typedef struct { const char *name; void (*fn)(void); } Case;
 static const Case CASES[] = {
 #define C(n) {#n, c_##n}
@@ -995,7 +1107,8 @@ static const Case CASES[] = {
     C(debug_logging_null_categories), C(error_logged_logging_off), C(fmustate_roundtrip),
     C(fmustate_serialize_roundtrip), C(fmustate_corrupted), C(fmustate_garbage),
     C(serialize_small_buffer), C(free_null_fmustate), C(set_null_fmustate),
-    C(log_format_safe),
+    C(log_format_safe), C(dirder_checked), C(dirder_null_arrays), C(dirder_wrong_state),
+    C(output_derivatives_checked), C(input_derivatives_checked),
 #undef C
 };
 
