@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import io
 import pathlib
+import shutil
 import subprocess
 
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
 
 import fmu_info
 
@@ -105,3 +107,51 @@ def test_cylinder_force_input_moves_the_arm_like_the_joint_torque(plant):
 
 def states_q(res) -> np.ndarray:
     return np.column_stack([res[n] for n in Q])
+
+
+def test_derivatives_through_fmpy(plant):
+    """fmpy's FMU2Slave wrappers of the three derivative calls: d ddq / d tau[j] against a central
+    difference of ddq (relative 1e-6), q' = dq and dq' = ddq exactly, and a torque ramp set by
+    setRealInputDerivatives changes the step."""
+    md = read_model_description(plant)
+    assert md.coSimulation.providesDirectionalDerivative and md.coSimulation.canInterpolateInputs
+    assert md.coSimulation.maxOutputDerivativeOrder == 1
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unzip = extract(plant)
+    try:
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.coSimulation.modelIdentifier)
+        fmu.instantiate()
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        t = 0.0
+        for _ in range(20):
+            fmu.doStep(t, 1e-3)
+            t += 1e-3
+        ddq = [vr[f"ddq[{i}]"] for i in range(1, N + 1)]
+        tau = [vr[f"tau[{i}]"] for i in range(1, N + 1)]
+        for j in range(N):
+            exact = np.array(fmu.getDirectionalDerivative(ddq, [tau[j]], [1.0]))
+            h = 1e-2
+            fmu.setReal([tau[j]], [h])
+            plus = np.array(fmu.getReal(ddq))
+            fmu.setReal([tau[j]], [-h])
+            minus = np.array(fmu.getReal(ddq))
+            fmu.setReal([tau[j]], [0.0])
+            fd = (plus - minus) / (2 * h)
+            assert np.abs(exact - fd).max() <= 1e-6 * np.abs(exact).max(), (j, exact, fd)
+        q, dq = [vr[n] for n in Q], [vr[n] for n in DQ]
+        assert fmu.getRealOutputDerivatives(q, [1] * N) == fmu.getReal(dq)
+        assert fmu.getRealOutputDerivatives(dq, [1] * N) == fmu.getReal(ddq)
+        state = fmu.getFMUstate()
+        fmu.doStep(t, 1e-2)
+        held = fmu.getReal(q)
+        fmu.setFMUstate(state)
+        fmu.setRealInputDerivatives([tau[1]], [1], [1e5])
+        fmu.doStep(t, 1e-2)
+        assert fmu.getReal(q)[1] > held[1], "a rising torque on joint 2 lifts it further"
+        fmu.freeFMUstate(state)
+        fmu.terminate()
+        fmu.freeInstance()
+    finally:
+        shutil.rmtree(unzip, ignore_errors=True)
