@@ -13,6 +13,9 @@
 //!   Jacobian d ddq/dq, d ddq/d dq) and tau_f (dFf/d dq, diagonal). The other initial
 //!   unknowns by q0/dq0, and anything by another parameter, are not provided: a nonzero
 //!   seed there is refused (fmi2Error naming the pair), a zero seed adds nothing.
+//! - Model Exchange's Continuous-Time Mode (for the ME machinery): the knowns may be the states
+//!   q, dq, with the same partials as by q0, dq0 at initialisation (the state derivatives
+//!   der(q) = dq and der(dq) = ddq are the ME variables' to map here).
 //!
 //! # Output derivatives (order 1)
 //!
@@ -61,6 +64,8 @@ impl Plant {
         out: &mut [f64],
     ) -> Result<(), FmuError> {
         let init = mode == DerivativeMode::Initialization;
+        // Model Exchange's knowns include the continuous states q, dq themselves.
+        let states = mode == DerivativeMode::ContinuousTime;
         // The seed as a direction in (state, inputs); a known nothing here differentiates by
         // is refused if its seed is nonzero.
         let mut v = Direction::default();
@@ -74,6 +79,10 @@ impl Plant {
             } else if let Some(i) = within(vr, Q0, N).filter(|_| init) {
                 v.q[i] += s;
             } else if let Some(i) = within(vr, DQ0, N).filter(|_| init) {
+                v.dq[i] += s;
+            } else if let Some(i) = within(vr, Q, N).filter(|_| states) {
+                v.q[i] += s;
+            } else if let Some(i) = within(vr, DQ, N).filter(|_| states) {
                 v.dq[i] += s;
             } else if s != 0.0 {
                 return Err(FmuError::new(format!(
@@ -103,7 +112,7 @@ impl Plant {
                 }
             } else if by_state {
                 return Err(FmuError::new(format!(
-                    "partial derivatives of value reference {vr} by q0 / dq0 are not provided"
+                    "partial derivatives of value reference {vr} by the state (q0, dq0) are not provided"
                 )));
             } else {
                 // A function of the state alone: no input reaches it at the instant.
@@ -159,6 +168,37 @@ impl Plant {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hydroarm_fmi_export::FmuModel;
+    use hydroarm_model::Vec7;
+
+    /// In Continuous-Time Mode the states q, dq are knowns: d ddq by them is the model's state
+    /// Jacobian, q and dq by themselves the identity, tau_f by dq the friction slope; in Step
+    /// Mode a state is no known (refused with a nonzero seed).
+    #[test]
+    fn continuous_time_knowns_are_the_states() {
+        let mut p = <Plant as FmuModel>::new();
+        p.rebuild().unwrap();
+        p.inputs.tau = Vec7::repeat(100.0);
+        p.state.dq = Vec7::repeat(0.3);
+        let j = jacobian(&p.model, &p.cfg, &p.state, &p.inputs).unwrap();
+        let slope = friction_slope(&p.model, &p.cfg, &p.state.dq);
+        let unknowns: Vec<u32> = (0..N as u32).map(|i| DDQ + i).chain([Q + 2, DQ + 4, TAU_F + 4]).collect();
+        for k in 0..N {
+            for (base, m) in [(Q, &j.d_q), (DQ, &j.d_dq)] {
+                let mut out = vec![f64::NAN; unknowns.len()];
+                let mode = DerivativeMode::ContinuousTime;
+                p.partial_derivatives(mode, &unknowns, &[base + k as u32], &[1.0], &mut out).unwrap();
+                for i in 0..N {
+                    assert_eq!(out[i], m[(i, k)], "d ddq[{i}] / d vr {}", base + k as u32);
+                }
+                assert_eq!(out[N], f64::from(base == Q && k == 2));
+                assert_eq!(out[N + 1], f64::from(base == DQ && k == 4));
+                assert_eq!(out[N + 2], if base == DQ && k == 4 { slope[4] } else { 0.0 });
+                let step = p.partial_derivatives(DerivativeMode::Step, &unknowns, &[base], &[1.0], &mut out);
+                assert!(step.is_err());
+            }
+        }
+    }
 
     /// The blocks above are where variables.rs declares them.
     #[test]

@@ -29,6 +29,7 @@ fn unknown_allowed(mode: DerivativeMode, v: &Variable) -> bool {
 fn known_allowed(mode: DerivativeMode, v: &Variable) -> bool {
     match mode {
         DerivativeMode::Initialization => v.causality == Causality::Input || v.initial == Some(Initial::Exact),
+        // (Model Exchange adds its continuous states to ContinuousTime's knowns.)
         DerivativeMode::Step | DerivativeMode::ContinuousTime => v.causality == Causality::Input,
     }
 }
