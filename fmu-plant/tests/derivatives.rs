@@ -263,3 +263,22 @@ fn input_derivatives_ramp_the_torque() {
         assert_eq!(f.set_real_input_derivatives(&[vr(name)], &[order], &[1.0]), fmi2Error, "{name} order {order}");
     }
 }
+
+/// Through the C ABI, d ddq / d tau is D(q)^-1 of the library's D: `D J_tau = 1` to 1e-12 at
+/// 20 random states (Step Mode, after one step from each).
+#[test]
+fn torque_derivative_is_the_inverse_inertia() {
+    let mut r = rand::rngs::SmallRng::seed_from_u64(0xd0);
+    let model = Model::paper().with_uncertainty(0.0, 1.0).unwrap();
+    let ddq = vrs(&names(&["ddq"]));
+    let tau = vrs(&names(&["tau"]));
+    for k in 0..20 {
+        let f = random_plant(&mut r, k);
+        f.exit_init();
+        assert!(f.step(1e-3) <= fmi2Warning, "{:?}", f.messages());
+        let j = hydroarm_model::Mat7::from_fn(|i, c| derivative(&f, &ddq, tau[c])[i]);
+        let d = hydroarm_model::dynamics::mass_matrix(&model, &f.q());
+        let err = (d * j - hydroarm_model::Mat7::identity()).amax();
+        assert!(err < 1e-12, "state {k}: |D J_tau - 1| = {err:e}");
+    }
+}
