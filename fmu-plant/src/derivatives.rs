@@ -1,6 +1,7 @@
 //! The plant's derivatives for a master: partial derivatives (fmi2GetDirectionalDerivative),
 //! time derivatives of outputs (fmi2GetRealOutputDerivatives, order 1) and the input ramps
-//! (fmi2SetRealInputDerivatives), all from [`hydroarm_model::plant::jacobian`] and the state.
+//! (fmi2SetRealInputDerivatives), all from [`hydroarm_model::plant::jacobian`] (its directional
+//! form: one seed, one dual pass only where the seed moves the state) and the state.
 //!
 //! # Partial derivatives
 //!
@@ -32,7 +33,7 @@
 //! those of the inputs as set.
 use crate::{Plant, NCYL};
 use hydroarm_fmi_export::{Context, DerivativeMode, FmuError};
-use hydroarm_model::plant::jacobian::{friction_slope, jacobian, Direction};
+use hydroarm_model::plant::jacobian::{directional, friction_slope, Direction};
 use hydroarm_model::plant::PlantInputs;
 use hydroarm_model::N;
 
@@ -95,9 +96,9 @@ impl Plant {
         for (o, &vr) in out.iter_mut().zip(unknowns) {
             *o = if let Some(i) = within(vr, DDQ, N) {
                 if ddq.is_none() {
-                    let j = jacobian(&self.model, &self.cfg, &self.state, &self.inputs)
-                        .map_err(|e| crate::model_err("plant Jacobian", e))?;
-                    ddq = Some(j.apply(&v));
+                    let d = directional(&self.model, &self.cfg, &self.state, &self.inputs, &v)
+                        .map_err(|e| crate::model_err("plant acceleration derivative", e))?;
+                    ddq = Some(d);
                 }
                 ddq.expect("just computed")[i]
             } else if let Some(i) = within(vr, Q, N) {
@@ -169,6 +170,7 @@ impl Plant {
 mod tests {
     use super::*;
     use hydroarm_fmi_export::FmuModel;
+    use hydroarm_model::plant::jacobian::jacobian;
     use hydroarm_model::Vec7;
 
     /// In Continuous-Time Mode the states q, dq are knowns: d ddq by them is the model's state

@@ -100,6 +100,38 @@ pub fn jacobian(
     Ok(AccelerationJacobian { ddq, d_q, d_dq, d_tau: d_inv, d_cylinder_force })
 }
 
+/// `J v` without forming J (rad/s^2): `D^-1 (v.tau + v.tau_ext + v.F dL/dq)` by a Cholesky
+/// solve, plus, where `v` moves the state, one pass of a single dual number (`Dual64`, seeded
+/// `q + eps v.q`, `dq + eps v.dq`) through the generic right-hand side. What a host asking
+/// for one seed at a time needs; equal to [`AccelerationJacobian::apply`] of [`jacobian`] up
+/// to rounding.
+pub fn directional(
+    model: &Model,
+    cfg: &PlantConfig,
+    state: &PlantState,
+    inputs: &PlantInputs,
+    v: &Direction,
+) -> Result<Vec7, ModelError> {
+    let mut torque = v.tau + v.tau_ext;
+    for (k, pins) in model.cylinders.iter().enumerate() {
+        if let Some(j) = pins.joint.checked_sub(1).filter(|&j| j < N) {
+            torque[j] += v.cylinder_force[k] * moment_arm(&model.dh[j], pins, state.q[j]);
+        }
+    }
+    let chol = dynamics::mass_matrix(model, &state.q).cholesky().ok_or(ModelError::NotPositiveDefinite)?;
+    let mut out = chol.solve(&torque);
+    if v.q.iter().chain(v.dq.iter()).any(|&x| x != 0.0) {
+        let q = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(state.q[i], v.q[i]));
+        let dq = SVector::<Dual64, N>::from_fn(|i, _| Dual64::new(state.dq[i], v.dq[i]));
+        let t = net_torque(model, cfg, &q, &dq, inputs);
+        out += reference::aba::forward_dynamics(model, &q, &dq, &t)?.map(|a| a.eps);
+    }
+    if !out.iter().all(|x| x.is_finite()) {
+        return Err(ModelError::NonFinite { what: "plant acceleration derivative" });
+    }
+    Ok(out)
+}
+
 /// dFf_i / d dq_i (N m s/rad), the diagonal of the friction's Jacobian as the plant applies it
 /// (zero if friction is off): Eq. 47 differentiated with a dual number per joint.
 pub fn friction_slope(model: &Model, cfg: &PlantConfig, dq: &Vec7) -> Vec7 {
@@ -249,6 +281,31 @@ mod tests {
                     assert!(err < 1e-6, "state {k}, direction {d}: relative error {err:e}\n{exact}\n{fd}");
                 }
             }
+        }
+    }
+
+    /// The directional form equals the Jacobian applied to the same direction (random
+    /// directions mixing states and inputs, and inputs alone), to 1e-12 of its size.
+    #[test]
+    fn directional_equals_the_jacobian_applied() {
+        let mut r = rand::rngs::SmallRng::seed_from_u64(0xd17);
+        let model = Model::paper();
+        let cfg = PlantConfig::default();
+        for k in 0..20 {
+            let (s, u) = sample(&mut r, &model, k);
+            let jac = jacobian(&model, &cfg, &s, &u).unwrap();
+            let mut v = Direction {
+                q: Vec7::from_fn(|_, _| r.gen_range(-1.0..1.0)),
+                dq: Vec7::from_fn(|_, _| r.gen_range(-1.0..1.0)),
+                tau: Vec7::from_fn(|_, _| r.gen_range(-100.0..100.0)),
+                cylinder_force: core::array::from_fn(|_| r.gen_range(-1e3..1e3)),
+                tau_ext: Vec7::from_fn(|_, _| r.gen_range(-10.0..10.0)),
+            };
+            if k % 2 == 0 {
+                (v.q, v.dq) = (Vec7::zeros(), Vec7::zeros());
+            }
+            let (want, got) = (jac.apply(&v), directional(&model, &cfg, &s, &u, &v).unwrap());
+            assert!((want - got).amax() <= 1e-12 * want.amax(), "state {k}: {want} vs {got}");
         }
     }
 
