@@ -8,15 +8,19 @@
 //! bit for bit an in-process simulation that calls the library with the same steps. In Model
 //! Exchange the continuous states are q and dq (14): der(q) = dq, der(dq) = ddq, the same
 //! right-hand side (`plant::acceleration`, which the RKN4 stages equal bit for bit), the host
-//! integrates. A joint entering an end stop is logged once per entry (at the sub-step of a
-//! doStep, at fmi2CompletedIntegratorStep in ME): as logEvents and the step stays fmi2OK, or
-//! with `stop_warning` as logStatusWarning and that doStep returns fmi2Warning.
+//! integrates. Directional derivatives are exact ([`derivatives`]) in both interfaces, with
+//! output derivatives of order 1 and ramped inputs in Co-Simulation. A joint entering an end
+//! stop is logged once per entry (at the sub-step of a doStep, at fmi2CompletedIntegratorStep
+//! in ME): as logEvents and the step stays fmi2OK, or with `stop_warning` as logStatusWarning
+//! and that doStep returns fmi2Warning.
 use hydroarm_fmi_export::{
-    export_fmi2, ByteReader, ByteWriter, Category, Context, FmuError, FmuModel, ModelInfo, StepOutcome,
+    export_fmi2, ByteReader, ByteWriter, Capabilities, Category, Context, DerivativeMode, FmuError, FmuModel,
+    ModelInfo, StepOutcome,
 };
 use hydroarm_model::plant::{self, PlantConfig, PlantInputs, PlantOutputs, PlantState, StopContacts};
 use hydroarm_model::{params, Model, ModelError, Vec7, N};
 
+mod derivatives;
 mod variables;
 
 /// Number of hydraulic cylinders (joints 2..6).
@@ -37,6 +41,9 @@ pub struct Plant {
     q0: Vec7,
     dq0: Vec7,
     inputs: PlantInputs,
+    /// The inputs' first time derivatives (N m/s, N/s) set by fmi2SetRealInputDerivatives:
+    /// the steps ramp the inputs while any is nonzero (`None`: all zero) ([`derivatives`]).
+    ramp: Option<PlantInputs>,
     state: PlantState,
     /// Friction torque Ff(dq) (N m) at `state`: what a master reads every step, computed by
     /// `update_outputs` (and remembered by `plant` for the next step's first stage).
@@ -142,6 +149,11 @@ impl FmuModel for Plant {
             version: env!("CARGO_PKG_VERSION"),
             stop_time: 5.0,
             model_exchange: true,
+            capabilities: Capabilities {
+                provides_directional_derivative: true,
+                can_interpolate_inputs: true,
+                max_output_derivative_order: 1,
+            },
             ..ModelInfo::default()
         }
     }
@@ -165,6 +177,7 @@ impl FmuModel for Plant {
             q0,
             dq0: Vec7::zeros(),
             inputs: PlantInputs::default(),
+            ramp: None,
             state: PlantState::at_rest(q0),
             tau_f: Vec7::zeros(),
             out: None,
@@ -220,10 +233,14 @@ impl FmuModel for Plant {
         let before = self.contacts;
         let (p, contacts, warning) = (&self.plant, &mut self.contacts, self.stop_warning);
         // In place: on error `advance` leaves the state unchanged.
-        let r = p.advance(&mut self.ws, &mut self.state, &self.inputs, step, |t, s, stopped| {
+        let observe = |t: f64, s: &PlantState, stopped: bool| {
             warned |= Self::note_stops(p, contacts, ctx, (&s.q, time + t, stopped), warning);
             (done, t_done) = (done + 1, t);
-        });
+        };
+        let r = match &self.ramp {
+            None => p.advance(&mut self.ws, &mut self.state, &self.inputs, step, observe),
+            Some(rates) => p.advance_ramped(&mut self.ws, &mut self.state, &self.inputs, rates, step, observe),
+        };
         if let Err(e) = r {
             self.contacts = before;
             let (k, t0) = (done + 1, time + t_done);
@@ -245,10 +262,13 @@ impl FmuModel for Plant {
         Ok(())
     }
 
-    /// Besides the stored variables: which joints are in a stop, and whether initialised.
+    /// Besides the stored variables: which joints are in a stop, whether initialised, and the
+    /// input derivatives.
     fn serialize_state(&self, w: &mut ByteWriter) {
         self.contacts.inside.iter().for_each(|&b| w.bool(b));
         w.bool(self.initialized);
+        let r = self.ramp.unwrap_or_default();
+        r.tau.iter().chain(&r.cylinder_force).chain(r.tau_ext.iter()).for_each(|&x| w.f64(x));
     }
 
     fn deserialize_state(&mut self, r: &mut ByteReader) -> Result<(), FmuError> {
@@ -256,9 +276,34 @@ impl FmuModel for Plant {
             *b = r.bool()?;
         }
         self.initialized = r.bool()?;
+        let mut ramp = PlantInputs::default();
+        for x in ramp.tau.iter_mut().chain(&mut ramp.cylinder_force).chain(ramp.tau_ext.iter_mut()) {
+            *x = r.f64()?;
+        }
+        self.ramp = (ramp != PlantInputs::default()).then_some(ramp);
         self.out = None;
         self.ddq = None;
         self.rebuild()
+    }
+
+    fn directional_derivative(
+        &mut self,
+        _ctx: &Context,
+        mode: DerivativeMode,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        self.partial_derivatives(mode, unknowns, knowns, seed, out)
+    }
+
+    fn output_derivatives(&mut self, ctx: &Context, vrs: &[u32], _: &[i32], out: &mut [f64]) -> Result<(), FmuError> {
+        self.first_output_derivatives(ctx, vrs, out)
+    }
+
+    fn set_input_derivatives(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmuError> {
+        self.set_input_rates(vrs, values)
     }
 }
 

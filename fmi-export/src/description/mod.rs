@@ -153,7 +153,7 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
     }
     let e = |x: md::WriteError| x.to_string();
     // providesDirectionalDerivative of both interfaces, set in this one place.
-    let directional = false;
+    let directional = info.capabilities.provides_directional_derivative;
     // 1-based index of a value reference (dependencies are on inputs/exact: unique per vr among those).
     let index_of =
         |vr: u32, pred: &dyn Fn(&Variable) -> bool| vars.iter().position(|w| w.vr == vr && pred(w)).map(|i| i + 1);
@@ -252,8 +252,8 @@ pub fn build(info: &ModelInfo, vars: &[Variable], guid: &str) -> Result<md::Mode
             model_identifier: info.model_identifier.into(),
             needs_execution_tool: false,
             can_handle_variable_communication_step_size: info.can_handle_variable_step,
-            can_interpolate_inputs: false,
-            max_output_derivative_order: 0,
+            can_interpolate_inputs: info.capabilities.can_interpolate_inputs,
+            max_output_derivative_order: info.capabilities.max_output_derivative_order,
             can_run_asynchronuously: false,
             can_be_instantiated_only_once_per_process: false,
             can_not_use_memory_management_functions: true,

@@ -4,6 +4,7 @@
 //! steps, termination, status), [`model_exchange`] (the Model Exchange calls) and
 //! [`snapshot`] (FMU state). Everything here is safe Rust on
 //! slices; [`crate::abi`] turns C pointers into slices and calls these.
+mod derivatives;
 mod finite;
 mod kept;
 mod lifecycle;
