@@ -23,6 +23,8 @@ pub struct Plant {
     model: Model,
     payload_mass: f64,
     mass_scale: f64,
+    /// `cfg.max_substeps` as the Integer parameter holds it (copied in when the plant is built).
+    max_substeps: i32,
     cfg: PlantConfig,
     /// The plant built from the parameters (rebuilt when `stale`) and its work space.
     plant: plant::Plant,
@@ -76,6 +78,8 @@ impl Plant {
         }
         let m = self.model.clone().with_uncertainty(self.payload_mass, self.mass_scale);
         self.model = m.map_err(|e| model_err("payload_mass / mass_scale", e))?;
+        // (Declared with min 1, so positive.)
+        self.cfg.max_substeps = self.max_substeps.max(1) as usize;
         self.plant = plant::Plant::new(&self.model, &self.cfg);
         self.stale = false;
         Ok(())
@@ -133,6 +137,7 @@ impl FmuModel for Plant {
             model,
             payload_mass: 0.0,
             mass_scale: 1.0,
+            max_substeps: cfg.max_substeps.try_into().unwrap_or(i32::MAX),
             cfg,
             q0,
             dq0: Vec7::zeros(),

@@ -30,7 +30,7 @@ fn every_real_set_is_read_back() {
                 && v.causality != Causality::Independent
         })
         .collect();
-    assert_eq!(settable.len(), 19 + 14 + 5 + 42 + 28 + 30);
+    assert_eq!(settable.len(), 19 + 14 + 6 + 42 + 28 + 30);
     for (n, v) in settable.iter().enumerate() {
         // Positive, within every bound, distinct per variable (stop.q_max after stop.q_min).
         let x = 1e-3 * (n + 1) as f64;

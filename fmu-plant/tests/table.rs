@@ -57,6 +57,8 @@ fn table_has_every_variable_of_the_interface() {
         "mass_scale",
         "h_max",
         "h_contact",
+        "max_substeps",
+        "dq_bound",
         "friction.a1[3]",
         "friction.b3[7]",
         "cyl3.base.x",
@@ -98,11 +100,17 @@ fn starts_are_the_library_defaults() {
                 n += 1;
                 continue;
             }
+            (Kind::Integer { start, .. }, name) => {
+                assert_eq!((name, *start), ("max_substeps", Some(cfg.max_substeps as i32)));
+                n += 1;
+                continue;
+            }
             (_, "g") => m.gravity,
             (_, "payload_mass") => 0.0,
             (_, "mass_scale") => 1.0,
             (_, "h_max") => cfg.h_max,
             (_, "h_contact") => cfg.h_contact,
+            (_, "dq_bound") => cfg.dq_bound,
             (_, name) if name.starts_with("q0[") => q0[index(name)],
             (_, name) if name.starts_with("tau") || name.starts_with("dq0[") || name.ends_with(".F") => 0.0,
             (_, name) if name.starts_with("friction.") => {
@@ -132,7 +140,7 @@ fn starts_are_the_library_defaults() {
         assert_eq!(s.to_bits(), want.to_bits(), "{}", v.name);
         n += 1;
     }
-    assert_eq!(n, 19 + 14 + 5 + 2 + 42 + 28 + 30);
+    assert_eq!(n, 19 + 14 + 7 + 2 + 42 + 28 + 30);
 }
 
 /// ModelStructure: ddq depends on every input (listed), the other outputs on none.

@@ -21,4 +21,6 @@ pub enum ModelError {
     NotPositiveDefinite,
     #[error("invalid parameter: {0}")]
     InvalidParameter(String),
+    #[error("state outside the physical range: {0} (the integration diverged, or the inputs are far beyond the torque limits)")]
+    Unphysical(String),
 }

@@ -18,6 +18,18 @@
 //! damped for the joint's own inertia). The 8000 N m torque limit of joint 2 pushes it only
 //! 3e-5 rad into its stop.
 //!
+//! # Bounded work and the physical range
+//!
+//! A communication step costs at most `max_substeps` RKN4 sub-steps (counted as if a stop
+//! acted in every slot); a longer one is refused before any work with an error naming the
+//! bound, so `h = 1e6` or `1e300` s answers at once. Every accepted sub-step must end inside
+//! the physical range: finite, every `|dq_i| <= dq_bound` and, with end stops on, every joint
+//! within [`STOP_OVERTRAVEL`] of its range. A sub-step outside it (the explicit integrator
+//! past its stability bound at the rate reached, or inputs so far beyond the torque limits
+//! that the exact motion itself leaves the range, e.g. `tau = 1e12` N m) ends the step with
+//! an error and the state of the step's start kept: a step never returns an absurd state.
+//! Inside the range the checks cost nothing extra (they replace the finiteness test).
+//!
 //! # Model, derived, work space
 //!
 //! The parameters are a [`Model`] and a [`PlantConfig`]; [`Plant::new`] builds from them
@@ -46,6 +58,16 @@ pub const STOP_ZETA: f64 = 1.0;
 /// the test `default_stops_match_inertia` checks it against the model).
 pub const STOP_REFERENCE_INERTIA: [f64; N] = [1816.4, 1638.6, 1180.9, 209.45, 42.839, 26.052, 0.783];
 
+/// How far (rad) a joint may be beyond an active end stop before the state counts as outside
+/// the physical range (module docs): the default stops hold the torque limit at 3e-5 rad, so
+/// 1 rad means a stop torque of about 2000 times the torque limit.
+pub const STOP_OVERTRAVEL: f64 = 1.0;
+/// Default `max_substeps` (10^7: 10^4 s in 1 ms slots, 5000 s if a stop acted in every slot;
+/// about a minute of computing).
+pub const MAX_SUBSTEPS: usize = 10_000_000;
+/// Default `dq_bound` (rad/s): 300 times the Table 2 rate limits.
+pub const DQ_BOUND: f64 = 1e3;
+
 /// Switches and parameters of the plant that are not part of the rigid-body model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlantConfig {
@@ -62,6 +84,13 @@ pub struct PlantConfig {
     /// Largest RKN4 sub-step (s) of a slot in which a joint is beyond an end stop at a stage
     /// or at the end; `>= h_max` switches the refinement off.
     pub h_contact: f64,
+    /// Most RKN4 sub-steps one communication step may take, counted as if a stop acted in
+    /// every slot (`ceil(h / h_max) * ceil(slot / h_contact)`): a longer step is refused at
+    /// once (module docs, bounded work).
+    pub max_substeps: usize,
+    /// Physical range of the joint rates (rad/s, every joint): an accepted sub-step with a
+    /// rate beyond it ends the step with an error (module docs, physical range).
+    pub dq_bound: f64,
 }
 
 impl PlantConfig {
@@ -79,13 +108,22 @@ impl PlantConfig {
         PlantConfig { stop_stiffness: k, stop_damping: c, ..Self::default() }
     }
 
-    /// h_max and h_contact finite and > 0, stop stiffness and damping finite and >= 0 (checked
-    /// once by [`Plant::new`]).
+    /// h_max and h_contact finite and > 0, stop stiffness and damping finite and >= 0,
+    /// max_substeps >= 1, dq_bound finite and > 0 (checked once by [`Plant::new`]).
     pub fn validate(&self) -> Result<(), ModelError> {
         for (name, h) in [("h_max", self.h_max), ("h_contact", self.h_contact)] {
             if !(h.is_finite() && h > 0.0) {
                 return Err(ModelError::InvalidParameter(format!("{name} must be finite and > 0, got {h}")));
             }
+        }
+        if self.max_substeps == 0 {
+            return Err(ModelError::InvalidParameter("max_substeps must be >= 1".into()));
+        }
+        if !(self.dq_bound.is_finite() && self.dq_bound > 0.0) {
+            return Err(ModelError::InvalidParameter(format!(
+                "dq_bound must be finite and > 0, got {}",
+                self.dq_bound
+            )));
         }
         let mut ok = true;
         for i in 0..N {
@@ -101,7 +139,7 @@ impl PlantConfig {
 
 impl Default for PlantConfig {
     /// Friction on, end stops on (tuned as in the module docs), h_max = 1e-3 s,
-    /// h_contact = 5e-4 s.
+    /// h_contact = 5e-4 s, [`MAX_SUBSTEPS`], [`DQ_BOUND`].
     fn default() -> Self {
         let (k, c) = Self::stops_for(&Vec7::from(STOP_REFERENCE_INERTIA), STOP_OMEGA, STOP_ZETA);
         PlantConfig {
@@ -111,6 +149,8 @@ impl Default for PlantConfig {
             stop_damping: c,
             h_max: 1e-3,
             h_contact: 5e-4,
+            max_substeps: MAX_SUBSTEPS,
+            dq_bound: DQ_BOUND,
         }
     }
 }

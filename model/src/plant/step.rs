@@ -38,10 +38,10 @@
 #[cfg(test)]
 use super::ode::friction_torque;
 use super::ode::{beyond_any_stop, HeldInputs};
-use super::{Plant, PlantConfig, PlantInputs, PlantState};
+use super::{Plant, PlantConfig, PlantInputs, PlantState, STOP_OVERTRAVEL};
 use crate::dynamics::aba;
 use crate::integrator::{rkn4_step, substeps, Position};
-use crate::simd::all_finite;
+use crate::simd::{all_finite, all_within};
 use crate::{Model, ModelError, Vec7};
 
 /// How [`Plant::advance`] covered one communication step (cost counters).
@@ -69,10 +69,12 @@ struct Slots {
     dt: f64,
     k: usize,
     ds: f64,
+    /// `n * k` (saturating): the sub-steps if a stop acted in every slot.
+    most: usize,
 }
 
 impl Slots {
-    const NONE: Slots = Slots { key: ([u64::MAX; 3], false), n: 0, dt: 0.0, k: 0, ds: 0.0 };
+    const NONE: Slots = Slots { key: ([u64::MAX; 3], false), n: 0, dt: 0.0, k: 0, ds: 0.0, most: 0 };
 
     /// For a step of `h` (s) under `cfg`.
     #[cold]
@@ -82,7 +84,7 @@ impl Slots {
         let dt = h / n as f64;
         // Sub-steps of a slot in which a stop acts; 1: every slot is one unchecked RKN4 step.
         let k = if cfg.end_stops_on { substeps(dt, cfg.h_contact) } else { 1 };
-        Slots { key: Slots::key(cfg, h), n, dt, k, ds: dt / k as f64 }
+        Slots { key: Slots::key(cfg, h), n, dt, k, ds: dt / k as f64, most: n.saturating_mul(k) }
     }
 
     #[inline(always)]
@@ -140,8 +142,9 @@ impl Plant {
     /// `t` (s) since the start of the step and whether a stop acts at `state` (`stopped` is
     /// `end_stops_on && beyond_any_stop(model, &state.q)`, known without a test after a slot
     /// taken as one RKN4 step, which never ends beyond a stop). On error (h not finite or not
-    /// positive, a bad config, a non-finite input or state, a non-positive-definite inertia)
-    /// `state` is left unchanged.
+    /// positive or needing more than `max_substeps` sub-steps, a bad config, a non-finite
+    /// input or state, a non-positive-definite inertia, a sub-step outside the physical range:
+    /// module docs) `state` is left unchanged.
     pub fn advance(
         &self,
         ws: &mut Workspace,
@@ -171,7 +174,10 @@ impl Plant {
         if slots.key != Slots::key(cfg, h) {
             *slots = Slots::new(cfg, h);
         }
-        let Slots { n, dt, k, ds, .. } = *slots;
+        let Slots { n, dt, k, ds, most, .. } = *slots;
+        if most > cfg.max_substeps {
+            return Err(too_many_substeps(cfg, h, k));
+        }
         // The friction at the start state, if remembered.
         let start_friction = self.remembered_at(&state.dq);
         let held = HeldInputs::new(self, inputs);
@@ -196,8 +202,8 @@ impl Plant {
                     held.acceleration(at, aba, q, dq, true, first.take())
                 })?;
                 s = PlantState { q, dq };
-                if !s.is_finite() {
-                    return Err(ModelError::NonFinite { what: "plant state" });
+                if !in_range(cfg, &s) || cfg.end_stops_on && !within_overtravel(model, &s.q) {
+                    return Err(outside_range(model, cfg, &s));
                 }
                 st.steps += 1;
                 observe((j * k + i + 1) as f64 * ds, &s, cfg.end_stops_on && beyond_any_stop(model, &s.q));
@@ -250,7 +256,67 @@ fn free_step(
     )
     .ok()?;
     let next = PlantState { q, dq };
-    (next.is_finite() && !beyond_any_stop(model, &next.q)).then_some(next)
+    (in_range(&held.plant.cfg, &next) && !beyond_any_stop(model, &next.q)).then_some(next)
+}
+
+/// `s` finite with every joint rate within `dq_bound` (the physical range but for the stops'
+/// overtravel; the finiteness test of a step costs the same).
+#[inline(always)]
+fn in_range(cfg: &PlantConfig, s: &PlantState) -> bool {
+    all_finite(s.q.as_slice()) & all_within(s.dq.as_slice(), cfg.dq_bound)
+}
+
+/// Every joint angle `q` (rad) within [`STOP_OVERTRAVEL`] of its range.
+#[inline(always)]
+fn within_overtravel(model: &Model, q: &Vec7) -> bool {
+    let (lo, hi) = (&model.limits.q_min, &model.limits.q_max);
+    let mut ok = true;
+    for i in 0..q.len() {
+        ok &= (q[i] <= hi[i] + STOP_OVERTRAVEL) & (q[i] >= lo[i] - STOP_OVERTRAVEL);
+    }
+    ok
+}
+
+/// The error of a step of `h` (s) cut into slots of up to `k` sub-steps, more than
+/// `max_substeps` allows.
+#[cold]
+#[inline(never)]
+fn too_many_substeps(cfg: &PlantConfig, h: f64, k: usize) -> ModelError {
+    let (h_max, h_contact, max) = (cfg.h_max, cfg.h_contact, cfg.max_substeps);
+    // (As floats: n saturates for a huge h.)
+    let n = (h / h_max - 1e-9).ceil().max(1.0);
+    let most = n * k as f64;
+    ModelError::InvalidParameter(format!(
+        "communication step h = {h} s needs {n:e} RKN4 sub-steps of h_max = {h_max} s ({most:e} if an end stop acts \
+         in every one, h_contact = {h_contact} s), more than the bound max_substeps = {max}: take shorter steps or \
+         raise the parameter max_substeps"
+    ))
+}
+
+/// What puts `s` outside the physical range (module docs): the first non-finite value, joint
+/// rate beyond `dq_bound` or joint beyond its stop's overtravel.
+#[cold]
+#[inline(never)]
+fn outside_range(model: &Model, cfg: &PlantConfig, s: &PlantState) -> ModelError {
+    let (lo, hi) = (&model.limits.q_min, &model.limits.q_max);
+    let what = (0..s.q.len())
+        .find_map(|i| {
+            let (j, q, dq) = (i + 1, s.q[i], s.dq[i]);
+            if !q.is_finite() {
+                Some(format!("joint {j} angle q = {q}"))
+            } else if !(dq.abs() <= cfg.dq_bound) {
+                Some(format!("joint {j} rate dq = {dq:e} rad/s beyond the bound dq_bound = {} rad/s", cfg.dq_bound))
+            } else if cfg.end_stops_on && !(q <= hi[i] + STOP_OVERTRAVEL && q >= lo[i] - STOP_OVERTRAVEL) {
+                Some(format!(
+                    "joint {j} at q = {q:e} rad, more than {STOP_OVERTRAVEL} rad beyond its end stop range [{}, {}] rad",
+                    lo[i], hi[i]
+                ))
+            } else {
+                None
+            }
+        })
+        .unwrap_or_else(|| "state".into());
+    ModelError::Unphysical(what)
 }
 
 #[cfg(test)]

@@ -24,6 +24,18 @@ pub fn all_finite(v: &[f64]) -> bool {
     s.sum() + r == 0.0
 }
 
+/// Every entry within `bound` in magnitude (`|x| <= bound`; NaN never is): the plant's
+/// physical-range test of the joint rates, which is also their finiteness test for a finite
+/// `bound`. Compared lane by lane without branches, one test for the caller.
+#[inline(always)]
+pub fn all_within(v: &[f64], bound: f64) -> bool {
+    let mut ok = true;
+    for &x in v {
+        ok &= x.abs() <= bound;
+    }
+    ok
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -57,5 +69,20 @@ mod tests {
             }
         }
         assert!(all_finite(&[f64::MAX; 7]) && all_finite(&[]));
+    }
+
+    /// all_within is "every |x| <= bound" with NaN outside, for specials in any position.
+    #[test]
+    fn all_within_is_every_magnitude_within() {
+        let specials = [0.0, -0.0, 1.0, -1.0, 2.0, -2.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 5e-324];
+        for bound in [1.0, 2.0, f64::INFINITY] {
+            for (i, &a) in specials.iter().enumerate() {
+                for &b in &specials[i..] {
+                    let v = [0.5, a, -0.25, b, 0.0, 1.0, a];
+                    let want = v.iter().all(|x| x.abs() <= bound);
+                    assert_eq!(all_within(&v, bound), want, "{v:?} within {bound}");
+                }
+            }
+        }
     }
 }
