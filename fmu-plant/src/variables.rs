@@ -153,7 +153,7 @@ pub(crate) fn declare(v: &mut Declarations<Plant>) {
     let max_substeps = "most RKN4 sub-steps one doStep may take, counted as if an end stop acted in every slot (ceil(h / h_max) ceil(slot / h_contact)); a longer doStep returns fmi2Error at once, the state unchanged (default 10^7, about a minute of computing)";
     v.integer("max_substeps", max_substeps, field!(max_substeps)).tunable().min(1);
     let dq_bound = "physical range of the joint rates, every joint: a doStep whose sub-step reaches |dq| > dq_bound (or, with end stops on, a joint more than 1 rad beyond its stop, or a non-finite value) returns fmi2Error with the state of the step's start kept";
-    v.real("dq_bound", dq_bound, field!(cfg.dq_bound)).tunable().unit("rad/s").min(1e-3);
+    v.real("dq_bound", dq_bound, field!(cfg.dq_bound)).tunable().unit("rad/s").min(1.0);
     v.boolean("friction_on", "joint friction of Eq. 47 on", field!(cfg.friction_on)).vr(230).tunable();
     let stops = "mechanical end stops (spring-dampers beyond stop.q_min / stop.q_max) on";
     v.boolean("end_stops_on", stops, field!(cfg.end_stops_on)).tunable();

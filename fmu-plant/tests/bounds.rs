@@ -79,7 +79,7 @@ fn overtravel_and_lowered_rate_bound_are_errors() {
     assert!(e.contains("joint 4") && e.contains("rad beyond its end stop range"), "{e}");
 
     let f = init_mode();
-    f.put_ok("dq_bound", 0.5);
+    f.put_ok("dq_bound", 1.0);
     f.exit_init();
     f.put_ok("tau[7]", 50.0);
     let mut last = fmi2OK;
@@ -88,7 +88,7 @@ fn overtravel_and_lowered_rate_bound_are_errors() {
         if last == fmi2Error {
             break;
         }
-        assert!(f.dq()[6].abs() <= 0.5, "step {k}: dq7 = {}", f.dq()[6]);
+        assert!(f.dq()[6].abs() <= 1.0, "step {k}: dq7 = {}", f.dq()[6]);
     }
     assert_eq!(last, fmi2Error);
     assert!(f.error().contains("joint 7 rate"), "{}", f.error());

@@ -7,7 +7,7 @@ use hydroarm_fmi_export::description::variables;
 use hydroarm_fmi_export::instance::Instance;
 use hydroarm_fmi_export::logging::Logger;
 use hydroarm_fmi_export::types::*;
-use hydroarm_fmi_export::variable::{BaseType, Causality};
+use hydroarm_fmi_export::variable::{BaseType, Causality, Kind};
 use hydroarm_model::plant::{self, PlantConfig};
 use hydroarm_model::{Vec7, N};
 use hydroarm_plant::Plant;
@@ -31,9 +31,17 @@ fn every_real_set_is_read_back() {
         })
         .collect();
     assert_eq!(settable.len(), 19 + 14 + 6 + 42 + 28 + 30);
+    // Positive, within every bound (above a minimum of 1 or more), distinct per variable
+    // (stop.q_max after stop.q_min).
+    let value = |n: usize, v: &hydroarm_fmi_export::variable::Variable| {
+        let min = match v.kind {
+            Kind::Real { min: Some(m), .. } if m >= 1.0 => m,
+            _ => 0.0,
+        };
+        min + 1e-3 * (n + 1) as f64
+    };
     for (n, v) in settable.iter().enumerate() {
-        // Positive, within every bound, distinct per variable (stop.q_max after stop.q_min).
-        let x = 1e-3 * (n + 1) as f64;
+        let x = value(n, v);
         m.set_real(&[v.vr], &[x]).unwrap_or_else(|_| panic!("{}", v.name));
     }
     // Written one by one, read back all at once (the limits are valid only after the last
@@ -42,7 +50,7 @@ fn every_real_set_is_read_back() {
     let mut all = vec![f64::NAN; vrs.len()];
     m.get_real(&vrs, &mut all).unwrap();
     for (n, (v, y)) in settable.iter().zip(&all).enumerate() {
-        let x = 1e-3 * (n + 1) as f64;
+        let x = value(n, v);
         assert_eq!(y.to_bits(), x.to_bits(), "{}", v.name);
     }
     let vr = |name: &str| vars.iter().find(|v| v.name == name).unwrap().vr;

@@ -88,8 +88,9 @@ pub struct PlantConfig {
     /// every slot (`ceil(h / h_max) * ceil(slot / h_contact)`): a longer step is refused at
     /// once (module docs, bounded work).
     pub max_substeps: usize,
-    /// Physical range of the joint rates (rad/s, every joint): an accepted sub-step with a
-    /// rate beyond it ends the step with an error (module docs, physical range).
+    /// Physical range of the joint rates (rad/s, every joint; >= 1, below the Table 2 rate
+    /// limits it would make no sense): an accepted sub-step with a rate beyond it ends the
+    /// step with an error (module docs, physical range).
     pub dq_bound: f64,
 }
 
@@ -109,7 +110,7 @@ impl PlantConfig {
     }
 
     /// h_max and h_contact finite and > 0, stop stiffness and damping finite and >= 0,
-    /// max_substeps >= 1, dq_bound finite and > 0 (checked once by [`Plant::new`]).
+    /// max_substeps >= 1, dq_bound finite and >= 1 rad/s (checked once by [`Plant::new`]).
     pub fn validate(&self) -> Result<(), ModelError> {
         for (name, h) in [("h_max", self.h_max), ("h_contact", self.h_contact)] {
             if !(h.is_finite() && h > 0.0) {
@@ -119,9 +120,9 @@ impl PlantConfig {
         if self.max_substeps == 0 {
             return Err(ModelError::InvalidParameter("max_substeps must be >= 1".into()));
         }
-        if !(self.dq_bound.is_finite() && self.dq_bound > 0.0) {
+        if !(self.dq_bound.is_finite() && self.dq_bound >= 1.0) {
             return Err(ModelError::InvalidParameter(format!(
-                "dq_bound must be finite and > 0, got {}",
+                "dq_bound must be finite and >= 1 rad/s, got {}",
                 self.dq_bound
             )));
         }
@@ -192,13 +193,17 @@ pub struct Plant {
     arm: Derived,
     cfg: PlantConfig,
     checked: Result<(), ModelError>,
+    /// `f64::MAX / dq_bound`: a joint rate times it overflows exactly beyond the bound (the
+    /// range test of every sub-step, `simd::all_finite_and_within`).
+    dq_scale: f64,
     /// (dq, Ff(dq)): the friction this plant last reported ([`Plant::remember_friction_torque`]).
     remembered: Option<(Vec7, Vec7)>,
 }
 
 impl Plant {
     pub fn new(model: &Model, cfg: &PlantConfig) -> Plant {
-        Plant { arm: Derived::new(model), cfg: *cfg, checked: cfg.validate(), remembered: None }
+        let dq_scale = f64::MAX / cfg.dq_bound;
+        Plant { arm: Derived::new(model), cfg: *cfg, checked: cfg.validate(), dq_scale, remembered: None }
     }
 
     #[inline(always)]

@@ -41,7 +41,7 @@ use super::ode::{beyond_any_stop, HeldInputs};
 use super::{Plant, PlantConfig, PlantInputs, PlantState, STOP_OVERTRAVEL};
 use crate::dynamics::aba;
 use crate::integrator::{rkn4_step, substeps, Position};
-use crate::simd::{all_finite, all_within};
+use crate::simd::{all_finite, all_finite_and_within};
 use crate::{Model, ModelError, Vec7};
 
 /// How [`Plant::advance`] covered one communication step (cost counters).
@@ -202,7 +202,7 @@ impl Plant {
                     held.acceleration(at, aba, q, dq, true, first.take())
                 })?;
                 s = PlantState { q, dq };
-                if !in_range(cfg, &s) || cfg.end_stops_on && !within_overtravel(model, &s.q) {
+                if !in_range(self, &s) || cfg.end_stops_on && !within_overtravel(model, &s.q) {
                     return Err(outside_range(model, cfg, &s));
                 }
                 st.steps += 1;
@@ -256,14 +256,14 @@ fn free_step(
     )
     .ok()?;
     let next = PlantState { q, dq };
-    (in_range(&held.plant.cfg, &next) && !beyond_any_stop(model, &next.q)).then_some(next)
+    (in_range(held.plant, &next) && !beyond_any_stop(model, &next.q)).then_some(next)
 }
 
 /// `s` finite with every joint rate within `dq_bound` (the physical range but for the stops'
-/// overtravel; the finiteness test of a step costs the same).
+/// overtravel), in one test that costs what the finiteness test of a state did.
 #[inline(always)]
-fn in_range(cfg: &PlantConfig, s: &PlantState) -> bool {
-    all_finite(s.q.as_slice()) & all_within(s.dq.as_slice(), cfg.dq_bound)
+fn in_range(plant: &Plant, s: &PlantState) -> bool {
+    all_finite_and_within(s.q.as_slice(), s.dq.as_slice(), plant.dq_scale)
 }
 
 /// Every joint angle `q` (rad) within [`STOP_OVERTRAVEL`] of its range.

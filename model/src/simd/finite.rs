@@ -24,16 +24,34 @@ pub fn all_finite(v: &[f64]) -> bool {
     s.sum() + r == 0.0
 }
 
-/// Every entry within `bound` in magnitude (`|x| <= bound`; NaN never is): the plant's
-/// physical-range test of the joint rates, which is also their finiteness test for a finite
-/// `bound`. Compared lane by lane without branches, one test for the caller.
+/// Every entry of `a` finite and every entry of `b` within `f64::MAX / scale` in magnitude (to
+/// within one rounding; `scale` finite and > 0): `x * scale` overflows to an infinity exactly
+/// beyond that bound, so the test is [`all_finite`]'s on `a` and the scaled `b`, summed together
+/// and compared once. The plant's physical-range test of a state (finite angles, bounded
+/// rates), at the cost of its finiteness test.
 #[inline(always)]
-pub fn all_within(v: &[f64], bound: f64) -> bool {
-    let mut ok = true;
-    for &x in v {
-        ok &= x.abs() <= bound;
+#[allow(clippy::eq_op)]
+pub fn all_finite_and_within(a: &[f64], b: &[f64], scale: f64) -> bool {
+    let mut s = Pair::ZERO;
+    let mut r = 0.0;
+    let (pairs, rest) = a.as_chunks::<2>();
+    for p in pairs {
+        let p = Pair::new(p[0], p[1]);
+        s += p - p;
     }
-    ok
+    for &x in rest {
+        r += x - x;
+    }
+    let (pairs, rest) = b.as_chunks::<2>();
+    for p in pairs {
+        let p = Pair::new(p[0], p[1]) * scale;
+        s += p - p;
+    }
+    for &x in rest {
+        let x = x * scale;
+        r += x - x;
+    }
+    s.sum() + r == 0.0
 }
 
 #[cfg(test)]
@@ -71,16 +89,24 @@ mod tests {
         assert!(all_finite(&[f64::MAX; 7]) && all_finite(&[]));
     }
 
-    /// all_within is "every |x| <= bound" with NaN outside, for specials in any position.
+    /// all_finite_and_within is "every a finite, every |b| <= bound" (bound = MAX / scale) for
+    /// specials in any position, values two ulps inside and beyond the bound included.
     #[test]
-    fn all_within_is_every_magnitude_within() {
-        let specials = [0.0, -0.0, 1.0, -1.0, 2.0, -2.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 5e-324];
-        for bound in [1.0, 2.0, f64::INFINITY] {
-            for (i, &a) in specials.iter().enumerate() {
-                for &b in &specials[i..] {
-                    let v = [0.5, a, -0.25, b, 0.0, 1.0, a];
-                    let want = v.iter().all(|x| x.abs() <= bound);
-                    assert_eq!(all_within(&v, bound), want, "{v:?} within {bound}");
+    fn all_finite_and_within_is_every_entry_checked() {
+        for bound in [1.0, 1e3, 3.5] {
+            let scale = f64::MAX / bound;
+            // Two ulps inside and beyond the bound (at it, the rounding of the scale decides).
+            let (inside, beyond) = (f64::from_bits(bound.to_bits() - 2), f64::from_bits(bound.to_bits() + 2));
+            let specials = [0.0, -0.0, 1e-3, -inside, inside, beyond, -beyond, f64::INFINITY, f64::NAN, 5e-324, 1e300];
+            for (i, &x) in specials.iter().enumerate() {
+                for &y in &specials[i..] {
+                    let a = [0.5, x, -0.25];
+                    let b = [0.0, y, x, 0.1, -0.2, 0.3, y];
+                    let want = a.iter().all(|v| v.is_finite()) && b.iter().all(|v| v.abs() <= bound);
+                    assert_eq!(all_finite_and_within(&a, &b, scale), want, "{a:?} {b:?} within {bound}");
+                    let (a, b) = (b, a);
+                    let want = a.iter().all(|v| v.is_finite()) && b.iter().all(|v| v.abs() <= bound);
+                    assert_eq!(all_finite_and_within(&a, &b, scale), want, "{a:?} {b:?} within {bound}");
                 }
             }
         }
