@@ -99,7 +99,11 @@ macro_rules! export_fmi2 {
                 visible: fmi2Boolean,
                 log: fmi2Boolean,
             ) -> fmi2Component {
-                unsafe { a::instantiate::<M>(name, ty, guid, res, f, visible, log) }
+                // The GUID, a function of the declarations alone, computed at the first call.
+                static GUID: ::std::sync::OnceLock<
+                    ::std::result::Result<::std::string::String, ::std::string::String>,
+                > = ::std::sync::OnceLock::new();
+                unsafe { a::instantiate::<M>(name, ty, guid, res, f, visible, log, &GUID) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {

@@ -18,6 +18,7 @@ pub unsafe fn instantiate<M: FmuModel>(
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
+    guid: &std::sync::OnceLock<Result<String, String>>,
 ) -> fmi2Component {
     let r = catch_unwind(AssertUnwindSafe(|| {
         if functions.is_null() {
@@ -49,8 +50,9 @@ pub unsafe fn instantiate<M: FmuModel>(
             Ok(t) => t,
             Err(errs) => return fail(format!("invalid variable table: {}", errs.join("; "))),
         };
-        let ours = match guid_of(&M::info(), &table.vars) {
-            Ok(g) => g,
+        // (Kept by the caller: building the description to hash it costs more than the rest.)
+        let ours = match guid.get_or_init(|| guid_of(&M::info(), &table.vars)) {
+            Ok(g) => g.clone(),
             Err(e) => return fail(format!("cannot compute GUID: {e}")),
         };
         match unsafe { cstr(fmu_guid) } {
