@@ -7,8 +7,11 @@
 # 4. cargo test --workspace --release; cargo fmt --check and cargo clippy -D warnings
 # 5. tests/fmi-import (its own workspace: it needs libclang): the `fmi`-crate importer on
 #    dist/*.fmu and the signature checks against the standard's header (fmi-sys)
+# 5b. tests/fuzz/run.sh (nightly toolchain, else skipped): the libFuzzer targets of the three FMUs
+#    with AddressSanitizer, 60 s each ($HYDROARM_FUZZ_SECONDS), and the FMU libraries with ASan
 # 6. pytest tests/python: fmpy + fmutool conformance, misuse matrix through the C ABI, the same
-#    matrix under valgrind memcheck, eight concurrent instances, the co-simulation harness
+#    matrix under valgrind memcheck and under ASan, eight concurrent instances, the
+#    co-simulation harness
 # Works non-interactively (CI=true, no stdin). Exits non-zero if any stage fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -112,6 +115,9 @@ fmi_import_tests() {
         --target-dir "${CARGO_TARGET_DIR:-$ROOT/target}"
 }
 
+# ---------------------------------------------------------------- 5b. fuzzing
+fuzz_tests() { bash "$ROOT/tests/fuzz/run.sh"; }
+
 # ---------------------------------------------------------------- 6. Python harness
 python_tests() {
     local rc=0
@@ -132,6 +138,10 @@ run_stage "hydroarm package" package_fmus
 run_stage "cargo test" rust_tests
 run_stage "fmt + clippy" style
 run_stage "fmi-import" fmi_import_tests
+run_stage "fuzz" fuzz_tests
+# the FMU libraries built with ASan by the fuzz stage, for the misuse matrix under ASan
+ASAN_LIBS="${CARGO_TARGET_DIR:-$ROOT/target}/fuzz/x86_64-unknown-linux-gnu/release/deps"
+[ -f "$ASAN_LIBS/libhydroarm_plant.so" ] && export HYDROARM_ASAN_LIBS="$ASAN_LIBS"
 if [ "$venv_rc" -eq 0 ]; then run_stage "pytest" python_tests; else NFAIL=$((NFAIL + 1)); fi
 summary
 [ "$NFAIL" -eq 0 ]

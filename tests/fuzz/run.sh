@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The fuzz targets of the FMUs' C ABI (issue 20), built with the nightly toolchain,
+# AddressSanitizer and libFuzzer's coverage instrumentation (tests/fuzz/flags.sh: the flags
+# cargo-fuzz sets), each run for a bounded time on the committed seeds:
+#
+#   bash tests/fuzz/run.sh [SECONDS]        # default 60 s per target ($HYDROARM_FUZZ_SECONDS)
+#
+# 1. checks that tests/fuzz/seeds is what `make_seeds` writes (the seeds decode as the cases
+#    they are named after);
+# 2. builds fuzz_plant, fuzz_controller, fuzz_oscillator (and with them the FMU cdylibs with
+#    ASan, which the misuse matrix under ASan loads: tests/python/test_misuse_asan.py);
+# 3. runs each for SECONDS, the working corpus in the target directory, seeded from
+#    tests/fuzz/seeds; a crash, an ASan/LeakSanitizer report, a broken invariant or a call over
+#    its time limit stops libFuzzer with a non-zero exit and the input in
+#    $TARGET/fuzz/artifacts/<target>/ (reproduce: the binary with that file as its argument).
+# Without the nightly toolchain it says so and exits 0. The long run: tests/fuzz/README.md.
+set -euo pipefail
+HERE="$(cd "$(dirname "$0")" && pwd)"
+ROOT="$(cd "$HERE/../.." && pwd)"
+SECONDS_EACH="${1:-${HYDROARM_FUZZ_SECONDS:-60}}"
+TARGET="${CARGO_TARGET_DIR:-$ROOT/target}"
+if ! rustup toolchain list 2>/dev/null | grep -q '^nightly'; then
+    echo "tests/fuzz: no nightly toolchain (rustup toolchain install nightly): fuzz targets not built or run"
+    exit 0
+fi
+# shellcheck source=tests/fuzz/flags.sh
+source "$HERE/flags.sh"
+cd "$HERE"
+
+# 1. the seeds (host build, no instrumentation)
+SEEDS_NOW="$(mktemp -d)"
+trap 'rm -rf "$SEEDS_NOW"' EXIT
+cargo +nightly run -q --release --bin make_seeds --target-dir "$TARGET/fuzz-host" -- "$SEEDS_NOW" >/dev/null
+diff -r "$HERE/seeds" "$SEEDS_NOW" >/dev/null || {
+    echo "tests/fuzz/seeds differs from what make_seeds writes: cargo run --release --bin make_seeds -- seeds" >&2
+    exit 1
+}
+
+# 2. the targets
+t0=$(date +%s)
+RUSTFLAGS="$FUZZ_SANCOV $FUZZ_ASAN" cargo +nightly build -q --release --target "$FUZZ_TARGET_TRIPLE" \
+    --target-dir "$TARGET/fuzz" -p hydroarm-fuzz-plant -p hydroarm-fuzz-controller -p hydroarm-fuzz-oscillator
+echo "tests/fuzz: ASan + coverage build $(( $(date +%s) - t0 ))s"
+
+# 3. bounded runs
+BIN="$TARGET/fuzz/$FUZZ_TARGET_TRIPLE/release"
+for t in plant controller oscillator; do
+    corpus="$TARGET/fuzz/corpus/$t" artifacts="$TARGET/fuzz/artifacts/$t"
+    mkdir -p "$corpus" "$artifacts"
+    log="$TARGET/fuzz/$t.log"
+    if ! "$BIN/fuzz_$t" -max_total_time="$SECONDS_EACH" -print_final_stats=1 -artifact_prefix="$artifacts/" \
+        "$corpus" "$HERE/seeds" >"$log" 2>&1; then
+        tail -n 60 "$log" >&2
+        echo "tests/fuzz: fuzz_$t failed (log $log, input in $artifacts/)" >&2
+        exit 1
+    fi
+    runs="$(awk '/stat::number_of_executed_units/ {print $2}' "$log")"
+    cov="$(grep -E '^#[0-9]+' "$log" | tail -n 1 | grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+' || true)"
+    echo "tests/fuzz: fuzz_$t ${SECONDS_EACH}s: $runs inputs, 0 crashes; $cov"
+done
