@@ -202,15 +202,26 @@ impl Plant {
                     held.acceleration(at, aba, q, dq, true, first.take())
                 })?;
                 s = PlantState { q, dq };
-                if !in_range(self, &s) || cfg.end_stops_on && !within_overtravel(model, &s.q) {
-                    return Err(outside_range(model, cfg, &s));
-                }
+                self.check_range(&s)?;
                 st.steps += 1;
                 observe((j * k + i + 1) as f64 * ds, &s, cfg.end_stops_on && beyond_any_stop(model, &s.q));
             }
         }
         *state = s;
         Ok(st)
+    }
+}
+
+impl Plant {
+    /// `s`, the end of a sub-step of a slot in which a stop acts, inside the physical range
+    /// (module docs). Apart from the step's common path, which only needs [`in_range`].
+    #[inline(never)]
+    fn check_range(&self, s: &PlantState) -> Result<(), ModelError> {
+        let (model, cfg) = (self.model(), &self.cfg);
+        if !in_range(self, s) || cfg.end_stops_on && !within_overtravel(model, &s.q) {
+            return Err(outside_range(model, cfg, s));
+        }
+        Ok(())
     }
 }
 
