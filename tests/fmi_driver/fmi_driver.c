@@ -774,6 +774,34 @@ static void c_dostep_nan_h(void) {
     EXPECT(&I.env, F.DoStep(I.c, cfg_start, NAN, 1), fmi2Error);
 done: drop(&I);
 }
+/* issue 20: a step a host's typo makes huge, or an input 1e12: the call returns (the watchdog
+ * catches a hang), and a step that answers fmi2OK or fmi2Warning leaves finite outputs. */
+static int all_finite_out(Inst *I) {
+    double a[MAXV];
+    if (!read_out(I, a)) return 0;
+    for (size_t j = 0; j < real_out.n; j++)
+        if (!isfinite(a[j])) return 0;
+    return 1;
+}
+static void c_dostep_huge_h(void) {
+    Inst I = {0}; int s;
+    NEED_READY(I);
+    s = (int)F.DoStep(I.c, cfg_start, 1e300, 1);
+    CHECK(s != fmi2Fatal && s != fmi2Pending, "doStep(1e300) returned %s", st_name(s));
+    if (s == fmi2OK || s == fmi2Warning) CHECK(all_finite_out(&I), "doStep(1e300) answered %s with a non-finite output", st_name(s));
+done: drop(&I);
+}
+static void c_dostep_huge_input(void) {
+    Inst I = {0}; double u[MAXV]; int s;
+    SKIP_IF(real_in.n == 0, "no Real input");
+    NEED_READY(I);
+    for (size_t j = 0; j < real_in.n; j++) u[j] = 1e12;
+    EXPECT(&I.env, F.SetReal(I.c, real_in.v, real_in.n, u), fmi2OK);
+    s = (int)F.DoStep(I.c, cfg_start, cfg_h, 1);
+    CHECK(s != fmi2Fatal && s != fmi2Pending, "doStep with inputs 1e12 returned %s", st_name(s));
+    if (s == fmi2OK || s == fmi2Warning) CHECK(all_finite_out(&I), "doStep with inputs 1e12 answered %s with a non-finite output", st_name(s));
+done: drop(&I);
+}
 static void c_dostep_wrong_point(void) {
     Inst I = {0}; double a[MAXV], b[MAXV];
     NEED_READY(I);
@@ -990,7 +1018,7 @@ static const Case CASES[] = {
     C(getstring_on_real_vr), C(setinteger_on_real_vr), C(setreal_on_bool_vr), C(nvr0_null_arrays),
     C(null_vr_array), C(null_value_array_get), C(null_value_array_set), C(setreal_nan),
     C(setreal_inf), C(setreal_neg_inf), C(setstring_null), C(set_get_roundtrip),
-    C(dostep_negative_h), C(dostep_zero_h), C(dostep_nan_h), C(dostep_wrong_point),
+    C(dostep_negative_h), C(dostep_zero_h), C(dostep_nan_h), C(dostep_huge_h), C(dostep_huge_input), C(dostep_wrong_point),
     C(dostep_inexact_point), C(dostep_past_stop), C(debug_logging_known), C(debug_logging_unknown),
     C(debug_logging_null_categories), C(error_logged_logging_off), C(fmustate_roundtrip),
     C(fmustate_serialize_roundtrip), C(fmustate_corrupted), C(fmustate_garbage),
