@@ -5,14 +5,14 @@
 #
 #   bash tests/fuzz/run.sh [SECONDS]        # default 60 s per target ($HYDROARM_FUZZ_SECONDS)
 #
-# 1. checks that tests/fuzz/seeds is what `make_seeds` writes (the seeds decode as the cases
-#    they are named after);
-# 2. builds fuzz_plant, fuzz_controller, fuzz_oscillator (and with them the FMU cdylibs with
+# 1. builds fuzz_plant, fuzz_controller, fuzz_oscillator (and with them the FMU cdylibs with
 #    ASan, which the misuse matrix under ASan loads: tests/python/test_misuse_asan.py);
-# 3. runs each for SECONDS, the working corpus in the target directory, seeded from
-#    tests/fuzz/seeds; a crash, an ASan/LeakSanitizer report, a broken invariant or a call over
-#    its time limit stops libFuzzer with a non-zero exit and the input in
-#    $TARGET/fuzz/artifacts/<target>/ (reproduce: the binary with that file as its argument).
+# 2. checks that tests/fuzz/seeds is what `make_seeds` writes (the seeds decode as the cases
+#    they are named after);
+# 3. runs each for SECONDS from tests/fuzz/seeds (a fresh working corpus); a crash, an
+#    ASan/LeakSanitizer report, a broken invariant or a call over its time limit stops
+#    libFuzzer with a non-zero exit and the input in $TARGET/fuzz/artifacts/<target>/
+#    (reproduce: the binary with that file as its argument).
 # Without the nightly toolchain it says so and exits 0. The long run: tests/fuzz/README.md.
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
@@ -27,25 +27,26 @@ fi
 source "$HERE/flags.sh"
 cd "$HERE"
 
-# 1. the seeds (host build, no instrumentation)
+# 1. the targets (and make_seeds, in the same build)
+t0=$(date +%s)
+RUSTFLAGS="$FUZZ_SANCOV $FUZZ_ASAN" cargo +nightly build -q --release --target "$FUZZ_TARGET_TRIPLE" \
+    --target-dir "$TARGET/fuzz" -p hydroarm-fuzz -p hydroarm-fuzz-plant -p hydroarm-fuzz-controller \
+    -p hydroarm-fuzz-oscillator
+echo "tests/fuzz: ASan + coverage build $(( $(date +%s) - t0 ))s"
+BIN="$TARGET/fuzz/$FUZZ_TARGET_TRIPLE/release"
+
+# 2. the seeds
 SEEDS_NOW="$(mktemp -d)"
 trap 'rm -rf "$SEEDS_NOW"' EXIT
-cargo +nightly run -q --release --bin make_seeds --target-dir "$TARGET/fuzz-host" -- "$SEEDS_NOW" >/dev/null
+"$BIN/make_seeds" "$SEEDS_NOW" >/dev/null
 diff -r "$HERE/seeds" "$SEEDS_NOW" >/dev/null || {
-    echo "tests/fuzz/seeds differs from what make_seeds writes: cargo run --release --bin make_seeds -- seeds" >&2
+    echo "tests/fuzz/seeds differs from what make_seeds writes: see tests/fuzz/README.md, Seeds" >&2
     exit 1
 }
 
-# 2. the targets
-t0=$(date +%s)
-RUSTFLAGS="$FUZZ_SANCOV $FUZZ_ASAN" cargo +nightly build -q --release --target "$FUZZ_TARGET_TRIPLE" \
-    --target-dir "$TARGET/fuzz" -p hydroarm-fuzz-plant -p hydroarm-fuzz-controller -p hydroarm-fuzz-oscillator
-echo "tests/fuzz: ASan + coverage build $(( $(date +%s) - t0 ))s"
-
-# 3. bounded runs
-BIN="$TARGET/fuzz/$FUZZ_TARGET_TRIPLE/release"
+# 3. bounded runs, each from the seeds alone (a fresh working corpus: the time stays bounded)
 for t in plant controller oscillator; do
-    corpus="$TARGET/fuzz/corpus/$t" artifacts="$TARGET/fuzz/artifacts/$t"
+    corpus="$SEEDS_NOW/corpus_$t" artifacts="$TARGET/fuzz/artifacts/$t"
     mkdir -p "$corpus" "$artifacts"
     log="$TARGET/fuzz/$t.log"
     if ! "$BIN/fuzz_$t" -max_total_time="$SECONDS_EACH" -print_final_stats=1 -artifact_prefix="$artifacts/" \
