@@ -24,8 +24,8 @@ fn huge_step_is_refused_at_once() {
         drop(f);
     }
     // 2 s at h_max = 1 ms: 2000 slots of up to 2 sub-steps, refused below 4000 and taken at it
-    // (falling under gravity into the stops: fmi2Warning).
-    for (max, want) in [(3999, fmi2Error), (4000, fmi2Warning)] {
+    // (falling under gravity into the stops, logged, fmi2OK).
+    for (max, want) in [(3999, fmi2Error), (4000, fmi2OK)] {
         let f = init_mode();
         assert_eq!(f.set_integer(&[vr("max_substeps")], &[max]), fmi2OK);
         f.exit_init();

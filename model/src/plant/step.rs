@@ -363,7 +363,7 @@ fn free_step<const RAMP: bool>(
     )
     .ok()?;
     let next = PlantState { q, dq };
-    (in_range(held.plant, &next) && !beyond_any_stop(model, &next.q)).then_some(next)
+    (in_range(stages.held.plant, &next) && !beyond_any_stop(model, &next.q)).then_some(next)
 }
 
 /// `s` finite with every joint rate within `dq_bound` (the physical range but for the stops'
