@@ -1,9 +1,11 @@
 //! `hydroarm`: the project's command-line tool. Each subcommand lives in its own module.
 use clap::{Parser, Subcommand};
 
+mod batch;
 mod cosim;
 mod demo;
 mod package;
+mod perturbation;
 mod plan;
 mod plots;
 mod series;
@@ -26,6 +28,8 @@ enum Cmd {
     Package(package::Args),
     /// Co-simulate the two packaged FMUs through the FMI C ABI.
     Simulate(simulate::Args),
+    /// Long-lived co-simulation worker: run descriptions (JSON lines) on stdin, metrics on stdout.
+    Batch(batch::Args),
     /// Plan the trajectory: IK of the waypoints and the GA over segment times.
     Plan(plan::Args),
 }
@@ -36,5 +40,6 @@ fn main() -> anyhow::Result<()> {
         Cmd::Package(a) => package::run(a),
         Cmd::Simulate(a) => simulate::run(a),
         Cmd::Plan(a) => plan::run(a),
+        Cmd::Batch(a) => batch::run(a),
     }
 }
