@@ -8,7 +8,8 @@
 # 5. tests/fmi-import (its own workspace: it needs libclang): the `fmi`-crate importer on
 #    dist/*.fmu and the signature checks against the standard's header (fmi-sys)
 # 6. pytest tests/python: fmpy + fmutool conformance, misuse matrix through the C ABI, the same
-#    matrix under valgrind memcheck, eight concurrent instances, the co-simulation harness
+#    matrix under valgrind memcheck, eight concurrent instances, the co-simulation harness,
+#    hydroarm-sweep on a 2-worker Dask LocalCluster (tools/sweep)
 # Works non-interactively (CI=true, no stdin). Exits non-zero if any stage fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -71,7 +72,8 @@ debian_packages() {
 VENV="$ROOT/tests/.venv"
 python_venv() {
     local req="$ROOT/tests/requirements.txt" stamp="$VENV/.requirements.sha256" want
-    want="$( (cat "$req"; python3 --version) | sha256sum | cut -d' ' -f1)"
+    local sweep="$ROOT/tools/sweep"   # hydroarm-sweep, installed editable: its metadata counts too
+    want="$( (cat "$req" "$sweep/pyproject.toml"; python3 --version) | sha256sum | cut -d' ' -f1)"
     if [ -x "$VENV/bin/python" ] && [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
         echo "reusing $VENV (requirements unchanged)"
         return 0
@@ -79,6 +81,7 @@ python_venv() {
     rm -rf "$VENV"
     python3 -m venv "$VENV"
     "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-input -r "$req"
+    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-input --no-deps -e "$sweep"
     echo "$want" >"$stamp"
 }
 
