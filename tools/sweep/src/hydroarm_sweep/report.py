@@ -124,10 +124,13 @@ def write_report(df: pd.DataFrame, out: Path) -> Path:
         q["best on (fraction)"] = pd.Series(r["best"])
         q["mean rank"] = pd.Series(r["mean_rank"])
         holds = " < ".join(r["paper_order"])
+        paper = r["paper_order"]
+        pairs = [f"{a} < {b}: {100 * wins.loc[a, b]:.1f} %" for i, a in enumerate(paper) for b in paper[i + 1:]]
         md += ["## CE per method", "", "![CE](ce_by_method.png)", "", _md(q, ".4g"), "",
                "## Does the paper's ranking hold?", "",
                f"Paper order ({holds}) holds on {100 * r['paper_order_fraction']:.1f} % of the samples; "
-               f"order of the median CE: {' < '.join(r['median_order'])}.", "",
+               f"order of the median CE: {' < '.join(r['median_order'])}. Each pair of the paper's order, "
+               f"fraction of the samples where it holds: {'; '.join(pairs)}.", "",
                "## Pairwise win probability (same sample)", "", "![wins](win_probability.png)", "",
                _md(wins, ".3f"), "",
                "## Sensitivity: Spearman rank correlation of CE with each parameter", "",

@@ -1,0 +1,147 @@
+"""Throughput of the sweep's co-simulations (issue 19), on the paper scenario (afsmc, nominal,
+13.87 s at h = 1 ms):
+
+  engines     one run through each master: fmpy (tests/python/cosim.py, fresh instances),
+              `hydroarm simulate --no-csv` (a process, unzip + load per run) and `hydroarm batch`
+              (instances reused, fmi2Reset): wall time per run and co-simulations per minute
+  overhead    per batch run, the time outside the stepping loop: inside `hydroarm batch` (reset,
+              parameter settings, initialisation, terminate) and in total as the Python engine
+              sees it (plus the JSON round trip)
+  scaling     the same R runs as Dask tasks (one run each) on a LocalCluster of 1 and of 2
+              workers, after a warm-up round: runs per minute, speed-up, efficiency, and the
+              scheduler's overhead per task (wall x workers - the tasks' own time, per task)
+
+    tests/.venv/bin/python tools/sweep/bench.py [--runs 40] [--dist dist] [--json out.json]
+
+The machine is shared: the script prints `uptime` before and after; repeat when the load is high.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "tools" / "sweep" / "src"))
+from hydroarm_sweep.engine import Engine, find_hydroarm  # noqa: E402
+
+PAPER = {"method": "afsmc"}
+
+
+def uptime() -> str:
+    return subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
+
+
+def bench_fmpy(dist: Path) -> float:
+    os.environ["HYDROARM_DIST"] = str(dist)
+    sys.path.insert(0, str(REPO / "tests" / "python"))
+    import cosim  # tests/python/cosim.py
+
+    t0 = time.perf_counter()
+    cosim.run("afsmc", "nominal")
+    return time.perf_counter() - t0
+
+
+def bench_simulate(exe: Path, dist: Path, n: int) -> float:
+    out = Path(tempfile.mkdtemp(prefix="hydroarm_bench_sim_"))
+    best = float("inf")
+    for _ in range(n):
+        t0 = time.perf_counter()
+        subprocess.run([str(exe), "simulate", "--method", "afsmc", "--no-csv", "--dist", str(dist), "--out", str(out)],
+                       check=True, capture_output=True)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def bench_batch(exe: Path, dist: Path, n: int) -> dict:
+    engine = Engine(exe, dist)
+    try:
+        engine.run([{**PAPER, "id": "warm-up"}])
+        res = engine.run([{**PAPER, "id": i} for i in range(n)])
+    finally:
+        engine.close()
+    assert all(r["status"] == "ok" for r in res), res
+    wall = [r["wall_s"] for r in res]
+    loop = [r["loop_wall_s"] for r in res]
+    return {"wall_s_median": statistics.median(wall), "loop_s_median": statistics.median(loop),
+            "overhead_ms_median": 1e3 * statistics.median(w - l for w, l in zip(wall, loop)),
+            "overhead_ms_max": 1e3 * max(w - l for w, l in zip(wall, loop)),
+            "runs_per_min": 60.0 / statistics.median(wall)}
+
+
+def bench_scaling(exe: Path, dist: Path, runs: int, workers: int) -> dict:
+    from distributed import Client, LocalCluster, wait
+    from hydroarm_sweep.sweep import FMU_NAMES, PLUGIN_NAME, SweepPlugin, run_task
+
+    fmus = {n: (dist / n).read_bytes() for n in FMU_NAMES}
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        client.register_plugin(SweepPlugin(fmus, str(exe), 120.0), name=PLUGIN_NAME)
+        warm = client.map(run_task, [[{**PAPER, "id": i}] for i in range(2 * workers)], pure=False)
+        wait(warm)
+        t0 = time.perf_counter()
+        futs = client.map(run_task, [[{**PAPER, "id": i}] for i in range(runs)], pure=False)
+        results = [r for f in futs for r in f.result()]
+        wall = time.perf_counter() - t0
+    assert all(r["status"] == "ok" for r in results)
+    busy = sum(r["wall_s"] for r in results)
+    return {"workers": workers, "runs": runs, "wall_s": wall, "runs_per_min": 60 * runs / wall,
+            "scheduler_overhead_ms_per_task": 1e3 * (wall * workers - busy) / runs}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--runs", type=int, default=40, help="runs per measurement (default 40)")
+    ap.add_argument("--dist", type=Path, default=Path(os.environ.get("HYDROARM_DIST", REPO / "dist")))
+    ap.add_argument("--hydroarm", default=None)
+    ap.add_argument("--no-fmpy", action="store_true", help="skip the fmpy run (~0.3 s + imports)")
+    ap.add_argument("--json", type=Path, default=None, help="also write the figures as JSON")
+    a = ap.parse_args()
+    exe = find_hydroarm(a.hydroarm)
+    print(f"# {platform.node()} {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+          f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
+    print(f"# before: {uptime()}")
+    fig: dict = {"cores": os.cpu_count(), "date": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime())}
+    if not a.no_fmpy:
+        fig["fmpy_run_s"] = bench_fmpy(a.dist)
+    fig["simulate_run_s_best"] = bench_simulate(exe, a.dist, 5)
+    fig["batch"] = bench_batch(exe, a.dist, a.runs)
+    fig["scaling"] = [bench_scaling(exe, a.dist, a.runs, w) for w in (1, 2)]
+    s1, s2 = fig["scaling"]
+    fig["speedup_2_workers"] = s1["wall_s"] / s2["wall_s"]
+    fig["efficiency_2_workers"] = fig["speedup_2_workers"] / 2
+    print(f"# after: {uptime()}")
+    b = fig["batch"]
+    print("| master (paper run, afsmc nominal, 13.87 s at 1 ms) | wall per run (ms) | runs per minute per core |")
+    print("|---|---|---|")
+    if "fmpy_run_s" in fig:
+        print(f"| fmpy, tests/python/cosim.py (fresh instances) | {1e3 * fig['fmpy_run_s']:.0f} | "
+              f"{60 / fig['fmpy_run_s']:.0f} |")
+    print(f"| hydroarm simulate --no-csv (process, unzip + load) | {1e3 * fig['simulate_run_s_best']:.0f} | "
+          f"{60 / fig['simulate_run_s_best']:.0f} |")
+    print(f"| hydroarm batch via the sweep engine (instances reused) | {1e3 * b['wall_s_median']:.1f} | "
+          f"{b['runs_per_min']:.0f} |")
+    print(f"\nper-run overhead outside the loop (batch): median {b['overhead_ms_median']:.2f} ms, "
+          f"max {b['overhead_ms_max']:.2f} ms (loop median {1e3 * b['loop_s_median']:.1f} ms)")
+    print("\n| Dask LocalCluster | runs | wall (s) | runs per minute | scheduler overhead per task (ms) |")
+    print("|---|---|---|---|---|")
+    for s in fig["scaling"]:
+        print(f"| {s['workers']} worker(s) | {s['runs']} | {s['wall_s']:.2f} | {s['runs_per_min']:.0f} | "
+              f"{s['scheduler_overhead_ms_per_task']:.1f} |")
+    print(f"\n2 workers / 1 worker: speed-up {fig['speedup_2_workers']:.2f}x, "
+          f"efficiency {100 * fig['efficiency_2_workers']:.0f} %")
+    if a.json:
+        a.json.write_text(json.dumps(fig, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
