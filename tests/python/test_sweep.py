@@ -62,8 +62,10 @@ def test_distributed_sweep_equals_the_serial_one_bit_for_bit(serial, cluster, tm
     assert df.groupby("sample")["ce"].nunique().min() == len(space.METHODS)
 
 
-def test_killing_a_worker_mid_sweep_loses_no_run(serial, cluster, tmp_path):
+def test_killing_a_worker_mid_sweep_loses_no_run(cluster, tmp_path):
+    """32 samples x 4 methods over the first 3 s (a quarter of the paper run: the test stays lean)."""
     _, client = cluster
+    serial = run_sweep(tmp_path / "serial", N_SAMPLES, dist=DIST, stop_time=3.0, progress=False)
     killed: list[int] = []
 
     def kill_one(parts_written: int) -> None:
@@ -73,9 +75,10 @@ def test_killing_a_worker_mid_sweep_loses_no_run(serial, cluster, tmp_path):
             os.kill(pid, signal.SIGKILL)
             killed.append(pid)
 
-    df = run_sweep(tmp_path, N_SAMPLES, dist=DIST, client=client, progress=False, on_part=kill_one)
+    df = run_sweep(tmp_path / "killed", N_SAMPLES, dist=DIST, client=client, stop_time=3.0, progress=False,
+                   on_part=kill_one)
     assert killed, "no worker was killed"
-    assert len(list((tmp_path / "parts").glob("part-*.parquet"))) == N_SAMPLES // 2
+    assert len(list((tmp_path / "killed" / "parts").glob("part-*.parquet"))) == N_SAMPLES // 2
     same_runs(df, serial)
     client.wait_for_workers(2, timeout=60)
     assert killed[0] not in client.run(os.getpid).values()

@@ -4,9 +4,9 @@
   engines     one run through each master: fmpy (tests/python/cosim.py, fresh instances),
               `hydroarm simulate --no-csv` (a process, unzip + load per run) and `hydroarm batch`
               (instances reused, fmi2Reset): wall time per run and co-simulations per minute
-  overhead    per batch run, the time outside the stepping loop: inside `hydroarm batch` (reset,
-              parameter settings, initialisation, terminate) and in total as the Python engine
-              sees it (plus the JSON round trip)
+  overhead    per batch run, the time outside the stepping loop as the Python engine sees it
+              (reset, parameter settings, initialisation, terminate, the JSON round trip), and
+              a sweep sample's settings with a loop of one instant (stop_time 0)
   scaling     the same R runs as Dask tasks (one run each) on a LocalCluster of 1 and of 2
               workers, after a warm-up round: runs per minute, speed-up, efficiency, and the
               scheduler's overhead per task (wall x workers - the tasks' own time, per task)
@@ -31,6 +31,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "tools" / "sweep" / "src"))
+from hydroarm_sweep import space  # noqa: E402
 from hydroarm_sweep.engine import Engine, find_hydroarm  # noqa: E402
 
 PAPER = {"method": "afsmc"}
@@ -69,12 +70,22 @@ def bench_batch(exe: Path, dist: Path, n: int) -> dict:
     finally:
         engine.close()
     assert all(r["status"] == "ok" for r in res), res
+    # the same settings (a sweep sample: mass, payload, 21 friction amplitudes, tau_ext, noise)
+    # with a loop of one instant: what a run costs besides its steps
+    nominal = space.Nominal.from_dist(dist)
+    bare = [space.run_spec(s, "afsmc", nominal, stop_time=0.0) for s in space.samples(n, 0)]
+    engine = Engine(exe, dist)
+    try:
+        bare_res = engine.run(bare)
+    finally:
+        engine.close()
     wall = [r["wall_s"] for r in res]
     loop = [r["loop_wall_s"] for r in res]
     return {"wall_s_median": statistics.median(wall), "loop_s_median": statistics.median(loop),
             "overhead_ms_median": 1e3 * statistics.median(w - l for w, l in zip(wall, loop)),
             "overhead_ms_max": 1e3 * max(w - l for w, l in zip(wall, loop)),
-            "runs_per_min": 60.0 / statistics.median(wall)}
+            "runs_per_min": 60.0 / statistics.median(wall),
+            "bare_run_ms_median": 1e3 * statistics.median(r["wall_s"] for r in bare_res)}
 
 
 def bench_scaling(exe: Path, dist: Path, runs: int, workers: int) -> dict:
@@ -130,7 +141,8 @@ def main() -> int:
     print(f"| hydroarm batch via the sweep engine (instances reused) | {1e3 * b['wall_s_median']:.1f} | "
           f"{b['runs_per_min']:.0f} |")
     print(f"\nper-run overhead outside the loop (batch): median {b['overhead_ms_median']:.2f} ms, "
-          f"max {b['overhead_ms_max']:.2f} ms (loop median {1e3 * b['loop_s_median']:.1f} ms)")
+          f"max {b['overhead_ms_max']:.2f} ms (loop median {1e3 * b['loop_s_median']:.1f} ms); a sweep sample's "
+          f"settings with a one-instant loop: median {b['bare_run_ms_median']:.2f} ms per run")
     print("\n| Dask LocalCluster | runs | wall (s) | runs per minute | scheduler overhead per task (ms) |")
     print("|---|---|---|---|---|")
     for s in fig["scaling"]:
