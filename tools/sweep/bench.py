@@ -62,11 +62,21 @@ def bench_simulate(exe: Path, dist: Path, n: int) -> float:
     return best
 
 
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of process `pid` (Linux /proc), independent of the machine's load."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def bench_batch(exe: Path, dist: Path, n: int) -> dict:
     engine = Engine(exe, dist)
     try:
         engine.run([{**PAPER, "id": "warm-up"}])
+        proc = engine.idle.get()
+        engine.idle.put(proc)
+        cpu0 = cpu_seconds(proc.proc.pid)
         res = engine.run([{**PAPER, "id": i} for i in range(n)])
+        cpu = cpu_seconds(proc.proc.pid) - cpu0
     finally:
         engine.close()
     assert all(r["status"] == "ok" for r in res), res
@@ -85,6 +95,7 @@ def bench_batch(exe: Path, dist: Path, n: int) -> dict:
             "overhead_ms_median": 1e3 * statistics.median(w - l for w, l in zip(wall, loop)),
             "overhead_ms_max": 1e3 * max(w - l for w, l in zip(wall, loop)),
             "runs_per_min": 60.0 / statistics.median(wall),
+            "cpu_s_per_run": cpu / n, "runs_per_cpu_min": 60.0 * n / cpu,
             "bare_run_ms_median": 1e3 * statistics.median(r["wall_s"] for r in bare_res)}
 
 
@@ -140,7 +151,9 @@ def main() -> int:
           f"{60 / fig['simulate_run_s_best']:.0f} |")
     print(f"| hydroarm batch via the sweep engine (instances reused) | {1e3 * b['wall_s_median']:.1f} | "
           f"{b['runs_per_min']:.0f} |")
-    print(f"\nper-run overhead outside the loop (batch): median {b['overhead_ms_median']:.2f} ms, "
+    print(f"\nbatch engine CPU time (load-independent): {1e3 * b['cpu_s_per_run']:.1f} ms per run = "
+          f"{b['runs_per_cpu_min']:.0f} runs per CPU-minute")
+    print(f"per-run overhead outside the loop (batch): median {b['overhead_ms_median']:.2f} ms, "
           f"max {b['overhead_ms_max']:.2f} ms (loop median {1e3 * b['loop_s_median']:.1f} ms); a sweep sample's "
           f"settings with a one-instant loop: median {b['bare_run_ms_median']:.2f} ms per run")
     print("\n| Dask LocalCluster | runs | wall (s) | runs per minute | scheduler overhead per task (ms) |")
