@@ -48,7 +48,8 @@ class SweepPlugin(WorkerPlugin):  # type: ignore[misc,valid-type]
         self.dir: str | None = None
 
     def setup(self, worker=None):
-        self.dir = tempfile.mkdtemp(prefix="hydroarm_sweep_")
+        # In the worker's local directory, which Dask purges even after the worker was killed.
+        self.dir = tempfile.mkdtemp(prefix="hydroarm_sweep_", dir=getattr(worker, "local_directory", None))
         for name, data in self.fmus.items():
             Path(self.dir, name).write_bytes(data)
         self.engine = Engine(Path(find_hydroarm(self.hydroarm)), Path(self.dir), self.timeout_s)
