@@ -12,6 +12,18 @@ from .report import write_report
 from .sweep import run_sweep
 
 
+def local_cluster(workers: int):
+    """A LocalCluster of `workers` processes with one thread each (each runs one engine), without
+    the workers' statistical profiler (it samples every thread every 10 ms: measured 10 % of a core
+    for an idle 2-worker cluster with it, 7 % without)."""
+    import dask
+    from distributed import LocalCluster
+
+    with dask.config.set({"distributed.worker.profile.enabled": False}):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                            silence_logs=logging.ERROR)
+
+
 def parse(argv: list[str] | None = None) -> argparse.Namespace:
     p = argparse.ArgumentParser(prog="hydroarm-sweep", description=(
         "Monte-Carlo sweep of the four control methods over sampled uncertainties (mass scale, payload, "
@@ -45,9 +57,8 @@ def main(argv: list[str] | None = None) -> int:
         from distributed import Client
         client = Client(a.scheduler)
     elif not a.serial:
-        from distributed import Client, LocalCluster
-        cluster = LocalCluster(n_workers=a.workers or os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=None, silence_logs=logging.ERROR)
+        from distributed import Client
+        cluster = local_cluster(a.workers or os.cpu_count() or 1)
         client = Client(cluster)
     try:
         df = run_sweep(a.out, a.samples, methods, seed=a.seed, dist=a.dist, hydroarm=a.hydroarm, client=client,

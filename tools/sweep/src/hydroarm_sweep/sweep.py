@@ -69,7 +69,8 @@ def run_task(specs: list[dict]) -> list[dict]:
 
 # ------------------------------------------------------------------------------ results
 def read_parts(out: Path) -> pd.DataFrame:
-    """Every run recorded under `out`/parts (the last record of a run wins)."""
+    """Every run recorded under `out`/parts, once (a resume only schedules missing runs; a
+    duplicate could only come from parts copied in by hand), sorted by sample and method."""
     files = sorted((out / "parts").glob("part-*.parquet"))
     if not files:
         return pd.DataFrame()
