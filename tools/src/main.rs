@@ -1,9 +1,11 @@
 //! `hydroarm`: the project's command-line tool. Each subcommand lives in its own module.
 use clap::{Parser, Subcommand};
 
+mod batch;
 mod cosim;
 mod demo;
 mod package;
+mod perturbation;
 mod plan;
 mod platforms;
 mod plots;
@@ -27,6 +29,8 @@ enum Cmd {
     Package(package::Args),
     /// Co-simulate the two packaged FMUs through the FMI C ABI.
     Simulate(simulate::Args),
+    /// Long-lived co-simulation worker: run descriptions (JSON lines) on stdin, metrics on stdout.
+    Batch(batch::Args),
     /// Plan the trajectory: IK of the waypoints and the GA over segment times.
     Plan(plan::Args),
     /// Write the SSP systems (hydroarm_system.ssp, hydroarm_hydraulic.ssp) of the FMUs in a folder.
@@ -40,5 +44,6 @@ fn main() -> anyhow::Result<()> {
         Cmd::Simulate(a) => simulate::run(a),
         Cmd::Plan(a) => plan::run(a),
         Cmd::Ssp(a) => ssp::run(a),
+        Cmd::Batch(a) => batch::run(a),
     }
 }
