@@ -73,8 +73,8 @@ fn state_jacobian_equals_central_differences_of_the_derivatives() {
                 assert!(err < 1e-6, "state {k}: d der[{i}] / d x[{j}]: exact {} vs fd {fd} ({err:e})", exact[i]);
             }
             // der(q) by the states is the identity's lower block: d dq / d x_j exactly.
-            for i in 0..N {
-                assert_eq!(exact[i], f64::from(j == N + i), "d der(q[{i}]) / d x[{j}]");
+            for (i, &e) in exact.iter().enumerate().take(N) {
+                assert_eq!(e, f64::from(j == N + i), "d der(q[{i}]) / d x[{j}]");
             }
         }
     }

@@ -44,18 +44,27 @@ diff -r "$HERE/seeds" "$SEEDS_NOW" >/dev/null || {
     exit 1
 }
 
-# 3. bounded runs, each from the seeds alone (a fresh working corpus: the time stays bounded)
-for t in plant controller oscillator; do
-    corpus="$SEEDS_NOW/corpus_$t" artifacts="$TARGET/fuzz/artifacts/$t"
+# 3. bounded runs, each from the seeds alone (a fresh working corpus: the time stays bounded),
+#    the three at once: $SECONDS_EACH of wall time each, the machine's cores shared among them
+fuzz_one() {
+    local t="$1" corpus="$SEEDS_NOW/corpus_$1" artifacts="$TARGET/fuzz/artifacts/$1" log="$TARGET/fuzz/$1.log"
     mkdir -p "$corpus" "$artifacts"
-    log="$TARGET/fuzz/$t.log"
     if ! "$BIN/fuzz_$t" -max_total_time="$SECONDS_EACH" -print_final_stats=1 -artifact_prefix="$artifacts/" \
         "$corpus" "$HERE/seeds" >"$log" 2>&1; then
         tail -n 60 "$log" >&2
         echo "tests/fuzz: fuzz_$t failed (log $log, input in $artifacts/)" >&2
-        exit 1
+        return 1
     fi
+    local runs cov
     runs="$(awk '/stat::number_of_executed_units/ {print $2}' "$log")"
     cov="$(grep -E '^#[0-9]+' "$log" | tail -n 1 | grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+' || true)"
     echo "tests/fuzz: fuzz_$t ${SECONDS_EACH}s: $runs inputs, 0 crashes; $cov"
+}
+pids=()
+for t in plant controller oscillator; do
+    fuzz_one "$t" &
+    pids+=($!)
 done
+failed=0
+for p in "${pids[@]}"; do wait "$p" || failed=1; done
+exit "$failed"

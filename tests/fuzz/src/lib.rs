@@ -51,6 +51,8 @@ pub struct Target {
     /// in it before a doStep (the plant's `max_substeps`): the fuzzer may pass any step size,
     /// the FMU's bound keeps the call short.
     work_cap: Option<(u32, i32)>,
+    /// The FMU declares Model Exchange (fmi2Instantiate must accept fmi2ModelExchange).
+    model_exchange: bool,
 }
 
 impl Target {
@@ -89,6 +91,8 @@ impl Target {
             string: of(BaseType::String),
             categories,
             work_cap: cap,
+            // (fmi-host's description reads the CoSimulation element only.)
+            model_exchange: xml.contains("<ModelExchange "),
         }
     }
 
@@ -366,10 +370,18 @@ impl<'a> Run<'a> {
                     )
                 });
                 let name_ok = matches!(name, Str::Text | Str::Long);
-                let valid = name_ok && *fmu_type == 1 && *guid == Str::Text && matches!(callbacks, 0 | 3);
-                let forbidden = *fmu_type != 1 || *guid != Str::Text || *callbacks == 1 || *callbacks == 2;
+                // fmi2ModelExchange (0) where the FMU declares it, fmi2CoSimulation (1).
+                let me = *fmu_type == 0 && self.t.model_exchange;
+                let type_ok = *fmu_type == 1 || me;
+                let valid = name_ok && type_ok && *guid == Str::Text && matches!(callbacks, 0 | 3);
+                let forbidden = !type_ok || *guid != Str::Text || *callbacks == 1 || *callbacks == 2;
                 if c.is_null() {
                     assert!(!valid, "fmi2Instantiate refused valid arguments");
+                } else if me {
+                    // The call model below is Co-Simulation's: an ME instance is freed at once
+                    // (its call sequences are the ME decoder's, tests/fuzz/README.md).
+                    assert!(!forbidden, "fmi2Instantiate accepted {op:?}");
+                    timed!("fmi2FreeInstance", unsafe { (f.fmi2FreeInstance)(c) });
                 } else {
                     assert!(!forbidden, "fmi2Instantiate accepted {op:?}");
                     self.slots[*slot as usize] = Some(Slot {
