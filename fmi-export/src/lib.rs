@@ -6,7 +6,8 @@
 //! slices, state table, `catch_unwind`, status), and the checked operations of one
 //! [`instance`] over the expanded declarations ([`table`]). [`description`] generates
 //! modelDescription.xml, documentation/index.html and the README table from the same table;
-//! [`package`] zips the `.fmu`. No global state: everything lives in the instance.
+//! [`package`] zips the `.fmu`. No global mutable state: everything lives in the instance, but for
+//! the variable table and GUID, built once per process and read-only after ([`Shared`]).
 pub mod abi;
 pub mod bytes;
 pub mod declare;
@@ -28,4 +29,5 @@ pub use declare::{Access, At, Declaration, Declarations};
 pub use derivatives::{Capabilities, DerivativeMode};
 pub use logging::Category;
 pub use model::{Context, EnumType, FmuError, FmuModel, ModelInfo, StepOutcome};
+pub use table::Shared;
 pub use variable::{Causality, Initial, Variability};

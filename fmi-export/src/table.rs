@@ -1,14 +1,16 @@
 //! The declarations of a model expanded into the FMI 2.0 table: one [`Variable`] per scalar
 //! (what modelDescription.xml lists), and per value reference a [`Slot`] with what every
 //! fmi2Get*/fmi2Set* checks per value and where the value lives (declaration, element).
-//! Built once per instance from `M::declare`; the only place where declarations become
-//! value references, names, starts and dependencies.
+//! Built from `M::declare` once per process at the first fmi2Instantiate ([`Shared`]) and read
+//! by every instance; the only place where declarations become value references, names,
+//! starts and dependencies.
 use crate::declare::{Access, Declaration, Declarations, Deps, Start, Starts, Typed};
 use crate::description::check_table;
 use crate::model::{FmuError, FmuModel};
 use crate::state::{MachineState, ALL};
 use crate::variable::{BaseType, Causality, Initial, Kind, Variable};
 use std::collections::HashMap;
+use std::sync::{Arc, OnceLock};
 
 /// What fmi2Get*/fmi2Set* check per value of one scalar, and where it lives.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -248,6 +250,41 @@ fn field_len<M>(d: &Declaration<M>, m: &M) -> Option<usize> {
         Typed::Integer { access, .. } | Typed::Enumeration { access, .. } => len(access, m),
         Typed::Boolean { access } => len(access, m),
         Typed::String { access } => len(access, m),
+    }
+}
+
+/// The table of a model and its GUID, built at the first fmi2Instantiate of the process and
+/// shared by all its instances: both are functions of the declarations alone and never change
+/// once built, so this is a constant computed late, not state the instances share. (Under
+/// AddressSanitizer building the table cost a few ms per fmi2Instantiate.) One `static` per
+/// exported model, emitted by [`export_fmi2!`](crate::export_fmi2).
+pub struct Shared<M> {
+    cell: OnceLock<Built<M>>,
+}
+
+/// The table and GUID, or why the declarations are invalid.
+type Built<M> = Result<(Arc<Table<M>>, String), String>;
+
+impl<M> Shared<M> {
+    #[allow(clippy::new_without_default)]
+    pub const fn new() -> Self {
+        Shared { cell: OnceLock::new() }
+    }
+}
+
+impl<M: FmuModel> Shared<M> {
+    /// The table and GUID, or why the declarations are invalid (the same answer every call).
+    pub(crate) fn get(&self) -> Result<(&Arc<Table<M>>, &str), &str> {
+        let built = self.cell.get_or_init(|| {
+            let table = Table::<M>::new().map_err(|errs| format!("invalid variable table: {}", errs.join("; ")))?;
+            let guid = crate::description::guid_of(&M::info(), &table.vars)
+                .map_err(|e| format!("cannot compute GUID: {e}"))?;
+            Ok((Arc::new(table), guid))
+        });
+        match built {
+            Ok((t, g)) => Ok((t, g)),
+            Err(e) => Err(e),
+        }
     }
 }
 

@@ -175,11 +175,10 @@ macro_rules! export_fmi2 {
                 visible: fmi2Boolean,
                 log: fmi2Boolean,
             ) -> fmi2Component {
-                // The GUID, a function of the declarations alone, computed at the first call.
-                static GUID: ::std::sync::OnceLock<
-                    ::std::result::Result<::std::string::String, ::std::string::String>,
-                > = ::std::sync::OnceLock::new();
-                unsafe { a::instantiate::<M>(name, ty, guid, res, f, visible, log, &GUID) }
+                // The variable table and GUID, functions of the declarations alone, built at
+                // the first call and shared (read-only) by every instance of the process.
+                static SHARED: $crate::Shared<M> = $crate::Shared::new();
+                unsafe { a::instantiate::<M>(name, ty, guid, res, f, visible, log, &SHARED) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {

@@ -1,14 +1,14 @@
 //! fmi2Instantiate .. fmi2FreeInstance: the life of an instance, its steps and status queries.
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
 use super::{cstr, slice, st, with};
-use crate::description::guid_of;
 use crate::instance::{Instance, INSTANCE_MAGIC};
 use crate::logging::{Category, Logger};
 use crate::model::FmuModel;
 use crate::state::{Call, Interface};
-use crate::table::Table;
+use crate::table::Shared;
 use crate::types::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Arc;
 
 pub unsafe fn instantiate<M: FmuModel>(
     name: fmi2String,
@@ -18,7 +18,7 @@ pub unsafe fn instantiate<M: FmuModel>(
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
-    guid: &std::sync::OnceLock<Result<String, String>>,
+    shared: &Shared<M>,
 ) -> fmi2Component {
     let r = catch_unwind(AssertUnwindSafe(|| {
         if functions.is_null() {
@@ -50,14 +50,9 @@ pub unsafe fn instantiate<M: FmuModel>(
         } else {
             return fail(format!("fmuType {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
         };
-        let table = match Table::<M>::new() {
-            Ok(t) => t,
-            Err(errs) => return fail(format!("invalid variable table: {}", errs.join("; "))),
-        };
-        // (Kept by the caller: building the description to hash it costs more than the rest.)
-        let ours = match guid.get_or_init(|| guid_of(&M::info(), &table.vars)) {
-            Ok(g) => g.clone(),
-            Err(e) => return fail(format!("cannot compute GUID: {e}")),
+        let (table, ours) = match shared.get() {
+            Ok(built) => built,
+            Err(e) => return fail(e.to_string()),
         };
         match unsafe { cstr(fmu_guid) } {
             Some(g) if g == ours => {}
@@ -68,7 +63,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             Ok(m) => m,
             Err(e) => return fail(e.0),
         };
-        let inst = Box::new(Instance::<M>::new(logger, ours, table, model, interface));
+        let inst = Box::new(Instance::<M>::new(logger, ours.to_string(), Arc::clone(table), model, interface));
         inst.logger.log_args(Category::Events, format_args!("instantiated for {}", interface.name()));
         Box::into_raw(inst) as fmi2Component
     }));

@@ -20,6 +20,7 @@ use crate::state::{Call, Interface, MachineState};
 use crate::table::Table;
 use kept::{KeptInputs, KeptList};
 use std::ffi::CString;
+use std::sync::Arc;
 
 pub(crate) const INSTANCE_MAGIC: u64 = 0x4859_4452_4f49_4e53; // "HYDROINS"
 pub(crate) const SNAPSHOT_MAGIC: u64 = 0x4859_4452_4f53_4e50; // "HYDROSNP"
@@ -46,8 +47,8 @@ pub struct Instance<M: FmuModel> {
     /// atomic, a set of parameters).
     backup: M,
     /// The declarations expanded: per value reference what the value calls check and where
-    /// the value lives.
-    table: Table<M>,
+    /// the value lives (built once per process, [`crate::Shared`]).
+    table: Arc<Table<M>>,
     pub(crate) state: MachineState,
     /// fmuType of fmi2Instantiate: the state machine the instance follows.
     pub(crate) interface: Interface,
@@ -77,7 +78,7 @@ pub struct Instance<M: FmuModel> {
 
 impl<M: FmuModel> Instance<M> {
     /// A new instance of a valid table and a model made by its [`Table::new_model`].
-    pub(crate) fn new(logger: Logger, guid: String, table: Table<M>, model: M, interface: Interface) -> Self {
+    pub(crate) fn new(logger: Logger, guid: String, table: Arc<Table<M>>, model: M, interface: Interface) -> Self {
         let info = M::info();
         Instance {
             magic: INSTANCE_MAGIC,
@@ -118,7 +119,7 @@ impl<M: FmuModel> Instance<M> {
         let table = Table::<M>::new().map_err(|e| e.join("; "))?;
         let guid = crate::description::guid_of(&M::info(), &table.vars)?;
         let model = table.new_model().map_err(|e| e.0)?;
-        Ok(Self::new(logger, guid, table, model, interface))
+        Ok(Self::new(logger, guid, Arc::new(table), model, interface))
     }
 
     pub fn interface(&self) -> Interface {

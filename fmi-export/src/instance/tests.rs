@@ -13,7 +13,7 @@ fn instance<const FIELD: bool>(log: Option<&Log>) -> Instance<Sum<FIELD>> {
     };
     let t = Table::<Sum<FIELD>>::new().unwrap();
     let m = t.new_model().unwrap();
-    Instance::new(logger, String::new(), t, m, crate::state::Interface::CoSimulation)
+    Instance::new(logger, String::new(), t.into(), m, crate::state::Interface::CoSimulation)
 }
 
 fn ready<const FIELD: bool>(log: Option<&Log>) -> Instance<Sum<FIELD>> {

@@ -100,7 +100,7 @@ fn instance<M: FmuModel>(log: &Log) -> Instance<M> {
     let logger = Logger::new(crate::testing::logger(), log as *const Log as *mut std::ffi::c_void, "t", false);
     let t = Table::<M>::new().unwrap();
     let m = t.new_model().unwrap();
-    Instance::new(logger, String::new(), t, m, crate::state::Interface::CoSimulation)
+    Instance::new(logger, String::new(), t.into(), m, crate::state::Interface::CoSimulation)
 }
 
 fn last(log: &Log) -> String {
