@@ -18,7 +18,7 @@ pub mod ops;
 use hydroarm_fmi_export::types::*;
 use hydroarm_fmi_host::{BaseType, Causality, Fmi2Functions, ModelDescription, Variability};
 use machine::{after, Call, State, States};
-use ops::{Bytes, Op, Str, Time, Ty, Value, Vr};
+use ops::{Bytes, Len, MeArray, Op, Str, Time, Ty, Value, Vr};
 use std::cell::Cell;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
@@ -38,9 +38,50 @@ struct Vrs {
     tunable: Vec<u32>,
 }
 
+/// The ten Model Exchange functions of an FMU that declares it (fmi2Functions.h; fmi-host's
+/// [`Fmi2Functions`] holds the common and Co-Simulation ones).
+#[allow(non_snake_case)]
+#[derive(Clone, Copy)]
+pub struct MeFunctions {
+    pub fmi2EnterEventMode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    pub fmi2NewDiscreteStates: unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status,
+    pub fmi2EnterContinuousTimeMode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    pub fmi2CompletedIntegratorStep:
+        unsafe extern "C" fn(fmi2Component, fmi2Boolean, *mut fmi2Boolean, *mut fmi2Boolean) -> fmi2Status,
+    pub fmi2SetTime: unsafe extern "C" fn(fmi2Component, fmi2Real) -> fmi2Status,
+    pub fmi2SetContinuousStates: unsafe extern "C" fn(fmi2Component, *const fmi2Real, usize) -> fmi2Status,
+    pub fmi2GetDerivatives: MeArrayFn,
+    pub fmi2GetEventIndicators: MeArrayFn,
+    pub fmi2GetContinuousStates: MeArrayFn,
+    pub fmi2GetNominalsOfContinuousStates: MeArrayFn,
+}
+pub type MeArrayFn = unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
+
+/// The [`MeFunctions`] of the module that holds an FMU crate's Model Exchange symbols.
+#[macro_export]
+macro_rules! me_functions {
+    ($($module:ident)::+) => {
+        $crate::MeFunctions {
+            fmi2EnterEventMode: $($module)::+::fmi2EnterEventMode,
+            fmi2NewDiscreteStates: $($module)::+::fmi2NewDiscreteStates,
+            fmi2EnterContinuousTimeMode: $($module)::+::fmi2EnterContinuousTimeMode,
+            fmi2CompletedIntegratorStep: $($module)::+::fmi2CompletedIntegratorStep,
+            fmi2SetTime: $($module)::+::fmi2SetTime,
+            fmi2SetContinuousStates: $($module)::+::fmi2SetContinuousStates,
+            fmi2GetDerivatives: $($module)::+::fmi2GetDerivatives,
+            fmi2GetEventIndicators: $($module)::+::fmi2GetEventIndicators,
+            fmi2GetContinuousStates: $($module)::+::fmi2GetContinuousStates,
+            fmi2GetNominalsOfContinuousStates: $($module)::+::fmi2GetNominalsOfContinuousStates,
+        }
+    };
+}
+
 /// One FMU as the fuzzer sees it: its functions, GUID, variables and log categories.
 pub struct Target {
     f: Fmi2Functions,
+    /// Its Model Exchange functions (`None`: it exports none, and the decoder's ME calls are
+    /// skipped; fmi2Instantiate of fmi2ModelExchange must then fail).
+    me: Option<MeFunctions>,
     guid: CString,
     real: Vrs,
     integer: Vrs,
@@ -53,6 +94,23 @@ pub struct Target {
     work_cap: Option<(u32, i32)>,
     /// The FMU declares Model Exchange (fmi2Instantiate must accept fmi2ModelExchange).
     model_exchange: bool,
+    /// Model Exchange: the number of continuous states (nx) and of event indicators (ni).
+    nx: usize,
+    ni: usize,
+}
+
+/// nx (the `Unknown`s of `Derivatives`) and ni (`numberOfEventIndicators`) of a
+/// modelDescription.xml (fmi-host's description reads the CoSimulation part only).
+fn me_sizes(xml: &str) -> (usize, usize) {
+    let nx = xml
+        .split_once("<Derivatives>")
+        .and_then(|(_, rest)| rest.split_once("</Derivatives>"))
+        .map_or(0, |(d, _)| d.matches("<Unknown ").count());
+    let ni = xml
+        .split_once("numberOfEventIndicators=\"")
+        .and_then(|(_, rest)| rest.split('"').next())
+        .map_or(0, |n| n.parse().expect("numberOfEventIndicators is a number"));
+    (nx, ni)
 }
 
 impl Target {
@@ -84,6 +142,7 @@ impl Target {
         });
         Target {
             f,
+            me: None,
             guid: CString::new(md.guid.clone()).unwrap(),
             real: of(BaseType::Real),
             integer: of(BaseType::Integer),
@@ -93,7 +152,16 @@ impl Target {
             work_cap: cap,
             // (fmi-host's description reads the CoSimulation element only.)
             model_exchange: xml.contains("<ModelExchange "),
+            nx: me_sizes(xml).0,
+            ni: me_sizes(xml).1,
         }
+    }
+
+    /// With the FMU's Model Exchange functions (an FMU whose modelDescription declares it).
+    pub fn with_model_exchange(mut self, me: MeFunctions) -> Target {
+        assert!(self.model_exchange, "Model Exchange functions for an FMU that does not declare it");
+        self.me = Some(me);
+        self
     }
 
     fn vrs(&self, ty: Ty) -> &Vrs {
@@ -191,6 +259,8 @@ struct Slot {
     states: [Option<Saved>; 4],
     machine: States,
     time: f64,
+    /// Instantiated for Model Exchange (the machine is that interface's).
+    me: bool,
 }
 
 /// A C string argument (NULL, or owned bytes with their NUL).
@@ -213,6 +283,13 @@ macro_rules! timed {
     }};
 }
 
+/// `HYDROARM_FUZZ_TRACE=1`: every call's answer on stderr (to read what an input does:
+/// the target binary with the input file as its argument).
+fn trace() -> bool {
+    static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ON.get_or_init(|| std::env::var_os("HYDROARM_FUZZ_TRACE").is_some_and(|v| v == "1"))
+}
+
 /// A fuzz run on one target.
 pub struct Run<'a> {
     t: &'a Target,
@@ -231,11 +308,14 @@ impl<'a> Run<'a> {
     /// Check `status` of `call` on `slot` against the machine and advance it; `restored`:
     /// the states a successful fmi2SetFMUstate restores.
     fn answer(&mut self, slot: u8, call: Call, status: fmi2Status, restored: States) {
+        if trace() {
+            eprintln!("slot {slot}: {call:?} -> {status}");
+        }
         let Some(s) = self.slots[slot as usize].as_mut() else {
             assert_eq!(status, fmi2Error, "{call:?} with a NULL component answered {status}");
             return;
         };
-        let next = after(call, s.machine, status as i32, restored);
+        let next = after(call, s.machine, status as i32, restored, s.me);
         assert!(
             !next.is_empty(),
             "{call:?} answered {status} in a state of {:?}",
@@ -334,13 +414,14 @@ impl<'a> Run<'a> {
         self.answer(slot, Call::Get, st, States::ANY);
         if st == fmi2OK && v[0] > cap {
             let st = timed!("fmi2SetInteger (cap)", unsafe { (self.t.f.fmi2SetInteger)(c, &vr, 1, &cap) });
-            self.answer(slot, Call::Set, st, States::ANY);
+            self.answer(slot, Call::SetDiscrete, st, States::ANY);
         }
     }
 
     /// One call and its checks.
     pub fn op(&mut self, op: &Op) {
         let f = self.t.f;
+        let me = self.t.me;
         match op {
             Op::Instantiate { slot, name, fmu_type, guid, callbacks, logging } => {
                 self.free_instance(*slot);
@@ -371,17 +452,12 @@ impl<'a> Run<'a> {
                 });
                 let name_ok = matches!(name, Str::Text | Str::Long);
                 // fmi2ModelExchange (0) where the FMU declares it, fmi2CoSimulation (1).
-                let me = *fmu_type == 0 && self.t.model_exchange;
+                let me = *fmu_type == 0 && self.t.me.is_some();
                 let type_ok = *fmu_type == 1 || me;
                 let valid = name_ok && type_ok && *guid == Str::Text && matches!(callbacks, 0 | 3);
                 let forbidden = !type_ok || *guid != Str::Text || *callbacks == 1 || *callbacks == 2;
                 if c.is_null() {
                     assert!(!valid, "fmi2Instantiate refused valid arguments");
-                } else if me {
-                    // The call model below is Co-Simulation's: an ME instance is freed at once
-                    // (its call sequences are the ME decoder's, tests/fuzz/README.md).
-                    assert!(!forbidden, "fmi2Instantiate accepted {op:?}");
-                    timed!("fmi2FreeInstance", unsafe { (f.fmi2FreeInstance)(c) });
                 } else {
                     assert!(!forbidden, "fmi2Instantiate accepted {op:?}");
                     self.slots[*slot as usize] = Some(Slot {
@@ -391,6 +467,7 @@ impl<'a> Run<'a> {
                         states: [None; 4],
                         machine: States::one(State::Instantiated),
                         time: 0.0,
+                        me,
                     });
                 }
             }
@@ -579,12 +656,163 @@ impl<'a> Run<'a> {
                     assert!(out.iter().all(|x| x.is_finite()), "{op:?}: fmi2OK with {out:?}");
                 }
             }
+            _ if op.is_model_exchange() && self.t.me.is_none() => {}
+            Op::SetTime { slot, time } => {
+                self.set_time(*slot, *time);
+            }
+            Op::SetContinuousStates { slot, len, edits, null } => {
+                let mut x = self.me_array(*slot, MeArray::ContinuousStates, *len, false).unwrap_or_default();
+                x.resize(len.of(self.t.nx), 0.0);
+                for &(at, v) in edits {
+                    if !x.is_empty() {
+                        let n = x.len();
+                        x[at as usize % n] = v;
+                    }
+                }
+                self.set_states(*slot, &x, *null);
+            }
+            Op::EnterEventMode { slot } => {
+                let me = me.unwrap();
+                let st = timed!(op, unsafe { (me.fmi2EnterEventMode)(self.component(*slot)) });
+                self.answer(*slot, Call::EnterEventMode, st, States::ANY);
+            }
+            Op::NewDiscreteStates { slot, null } => {
+                let mut info = fmi2EventInfo {
+                    newDiscreteStatesNeeded: 7,
+                    terminateSimulation: 7,
+                    nominalsOfContinuousStatesChanged: 7,
+                    valuesOfContinuousStatesChanged: 7,
+                    nextEventTimeDefined: 7,
+                    nextEventTime: f64::NAN,
+                };
+                let p: *mut fmi2EventInfo = if *null { null_mut() } else { &mut info };
+                let me = me.unwrap();
+                let st = timed!(op, unsafe { (me.fmi2NewDiscreteStates)(self.component(*slot), p) });
+                self.answer(*slot, Call::NewDiscreteStates, st, States::ANY);
+                if st == fmi2OK {
+                    assert!(!*null, "fmi2NewDiscreteStates: fmi2OK with a NULL fmi2EventInfo");
+                    let flags = [
+                        info.newDiscreteStatesNeeded,
+                        info.terminateSimulation,
+                        info.nominalsOfContinuousStatesChanged,
+                        info.valuesOfContinuousStatesChanged,
+                        info.nextEventTimeDefined,
+                    ];
+                    assert!(flags.iter().all(|&b| b == 0 || b == 1), "fmi2NewDiscreteStates: flags {flags:?}");
+                    assert!(
+                        info.nextEventTimeDefined == 0 || info.nextEventTime.is_finite(),
+                        "fmi2NewDiscreteStates: next event at {}",
+                        info.nextEventTime
+                    );
+                }
+            }
+            Op::EnterContinuousTimeMode { slot } => {
+                let me = me.unwrap();
+                let st = timed!(op, unsafe { (me.fmi2EnterContinuousTimeMode)(self.component(*slot)) });
+                self.answer(*slot, Call::EnterContinuousTimeMode, st, States::ANY);
+            }
+            Op::CompletedIntegratorStep { slot, no_prior, null } => self.completed(*slot, *no_prior, *null),
+            Op::GetArray { slot, which, len, null } => {
+                self.me_array(*slot, *which, *len, *null);
+            }
+            Op::EulerStep { slot, h } => {
+                let x = self.me_array(*slot, MeArray::ContinuousStates, Len::Exact, false);
+                let dx = self.me_array(*slot, MeArray::Derivatives, Len::Exact, false);
+                if !self.set_time(*slot, Time::Offset(*h)) {
+                    return;
+                }
+                if let (Some(x), Some(dx)) = (x, dx) {
+                    let next: Vec<f64> = x.iter().zip(&dx).map(|(x, dx)| x + h * dx).collect();
+                    if self.set_states(*slot, &next, false) {
+                        self.completed(*slot, true, false);
+                    }
+                }
+            }
             Op::VersionAndPlatform => {
                 let (v, p) = unsafe { ((f.fmi2GetVersion)(), (f.fmi2GetTypesPlatform)()) };
                 assert_eq!(unsafe { CStr::from_ptr(v) }, c"2.0");
                 assert_eq!(unsafe { CStr::from_ptr(p) }, c"default");
             }
         }
+    }
+
+    /// The FMU's Model Exchange functions (only called for an ME call, which is skipped without).
+    fn me(&self) -> MeFunctions {
+        self.t.me.expect("an FMU with Model Exchange functions")
+    }
+
+    /// fmi2SetTime at the instance's time (or offset from it); true on fmi2OK.
+    fn set_time(&mut self, slot: u8, time: Time) -> bool {
+        let now = self.slots[slot as usize].as_ref().map_or(0.0, |s| s.time);
+        let t = match time {
+            Time::Current => now,
+            Time::Offset(dt) => now + dt,
+        };
+        let st = timed!("fmi2SetTime", unsafe { (self.me().fmi2SetTime)(self.component(slot), t) });
+        self.answer(slot, Call::SetTime, st, States::ANY);
+        if st == fmi2OK {
+            assert!(t.is_finite(), "fmi2SetTime({t}) answered fmi2OK");
+            self.slots[slot as usize].as_mut().unwrap().time = t;
+        }
+        st == fmi2OK
+    }
+
+    /// fmi2SetContinuousStates of `x` (NULL if `null`); true on fmi2OK.
+    fn set_states(&mut self, slot: u8, x: &[f64], null_x: bool) -> bool {
+        let p = if null_x { null() } else { x.as_ptr() };
+        let st = timed!("fmi2SetContinuousStates", unsafe {
+            (self.me().fmi2SetContinuousStates)(self.component(slot), p, x.len())
+        });
+        self.answer(slot, Call::SetContinuousStates, st, States::ANY);
+        if st == fmi2OK {
+            assert!(x.len() == self.t.nx && (!null_x || x.is_empty()), "fmi2SetContinuousStates: fmi2OK for {x:?}");
+        }
+        st == fmi2OK
+    }
+
+    fn completed(&mut self, slot: u8, no_prior: bool, null: bool) {
+        let (mut event, mut terminate) = (7, 7);
+        let (pe, pt): (*mut fmi2Boolean, *mut fmi2Boolean) =
+            if null { (null_mut(), null_mut()) } else { (&mut event, &mut terminate) };
+        let st = timed!("fmi2CompletedIntegratorStep", unsafe {
+            (self.me().fmi2CompletedIntegratorStep)(self.component(slot), no_prior as fmi2Boolean, pe, pt)
+        });
+        self.answer(slot, Call::CompletedIntegratorStep, st, States::ANY);
+        if st == fmi2OK {
+            assert!(!null, "fmi2CompletedIntegratorStep: fmi2OK with NULL flags");
+            assert!(
+                [event, terminate].iter().all(|&b| b == 0 || b == 1),
+                "fmi2CompletedIntegratorStep: {event}, {terminate}"
+            );
+        }
+    }
+
+    /// One of the Model Exchange arrays, of `len` values (NULL if `null`); the values on fmi2OK.
+    fn me_array(&mut self, slot: u8, which: MeArray, len: Len, null: bool) -> Option<Vec<f64>> {
+        let f = self.me();
+        let (get, call, exact) = match which {
+            MeArray::Derivatives => (f.fmi2GetDerivatives, Call::GetDerivatives, self.t.nx),
+            MeArray::EventIndicators => (f.fmi2GetEventIndicators, Call::GetEventIndicators, self.t.ni),
+            MeArray::ContinuousStates => (f.fmi2GetContinuousStates, Call::GetContinuousStates, self.t.nx),
+            MeArray::Nominals => (f.fmi2GetNominalsOfContinuousStates, Call::GetNominalsOfContinuousStates, self.t.nx),
+        };
+        let mut out = vec![f64::NAN; len.of(exact)];
+        let p = if null { null_mut() } else { out.as_mut_ptr() };
+        let st = timed!(call, unsafe { get(self.component(slot), p, out.len()) });
+        self.answer(slot, call, st, States::ANY);
+        if st != fmi2OK {
+            return None;
+        }
+        assert!(
+            out.len() == exact && (!null || out.is_empty()),
+            "{call:?}: fmi2OK for {} values (null {null})",
+            out.len()
+        );
+        assert!(out.iter().all(|x| x.is_finite()), "{call:?}: fmi2OK with {out:?}");
+        if which == MeArray::Nominals {
+            assert!(out.iter().all(|&x| x > 0.0), "{call:?}: nominals {out:?}");
+        }
+        Some(out)
     }
 
     fn get(&mut self, slot: u8, ty: Ty, vrs: &[Vr], null_vrs: bool, null_values: bool) {
@@ -674,7 +902,7 @@ impl<'a> Run<'a> {
         if st == fmi2OK {
             assert!(n == 0 || (!null_vrs && !null_values), "fmi2Set {ty:?}: fmi2OK with NULL arrays");
         }
-        self.answer(slot, Call::Set, st, States::ANY);
+        self.answer(slot, if ty == Ty::Real { Call::Set } else { Call::SetDiscrete }, st, States::ANY);
     }
 
     fn status(&mut self, slot: u8, which: u8, kind: i32, null_value: bool) {

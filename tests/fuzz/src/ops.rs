@@ -5,10 +5,10 @@
 //!
 //! Values are drawn from palettes of the interesting cases (NaN, infinities, subnormals,
 //! huge and negative numbers, NULL) with an escape to raw bytes; value references are picked
-//! from the FMU's own variables by type and causality, or raw (out of range). A Model
-//! Exchange call set is one more block of opcodes: add its variants to [`Op`], to
-//! [`Op::decode`] / [`Op::encode`] and to the driver's `run_op` (the opcodes are numbered
-//! so that adding them leaves the existing ones, and so the seeds, as they are).
+//! from the FMU's own variables by type and causality, or raw (out of range). The Model
+//! Exchange calls are a block of opcodes after the Co-Simulation and common ones; a new call
+//! is a variant of [`Op`], a case in [`Op::decode`] / [`Op::encode`] and in the driver's
+//! `Run::op`, numbered after the existing ones (which, and so the seeds, stay as they are).
 
 /// Reads the input bytes; past the end every read is zero.
 pub struct Cursor<'a> {
@@ -218,9 +218,56 @@ pub enum Bytes {
     Mutated { state: u8, flips: Vec<(u16, u8)>, keep: u16 },
 }
 
-/// The FMI 2.0 calls the decoder produces (Co-Simulation and the common functions). `slot`
-/// is one of two instances (an empty slot calls with a NULL component); `state` one of four
-/// FMU-state slots of that instance.
+/// The length of an array argument of a Model Exchange call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Len {
+    /// What the FMU declares: nx (ni for the event indicators).
+    Exact,
+    /// This many (0..=63), right or wrong.
+    Raw(u8),
+}
+
+impl Len {
+    fn decode(c: &mut Cursor) -> Len {
+        let b = c.u8();
+        if b & 0x80 == 0 {
+            Len::Exact
+        } else {
+            Len::Raw(b & 0x3f)
+        }
+    }
+    fn encode(self, out: &mut Vec<u8>) {
+        out.push(match self {
+            Len::Exact => 0,
+            Len::Raw(n) => 0x80 | (n & 0x3f),
+        });
+    }
+    /// The length, given the declared one.
+    pub fn of(self, exact: usize) -> usize {
+        match self {
+            Len::Exact => exact,
+            Len::Raw(n) => n as usize,
+        }
+    }
+}
+
+/// The Model Exchange arrays fmi2Get* fills: derivatives, event indicators, states, nominals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeArray {
+    Derivatives,
+    EventIndicators,
+    ContinuousStates,
+    Nominals,
+}
+
+impl MeArray {
+    const ALL: [MeArray; 4] =
+        [MeArray::Derivatives, MeArray::EventIndicators, MeArray::ContinuousStates, MeArray::Nominals];
+}
+
+/// The FMI 2.0 calls the decoder produces (Co-Simulation, Model Exchange and the common
+/// functions). `slot` is one of two instances (an empty slot calls with a NULL component);
+/// `state` one of four FMU-state slots of that instance.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Op {
     Instantiate {
@@ -337,10 +384,52 @@ pub enum Op {
         orders: Vec<i32>,
     },
     VersionAndPlatform,
+    // Model Exchange (opcodes 22..)
+    SetTime {
+        slot: u8,
+        time: Time,
+    },
+    /// fmi2SetContinuousStates of the instance's current states (fmi2GetContinuousStates,
+    /// zeros if it fails) with `edits` (index mod the length, value) applied.
+    SetContinuousStates {
+        slot: u8,
+        len: Len,
+        edits: Vec<(u8, f64)>,
+        null: bool,
+    },
+    EnterEventMode {
+        slot: u8,
+    },
+    NewDiscreteStates {
+        slot: u8,
+        null: bool,
+    },
+    EnterContinuousTimeMode {
+        slot: u8,
+    },
+    /// `null`: NULL for enterEventMode and terminateSimulation.
+    CompletedIntegratorStep {
+        slot: u8,
+        no_prior: bool,
+        null: bool,
+    },
+    GetArray {
+        slot: u8,
+        which: MeArray,
+        len: Len,
+        null: bool,
+    },
+    /// One explicit Euler step as an ME master makes it, each call checked:
+    /// fmi2GetContinuousStates, fmi2GetDerivatives, fmi2SetTime(t + h),
+    /// fmi2SetContinuousStates(x + h dx), fmi2CompletedIntegratorStep.
+    EulerStep {
+        slot: u8,
+        h: f64,
+    },
 }
 
-/// The opcodes in the order of [`Op`]'s variants (a Model Exchange block goes after them).
-const OPCODES: u8 = 22;
+/// The opcodes in the order of [`Op`]'s variants.
+const OPCODES: u8 = 30;
 
 fn vrs(c: &mut Cursor, max: usize) -> Vec<Vr> {
     let n = c.count(max);
@@ -383,6 +472,21 @@ fn put_opt_state(out: &mut Vec<u8>, s: Option<u8>) {
 }
 
 impl Op {
+    /// A Model Exchange call (made only on an FMU that exports those functions).
+    pub fn is_model_exchange(&self) -> bool {
+        matches!(
+            self,
+            Op::SetTime { .. }
+                | Op::SetContinuousStates { .. }
+                | Op::EnterEventMode { .. }
+                | Op::NewDiscreteStates { .. }
+                | Op::EnterContinuousTimeMode { .. }
+                | Op::CompletedIntegratorStep { .. }
+                | Op::GetArray { .. }
+                | Op::EulerStep { .. }
+        )
+    }
+
     /// The next call from `c`.
     pub fn decode(c: &mut Cursor) -> Op {
         match c.u8() % OPCODES {
@@ -477,7 +581,25 @@ impl Op {
                 let orders = vrs.iter().map(|_| integer(c)).collect();
                 Op::GetRealOutputDerivatives { slot, vrs, orders }
             }
-            _ => Op::VersionAndPlatform,
+            21 => Op::VersionAndPlatform,
+            22 => {
+                let (slot, t) = (slot(c), c.u8());
+                Op::SetTime { slot, time: if t & 1 == 0 { Time::Current } else { Time::Offset(real(c)) } }
+            }
+            23 => {
+                let (slot, len, null) = (slot(c), Len::decode(c), c.bool());
+                let n = c.count(8);
+                Op::SetContinuousStates { slot, len, edits: (0..n).map(|_| (c.u8(), real(c))).collect(), null }
+            }
+            24 => Op::EnterEventMode { slot: slot(c) },
+            25 => Op::NewDiscreteStates { slot: slot(c), null: c.bool() },
+            26 => Op::EnterContinuousTimeMode { slot: slot(c) },
+            27 => Op::CompletedIntegratorStep { slot: slot(c), no_prior: c.bool(), null: c.bool() },
+            28 => {
+                let (slot, which) = (slot(c), MeArray::ALL[c.u8() as usize % 4]);
+                Op::GetArray { slot, which, len: Len::decode(c), null: c.bool() }
+            }
+            _ => Op::EulerStep { slot: slot(c), h: real(c) },
         }
     }
 
@@ -585,6 +707,36 @@ impl Op {
                 orders.iter().for_each(|x| put_integer(out, *x));
             }
             Op::VersionAndPlatform => out.push(21),
+            Op::SetTime { slot, time } => {
+                out.extend([22, *slot, matches!(time, Time::Offset(_)) as u8]);
+                if let Time::Offset(dt) = time {
+                    put_real(out, *dt);
+                }
+            }
+            Op::SetContinuousStates { slot, len, edits, null } => {
+                out.extend([23, *slot]);
+                len.encode(out);
+                out.extend([*null as u8, edits.len().min(8) as u8]);
+                for (at, x) in edits.iter().take(8) {
+                    out.push(*at);
+                    put_real(out, *x);
+                }
+            }
+            Op::EnterEventMode { slot } => out.extend([24, *slot]),
+            Op::NewDiscreteStates { slot, null } => out.extend([25, *slot, *null as u8]),
+            Op::EnterContinuousTimeMode { slot } => out.extend([26, *slot]),
+            Op::CompletedIntegratorStep { slot, no_prior, null } => {
+                out.extend([27, *slot, *no_prior as u8, *null as u8])
+            }
+            Op::GetArray { slot, which, len, null } => {
+                out.extend([28, *slot, MeArray::ALL.iter().position(|w| w == which).unwrap() as u8]);
+                len.encode(out);
+                out.push(*null as u8);
+            }
+            Op::EulerStep { slot, h } => {
+                out.extend([29, *slot]);
+                put_real(out, *h);
+            }
         }
     }
 }
@@ -651,6 +803,14 @@ mod tests {
             },
             Op::GetRealOutputDerivatives { slot: 0, vrs: vec![Vr::Any(0)], orders: vec![1] },
             Op::VersionAndPlatform,
+            Op::SetTime { slot: 1, time: Time::Offset(-1e-3) },
+            Op::SetContinuousStates { slot: 0, len: Len::Raw(13), edits: vec![(3, f64::NAN), (200, 0.5)], null: false },
+            Op::EnterEventMode { slot: 0 },
+            Op::NewDiscreteStates { slot: 1, null: true },
+            Op::EnterContinuousTimeMode { slot: 0 },
+            Op::CompletedIntegratorStep { slot: 0, no_prior: true, null: false },
+            Op::GetArray { slot: 1, which: MeArray::Nominals, len: Len::Exact, null: true },
+            Op::EulerStep { slot: 0, h: 1e-3 },
         ];
         // (Compared as text: NaN is not equal to itself.)
         assert_eq!(format!("{:?}", decode(&encode(&ops), 1000)), format!("{ops:?}"));

@@ -1,10 +1,12 @@
 //! Writes the seed corpus: one input per case of the C misuse matrix
 //! (tests/fmi_driver/fmi_driver.c's CASES, same names), encoded as the call sequence the case
-//! makes, plus a few long runs (steps, FMU states, a second instance). The same seeds serve
-//! every target: value references are picked by type and causality of the FMU at hand.
+//! makes, plus a few long runs (steps, FMU states, a second instance) and Model Exchange
+//! sessions. The same seeds serve every target: value references are picked by type and
+//! causality of the FMU at hand (on an FMU without Model Exchange its instantiation fails and
+//! the ME calls are skipped).
 //!
 //!   cargo run --release --bin make_seeds -- tests/fuzz/seeds
-use hydroarm_fuzz::ops::{encode, Bytes, Op, Str, Time, Ty, Value, Vr};
+use hydroarm_fuzz::ops::{encode, Bytes, Len, MeArray, Op, Str, Time, Ty, Value, Vr};
 
 fn inst(slot: u8) -> Op {
     Op::Instantiate { slot, name: Str::Text, fmu_type: 1, guid: Str::Text, callbacks: 0, logging: true }
@@ -54,6 +56,26 @@ fn deserialize(bytes: Bytes) -> Op {
     Op::DeSerialize { slot: 0, state: 1, bytes, null_bytes: false, null_state: false }
 }
 const UNKNOWN: Vr = Vr::Raw(4_000_000_000);
+
+/// A Model Exchange instance in `slot`, set up at t = 0, initialised (Event Mode).
+fn me_ready(slot: u8) -> Vec<Op> {
+    vec![
+        Op::Instantiate { slot, name: Str::Text, fmu_type: 0, guid: Str::Text, callbacks: 0, logging: true },
+        Op::SetupExperiment { slot, tolerance: Some(1e-6), start: 0.0, stop: None },
+        Op::EnterInitializationMode { slot },
+        Op::ExitInitializationMode { slot },
+        Op::NewDiscreteStates { slot, null: false },
+        Op::EnterContinuousTimeMode { slot },
+    ]
+}
+fn euler(slot: u8, h: f64) -> Op {
+    Op::EulerStep { slot, h }
+}
+fn me_get(which: MeArray, len: Len) -> Op {
+    Op::GetArray { slot: 0, which, len, null: false }
+}
+const ME_ARRAYS: [MeArray; 4] =
+    [MeArray::Derivatives, MeArray::EventIndicators, MeArray::ContinuousStates, MeArray::Nominals];
 
 fn cases() -> Vec<(&'static str, Vec<Op>)> {
     let r = ready;
@@ -308,6 +330,104 @@ fn cases() -> Vec<(&'static str, Vec<Op>)> {
                         values: vec![1.0],
                     },
                     Op::GetRealOutputDerivatives { slot: 0, vrs: vec![Vr::Any(8)], orders: vec![1] },
+                ],
+            ),
+        ),
+        // Model Exchange: a session as a master runs it, misuse, FMU states, beside a CS instance.
+        (
+            "me_session",
+            with(
+                me_ready(0),
+                ME_ARRAYS
+                    .map(|w| me_get(w, Len::Exact))
+                    .into_iter()
+                    .chain((0..20).map(|_| euler(0, 1e-3)))
+                    .chain([
+                        set_real(Vr::Input(1), 5.0),
+                        Op::EnterEventMode { slot: 0 },
+                        Op::NewDiscreteStates { slot: 0, null: false },
+                        Op::EnterContinuousTimeMode { slot: 0 },
+                    ])
+                    .chain((0..5).map(|_| euler(0, 1e-3)))
+                    .chain([Op::Terminate { slot: 0 }, me_get(MeArray::Derivatives, Len::Exact), outputs()]),
+            ),
+        ),
+        (
+            "me_misuse",
+            vec![
+                me_ready(0)[0].clone(),
+                me_get(MeArray::Derivatives, Len::Exact),
+                Op::Reset { slot: 0 },
+                me_get(MeArray::Nominals, Len::Exact),
+                setup(0.0, None),
+                enter(),
+                me_get(MeArray::ContinuousStates, Len::Exact),
+                exit(),
+                Op::SetContinuousStates { slot: 0, len: Len::Exact, edits: vec![], null: false },
+                Op::Reset { slot: 0 },
+                setup(0.0, None),
+                enter(),
+                exit(),
+                Op::EnterContinuousTimeMode { slot: 0 },
+                me_get(MeArray::Derivatives, Len::Raw(13)),
+                me_get(MeArray::ContinuousStates, Len::Raw(0)),
+                Op::GetArray { slot: 0, which: MeArray::Derivatives, len: Len::Exact, null: true },
+                Op::SetContinuousStates { slot: 0, len: Len::Exact, edits: vec![(0, f64::NAN)], null: false },
+                Op::SetContinuousStates { slot: 0, len: Len::Raw(15), edits: vec![], null: false },
+                Op::SetTime { slot: 0, time: Time::Offset(-1.0) },
+                Op::SetTime { slot: 0, time: Time::Offset(f64::INFINITY) },
+                Op::CompletedIntegratorStep { slot: 0, no_prior: false, null: true },
+                step(1e-3),
+                Op::Status { slot: 0, which: 0, kind: 0, null_value: false },
+                Op::GetRealOutputDerivatives { slot: 0, vrs: vec![Vr::Any(8)], orders: vec![1] },
+                set(Ty::Integer, vec![Vr::Tunable(0)], vec![Value::Integer(3)]),
+            ],
+        ),
+        (
+            "me_calls_on_cs",
+            with(
+                r(),
+                [
+                    Op::EnterEventMode { slot: 0 },
+                    Op::SetTime { slot: 0, time: Time::Current },
+                    me_get(MeArray::Derivatives, Len::Exact),
+                    Op::EulerStep { slot: 0, h: 1e-3 },
+                ],
+            ),
+        ),
+        (
+            "me_states",
+            with(
+                me_ready(0),
+                [
+                    euler(0, 1e-3),
+                    get_state(0),
+                    euler(0, 1e-3),
+                    Op::SetFMUstate { slot: 0, state: Some(0) },
+                    euler(0, 1e-3),
+                    deserialize(Bytes::Mutated { state: 0, flips: vec![(60, 0x40)], keep: u16::MAX }),
+                    Op::SetFMUstate { slot: 0, state: Some(1) },
+                    euler(0, 1e-3),
+                    Op::Serialize { slot: 0, state: Some(0), delta: 0, null_size: false, null_bytes: false },
+                    Op::EnterEventMode { slot: 0 },
+                    Op::SetFMUstate { slot: 0, state: Some(0) },
+                    euler(0, 1e-3),
+                ],
+            ),
+        ),
+        (
+            "me_beside_cs",
+            with(
+                with(me_ready(0), [inst(1), Op::SetupExperiment { slot: 1, tolerance: None, start: 0.0, stop: None }]),
+                [
+                    Op::EnterInitializationMode { slot: 1 },
+                    Op::ExitInitializationMode { slot: 1 },
+                    euler(0, 1e-3),
+                    Op::DoStep { slot: 1, time: Time::Current, h: 1e-3, no_prior: false },
+                    euler(0, 1e-3),
+                    Op::GetFMUstate { slot: 1, state: 0, null: false },
+                    Op::SetFMUstate { slot: 0, state: Some(0) },
+                    euler(1, 1e-3),
                 ],
             ),
         ),
