@@ -122,6 +122,23 @@ impl<M: FmuModel> Instance<M> {
         Ok(Self::new(logger, guid, Arc::new(table), model, interface))
     }
 
+    /// Whether the model that fmi2Instantiate, fmi2Reset and fmi2DeSerializeFMUstate start
+    /// from (a clone of one built once per process) is, in every byte of its FMU state, a model
+    /// built afresh (`M::new`, the starts written): the check, for each model's tests, that the
+    /// clone is only speed. `M::new` must not depend on anything but the code.
+    pub fn check_prototype() -> Result<(), String> {
+        let inst = Self::in_process(Logger::new(None, std::ptr::null_mut(), "check", false))?;
+        let fresh = inst.model_bytes(&inst.table.build_model().map_err(|e| e.0)?);
+        for (what, m) in
+            [("the instance's model", inst.model.clone()), ("a second clone", inst.table.new_model().map_err(|e| e.0)?)]
+        {
+            if inst.model_bytes(&m) != fresh {
+                return Err(format!("{what} differs from a model built afresh"));
+            }
+        }
+        Ok(())
+    }
+
     pub fn interface(&self) -> Interface {
         self.interface
     }
