@@ -21,4 +21,4 @@ pub use error::{status_name, Error};
 pub use fmu::Fmu;
 pub use functions::Fmi2Functions;
 pub use instance::{FmuState, GetValue, Instance, SetValue};
-pub use log::Message;
+pub use log::{allocate_memory, as_callback_logger, free_memory, FixedLogger, Message};

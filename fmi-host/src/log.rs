@@ -77,13 +77,23 @@ unsafe extern "C" fn record(
 
 /// [`record`] as an `fmi2CallbackLogger`.
 pub(crate) fn logger() -> fmi2CallbackLogger {
-    type Fixed =
-        unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
+    as_callback_logger(record)
+}
+
+/// A logger of the leading arguments of `fmi2CallbackLogger` plus its first variadic one
+/// (see the module docs), the way [`record`] is written.
+pub type FixedLogger =
+    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
+
+/// `f` as an `fmi2CallbackLogger` (a C variadic function pointer), for a host of its own
+/// (the fuzz targets count and read messages without recording them). `f` may read its last
+/// argument only when the format is `"%s"`: otherwise it was not passed.
+pub fn as_callback_logger(f: FixedLogger) -> fmi2CallbackLogger {
     type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
     // SAFETY: a function pointer cast between two C signatures whose calls pass the arguments
-    // the same way on the supported targets (module docs); `record` reads the extra one only
+    // the same way on the supported targets (module docs); the logger reads the extra one only
     // when it was passed.
-    Some(unsafe { std::mem::transmute::<Fixed, Variadic>(record) })
+    Some(unsafe { std::mem::transmute::<FixedLogger, Variadic>(f) })
 }
 
 unsafe extern "C" {
@@ -92,13 +102,19 @@ unsafe extern "C" {
 }
 
 /// `allocateMemory` of the callbacks: the C library's `calloc`, as the standard asks.
-pub(crate) unsafe extern "C" fn allocate_memory(count: usize, size: usize) -> *mut c_void {
+///
+/// # Safety
+/// None beyond calloc's: any sizes; NULL when it cannot allocate.
+pub unsafe extern "C" fn allocate_memory(count: usize, size: usize) -> *mut c_void {
     // SAFETY: calloc accepts any sizes; NULL when it cannot allocate.
     unsafe { calloc(count, size) }
 }
 
 /// `freeMemory` of the callbacks: the C library's `free`.
-pub(crate) unsafe extern "C" fn free_memory(p: *mut c_void) {
+///
+/// # Safety
+/// `p` is NULL or a pointer [`allocate_memory`] returned and not yet freed.
+pub unsafe extern "C" fn free_memory(p: *mut c_void) {
     // SAFETY: the FMU frees only what allocate_memory returned (or NULL).
     unsafe { free(p) }
 }

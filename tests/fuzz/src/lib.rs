@@ -16,7 +16,9 @@ pub mod machine;
 pub mod ops;
 
 use hydroarm_fmi_export::types::*;
-use hydroarm_fmi_host::{BaseType, Causality, Fmi2Functions, ModelDescription, Variability};
+use hydroarm_fmi_host::{
+    allocate_memory, as_callback_logger, free_memory, BaseType, Causality, Fmi2Functions, ModelDescription, Variability,
+};
 use machine::{after, Call, State, States};
 use ops::{Bytes, Len, MeArray, Op, Str, Time, Ty, Value, Vr};
 use std::cell::Cell;
@@ -200,9 +202,8 @@ struct Env {
 }
 
 /// The host's logger, called by the FMU as `(env, name, status, category, "%s", message)`:
-/// reads every string it is given (so a dangling one is AddressSanitizer's report). A
-/// non-variadic function with the variadic one's leading arguments, called the same way on
-/// x86-64 and aarch64 Linux (as `hydroarm-fmi-host`'s logger).
+/// reads every string it is given (so a dangling one is AddressSanitizer's report) and counts
+/// the messages; [`hydroarm_fmi_host::as_callback_logger`] makes it an `fmi2CallbackLogger`.
 unsafe extern "C" fn record(
     env: fmi2ComponentEnvironment,
     name: fmi2String,
@@ -220,24 +221,6 @@ unsafe extern "C" fn record(
         let e = unsafe { &*(env as *const Env) };
         e.messages.set(e.messages.get() + 1);
     }
-}
-
-fn logger() -> fmi2CallbackLogger {
-    type Fixed =
-        unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
-    type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-    Some(unsafe { std::mem::transmute::<Fixed, Variadic>(record) })
-}
-
-unsafe extern "C" {
-    fn calloc(count: usize, size: usize) -> *mut c_void;
-    fn free(p: *mut c_void);
-}
-unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
-    unsafe { calloc(n, size) }
-}
-unsafe extern "C" fn release(p: *mut c_void) {
-    unsafe { free(p) }
 }
 
 /// A saved FMU state and what the driver knows of it.
@@ -432,9 +415,9 @@ impl<'a> Run<'a> {
                 };
                 let env = Box::new(Env::default());
                 let cb = Box::new(fmi2CallbackFunctions {
-                    logger: if *callbacks == 2 { None } else { logger() },
-                    allocateMemory: Some(allocate),
-                    freeMemory: Some(release),
+                    logger: if *callbacks == 2 { None } else { as_callback_logger(record) },
+                    allocateMemory: Some(allocate_memory),
+                    freeMemory: Some(free_memory),
                     stepFinished: None,
                     componentEnvironment: if *callbacks == 3 { null_mut() } else { &*env as *const Env as *mut c_void },
                 });
