@@ -8,6 +8,7 @@
 #
 #   [WORKERS=2] bash tests/fuzz/long_run.sh start RUNS SECONDS plant [controller oscillator]
 #   bash tests/fuzz/long_run.sh summary plant controller oscillator
+#   bash tests/fuzz/long_run.sh coverage plant      # edges covered by the corpus, per folder
 #
 # Build first: bash tests/fuzz/run.sh 1. Options of the long run, as against the 60-s stage of
 # tests/run.sh: ASan's fake stacks are off (detect_stack_use_after_return=0), which makes each
@@ -62,8 +63,24 @@ summary)
             END {printf "| fuzz_%s | %d (%d worker%s) | %d | %d | %d | %d | %d |\n", t, n, w, (w>1 ? "s" : ""), r, c, f, p, b}'
     done
     ;;
+coverage)
+    # The corpus replayed once (-runs=0) with -print_coverage=1: the functions of the workspace
+    # it runs, per source folder (a generic function once per instantiation), and their edges.
+    # Under ASan every checked access adds a never-taken report edge, so edge shares read low;
+    # the function share is the one to compare. The uncovered ones: $LOGS/<target>.coverage.txt
+    t="$2"
+    ASAN_OPTIONS=detect_stack_use_after_return=0 "$BIN/fuzz_$t" -runs=0 -print_coverage=1 \
+        "$TARGET/fuzz/corpus/$t" >"$LOGS/$t.coverage.txt" 2>&1
+    echo "| folder (fuzz_$t corpus) | functions run | of | % | edges run | of |"
+    echo "|---|---|---|---|---|---|"
+    grep -E '^(UN)?COVERED_FUNC' "$LOGS/$t.coverage.txt" | grep -F " $ROOT/" |
+        sed -E "s#^(UN)?COVERED_FUNC: .* edges: ([0-9]+)/([0-9]+) .* $ROOT/(.*)/[^/]+\.rs:[0-9]+\$#\4 \1x \2 \3#" |
+        awk '{n[$1]++; if ($2 == "x") f[$1]++; c[$1]+=$3; e[$1]+=$4}
+             END {for (d in n) printf "| %s | %d | %d | %.0f | %d | %d |\n", d, f[d], n[d], 100*f[d]/n[d], c[d], e[d]}' |
+        sort
+    ;;
 *)
-    sed -n '2,19p' "$0"
+    sed -n '2,20p' "$0"
     exit 2
     ;;
 esac
