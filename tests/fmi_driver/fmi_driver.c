@@ -28,6 +28,7 @@
 #include <math.h>
 #include <pthread.h> /* on Windows: mingw-w64's winpthreads, linked statically */
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -1037,6 +1038,39 @@ static void c_fmustate_garbage(void) {
     CHECK(same(a, b, real_out.n), "a rejected deserialize changed the instance");
 done: drop(&I);
 }
+/* A genuine serialized state whose machine state is set to Fatal (6 in hydroarm's format:
+ * "HYDROFMU", u32 version, u64 GUID length, GUID, u8 state): no FMU state is ever taken in
+ * Fatal, so it must be refused. Accepted, it put the instance into Fatal, which refuses
+ * fmi2FreeFMUstate, and the host's FMU states leaked (found by fuzz_controller). */
+static void c_fmustate_fatal_state(void) {
+    Inst I = {0}; double a[MAXV], b[MAXV]; fmi2FMUstate s = NULL, d = NULL;
+    size_t n = 0, at = 0; fmi2Byte *buf = NULL; uint64_t glen = 0;
+    memset(&I, 0, sizeof I);
+    SKIP_IF(!cfg_can_serialize, "canSerializeFMUstate is false");
+    NEED_READY(I);
+    EXPECT(&I.env, F.GetFMUstate(I.c, &s), fmi2OK);
+    EXPECT(&I.env, F.SerializedFMUstateSize(I.c, s, &n), fmi2OK);
+    buf = malloc(n);
+    EXPECT(&I.env, F.SerializeFMUstate(I.c, s, buf, n), fmi2OK);
+    SKIP_IF(n < 21 || memcmp(buf, "HYDROFMU", 8) != 0, "not a hydroarm serialized state");
+    for (int k = 7; k >= 0; k--) glen = glen << 8 | (unsigned char)buf[12 + k];
+    at = 20 + (size_t)glen;
+    CHECK(glen < n && at < n, "GUID length %llu of a %zu-byte state", (unsigned long long)glen, n);
+    buf[at] = 6;
+    CHECK(read_out(&I, a), "getReal failed");
+    EXPECT(&I.env, F.DeSerializeFMUstate(I.c, buf, n, &d), fmi2Error);
+    if (d) {
+        F.SetFMUstate(I.c, d);
+        EXPECT(&I.env, F.FreeFMUstate(I.c, &d), fmi2OK);
+    }
+    CHECK(read_out(&I, b), "getReal after a rejected deserialize failed (%s)", I.env.last);
+    CHECK(same(a, b, real_out.n), "a rejected deserialize changed the instance");
+    EXPECT(&I.env, F.FreeFMUstate(I.c, &s), fmi2OK);
+done:
+    free(buf);
+    if (s && I.c) F.FreeFMUstate(I.c, &s);
+    drop(&I);
+}
 static void c_serialize_small_buffer(void) {
     Inst I = {0}; fmi2FMUstate s = NULL; size_t n = 0; fmi2Byte *buf = NULL;
     memset(&I, 0, sizeof I);
@@ -1419,6 +1453,7 @@ static const Case CASES[] = {
     C(dostep_inexact_point), C(dostep_past_stop), C(debug_logging_known), C(debug_logging_unknown),
     C(debug_logging_null_categories), C(error_logged_logging_off), C(fmustate_roundtrip),
     C(fmustate_serialize_roundtrip), C(fmustate_corrupted), C(fmustate_garbage),
+    C(fmustate_fatal_state),
     C(serialize_small_buffer), C(free_null_fmustate), C(set_null_fmustate),
     C(log_format_safe), C(me_lifecycle), C(me_calls_out_of_state), C(me_null_arrays), C(me_wrong_nx_ni),
     C(me_nan_state), C(me_settime_backwards), C(me_cs_calls_on_me), C(me_calls_on_cs), C(me_fmustate),

@@ -523,3 +523,35 @@ fn two_instances_are_independent() {
     step(&c, 0.0, 0.1);
     assert_eq!(outputs(&b), outputs(&c));
 }
+
+/// An fmi2FMUstate is looked up among the instance's own states, never dereferenced: a state
+/// of another instance and an address that is no state at all (unmapped: dereferenced, it
+/// would crash this test) are fmi2Error for every state call, and the state is untouched;
+/// states the host never frees are freed by fmi2FreeInstance (FMI 2.0, 2.1.5; the fuzz
+/// targets' LeakSanitizer checks it).
+#[test]
+fn fmu_states_belong_to_their_instance() {
+    let fns = *fmu().functions();
+    let (f, g) = (ready(), ready());
+    let s = f.get_fmu_state().unwrap().into_raw();
+    let junk = 16usize as fmi2FMUstate;
+    // SAFETY: valid instances; the state pointers are what is under test.
+    unsafe {
+        for p in [s, junk] {
+            assert_eq!((fns.fmi2SetFMUstate)(g.raw(), p), fmi2Error);
+            assert!(last_error(&g).contains("not an FMU state of this instance"), "{}", last_error(&g));
+            let mut n = 0usize;
+            assert_eq!((fns.fmi2SerializedFMUstateSize)(g.raw(), p, &mut n), fmi2Error);
+            let mut b = [0u8; 8];
+            assert_eq!((fns.fmi2SerializeFMUstate)(g.raw(), p, b.as_mut_ptr().cast(), 8), fmi2Error);
+            let mut q = p;
+            assert_eq!((fns.fmi2GetFMUstate)(g.raw(), &mut q), fmi2Error);
+            assert_eq!((fns.fmi2FreeFMUstate)(g.raw(), &mut q), fmi2Error);
+            assert_eq!(q, p, "a refused call changed the host's pointer");
+        }
+        assert_eq!((fns.fmi2SetFMUstate)(f.raw(), s), fmi2OK, "the state is still f's");
+        let mut s2: fmi2FMUstate = null_mut();
+        assert_eq!((fns.fmi2GetFMUstate)(f.raw(), &mut s2), fmi2OK);
+    }
+    drop(f); // fmi2FreeInstance frees s and s2
+}

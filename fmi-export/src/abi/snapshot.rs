@@ -1,19 +1,11 @@
-//! The FMU state functions: get/set/free a copy of the instance, and its serialized form.
+//! The FMU state functions: get/set/free a copy of the instance, and its serialized form. An
+//! fmi2FMUstate is the address of a copy the instance holds: the host's pointer is looked up
+//! among them ([`Instance::fmu_state_index`](crate::instance::Instance)), never dereferenced.
 #![allow(clippy::missing_safety_doc)]
 use super::{slice, slice_mut, st, with};
-use crate::instance::{Snapshot, SNAPSHOT_MAGIC};
 use crate::model::FmuModel;
 use crate::state::Call;
 use crate::types::*;
-
-unsafe fn snapshot_ref<'a, M: FmuModel>(p: fmi2FMUstate) -> Option<&'a mut Snapshot<M>> {
-    if p.is_null() {
-        return None;
-    }
-    // SAFETY: FMU states are pointers this library created with Box::into_raw.
-    let s = unsafe { &mut *(p as *mut Snapshot<M>) };
-    (s.magic == SNAPSHOT_MAGIC).then_some(s)
-}
 
 pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     unsafe {
@@ -23,14 +15,14 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
             }
             let old = *state;
             if old.is_null() {
-                *state = Box::into_raw(Box::new(i.snapshot())) as fmi2FMUstate;
+                *state = i.keep_fmu_state(i.snapshot());
             } else {
-                match snapshot_ref::<M>(old) {
-                    Some(s) => i.snapshot_into(s),
-                    None => {
-                        return st(i.err(Call::GetFMUstate, "*FMUstate is not NULL and not an FMU state of this FMU"))
-                    }
-                }
+                let Some(k) = i.fmu_state_index(old) else {
+                    return st(i.err(Call::GetFMUstate, "*FMUstate is not NULL and not an FMU state of this instance"));
+                };
+                let mut s = i.take_fmu_state(k);
+                i.snapshot_into(&mut s);
+                i.put_fmu_state(s);
             }
             fmi2OK
         })
@@ -39,12 +31,17 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
 
 pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     unsafe {
-        with::<M>(c, Call::SetFMUstate, |i| match snapshot_ref::<M>(state) {
-            Some(s) => match i.restore(s) {
+        with::<M>(c, Call::SetFMUstate, |i| {
+            let Some(k) = i.fmu_state_index(state) else {
+                return st(i.err(Call::SetFMUstate, "FMUstate is NULL or not an FMU state of this instance"));
+            };
+            let s = i.take_fmu_state(k);
+            let restored = i.restore(&s);
+            i.put_fmu_state(s);
+            match restored {
                 Ok(()) => fmi2OK,
                 Err(m) => st(i.err(Call::SetFMUstate, m)),
-            },
-            None => st(i.err(Call::SetFMUstate, "FMUstate is NULL or not an FMU state of this FMU")),
+            }
         })
     }
 }
@@ -58,14 +55,13 @@ pub unsafe fn free_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUs
             if (*state).is_null() {
                 return fmi2OK;
             }
-            match snapshot_ref::<M>(*state) {
-                Some(s) => {
-                    s.magic = 0;
-                    drop(Box::from_raw(*state as *mut Snapshot<M>));
+            match i.fmu_state_index(*state) {
+                Some(k) => {
+                    drop(i.take_fmu_state(k));
                     *state = std::ptr::null_mut();
                     fmi2OK
                 }
-                None => st(i.err(Call::FreeFMUstate, "*FMUstate is not an FMU state of this FMU")),
+                None => st(i.err(Call::FreeFMUstate, "*FMUstate is not an FMU state of this instance")),
             }
         })
     }
@@ -78,13 +74,13 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::SerializedFMUstateSize, |i| {
-            let Some(s) = snapshot_ref::<M>(state) else {
-                return st(i.err(Call::SerializedFMUstateSize, "FMUstate is NULL or foreign"));
+            let Some(k) = i.fmu_state_index(state) else {
+                return st(i.err(Call::SerializedFMUstateSize, "FMUstate is NULL or not an FMU state of this instance"));
             };
             if size.is_null() {
                 return st(i.err(Call::SerializedFMUstateSize, "size is NULL"));
             }
-            *size = i.serialize(s).len();
+            *size = i.serialize_fmu_state(k).len();
             fmi2OK
         })
     }
@@ -98,10 +94,10 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
 ) -> fmi2Status {
     unsafe {
         with::<M>(c, Call::SerializeFMUstate, |i| {
-            let Some(s) = snapshot_ref::<M>(state) else {
-                return st(i.err(Call::SerializeFMUstate, "FMUstate is NULL or foreign"));
+            let Some(k) = i.fmu_state_index(state) else {
+                return st(i.err(Call::SerializeFMUstate, "FMUstate is NULL or not an FMU state of this instance"));
             };
-            let data = i.serialize(s);
+            let data = i.serialize_fmu_state(k);
             if data.len() != size {
                 return st(i.err(
                     Call::SerializeFMUstate,
@@ -137,11 +133,11 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
                 Err(e) => return st(i.err(call, e.0)),
             };
             if (*state).is_null() {
-                *state = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
+                *state = i.keep_fmu_state(snap);
             } else {
-                match snapshot_ref::<M>(*state) {
-                    Some(s) => *s = snap,
-                    None => return st(i.err(call, "*FMUstate is not NULL and not an FMU state of this FMU")),
+                match i.fmu_state_index(*state) {
+                    Some(k) => *i.fmu_state(k) = snap,
+                    None => return st(i.err(call, "*FMUstate is not NULL and not an FMU state of this instance")),
                 }
             }
             fmi2OK

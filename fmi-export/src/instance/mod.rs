@@ -23,7 +23,6 @@ use std::ffi::CString;
 use std::sync::Arc;
 
 pub(crate) const INSTANCE_MAGIC: u64 = 0x4859_4452_4f49_4e53; // "HYDROINS"
-pub(crate) const SNAPSHOT_MAGIC: u64 = 0x4859_4452_4f53_4e50; // "HYDROSNP"
 
 /// The relative/absolute tolerance on `currentCommunicationPoint` and the stop time:
 /// |a - b| <= TIME_TOL * max(1, |b|).
@@ -74,6 +73,10 @@ pub struct Instance<M: FmuModel> {
     plain_reals: KeptList<M>,
     /// The last fmi2SetReal of at least [`KEPT_LIST_MIN`] stored inputs.
     real_inputs: KeptInputs<M>,
+    /// The FMU states of this instance the host holds ([`snapshot`]): an fmi2FMUstate is the
+    /// address of one of them, so the host's pointer is looked up here, never dereferenced,
+    /// and fmi2FreeInstance frees those the host has not (FMI 2.0, 2.1.5).
+    fmu_states: Vec<Box<Snapshot<M>>>,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -101,6 +104,7 @@ impl<M: FmuModel> Instance<M> {
             strings: Vec::new(),
             plain_reals: KeptList::default(),
             real_inputs: KeptInputs::default(),
+            fmu_states: Vec::new(),
         }
     }
 

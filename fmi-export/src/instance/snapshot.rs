@@ -3,12 +3,12 @@
 //! followed by what [`FmuModel::serialize_state`] adds; reading it back checks every
 //! parameter and input as fmi2Set* would.
 use super::values::{integer_check, real_check};
-use super::{Instance, SNAPSHOT_MAGIC};
+use super::Instance;
 use crate::bytes::{ByteReader, ByteWriter};
 use crate::declare::Typed;
 use crate::logging::Category;
 use crate::model::{FmuError, FmuModel};
-use crate::state::MachineState;
+use crate::state::{Call, MachineState};
 use crate::variable::Causality;
 
 const SERIAL_MAGIC: &[u8; 8] = b"HYDROFMU";
@@ -19,7 +19,6 @@ const SERIAL_VERSION: u32 = 3;
 /// Everything that fmi2GetFMUstate saves.
 #[derive(Clone)]
 pub struct Snapshot<M> {
-    pub(crate) magic: u64,
     model: M,
     state: MachineState,
     time: f64,
@@ -38,9 +37,48 @@ impl<M> Snapshot<M> {
 }
 
 impl<M: FmuModel> Instance<M> {
+    // The FMU states the instance holds for the host, by the address it handed out.
+
+    /// Keep `s` and return the address that is its fmi2FMUstate.
+    pub(crate) fn keep_fmu_state(&mut self, s: Snapshot<M>) -> *mut std::ffi::c_void {
+        let b = Box::new(s);
+        let p = &*b as *const Snapshot<M> as *mut std::ffi::c_void;
+        self.fmu_states.push(b);
+        p
+    }
+
+    /// The index of the FMU state at address `p`, if it is one this instance holds.
+    pub(crate) fn fmu_state_index(&self, p: *const std::ffi::c_void) -> Option<usize> {
+        self.fmu_states.iter().position(|b| std::ptr::eq(&**b as *const Snapshot<M> as *const std::ffi::c_void, p))
+    }
+
+    /// The FMU state of index `k` (of [`Instance::fmu_state_index`]).
+    pub(crate) fn fmu_state(&mut self, k: usize) -> &mut Snapshot<M> {
+        &mut self.fmu_states[k]
+    }
+
+    /// Take the FMU state of index `k` out (to free it, or to use it with `&mut self` and put
+    /// it back with [`Instance::put_fmu_state`]; its address does not change).
+    pub(crate) fn take_fmu_state(&mut self, k: usize) -> Box<Snapshot<M>> {
+        self.fmu_states.swap_remove(k)
+    }
+
+    pub(crate) fn put_fmu_state(&mut self, b: Box<Snapshot<M>>) {
+        self.fmu_states.push(b)
+    }
+
+    /// [`Instance::serialize`] of the FMU state of index `k`.
+    pub(crate) fn serialize_fmu_state(&self, k: usize) -> Vec<u8> {
+        self.serialize(&self.fmu_states[k])
+    }
+
+    /// How many FMU states the instance holds for the host.
+    pub fn fmu_states_held(&self) -> usize {
+        self.fmu_states.len()
+    }
+
     pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
-            magic: SNAPSHOT_MAGIC,
             model: self.model.clone(),
             state: self.state,
             time: self.time,
@@ -181,9 +219,12 @@ impl<M: FmuModel> Instance<M> {
         }
         let st = r.u8()?;
         let state = MachineState::from_u8(st).ok_or_else(|| FmuError::new(format!("invalid machine state {st}")))?;
-        if !state.occurs_in(self.interface) {
+        // Only a state in which fmi2GetFMUstate is allowed can have been saved: a state of the
+        // other interface, or Fatal (which refuses every call, fmi2FreeFMUstate included, so its
+        // FMU states could not be freed), comes from forged bytes (fuzz_controller found it).
+        if !state.occurs_in(self.interface) || !Call::GetFMUstate.allowed_in(state) {
             return Err(FmuError::new(format!(
-                "serialized FMU state is in state {}, which a {} instance has not",
+                "serialized FMU state is in state {}, in which no FMU state of a {} instance is taken",
                 state.name(),
                 self.interface.name()
             )));
@@ -204,7 +245,6 @@ impl<M: FmuModel> Instance<M> {
         }
         let model = self.model_from_bytes(model_bytes)?;
         Ok(Snapshot {
-            magic: SNAPSHOT_MAGIC,
             model,
             state,
             time,

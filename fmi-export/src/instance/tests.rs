@@ -354,3 +354,28 @@ fn serialized_state_holds_the_stored_variables() {
     longer.push(0);
     assert!(i.deserialize(&longer).is_err());
 }
+
+/// The machine state a serialized FMU state carries: accepted exactly where fmi2GetFMUstate is
+/// allowed (every state of the instance's interface but Fatal), refused otherwise. A Fatal one
+/// set into an instance made it refuse fmi2FreeFMUstate, so its states leaked at
+/// fmi2FreeInstance (fuzz_controller, 2026-12-25).
+#[test]
+fn serialized_state_in_a_state_no_fmu_state_is_taken_in_is_refused() {
+    use crate::state::{Call, ALL};
+    let i = ready::<true>(None);
+    let bytes = i.serialize(&i.snapshot());
+    let at = 8 + 4 + 8 + i.guid.len();
+    assert_eq!(bytes[at], i.state.to_u8(), "the machine state's byte");
+    for s in ALL {
+        let mut b = bytes.clone();
+        b[at] = s.to_u8();
+        let got = i.deserialize(&b);
+        let allowed = s.occurs_in(i.interface) && Call::GetFMUstate.allowed_in(s);
+        assert_eq!(got.is_ok(), allowed, "{s:?}");
+        if !allowed {
+            let e = got.err().unwrap().0;
+            assert!(e.starts_with(&format!("serialized FMU state is in state {}, ", s.name())), "{e}");
+        }
+    }
+    assert!(!Call::GetFMUstate.allowed_in(MachineState::Fatal));
+}

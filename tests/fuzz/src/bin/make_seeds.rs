@@ -243,6 +243,20 @@ fn cases() -> Vec<(&'static str, Vec<Op>)> {
             with(r(), [deserialize(Bytes::Raw((0..64u32).map(|k| (0xA5 ^ (k * 37)) as u8).collect())), outputs()]),
         ),
         (
+            // A genuine state with its machine-state byte (offset 20 + the 38-byte GUID) made
+            // Fatal (StepComplete 2 ^ 4 = 6), then set and freed: fuzz_controller's leak.
+            "fmustate_fatal_state",
+            with(
+                r(),
+                [
+                    get_state(0),
+                    deserialize(Bytes::Mutated { state: 0, flips: vec![(58, 4)], keep: u16::MAX }),
+                    Op::SetFMUstate { slot: 0, state: Some(1) },
+                    Op::FreeFMUstate { slot: 0, state: 1, null: false },
+                ],
+            ),
+        ),
+        (
             "serialize_small_buffer",
             with(
                 r(),
