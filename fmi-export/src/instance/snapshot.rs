@@ -72,11 +72,6 @@ impl<M: FmuModel> Instance<M> {
         self.serialize(&self.fmu_states[k])
     }
 
-    /// How many FMU states the instance holds for the host.
-    pub fn fmu_states_held(&self) -> usize {
-        self.fmu_states.len()
-    }
-
     pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
             model: self.model.clone(),
