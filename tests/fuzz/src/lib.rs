@@ -203,19 +203,31 @@ struct Env {
 
 /// The host's logger, called by the FMU as `(env, name, status, category, "%s", message)`:
 /// reads every string it is given (so a dangling one is AddressSanitizer's report) and counts
-/// the messages; [`hydroarm_fmi_host::as_callback_logger`] makes it an `fmi2CallbackLogger`.
+/// the messages, printing them under [`trace`]; [`hydroarm_fmi_host::as_callback_logger`]
+/// makes it an `fmi2CallbackLogger`.
 unsafe extern "C" fn record(
     env: fmi2ComponentEnvironment,
     name: fmi2String,
-    _status: fmi2Status,
+    status: fmi2Status,
     category: fmi2String,
     format: fmi2String,
     first: *const c_char,
 ) {
-    let len = |p: *const c_char| if p.is_null() { 0 } else { unsafe { CStr::from_ptr(p) }.to_bytes().len() };
-    let _ = len(name) + len(category);
-    if !format.is_null() && unsafe { CStr::from_ptr(format) }.to_bytes() == b"%s" {
-        let _ = len(first);
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            "(NULL)".into()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy()
+        }
+    };
+    let (name, category) = (text(name), text(category));
+    let message = if !format.is_null() && unsafe { CStr::from_ptr(format) }.to_bytes() == b"%s" {
+        text(first)
+    } else {
+        text(format)
+    };
+    if trace() {
+        eprintln!("  log {name} [{category}] {status}: {message}");
     }
     if !env.is_null() {
         let e = unsafe { &*(env as *const Env) };
@@ -266,8 +278,8 @@ macro_rules! timed {
     }};
 }
 
-/// `HYDROARM_FUZZ_TRACE=1`: every call's answer on stderr (to read what an input does:
-/// the target binary with the input file as its argument).
+/// `HYDROARM_FUZZ_TRACE=1`: every call's answer and every message the FMU logs, on stderr
+/// (to read what an input does: the target binary with the input file as its argument).
 fn trace() -> bool {
     static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *ON.get_or_init(|| std::env::var_os("HYDROARM_FUZZ_TRACE").is_some_and(|v| v == "1"))
